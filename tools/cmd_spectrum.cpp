@@ -1,0 +1,62 @@
+// prism spectrum FILE.csv --illuminant A,D65,FL11 [--csv]
+// Colorimetry of measured spectra: XYZ, Lab and linear sRGB / wRGB per
+// column and illuminant.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "tools/commands.h"
+#include "uplift/colorimetry.h"
+#include "uplift/error.h"
+#include "uplift/rgb_space.h"
+#include "uplift/spectra_csv.h"
+
+namespace prism::cli {
+
+void add_spectrum_command(CLI::App& app) {
+  struct Options {
+    std::string file;
+    std::string illuminants = "D65";
+    bool csv = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand(
+      "spectrum", "XYZ, CIELAB and linear sRGB/wRGB of every spectrum in a CSV under each illuminant");
+  sub->add_option("file", opt->file, "spectra CSV (wavelength_nm,<name>,...)")->required();
+  sub->add_option("--illuminant,-i", opt->illuminants,
+                  "comma-separated CIE names or CSV paths; 'table1' = the 24 of the paper's Table 1")
+      ->capture_default_str();
+  sub->add_flag("--csv", opt->csv, "one CSV row per spectrum and illuminant");
+  sub->callback([opt] {
+    const SpectraTable table = read_spectra_csv(opt->file, SpectrumKind::Reflectance);
+    const std::vector<std::string> names = split_illuminant_list(opt->illuminants);
+    if (names.empty()) throw Error("--illuminant: empty list");
+    std::vector<Illuminant> ils;
+    for (const std::string& n : names) ils.push_back(illuminant(n));
+    if (opt->csv)
+      std::printf("name,illuminant,X,Y,Z,L,a,b,srgb_r,srgb_g,srgb_b,wrgb_r,wrgb_g,wrgb_b\n");
+    for (const Illuminant& il : ils) {
+      const SpectrumToRgb srgb(rgb_space(RgbSpaceId::SRGB), il);
+      const SpectrumToRgb wrgb(rgb_space(RgbSpaceId::WRGB), il);
+      const Colorimeter& cm = srgb.colorimeter();
+      if (!opt->csv) std::printf("%s\n", il.name.c_str());
+      for (size_t c = 0; c < table.names.size(); ++c) {
+        const GridSpectrum g = table.spectrum(c).on_grid();
+        const Vec3 xyz = cm.xyz(g), lab = xyz_to_lab(xyz, cm.white());
+        const Vec3 s = srgb.rgb(g), w = wrgb.rgb(g);
+        if (opt->csv) {
+          std::printf("%s,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
+                      table.names[c].c_str(), il.name.c_str(), xyz[0], xyz[1], xyz[2], lab[0],
+                      lab[1], lab[2], s[0], s[1], s[2], w[0], w[1], w[2]);
+        } else {
+          std::printf(
+              "  %-24s XYZ %.5f %.5f %.5f  Lab %7.3f %8.3f %8.3f  sRGB %.5f %.5f %.5f  wRGB %.5f "
+              "%.5f %.5f\n",
+              table.names[c].c_str(), xyz[0], xyz[1], xyz[2], lab[0], lab[1], lab[2], s[0], s[1],
+              s[2], w[0], w[1], w[2]);
+        }
+      }
+    }
+  });
+}
+
+}  // namespace prism::cli

@@ -1,0 +1,48 @@
+#pragma once
+// The one interface through which the renderer sees uplifting: linear RGB of
+// the uplifter's space + 4 wavelengths -> 4 reflectances in [0, 1].
+// Implementations: the sigmoid cube (JH19) and the constrained moment cube.
+#include <memory>
+#include <string>
+
+#include "uplift/rgb_space.h"
+
+namespace prism {
+
+class Uplifter {
+ public:
+  virtual ~Uplifter() = default;
+  // rgb: linear RGB in space(). Components are clamped to [0, 1] (negative
+  // values to 0, values above 1 to 1); r = g = b gives a flat spectrum.
+  // lambda: wavelengths in nm (inside [kLambdaMin, kLambdaMax]).
+  virtual void reflectance(const float rgb[3], const float lambda[4], float out[4]) const = 0;
+  virtual RgbSpaceId space() const = 0;
+  // Short description for logs: "sigmoid srgb 64^3 (coefficient interpolation)".
+  virtual std::string describe() const = 0;
+};
+
+// How a sigmoid cube interpolates inside a voxel. Moment cubes always
+// interpolate spectra (the paper, Sec. 3.5).
+enum class Interpolation { Coefficients, Spectra };
+
+// name_or_path: "builtin-sigmoid-srgb", "builtin-sigmoid-wrgb",
+// "builtin-moment-srgb", or a cube file written by `prism fit`.
+// Throws prism::Error with a one-line reason.
+std::unique_ptr<Uplifter> load_uplifter(const std::string& name_or_path,
+                                        Interpolation interpolation = Interpolation::Spectra);
+
+// The spectrum every emitter gets from the chosen illuminant (DESIGN.md §8):
+// the SPD normalised to unit luminance (Y = Σ E ȳ = 1). The renderer
+// multiplies it by the light's intensity, its max RGB component m, and the
+// uplifted tint rgb / m, so white lights (r = g = b) emit the illuminant.
+class EmissionSpectrum {
+ public:
+  explicit EmissionSpectrum(const Illuminant& illuminant);
+  // Unit-luminance SPD at a wavelength (linear interpolation on 1 nm grid).
+  float at(float lambda) const;
+
+ private:
+  std::array<float, kGridCount> grid_{};
+};
+
+}  // namespace prism
