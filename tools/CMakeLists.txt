@@ -1,7 +1,34 @@
 # The one executable users meet: build/bin/prism with subcommands.
+
+# Built-in cubes: fitted at build time by the project's own fitter, then
+# embedded with .incbin. They are refitted only when the fitter changes.
+add_executable(make_builtin_cubes make_builtin_cubes.cpp)
+target_link_libraries(make_builtin_cubes PRIVATE prism_uplift)
+set(PRISM_CUBE_DIR ${CMAKE_BINARY_DIR}/cubes)
+file(MAKE_DIRECTORY ${PRISM_CUBE_DIR})
+set(PRISM_CUBES ${PRISM_CUBE_DIR}/sigmoid-srgb.cube ${PRISM_CUBE_DIR}/sigmoid-wrgb.cube
+                ${PRISM_CUBE_DIR}/moment-srgb.cube)
+add_custom_command(
+  OUTPUT ${PRISM_CUBES}
+  COMMAND make_builtin_cubes ${PRISM_CUBE_DIR}
+  DEPENDS make_builtin_cubes
+  COMMENT "Fitting the built-in cubes (sigmoid sRGB/wRGB 64^3, moment sRGB 32^3)")
+set(PRISM_CUBES_ASM ${CMAKE_CURRENT_BINARY_DIR}/builtin_cubes.S)
+file(WRITE ${PRISM_CUBES_ASM} "    .section .rodata\n")
+foreach(cube sigmoid_srgb sigmoid_wrgb moment_srgb)
+  string(REPLACE "_" "-" file ${cube})
+  file(APPEND ${PRISM_CUBES_ASM}
+    "    .global prism_cube_${cube}\n    .global prism_cube_${cube}_end\n    .balign 16\n"
+    "prism_cube_${cube}:\n    .incbin \"${PRISM_CUBE_DIR}/${file}.cube\"\nprism_cube_${cube}_end:\n")
+endforeach()
+file(APPEND ${PRISM_CUBES_ASM} "    .section .note.GNU-stack,\"\",@progbits\n")
+set_source_files_properties(${PRISM_CUBES_ASM} PROPERTIES OBJECT_DEPENDS "${PRISM_CUBES}")
+add_library(prism_builtin_cubes OBJECT builtin_cubes_embed.cpp ${PRISM_CUBES_ASM})
+target_link_libraries(prism_builtin_cubes PUBLIC prism_uplift)
+
 file(GLOB PRISM_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(prism prism.cpp cli_common.cpp ${PRISM_TOOL_SOURCES})
-target_link_libraries(prism PRIVATE prism_uplift prism_renderer CLI11::CLI11)
+add_executable(prism prism.cpp ${PRISM_TOOL_SOURCES})
+target_link_libraries(prism PRIVATE prism_builtin_cubes prism_uplift prism_renderer CLI11::CLI11)
 
 if(PRISM_BUILD_BENCHMARKS)
   add_executable(bench_moments bench_moments.cpp)

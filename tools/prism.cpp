@@ -12,6 +12,11 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Print help for every subcommand");
   prism::cli::add_spectrum_command(app);
+  prism::cli::add_fit_command(app);
+  prism::cli::add_cube_info_command(app);
+  prism::cli::add_query_command(app);
+  prism::cli::add_eval_command(app);
+  prism::cli::add_render_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

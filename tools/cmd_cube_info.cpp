@@ -1,0 +1,39 @@
+// prism cube-info FILE: the header of a cube file and whether its checksum holds.
+#include <CLI/CLI.hpp>
+#include <cinttypes>
+#include <cstdio>
+
+#include "tools/commands.h"
+#include "uplift/builtin_cubes.h"
+#include "uplift/cube_file.h"
+#include "uplift/error.h"
+#include "uplift/spectra_csv.h"
+
+namespace prism::cli {
+
+void add_cube_info_command(CLI::App& app) {
+  auto file = std::make_shared<std::string>();
+  CLI::App* sub = app.add_subcommand("cube-info", "Print a cube file's header and verify its checksum");
+  sub->add_option("file", *file, "cube file")->required();
+  sub->callback([file] {
+    std::string bytes;
+    if (const auto* b = builtin_cube(*file)) bytes.assign(b->data(), b->size());
+    else bytes = read_text_file(*file, size_t(4) << 30);
+    const DecodedCube d = decode_cube(bytes, *file, /*verify_checksum=*/false);
+    const CubeHeader& h = d.header;
+    std::printf("file:        %s (%zu bytes)\n", file->c_str(), bytes.size());
+    std::printf("format:      PRISMCUB version %u\n", kCubeFormatVersion);
+    std::printf("model:       %s\n", model_name(h.model));
+    std::printf("space:       %s\n", rgb_space(h.space).name);
+    std::printf("resolution:  %d^3 lattice points\n", h.res);
+    std::printf("illuminant:  %s\n", h.illuminant.c_str());
+    if (h.model == CubeModel::Moment) std::printf("max ΔE:      %g\n", h.max_delta_e);
+    std::printf("settings:    %s\n", h.settings.c_str());
+    std::printf("payload:     %zu bytes\n", d.payload.size());
+    std::printf("checksum:    %016" PRIx64 " %s\n", d.stored_checksum,
+                d.checksum_ok() ? "ok" : "MISMATCH (file corrupted)");
+    if (!d.checksum_ok()) throw Error(*file + ": checksum mismatch: the file is corrupted");
+  });
+}
+
+}  // namespace prism::cli

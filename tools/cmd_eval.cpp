@@ -1,0 +1,124 @@
+// prism eval --constraints FILE.csv --cube A [--cube B ...] [--illuminants
+// table1|LIST] [--csv|--json]: round-trip ΔE00 of every constraint under
+// each illuminant, as the paper's Table 1.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdio>
+#include <map>
+
+#include "tools/commands.h"
+#include "uplift/cube_file.h"
+#include "uplift/error.h"
+#include "uplift/evaluation.h"
+#include "uplift/moment_cube.h"
+#include "uplift/builtin_cubes.h"
+#include "uplift/spectra_csv.h"
+
+namespace prism::cli {
+namespace {
+
+struct Stats {
+  double sum = 0, max = 0;
+  size_t n = 0, ge1 = 0;
+  void add(double d) {
+    sum += d;
+    max = std::max(max, d);
+    ++n;
+    ge1 += d >= 1.0;
+  }
+  double mean() const { return n ? sum / n : 0; }
+  double share() const { return n ? double(ge1) / n : 0; }
+};
+
+}  // namespace
+
+void add_eval_command(CLI::App& app) {
+  struct Options {
+    std::string constraints, illuminants = "table1", interp = "spectral";
+    std::vector<std::string> cubes;
+    bool csv = false, json = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("eval", "Round-trip ΔE00 of measured spectra through cubes (Table 1)");
+  sub->add_option("--constraints", opt->constraints, "spectra CSV")->required();
+  sub->add_option("--cube", opt->cubes, "cube file or builtin name (repeatable)")->required();
+  sub->add_option("--illuminants", opt->illuminants, "table1 (the 24 non-LED CIE illuminants) or a list")
+      ->capture_default_str();
+  sub->add_option("--interp", opt->interp, "sigmoid cubes: coeff or spectral")
+      ->check(CLI::IsMember({"coeff", "spectral"}))->capture_default_str();
+  auto* csv = sub->add_flag("--csv", opt->csv, "CSV: cube,constraint,seeded,illuminant,delta_e00");
+  sub->add_flag("--json", opt->json, "JSON summary and round trips")->excludes(csv);
+  sub->callback([opt] {
+    const SpectraTable table = read_spectra_csv(opt->constraints, SpectrumKind::Reflectance);
+    const std::vector<std::string> ils = split_illuminant_list(opt->illuminants);
+    if (ils.empty()) throw Error("--illuminants: empty list");
+    for (const auto& n : ils) illuminant(n);  // fail early on a bad name
+    if (opt->csv) std::printf("cube,constraint,seeded,illuminant,delta_e00\n");
+    if (opt->json) std::printf("{\"cubes\": [\n");
+    for (size_t ci = 0; ci < opt->cubes.size(); ++ci) {
+      const std::string& name = opt->cubes[ci];
+      const auto up = load_uplifter(name, opt->interp == "coeff" ? Interpolation::Coefficients : Interpolation::Spectra);
+      std::string bytes;
+      if (const auto* b = builtin_cube(name)) bytes.assign(b->data(), b->size());
+      else bytes = read_text_file(name, size_t(4) << 30);
+      const DecodedCube d = decode_cube(bytes, name);
+      // Constraints a moment cube did not seed are listed and excluded.
+      std::vector<bool> seeded(table.names.size(), true);
+      std::vector<std::string> unseeded;
+      if (d.header.model == CubeModel::Moment) {
+        const MomentCube mc = MomentCube::decode(bytes, name);
+        std::map<std::string, ConstraintStatus> st;
+        for (size_t i = 0; i < mc.constraint_names().size(); ++i)
+          st[mc.constraint_names()[i]] = mc.constraint_status()[i];
+        for (size_t c = 0; c < table.names.size(); ++c) {
+          auto it = st.find(table.names[c]);
+          seeded[c] = it != st.end() && it->second == ConstraintStatus::Seeded;
+          if (!seeded[c]) unseeded.push_back(table.names[c]);
+        }
+      }
+      const std::vector<RoundTrip> rt = round_trips(*up, d.header, table, seeded, ils);
+      std::map<std::string, Stats> per;
+      Stats all;
+      for (const RoundTrip& r : rt) {
+        if (opt->csv)
+          std::printf("%s,%s,%d,%s,%.6f\n", name.c_str(), r.constraint.c_str(), r.seeded ? 1 : 0,
+                      r.illuminant.c_str(), r.delta_e);
+        if (!r.seeded) continue;
+        per[r.illuminant].add(r.delta_e);
+        all.add(r.delta_e);
+      }
+      if (opt->csv) continue;
+      if (opt->json) {
+        std::printf("  {\"cube\": \"%s\", \"description\": \"%s\", \"unseeded\": [", name.c_str(), up->describe().c_str());
+        for (size_t i = 0; i < unseeded.size(); ++i) std::printf("%s\"%s\"", i ? ", " : "", unseeded[i].c_str());
+        std::printf("],\n   \"per_illuminant\": {");
+        bool first = true;
+        for (const auto& n : ils) {
+          const Stats& s = per[n];
+          std::printf("%s\"%s\": {\"mean\": %.6f, \"share_ge_1\": %.6f, \"max\": %.6f}", first ? "" : ", ",
+                      n.c_str(), s.mean(), s.share(), s.max);
+          first = false;
+        }
+        std::printf("},\n   \"overall\": {\"mean\": %.6f, \"share_ge_1\": %.6f, \"max\": %.6f, \"round_trips\": %zu}}%s\n",
+                    all.mean(), all.share(), all.max, all.n, ci + 1 < opt->cubes.size() ? "," : "");
+        continue;
+      }
+      std::printf("%s: %s\n", name.c_str(), up->describe().c_str());
+      std::printf("  %zu of %zu constraints evaluated", table.names.size() - unseeded.size(), table.names.size());
+      if (!unseeded.empty()) {
+        std::printf("; %zu unseeded, excluded:", unseeded.size());
+        for (const auto& u : unseeded) std::printf(" %s;", u.c_str());
+      }
+      std::printf("\n  %-10s %10s %10s %10s\n", "illuminant", "mean ΔE", "ΔE>=1", "max ΔE");
+      for (const auto& n : ils) {
+        const Stats& s = per[n];
+        std::printf("  %-10s %10.4f %9.2f%% %10.4f\n", n.c_str(), s.mean(), 100 * s.share(), s.max);
+      }
+      std::printf("  %-10s %10.4f %9.3f%% %10.4f   (%zu round trips)\n\n", "overall", all.mean(), 100 * all.share(),
+                  all.max, all.n);
+    }
+    if (opt->json) std::printf("]}\n");
+  });
+}
+
+}  // namespace prism::cli

@@ -1,0 +1,80 @@
+// prism fit --model sigmoid|moment ... -o FILE: builds an uplift cube.
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+#include <cstdio>
+
+#include "tools/commands.h"
+#include "tools/progress.h"
+#include "uplift/error.h"
+#include "uplift/moment_fit.h"
+#include "uplift/sigmoid_fit.h"
+#include "uplift/spectra_csv.h"
+
+namespace prism::cli {
+
+void add_fit_command(CLI::App& app) {
+  struct Options {
+    std::string model = "sigmoid", space = "srgb", illuminant, output, constraints;
+    int res = 0;
+    double max_de = 0.1;
+    int threads = 0;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("fit", "Fit an uplift cube (sigmoid, or constrained moment) and write it");
+  sub->add_option("--model", opt->model, "sigmoid or moment")->check(CLI::IsMember({"sigmoid", "moment"}))
+      ->capture_default_str();
+  sub->add_option("--space", opt->space, "RGB space of the cube: srgb or wrgb")
+      ->check(CLI::IsMember({"srgb", "wrgb"}))->capture_default_str();
+  sub->add_option("--res", opt->res, "lattice points per axis, 2..256 (default 64 sigmoid, 32 moment)")
+      ->check(CLI::Range(2, 256));
+  sub->add_option("--illuminant", opt->illuminant, "fitting illuminant (default: the space's white)");
+  sub->add_option("--constraints", opt->constraints, "moment model: spectra CSV of the measured constraints");
+  sub->add_option("--max-de", opt->max_de, "moment model: max FL11 ΔE00 of moment storage")
+      ->check(CLI::Range(1e-6, 100.0))->capture_default_str();
+  sub->add_option("--threads", opt->threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  sub->add_option("-o,--output", opt->output, "cube file to write")->required();
+  sub->callback([opt] {
+    std::unique_ptr<tbb::global_control> threads;
+    if (opt->threads > 0)
+      threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                      opt->threads);
+    const RgbSpaceId space = rgb_space(opt->space).id;
+    if (opt->model == "sigmoid") {
+      if (!opt->constraints.empty()) throw Error("--constraints: only the moment model takes constraints");
+      SigmoidFitOptions o;
+      o.space = space;
+      o.res = opt->res ? opt->res : 64;
+      o.illuminant = opt->illuminant;
+      SigmoidFitStats st;
+      ProgressBar bar("fitting sigmoid cube");
+      const SigmoidCube cube = fit_sigmoid_cube(o, &st, [&](size_t d, size_t t) { bar.update(d, t); });
+      bar.finish();
+      write_file_atomically(opt->output, cube.encode());
+      std::printf("sigmoid %s %d^3 under %s: %zu points in %.2f s wall, %.2f s CPU, %.2f us CPU per point\n",
+                  opt->space.c_str(), o.res, cube.header().illuminant.c_str(), st.points, st.seconds,
+                  st.cpu_seconds, 1e6 * st.cpu_seconds / st.points);
+      std::printf("gamut-mapped points: %zu (%.2f%%); worst in-gamut fit ΔE00 %.4g; wrote %s\n",
+                  st.gamut_mapped, 100.0 * st.gamut_mapped / st.points, st.worst_delta_e,
+                  opt->output.c_str());
+      return;
+    }
+    if (opt->constraints.empty()) throw Error("--constraints: the moment model needs a constraint CSV");
+    MomentFitOptions o;
+    o.space = space;
+    o.res = opt->res ? opt->res : 32;
+    o.illuminant = opt->illuminant;
+    o.max_delta_e = opt->max_de;
+    o.constraints = read_spectra_csv(opt->constraints, SpectrumKind::Reflectance);
+    o.constraints_source = opt->constraints;
+    MomentFitReport rep;
+    ProgressBar bar("fitting moment cube");
+    const MomentCube cube = fit_moment_cube(o, &rep, [&](size_t d, size_t t) { bar.update(d, t); });
+    bar.finish();
+    write_file_atomically(opt->output, cube.encode());
+    std::fputs(rep.summary().c_str(), stdout);
+    std::printf("wrote %s (%zu bytes; %zu bytes loaded)\n", opt->output.c_str(), cube.encode().size(),
+                cube.memory_bytes());
+  });
+}
+
+}  // namespace prism::cli

@@ -1,0 +1,65 @@
+// prism render SCENE.gltf -o OUT.exr [options]
+// Spectral path tracing of a glTF scene: RGB materials are uplifted at every
+// hit, emitters get the chosen illuminant's spectrum, the film integrates
+// the CIE observer. Writes OpenEXR plus a PNG preview beside it.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "renderer/progress.h"
+#include "renderer/render_job.h"
+#include "tools/commands.h"
+#include "uplift/error.h"
+
+namespace prism::cli {
+
+void add_render_command(CLI::App& app) {
+  auto job = std::make_shared<render::RenderJob>();
+  auto res = std::make_shared<std::string>("640x360");
+  auto no_env = std::make_shared<bool>(false);
+  auto no_png = std::make_shared<bool>(false);
+  CLI::App* sub = app.add_subcommand("render", "Spectral path tracing of a glTF 2.0 scene (OpenEXR + PNG preview)");
+  sub->add_option("scene", job->scene_path, "glTF 2.0 scene (.gltf or .glb)")->required();
+  sub->add_option("-o,--output", job->output, "output OpenEXR file; a .png preview is written beside it")->required();
+  sub->add_option("--spp", job->settings.spp, "samples per pixel")->capture_default_str();
+  sub->add_option("--res", *res, "resolution WxH")->capture_default_str();
+  sub->add_option("--max-depth", job->settings.max_depth, "maximum number of bounces (0: emission only)")
+      ->capture_default_str();
+  sub->add_option("--seed", job->settings.seed, "random seed (same seed: bitwise identical image)")
+      ->capture_default_str();
+  sub->add_option("--threads", job->settings.threads, "worker threads (0: all cores)")->capture_default_str();
+  sub->add_option("--camera", job->camera, "glTF camera index (default: the first camera, or automatic framing)");
+  sub->add_option("--scene", job->scene, "glTF scene index (default: the file's default scene)");
+  sub->add_option("--illuminant,-i", job->illuminant, "spectrum of every emitter: CIE name (D65, A, FL11, ...) or CSV")
+      ->capture_default_str();
+  sub->add_option("--env-strength", job->env_strength,
+                  "luminance of the uniform environment of the illuminant")
+      ->capture_default_str();
+  sub->add_flag("--no-env", *no_env, "no environment light");
+  sub->add_option("--uplift", job->uplift, "moment | sigmoid (built-in cubes)")->capture_default_str();
+  sub->add_option("--cube", job->cube, "uplifting cube file or builtin-* name (overrides --uplift)");
+  sub->add_option("--interp", job->interp, "coeff | spectral: interpolation inside sigmoid cube voxels")
+      ->capture_default_str();
+  sub->add_option("--space", job->space, "RGB space of the scene's colours: srgb | wrgb")->capture_default_str();
+  sub->add_flag("--half", job->half, "16-bit half float EXR instead of 32-bit float");
+  sub->add_flag("--xyz", job->xyz, "write CIE XYZ instead of RGB to the EXR");
+  sub->add_flag("--white-balance", job->white_balance,
+                "Bradford-adapt the illuminant's white to the output white");
+  sub->add_option("--exposure", job->exposure, "PNG preview exposure in stops")->capture_default_str();
+  sub->add_flag("--no-png", *no_png, "do not write the PNG preview");
+  sub->add_flag("--allow-outside-uris", job->allow_outside_uris,
+                "let the scene reference files outside its folder");
+  sub->callback([job, res, no_env, no_png] {
+    int w = 0, h = 0;
+    char tail = 0;
+    if (std::sscanf(res->c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w <= 0 || h <= 0)
+      throw Error("--res: '" + *res + "' is not WxH (e.g. 640x360)");
+    job->settings.width = w, job->settings.height = h;
+    job->environment = !*no_env;
+    job->png = !*no_png;
+    job->settings.progress = render::ProgressBar::stderr_is_terminal();
+    const render::RenderOutcome out = render::run_render_job(*job);
+    std::fprintf(stderr, "prism: %s\n", out.summary.c_str());
+  });
+}
+
+}  // namespace prism::cli

@@ -1,0 +1,29 @@
+#pragma once
+// Round-trip evaluation of a cube against measured spectra (DESIGN.md §4):
+// a constraint's RGB under the cube's fitting illuminant is uplifted, and
+// CIEDE2000 between the measured and the uplifted spectrum is taken under
+// each evaluation illuminant (the paper's Table 1).
+#include <string>
+#include <vector>
+
+#include "uplift/cube_file.h"
+#include "uplift/spectra_csv.h"
+#include "uplift/uplifter.h"
+
+namespace prism {
+
+// The uplifted spectrum of an RGB on the 1 nm grid.
+GridSpectrum uplift_on_grid(const Uplifter& u, const Vec3& rgb);
+
+struct RoundTrip {
+  std::string constraint, illuminant;
+  bool seeded = true;
+  double delta_e = 0;
+};
+
+// `seeded[c]` says whether constraint c counts (false: listed, excluded).
+std::vector<RoundTrip> round_trips(const Uplifter& cube, const CubeHeader& header,
+                                   const SpectraTable& constraints, const std::vector<bool>& seeded,
+                                   const std::vector<std::string>& illuminants);
+
+}  // namespace prism

@@ -1,0 +1,182 @@
+#include "uplift/moment_cube.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "uplift/error.h"
+#include "uplift/lattice.h"
+#include "uplift/moments.h"
+
+namespace prism {
+
+MomentCube::Builder::Builder(CubeHeader h, std::vector<std::string> names,
+                             std::vector<ConstraintStatus> status) {
+  cube.header_ = std::move(h);
+  cube.names_ = std::move(names);
+  cube.status_ = std::move(status);
+  cube.first_.push_back(0);
+}
+
+void MomentCube::Builder::add(int32_t id, const std::vector<double>& m, const std::vector<double>& a) {
+  MomentRep r;
+  r.id = id;
+  r.count = static_cast<uint8_t>(m.size());
+  r.offset = static_cast<uint32_t>(cube.moments_.size());
+  for (size_t i = 0; i < m.size(); ++i) {
+    cube.moments_.push_back(static_cast<float>(m[i]));
+    cube.lagrange_.push_back(static_cast<float>(a[i]));
+  }
+  cube.reps_.push_back(r);
+}
+
+void MomentCube::Builder::end_point() { cube.first_.push_back(static_cast<uint32_t>(cube.reps_.size())); }
+
+MomentCube MomentCube::Builder::finish() { return std::move(cube); }
+
+size_t MomentCube::memory_bytes() const {
+  size_t names = 0;
+  for (const auto& n : names_) names += n.size() + sizeof(std::string);
+  return first_.size() * sizeof(uint32_t) + reps_.size() * sizeof(MomentRep) +
+         (moments_.size() + lagrange_.size()) * sizeof(float) + names + status_.size();
+}
+
+std::string MomentCube::describe() const {
+  return std::string("moment ") + rgb_space(header_.space).name + " " + std::to_string(header_.res) +
+         "^3 under " + header_.illuminant + ", " + std::to_string(names_.size()) + " constraints";
+}
+
+void MomentCube::point_reflectance(size_t point, int32_t id, const float cos_phase[4], float out[4]) const {
+  const MomentRep* b = reps_begin(point);
+  const MomentRep* e = reps_end(point);
+  if (id != kNoConstraint) {
+    for (const MomentRep* r = b; r != e; ++r)
+      if (r->id == id) {
+        evaluate_lagrange4_cos(lagrange(*r), r->count, cos_phase, out);
+        return;
+      }
+  }
+  float acc[4] = {0, 0, 0, 0};
+  for (const MomentRep* r = b; r != e; ++r) {
+    float s[4];
+    evaluate_lagrange4_cos(lagrange(*r), r->count, cos_phase, s);
+    for (int i = 0; i < 4; ++i) acc[i] += s[i];
+  }
+  const float inv = b == e ? 0.0f : 1.0f / static_cast<float>(e - b);
+  for (int i = 0; i < 4; ++i) out[i] = acc[i] * inv;
+}
+
+void MomentCube::reflectance(const float rgb[3], const float lambda[4], float out[4]) const {
+  const int res = header_.res;
+  const VoxelPosition p = locate(res, rgb);
+  const size_t base = (size_t(p.i[2]) * res + p.i[1]) * res + p.i[0];
+  const size_t dy = size_t(res), dz = size_t(res) * res;
+  const size_t corner[8] = {base, base + 1, base + dy, base + 1 + dy,
+                            base + dz, base + 1 + dz, base + dy + dz, base + 1 + dy + dz};
+  // A seeded voxel: some constraint id present at all 8 corners.
+  int32_t shared = kNoConstraint;
+  for (const MomentRep* r = reps_begin(corner[0]); r != reps_end(corner[0]) && shared == kNoConstraint; ++r) {
+    if (r->id == kNoConstraint) continue;
+    bool everywhere = true;
+    for (int k = 1; k < 8 && everywhere; ++k) {
+      bool found = false;
+      for (const MomentRep* q = reps_begin(corner[k]); q != reps_end(corner[k]); ++q)
+        if (q->id == r->id) {
+          found = true;
+          break;
+        }
+      everywhere = found;
+    }
+    if (everywhere) shared = r->id;
+  }
+  float cosp[4];
+  cos_phase4(lambda, cosp);
+  const float tx = p.t[0], ty = p.t[1], tz = p.t[2];
+  const float w[8] = {(1 - tx) * (1 - ty) * (1 - tz), tx * (1 - ty) * (1 - tz),
+                      (1 - tx) * ty * (1 - tz),       tx * ty * (1 - tz),
+                      (1 - tx) * (1 - ty) * tz,       tx * (1 - ty) * tz,
+                      (1 - tx) * ty * tz,             tx * ty * tz};
+  float acc[4] = {0, 0, 0, 0};
+  for (int k = 0; k < 8; ++k) {
+    if (w[k] == 0.0f) continue;
+    float s[4];
+    point_reflectance(corner[k], shared, cosp, s);
+    for (int i = 0; i < 4; ++i) acc[i] += w[k] * s[i];
+  }
+  for (int i = 0; i < 4; ++i) out[i] = std::clamp(acc[i], 0.0f, 1.0f);
+}
+
+std::string MomentCube::encode() const {
+  ByteWriter w;
+  w.u32(static_cast<uint32_t>(names_.size()));
+  for (size_t i = 0; i < names_.size(); ++i) {
+    w.u32(static_cast<uint32_t>(names_[i].size()));
+    w.bytes(names_[i]);
+    w.u8(static_cast<uint8_t>(status_[i]));
+  }
+  w.u64(reps_.size());
+  for (size_t p = 0; p + 1 < first_.size(); ++p) w.u32(first_[p + 1] - first_[p]);
+  for (const MomentRep& r : reps_) {
+    w.i32(r.id);
+    w.u8(r.count);
+    for (int i = 0; i < r.count; ++i) w.f32(moments_[r.offset + i]);
+    for (int i = 0; i < r.count; ++i) w.f32(lagrange_[r.offset + i]);
+  }
+  return encode_cube(header_, w.str());
+}
+
+MomentCube MomentCube::decode(const std::string& bytes, const std::string& source) {
+  DecodedCube d = decode_cube(bytes, source);
+  if (d.header.model != CubeModel::Moment)
+    throw Error(source + ": is a " + std::string(model_name(d.header.model)) + " cube, expected a moment cube");
+  ByteReader r(d.payload, source);
+  MomentCube c;
+  c.header_ = d.header;
+  const uint32_t k = r.u32();
+  r.require(size_t(k) * 5, "the constraint table");
+  c.names_.reserve(k);
+  for (uint32_t i = 0; i < k; ++i) {
+    const uint32_t len = r.u32();
+    if (len > 4096) r.fail("constraint name of " + std::to_string(len) + " bytes (limit 4096)");
+    c.names_.push_back(r.bytes(len));
+    const uint8_t s = r.u8();
+    if (s > 2) r.fail("bad constraint status " + std::to_string(s));
+    c.status_.push_back(static_cast<ConstraintStatus>(s));
+  }
+  const size_t points = Lattice{d.header.res}.size();
+  const uint64_t total = r.u64();
+  // Every representation takes at least 13 bytes: check before allocating.
+  if (total > r.remaining() / 13) r.fail("declares " + std::to_string(total) + " representations, more than the file holds");
+  r.require(points * 4, "the per-point representation counts");
+  c.first_.resize(points + 1);
+  c.first_[0] = 0;
+  uint64_t sum = 0;
+  for (size_t p = 0; p < points; ++p) {
+    const uint32_t n = r.u32();
+    if (n == 0) r.fail("lattice point " + std::to_string(p) + " has no representation");
+    sum += n;
+    if (sum > total) r.fail("per-point representation counts exceed the declared total");
+    c.first_[p + 1] = static_cast<uint32_t>(sum);
+  }
+  if (sum != total) r.fail("per-point representation counts do not add up to the declared total");
+  c.reps_.resize(total);
+  for (MomentRep& rep : c.reps_) {
+    rep.id = r.i32();
+    if (rep.id != kNoConstraint && (rep.id < 0 || uint32_t(rep.id) >= k))
+      r.fail("representation id " + std::to_string(rep.id) + " names no constraint");
+    rep.count = r.u8();
+    if (rep.count < 1 || rep.count > kMaxCoefficients)
+      r.fail("representation with " + std::to_string(rep.count) + " coefficients (1.." +
+             std::to_string(kMaxCoefficients) + ")");
+    r.require(size_t(rep.count) * 8, "a representation's coefficients");
+    rep.offset = static_cast<uint32_t>(c.moments_.size());
+    for (int i = 0; i < rep.count; ++i) c.moments_.push_back(r.f32());
+    for (int i = 0; i < rep.count; ++i) c.lagrange_.push_back(r.f32());
+    for (int i = 0; i < rep.count; ++i)
+      if (!std::isfinite(c.moments_[rep.offset + i]) || !std::isfinite(c.lagrange_[rep.offset + i]))
+        r.fail("non-finite coefficient");
+  }
+  if (r.remaining() != 0) r.fail(std::to_string(r.remaining()) + " unexpected bytes after the payload");
+  return c;
+}
+
+}  // namespace prism

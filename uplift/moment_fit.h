@@ -1,0 +1,36 @@
+#pragma once
+// Fitting the constrained moment cube (paper Sec. 3.3-3.6; DESIGN.md §7):
+// seeding with measured constraints, filling outwards with 3-coefficient
+// representations, gamut mapping for wide gamut. See uplift/MOMENT_CUBE.md.
+#include <functional>
+#include <string>
+
+#include "uplift/moment_cube.h"
+#include "uplift/spectra_csv.h"
+
+namespace prism {
+
+struct MomentFitOptions {
+  RgbSpaceId space = RgbSpaceId::SRGB;
+  int res = 32;
+  std::string illuminant;  // empty: the space's white
+  double max_delta_e = 0.1;
+  SpectraTable constraints;  // may have no columns: an unconstrained cube
+  std::string constraints_source = "constraints";
+};
+
+struct MomentFitReport {
+  size_t points = 0, seeded_constraints = 0, seeded_corners = 0, failed_corners = 0;
+  size_t filled_points = 0, gamut_mapped = 0, insufficient_moments = 0;
+  std::vector<std::string> collisions, outside;  // human-readable lines, by name
+  double seconds_seeding = 0, seconds_fitting = 0, seconds_gamut = 0, seconds_total = 0;
+  double worst_fill_delta_e = 0;
+  std::string summary() const;
+};
+
+using MomentProgressFn = std::function<void(size_t done, size_t total)>;
+
+MomentCube fit_moment_cube(const MomentFitOptions& options, MomentFitReport* report = nullptr,
+                           const MomentProgressFn& progress = nullptr);
+
+}  // namespace prism

@@ -1,0 +1,51 @@
+#include "uplift/uplifter.h"
+
+#include <map>
+#include <mutex>
+
+#include "uplift/builtin_cubes.h"
+#include "uplift/cube_file.h"
+#include "uplift/error.h"
+#include "uplift/moment_cube.h"
+#include "uplift/sigmoid_cube.h"
+#include "uplift/spectra_csv.h"
+
+namespace prism {
+namespace {
+
+std::map<std::string, std::string_view>& registry() {
+  static std::map<std::string, std::string_view> r;
+  return r;
+}
+
+}  // namespace
+
+void register_builtin_cube(const char* name, const char* data, size_t size) {
+  registry()[name] = std::string_view(data, size);
+}
+
+const std::string_view* builtin_cube(const std::string& name) {
+  auto it = registry().find(name);
+  return it == registry().end() ? nullptr : &it->second;
+}
+
+std::unique_ptr<Uplifter> load_uplifter(const std::string& name_or_path, Interpolation interpolation) {
+  std::string bytes;
+  if (const std::string_view* b = builtin_cube(name_or_path)) {
+    bytes.assign(b->data(), b->size());
+  } else if (name_or_path.rfind("builtin-", 0) == 0) {
+    throw Error("unknown built-in cube '" + name_or_path +
+                "' (built in: builtin-sigmoid-srgb, builtin-sigmoid-wrgb, builtin-moment-srgb)");
+  } else {
+    bytes = read_text_file(name_or_path, size_t(4) << 30);
+  }
+  const DecodedCube d = decode_cube(bytes, name_or_path);
+  if (d.header.model == CubeModel::Sigmoid) {
+    auto cube = std::make_unique<SigmoidCube>(SigmoidCube::decode(bytes, name_or_path));
+    cube->set_interpolation(interpolation);
+    return cube;
+  }
+  return std::make_unique<MomentCube>(MomentCube::decode(bytes, name_or_path));
+}
+
+}  // namespace prism
