@@ -10,3 +10,11 @@ target_include_directories(prism_renderer PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(prism_renderer PUBLIC prism_uplift
   PRIVATE embree TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PkgConfig::STB
           OpenEXR::OpenEXR Imath::Imath TBB::tbb)
+
+if(PRISM_BUILD_BENCHMARKS)
+  # Not a test: prints rays/s of prism vs plain Embree on DamagedHelmet.
+  add_executable(bench_render ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_render.cpp)
+  target_link_libraries(bench_render PRIVATE prism_renderer prism_uplift embree TBB::tbb)
+  target_compile_definitions(bench_render PRIVATE
+    PRISM_DEFAULT_BENCH_SCENE="${PROJECT_SOURCE_DIR}/tests/data/models/DamagedHelmet/DamagedHelmet.gltf")
+endif()

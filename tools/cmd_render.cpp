@@ -31,9 +31,10 @@ void add_render_command(CLI::App& app) {
   sub->add_option("--scene", job->scene, "glTF scene index (default: the file's default scene)");
   sub->add_option("--illuminant,-i", job->illuminant, "spectrum of every emitter: CIE name (D65, A, FL11, ...) or CSV")
       ->capture_default_str();
-  sub->add_option("--env-strength", job->env_strength,
-                  "luminance of the uniform environment of the illuminant")
-      ->capture_default_str();
+  CLI::Option* env_opt = sub->add_option("--env-strength", job->env_strength,
+                                         "luminance of the uniform environment of the illuminant (on by default "
+                                         "only when the scene has no punctual lights; giving this turns it on)")
+                             ->capture_default_str();
   sub->add_flag("--no-env", *no_env, "no environment light");
   sub->add_option("--uplift", job->uplift, "moment | sigmoid (built-in cubes)")->capture_default_str();
   sub->add_option("--cube", job->cube, "uplifting cube file or builtin-* name (overrides --uplift)");
@@ -48,13 +49,14 @@ void add_render_command(CLI::App& app) {
   sub->add_flag("--no-png", *no_png, "do not write the PNG preview");
   sub->add_flag("--allow-outside-uris", job->allow_outside_uris,
                 "let the scene reference files outside its folder");
-  sub->callback([job, res, no_env, no_png] {
+  sub->callback([job, res, no_env, no_png, env_opt] {
     int w = 0, h = 0;
     char tail = 0;
     if (std::sscanf(res->c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w <= 0 || h <= 0)
       throw Error("--res: '" + *res + "' is not WxH (e.g. 640x360)");
     job->settings.width = w, job->settings.height = h;
     job->environment = !*no_env;
+    job->force_environment = env_opt->count() > 0;
     job->png = !*no_png;
     job->settings.progress = render::ProgressBar::stderr_is_terminal();
     const render::RenderOutcome out = render::run_render_job(*job);

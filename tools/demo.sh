@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# The main job on the built-in defaults (run by `tools/setup.sh demo`).
+# The main job on the built-in defaults (run by `tools/setup.sh demo`):
+# the shipped default scene (RGB textures: a colour chart and a gradient)
+# rendered with the default moment cube under D65 and under FL11.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mkdir -p out
-echo "== ColorChecker (N. Ohta) under D65, FL11 and HP2: XYZ, Lab, linear sRGB/wRGB"
-build/bin/prism spectrum uplift/data/reflectances/colorchecker_n_ohta.csv --illuminant D65,FL11,HP2 \
-  --csv > out/colorchecker.csv
-head -n 5 out/colorchecker.csv
-echo "... written to out/colorchecker.csv"
+for il in D65 FL11; do
+  build/bin/prism render scenes/default/default.gltf --illuminant "$il" --spp 64 --res 640x360 \
+    --white-balance -o "out/default-$il.exr"
+done
+echo "Images: out/default-D65.exr, out/default-FL11.exr and their .png previews"

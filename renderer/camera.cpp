@@ -1,0 +1,62 @@
+#include "renderer/camera.h"
+
+namespace prism::render {
+
+Camera::Camera(const CameraDesc& desc, int width, int height)
+    : desc_(desc), width_(width), height_(height) {
+  origin_ = desc.to_world.point({0, 0, 0});
+  // Scale in the camera node is not a zoom: normalise the basis.
+  right_ = normalize(desc.to_world.vector({1, 0, 0}));
+  up_ = normalize(desc.to_world.vector({0, 1, 0}));
+  forward_ = normalize(desc.to_world.vector({0, 0, -1}));
+  tan_half_ = std::tan(0.5f * desc.yfov);
+  aspect_ = float(width) / float(height);
+}
+
+Ray Camera::generate(float px, float py) const {
+  const float sx = 2.0f * px / float(width_) - 1.0f;  // -1 left .. 1 right
+  const float sy = 1.0f - 2.0f * py / float(height_);  // 1 top .. -1 bottom
+  Ray r;
+  if (desc_.projection == Projection::Orthographic) {
+    r.o = origin_ + right_ * (sx * desc_.ymag * aspect_) + up_ * (sy * desc_.ymag);
+    r.d = forward_;
+    r.tmin = desc_.znear;
+  } else {
+    const Vec3f d = forward_ + right_ * (sx * tan_half_ * aspect_) + up_ * (sy * tan_half_);
+    const float len = length(d);
+    r.o = origin_;
+    r.d = d / len;
+    r.tmin = desc_.znear / len;  // the near plane, not a sphere
+  }
+  return r;
+}
+
+CameraDesc frame_bounds(const Bounds3f& b, float aspect) {
+  CameraDesc c;
+  c.name = "auto";
+  c.yfov = 0.6f;
+  Vec3f center{0, 0, 0};
+  float radius = 1;
+  if (!b.empty()) {
+    center = b.center();
+    radius = std::max(0.5f * length(b.diagonal()), 1e-4f);
+  }
+  const float half = 0.5f * std::min(c.yfov, 2.0f * std::atan(std::tan(0.5f * c.yfov) * aspect));
+  const float dist = radius / std::sin(half) * 1.02f;
+  const Vec3f back = normalize({0.35f, 0.3f, 1.0f});
+  const Vec3f eye = center + back * dist;
+  const Vec3f right = normalize(cross({0, 1, 0}, back));
+  const Vec3f up = cross(back, right);
+  Mat4 m;
+  for (int i = 0; i < 3; ++i) {
+    m.at(i, 0) = right[i];
+    m.at(i, 1) = up[i];
+    m.at(i, 2) = back[i];
+    m.at(i, 3) = eye[i];
+  }
+  c.to_world = m;
+  c.znear = 0;
+  return c;
+}
+
+}  // namespace prism::render

@@ -1,0 +1,27 @@
+#pragma once
+// Cameras: glTF perspective (vertical field of view, image aspect) and
+// orthographic (ymag half-height, width from the image aspect), looking
+// down -Z with +Y up in their node's frame. Pinhole, no depth of field.
+#include "renderer/scene.h"
+
+namespace prism::render {
+
+class Camera {
+ public:
+  Camera(const CameraDesc& desc, int width, int height);
+  // (px, py): continuous pixel coordinates, (0,0) the top-left corner.
+  Ray generate(float px, float py) const;
+  const CameraDesc& desc() const { return desc_; }
+
+ private:
+  CameraDesc desc_;
+  int width_, height_;
+  Vec3f origin_, right_, up_, forward_;  // world-space, unit
+  float tan_half_ = 0, aspect_ = 1;
+};
+
+// A perspective camera that frames the bounds from the front, slightly
+// above, for scenes without cameras (and for --camera -1 / auto).
+CameraDesc frame_bounds(const Bounds3f& bounds, float aspect);
+
+}  // namespace prism::render

@@ -1,0 +1,55 @@
+#pragma once
+// The ray-tracing layer: one Embree scene for a Scene. Meshes placed once
+// are baked into world space; meshes placed several times become Embree
+// instances of one shared BVH. Alpha-masked / blended materials and
+// single-sided back faces are handled by intersection filters, so the
+// integrator never sees a hit it must ignore. Embree stays out of this header.
+#include <cstdint>
+#include <memory>
+
+#include "renderer/scene.h"
+
+namespace prism::render {
+
+struct Hit {
+  float t = 0;
+  int instance = -1, primitive = -1;
+  uint32_t triangle = 0;
+  float u = 0, v = 0;  // barycentrics of vertices 1 and 2
+};
+
+class RayTracer {
+ public:
+  explicit RayTracer(const Scene& scene);
+  ~RayTracer();
+  RayTracer(const RayTracer&) = delete;
+  RayTracer& operator=(const RayTracer&) = delete;
+
+  bool intersect(const Ray& ray, Hit& hit) const;
+  bool occluded(const Ray& ray) const;  // anything in (tmin, tmax)?
+
+  size_t embree_instances() const;  // how many meshes became instances
+  // Raw access for the plain-Embree benchmark (an RTCScene).
+  void* embree_scene() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Surface attributes at a point of a triangle, in world space.
+struct SurfacePoint {
+  Vec3f p;
+  Vec3f ng;       // geometric normal of the front face (glTF winding rule)
+  Vec3f ns;       // interpolated shading normal (= ng when flat), same side as ng
+  Vec4f tangent;  // world xyz + handedness; w == 0 when absent
+  Vec2f uv[2];
+  Vec4f color{1, 1, 1, 1};
+  float area = 0;  // world-space area of the triangle
+  const Material* material = nullptr;
+};
+
+SurfacePoint surface_point(const Scene& scene, int instance, int primitive, uint32_t triangle, float u,
+                           float v);
+
+}  // namespace prism::render

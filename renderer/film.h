@@ -1,0 +1,60 @@
+#pragma once
+// The film: per-pixel CIE XYZ, the average over samples of
+//   (Δλ / 4) Σ_j L(λ_j) · x̄ȳz̄(λ_j)        (each λ_j has pdf 1/Δλ)
+// in the units of the emission convention: a white diffuser lit by a
+// unit environment has Y = 1. Conversion to an output RGB space happens
+// once at the end (optionally white-balanced with Bradford).
+#include <vector>
+
+#include "renderer/spectral.h"
+#include "uplift/vec3.h"
+
+namespace prism {
+struct RgbSpace;
+}
+
+namespace prism::render {
+
+// CIE 1931 colour matching functions as a float table for per-sample use.
+class CmfTable {
+ public:
+  static const CmfTable& get();
+  // x̄, ȳ, z̄ at λ (linear interpolation on the 1 nm grid; 0 outside).
+  void at(float lambda, float out[3]) const;
+
+ private:
+  CmfTable();
+  std::vector<float> xyz_;  // 3 per grid sample
+};
+
+// XYZ contribution of one 4-wavelength radiance sample.
+inline Vec3 xyz_of_sample(const Spectral& L, const Wavelengths& wl) {
+  Vec3 xyz{0, 0, 0};
+  const CmfTable& cmf = CmfTable::get();
+  const double w = 1.0 / (double(Wavelengths::pdf()) * kSpectralSamples);
+  for (int j = 0; j < kSpectralSamples; ++j) {
+    float c[3];
+    cmf.at(wl.lambda[j], c);
+    for (int k = 0; k < 3; ++k) xyz[k] += w * double(L[j]) * double(c[k]);
+  }
+  return xyz;
+}
+
+struct Film {
+  int width = 0, height = 0;
+  std::vector<float> xyz;  // 3 floats per pixel, row-major, top row first
+  Film() = default;
+  Film(int w, int h) : width(w), height(h), xyz(size_t(w) * size_t(h) * 3, 0.0f) {}
+  float* pixel(int x, int y) { return &xyz[(size_t(y) * size_t(width) + size_t(x)) * 3]; }
+  const float* pixel(int x, int y) const { return &xyz[(size_t(y) * size_t(width) + size_t(x)) * 3]; }
+};
+
+// The linear map from film XYZ to the output: the space's XYZ->RGB, after a
+// Bradford adaptation from `scene_white` (XYZ of the illuminant's white) to
+// the space's white when white balancing. `space == nullptr`: XYZ output.
+Mat3 output_matrix(const RgbSpace* space, bool white_balance, const Vec3& scene_white);
+
+// Applies a 3x3 matrix to every pixel.
+std::vector<float> transform_pixels(const Film& film, const Mat3& m);
+
+}  // namespace prism::render

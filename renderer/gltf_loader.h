@@ -1,0 +1,27 @@
+#pragma once
+// glTF 2.0 (.gltf with external or data-URI buffers, .glb) into a Scene.
+// Everything read from the file is validated against real sizes before it
+// is used or allocated; every defect is one prism::Error line
+// "<file>: <what is wrong>". Unsupported-but-harmless content (points,
+// lines, animations, skins) is skipped with a warning in Scene::warnings.
+#include <string>
+
+#include "renderer/scene.h"
+
+namespace prism {
+struct RgbSpace;
+}
+
+namespace prism::render {
+
+struct LoadOptions {
+  int scene = -1;                   // glTF scene index; -1: the file's default (or 0)
+  bool allow_outside_uris = false;  // let URIs reach files outside the scene's folder
+  // The RGB space the scene's colours are in; colour textures are decoded
+  // with its transfer function. nullptr: sRGB (what glTF specifies).
+  const RgbSpace* space = nullptr;
+};
+
+Scene load_gltf(const std::string& path, const LoadOptions& options = {});
+
+}  // namespace prism::render

@@ -1,0 +1,90 @@
+#include "renderer/image_io.h"
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfOutputFile.h>
+#include <ImfStandardAttributes.h>
+#include <ImfStdIO.h>
+#include <stb_image_write.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "uplift/error.h"
+#include "uplift/spectra_csv.h"
+
+namespace prism::render {
+
+Chromaticities srgb_chromaticities() { return {{0.64f, 0.33f}, {0.30f, 0.60f}, {0.15f, 0.06f}, {0.3127f, 0.3290f}}; }
+Chromaticities wrgb_chromaticities() {
+  return {{0.7347f, 0.2653f}, {0.1152f, 0.8264f}, {0.1566f, 0.0177f}, {0.3457f, 0.3585f}};
+}
+Chromaticities xyz_chromaticities() { return {{1, 0}, {0, 1}, {0, 0}, {1.0f / 3, 1.0f / 3}}; }
+
+std::string encode_exr(int width, int height, const std::vector<float>& rgb, const Chromaticities& c, bool half) {
+  Imf::Header header(width, height);
+  const Imf::PixelType type = half ? Imf::HALF : Imf::FLOAT;
+  header.channels().insert("R", Imf::Channel(type));
+  header.channels().insert("G", Imf::Channel(type));
+  header.channels().insert("B", Imf::Channel(type));
+  header.compression() = Imf::ZIP_COMPRESSION;
+  Imf::addChromaticities(header, Imf::Chromaticities(Imath::V2f(c.red[0], c.red[1]), Imath::V2f(c.green[0], c.green[1]),
+                                                     Imath::V2f(c.blue[0], c.blue[1]),
+                                                     Imath::V2f(c.white[0], c.white[1])));
+  // Half overflows above 65504: clamp instead of writing Inf.
+  std::vector<float> data(rgb);
+  for (float& v : data) {
+    if (!std::isfinite(v)) v = 0;
+    if (half) v = std::clamp(v, -65504.0f, 65504.0f);
+  }
+  Imf::FrameBuffer fb;
+  const size_t xs = 3 * sizeof(float), ys = xs * size_t(width);
+  char* base = reinterpret_cast<char*>(data.data());
+  fb.insert("R", Imf::Slice(Imf::FLOAT, base, xs, ys));
+  fb.insert("G", Imf::Slice(Imf::FLOAT, base + sizeof(float), xs, ys));
+  fb.insert("B", Imf::Slice(Imf::FLOAT, base + 2 * sizeof(float), xs, ys));
+  Imf::StdOSStream stream;
+  {
+    Imf::OutputFile file(stream, header);
+    file.setFrameBuffer(fb);
+    file.writePixels(height);
+  }
+  return stream.str();
+}
+
+void write_exr(const std::string& path, int width, int height, const std::vector<float>& rgb, const Chromaticities& c,
+               bool half) {
+  std::string bytes;
+  try {
+    bytes = encode_exr(width, height, rgb, c, half);
+  } catch (const std::exception& e) {
+    throw Error(path + ": cannot encode OpenEXR (" + e.what() + ")");
+  }
+  write_file_atomically(path, bytes);
+}
+
+double srgb_encode(double v) {
+  v = std::clamp(v, 0.0, 1.0);
+  return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
+}
+
+void write_png(const std::string& path, int width, int height, const std::vector<float>& rgb, float exposure,
+               double (*encode)(double)) {
+  const float scale = std::exp2(exposure);
+  std::vector<unsigned char> px(rgb.size());
+  for (size_t i = 0; i < rgb.size(); ++i) {
+    float v = rgb[i] * scale;
+    if (!std::isfinite(v)) v = 0;
+    px[i] = static_cast<unsigned char>(std::lround(255.0 * encode(std::clamp(double(v), 0.0, 1.0))));
+  }
+  std::string bytes;
+  auto sink = [](void* ctx, void* data, int size) {
+    static_cast<std::string*>(ctx)->append(static_cast<const char*>(data), size_t(size));
+  };
+  if (!stbi_write_png_to_func(sink, &bytes, width, height, 3, px.data(), width * 3))
+    throw Error(path + ": cannot encode PNG");
+  write_file_atomically(path, bytes);
+}
+
+}  // namespace prism::render

@@ -1,0 +1,33 @@
+#pragma once
+// Image output. Every file is written through a temporary file in the same
+// folder and a rename, so a failure never leaves a half-written image that
+// looks complete.
+//  * OpenEXR: linear RGB (or XYZ), 32-bit float or 16-bit half, with the
+//    `chromaticities` attribute naming the primaries and white.
+//  * PNG: 8-bit preview, linear × 2^exposure, encoded with the output
+//    space's transfer function.
+#include <string>
+#include <vector>
+
+namespace prism::render {
+
+// xy of R, G, B, white (OpenEXR's order).
+struct Chromaticities {
+  float red[2], green[2], blue[2], white[2];
+};
+Chromaticities srgb_chromaticities();
+Chromaticities wrgb_chromaticities();
+Chromaticities xyz_chromaticities();  // the convention for XYZ stored as RGB
+
+// rgb: 3 floats per pixel, top row first.
+std::string encode_exr(int width, int height, const std::vector<float>& rgb, const Chromaticities& c, bool half);
+void write_exr(const std::string& path, int width, int height, const std::vector<float>& rgb,
+               const Chromaticities& c, bool half);
+
+// encode: linear -> encoded value in [0, 1] (e.g. the sRGB curve).
+void write_png(const std::string& path, int width, int height, const std::vector<float>& rgb, float exposure,
+               double (*encode)(double));
+
+double srgb_encode(double linear);
+
+}  // namespace prism::render

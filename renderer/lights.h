@@ -1,0 +1,66 @@
+#pragma once
+// The lights next-event estimation can sample: KHR_lights_punctual lights,
+// emissive triangles, and a uniform environment of the chosen illuminant.
+//
+// Selection: each non-empty group (environment, punctual lights, emissive
+// triangles) gets an equal share; punctual lights are then picked
+// uniformly and triangles by area × estimated emitted luminance (from the
+// emissive texture at the corners and centroid). The pdf used for MIS of a
+// BSDF-sampled hit is exactly this selection pdf × the area/solid-angle pdf.
+//
+// Units: spectra are the illuminant's unit-luminance SPD E(λ) times the
+// photometric quantity: a point light of I cd gives radiant intensity I·E(λ),
+// a directional light of L lux gives irradiance L·E(λ), an emissive surface
+// of emissive rgb e gives radiance E(λ)·max(e)·uplift(e/max(e)), the
+// environment radiance env_strength·E(λ) (a white diffuser under it has Y =
+// env_strength).
+#include <vector>
+
+#include "renderer/material.h"
+#include "renderer/scene.h"
+
+namespace prism::render {
+
+struct LightSample {
+  Vec3f wi;             // unit, from the shading point to the light
+  float distance = 0;   // INFINITY for directional / environment
+  Spectral Li;          // incident radiance (or irradiance-like for delta lights)
+  float pdf = 0;        // selection × solid-angle pdf; for delta lights the selection pmf
+  bool delta = false;   // punctual: no MIS
+};
+
+class LightSet {
+ public:
+  LightSet(const Scene& scene, const SpectralContext& ctx, bool environment, float env_strength);
+
+  // p: shading point, n: geometric normal on the side of the viewer (the
+  // environment is sampled cosine-weighted around it).
+  bool sample(const Vec3f& p, const Vec3f& n, const Wavelengths& wl, float u0, float u1, float u2,
+              LightSample& out) const;
+
+  // MIS pdfs of directions the BSDF found.
+  float pdf_environment(const Vec3f& n, const Vec3f& wi) const;
+  float pdf_triangle(int instance, int primitive, uint32_t tri, const Vec3f& p_ref, const SurfacePoint& sl) const;
+
+  bool has_environment() const { return env_; }
+  Spectral environment(const Wavelengths& wl) const;
+  size_t triangle_count() const { return tri_weight_cdf_.size(); }
+
+ private:
+  const Scene& scene_;
+  SpectralContext ctx_;
+  bool env_;
+  float env_strength_;
+  float p_env_ = 0, p_punctual_ = 0, p_tri_ = 0;
+  struct TriLight {
+    int instance, primitive;
+    uint32_t tri;
+  };
+  std::vector<TriLight> tris_;
+  std::vector<double> tri_weight_cdf_;  // inclusive prefix sums
+  std::vector<float> tri_pmf_;
+  // (instance, primitive) -> first index into tris_, or -1
+  std::vector<std::vector<int>> tri_base_;
+};
+
+}  // namespace prism::render

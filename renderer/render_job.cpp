@@ -1,0 +1,145 @@
+#include "renderer/render_job.h"
+
+#include <sys/resource.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "renderer/image_io.h"
+#include "uplift/error.h"
+#include "uplift/illuminant.h"
+#include "uplift/rgb_space.h"
+#include "uplift/uplifter.h"
+
+namespace prism::render {
+
+size_t peak_memory_bytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return size_t(u.ru_maxrss) * 1024;  // Linux reports kilobytes
+}
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string png_path_for(const std::string& exr) {
+  std::filesystem::path p(exr);
+  p.replace_extension(".png");
+  return p.string();
+}
+
+double encode_srgb(double v) { return rgb_space(RgbSpaceId::SRGB).encode(v); }
+double encode_wrgb(double v) { return rgb_space(RgbSpaceId::WRGB).encode(v); }
+
+}  // namespace
+
+RenderOutcome run_render_job(const RenderJob& job) {
+  const RenderSettings& s = job.settings;
+  if (s.width <= 0 || s.height <= 0 || s.width > 32768 || s.height > 32768)
+    throw Error("--res: " + std::to_string(s.width) + "x" + std::to_string(s.height) + " is not a valid resolution");
+  if (s.spp <= 0) throw Error("--spp: must be at least 1");
+  if (s.max_depth < 0) throw Error("--max-depth: must not be negative");
+  if (!std::isfinite(job.env_strength) || job.env_strength < 0) throw Error("--env-strength: must be >= 0");
+  if (!job.output.empty()) {
+    if (lower(std::filesystem::path(job.output).extension().string()) != ".exr")
+      throw Error(job.output + ": the output must be an OpenEXR file (.exr)");
+    const auto dir = std::filesystem::path(job.output).parent_path();
+    std::error_code ec;
+    if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
+      throw Error(job.output + ": the folder " + dir.string() + " does not exist");
+  }
+
+  // Colour set-up first: a bad cube or illuminant should not cost a scene load.
+  const RgbSpace& space = rgb_space(job.space);
+  const Illuminant il = illuminant(job.illuminant);
+  const EmissionSpectrum emission(il);
+  std::unique_ptr<Uplifter> owned;
+  const Uplifter* up = job.uplifter_override;
+  if (!up) {
+    std::string name = job.cube;
+    if (name.empty()) {
+      const std::string u = lower(job.uplift);
+      if (u == "moment") {
+        if (space.id != RgbSpaceId::SRGB)
+          throw Error("--uplift moment: the built-in moment cube is for srgb; pass --cube FILE for " +
+                      std::string(space.name));
+        name = "builtin-moment-srgb";
+      } else if (u == "sigmoid") {
+        name = std::string("builtin-sigmoid-") + space.name;
+      } else {
+        throw Error("--uplift: '" + job.uplift + "' is not one of moment, sigmoid");
+      }
+    }
+    const std::string interp = lower(job.interp);
+    if (interp != "coeff" && interp != "spectral") throw Error("--interp: '" + job.interp + "' is not one of coeff, spectral");
+    owned = load_uplifter(name, interp == "coeff" ? Interpolation::Coefficients : Interpolation::Spectra);
+    up = owned.get();
+  }
+  if (up->space() != space.id)
+    throw Error((job.cube.empty() ? std::string("uplifter") : job.cube) + ": the cube is for " +
+                rgb_space(up->space()).name + " but the scene space is " + space.name + " (--space)");
+
+  LoadOptions lo;
+  lo.scene = job.scene;
+  lo.allow_outside_uris = job.allow_outside_uris;
+  lo.space = &space;
+  const Scene scene = load_gltf(job.scene_path, lo);
+  for (const std::string& w : scene.warnings) std::fprintf(stderr, "prism: warning: %s\n", w.c_str());
+
+  const float aspect = float(s.width) / float(s.height);
+  CameraDesc cam;
+  if (job.camera >= 0) {
+    if (size_t(job.camera) >= scene.cameras.size())
+      throw Error(job.scene_path + ": --camera " + std::to_string(job.camera) + " does not exist (the scene has " +
+                  std::to_string(scene.cameras.size()) + " cameras)");
+    cam = scene.cameras[size_t(job.camera)];
+  } else {
+    cam = scene.cameras.empty() ? frame_bounds(scene.bounds, aspect) : scene.cameras[0];
+  }
+  const Camera camera(cam, s.width, s.height);
+
+  const RayTracer tracer(scene);
+  const SpectralContext ctx{up, &emission};
+  const bool env = job.environment && (job.force_environment || scene.lights.empty());
+  const LightSet lights(scene, ctx, env, job.env_strength);
+  const PathIntegrator integrator(scene, tracer, lights, ctx, s.max_depth);
+
+  RenderOutcome out;
+  out.film = render_image(integrator, camera, s, out.stats);
+
+  std::string written;
+  if (!job.output.empty()) {
+    const Vec3 white = Colorimeter(il).white();
+    const RgbSpace* target = job.xyz ? nullptr : &space;
+    const std::vector<float> pixels = transform_pixels(out.film, output_matrix(target, job.white_balance, white));
+    const Chromaticities chroma =
+        job.xyz ? xyz_chromaticities() : (space.id == RgbSpaceId::SRGB ? srgb_chromaticities() : wrgb_chromaticities());
+    write_exr(job.output, s.width, s.height, pixels, chroma, job.half);
+    written = job.output;
+    if (job.png) {
+      // The preview is always display-referred sRGB.
+      const std::vector<float> preview =
+          (job.xyz || space.id != RgbSpaceId::SRGB)
+              ? transform_pixels(out.film, output_matrix(&rgb_space(RgbSpaceId::SRGB), job.white_balance, white))
+              : pixels;
+      write_png(png_path_for(job.output), s.width, s.height, preview, job.exposure, &encode_srgb);
+      written += ", " + png_path_for(job.output);
+    }
+  }
+  (void)encode_wrgb;
+  char line[512];
+  const double secs = std::max(out.stats.seconds, 1e-9);
+  std::snprintf(line, sizeof line,
+                "rendered %dx%d at %d spp in %.2f s: %.3g Msamples/s, %.3g Mrays/s, peak memory %.0f MB, %s, %s%s%s",
+                s.width, s.height, s.spp, out.stats.seconds, double(out.stats.samples) / secs / 1e6,
+                double(out.stats.rays) / secs / 1e6, double(peak_memory_bytes()) / 1048576.0, il.name.c_str(),
+                up->describe().c_str(), written.empty() ? "" : " -> ", written.c_str());
+  out.summary = line;
+  return out;
+}
+
+}  // namespace prism::render

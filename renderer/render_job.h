@@ -1,0 +1,53 @@
+#pragma once
+// One render from the command line's point of view: load the scene, pick
+// the uplifter / illuminant / camera, render, write the outputs, report.
+// `prism render` and the benchmark both go through here.
+#include <memory>
+#include <string>
+
+#include "renderer/gltf_loader.h"
+#include "renderer/integrator.h"
+
+namespace prism {
+class Uplifter;
+}
+
+namespace prism::render {
+
+struct RenderJob {
+  std::string scene_path;
+  std::string output;       // .exr; the PNG preview goes beside it
+  int scene = -1;           // glTF scene
+  int camera = -1;          // glTF camera index; -1: the first one, or automatic framing
+  bool allow_outside_uris = false;
+  RenderSettings settings;
+  std::string illuminant = "D65";
+  // The uniform environment of the illuminant: by default only for scenes
+  // without punctual lights; `force_environment` (an explicit
+  // --env-strength) turns it on regardless, `environment = false` off.
+  bool environment = true;
+  bool force_environment = false;
+  float env_strength = 1.0f;
+  std::string uplift = "moment";  // moment | sigmoid
+  std::string cube;               // a cube file or builtin name; overrides `uplift`
+  std::string interp = "spectral";  // coeff | spectral (sigmoid cubes)
+  std::string space = "srgb";     // the scene's RGB space (srgb | wrgb)
+  bool half = false, xyz = false, white_balance = false, png = true;
+  float exposure = 0;
+  // For tests: use this uplifter instead of loading one.
+  const Uplifter* uplifter_override = nullptr;
+};
+
+struct RenderOutcome {
+  RenderStats stats;
+  Film film;
+  std::string summary;  // the closing line
+};
+
+// Throws prism::Error for every user mistake, before rendering where it can.
+RenderOutcome run_render_job(const RenderJob& job);
+
+// Peak resident memory of this process in bytes (getrusage).
+size_t peak_memory_bytes();
+
+}  // namespace prism::render

@@ -1,0 +1,107 @@
+#pragma once
+// The renderer's own scene description, independent of glTF and Embree:
+// meshes in object space, instances placing them in the world, materials,
+// images, punctual lights and cameras. The glTF loader fills it; the Embree
+// layer and the integrator only read it.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "renderer/math.h"
+#include "renderer/texture.h"
+
+namespace prism::render {
+
+enum class AlphaMode : uint8_t { Opaque, Mask, Blend };
+
+// glTF metallic-roughness material. RGB values are linear in the scene's RGB
+// space; they are uplifted to spectra at every hit.
+struct Material {
+  std::string name;
+  float base_color[4] = {1, 1, 1, 1};
+  TextureSlot base_color_texture;
+  float metallic = 1, roughness = 1;
+  TextureSlot metallic_roughness_texture;  // B = metallic, G = roughness
+  TextureSlot normal_texture;
+  float normal_scale = 1;
+  float specular = 1;  // KHR_materials_specular specularFactor (0: pure Lambertian dielectric)
+  float emissive[3] = {0, 0, 0};  // factor × KHR_materials_emissive_strength
+  TextureSlot emissive_texture;
+  AlphaMode alpha_mode = AlphaMode::Opaque;
+  float alpha_cutoff = 0.5f;
+  bool double_sided = false;
+  bool is_emissive() const { return emissive[0] > 0 || emissive[1] > 0 || emissive[2] > 0; }
+};
+
+// One glTF primitive as an indexed triangle list (strips and fans are
+// converted). Optional attributes are empty when absent.
+struct MeshPrimitive {
+  std::vector<Vec3f> positions;
+  std::vector<Vec3f> normals;   // empty: flat shading with the geometric normal
+  std::vector<Vec4f> tangents;  // xyz + handedness w; generated for normal maps
+  std::vector<Vec2f> uv[2];
+  std::vector<Vec4f> colors;    // COLOR_0 (multiplies the base colour)
+  std::vector<uint32_t> indices;  // 3 per triangle, all < positions.size()
+  int material = -1;              // -1: the glTF default material
+  size_t triangle_count() const { return indices.size() / 3; }
+};
+
+struct Mesh {
+  std::string name;
+  std::vector<MeshPrimitive> primitives;
+  Bounds3f bounds;  // object space
+};
+
+// A mesh placed in the world by a node's global transform.
+struct Instance {
+  int mesh = -1;
+  Mat4 to_world;
+  Mat4 normal_to_world;  // inverse transpose
+  bool mirrored = false;  // negative determinant: glTF reverses the winding
+};
+
+enum class LightType : uint8_t { Point, Spot, Directional };
+
+// KHR_lights_punctual in world space. Intensity is photometric as the
+// extension defines (cd for point/spot, lux for directional); the spectrum is
+// the illuminant's unit-luminance SPD × intensity × uplifted colour tint.
+struct PunctualLight {
+  LightType type = LightType::Point;
+  float color[3] = {1, 1, 1};
+  float intensity = 1;
+  Vec3f position;
+  Vec3f direction{0, 0, -1};  // the direction the light points to
+  float cos_inner = 1, cos_outer = 0.70710678f;
+};
+
+enum class Projection : uint8_t { Perspective, Orthographic };
+
+struct CameraDesc {
+  std::string name;
+  Projection projection = Projection::Perspective;
+  float yfov = 0.8f;          // perspective: vertical field of view, radians
+  float aspect = 0;           // 0: from the image
+  float xmag = 1, ymag = 1;   // orthographic half extents
+  float znear = 0.001f;
+  Mat4 to_world;              // camera looks down -Z, +Y up
+};
+
+struct Scene {
+  std::string source;  // the file it was loaded from (for messages)
+  std::vector<Mesh> meshes;
+  std::vector<Instance> instances;
+  std::vector<Material> materials;
+  std::vector<Image> images;
+  std::vector<PunctualLight> lights;
+  std::vector<CameraDesc> cameras;  // in node order of the chosen scene
+  std::vector<std::string> warnings;
+  Bounds3f bounds;  // world space
+
+  // The glTF default material for primitives without one.
+  const Material& material(int index) const {
+    static const Material default_material{};
+    return index >= 0 ? materials[size_t(index)] : default_material;
+  }
+};
+
+}  // namespace prism::render

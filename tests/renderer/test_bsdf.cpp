@@ -1,0 +1,125 @@
+// The metallic-roughness BSDF: energy conservation and agreement of its
+// sampling routine with its pdf (chi-square over a (cos θ, φ) grid).
+#include <doctest/doctest.h>
+
+#include <vector>
+
+#include "renderer/bsdf.h"
+#include "renderer/sampler.h"
+
+using namespace prism::render;
+
+namespace {
+
+struct Config {
+  float base, metallic, roughness, specular, cos_o;
+};
+
+const Config kConfigs[] = {
+    {1.0f, 0.0f, 1.0f, 0.0f, 0.7f},  // pure Lambertian
+    {1.0f, 0.0f, 0.5f, 1.0f, 0.9f},  // white dielectric
+    {1.0f, 0.0f, 0.1f, 1.0f, 0.3f},  // glossy dielectric, grazing
+    {1.0f, 1.0f, 0.3f, 1.0f, 0.6f},  // white metal
+    {0.8f, 1.0f, 0.05f, 1.0f, 0.95f},  // near-mirror metal
+    {0.5f, 0.5f, 0.7f, 1.0f, 0.2f},
+};
+
+Vec3f wo_of(float cos_o) { return {std::sqrt(1 - cos_o * cos_o), 0, cos_o}; }
+
+// Upper quantile of chi-square with k degrees of freedom (Wilson-Hilferty).
+double chi2_quantile(double k, double z) {
+  const double a = 2.0 / (9.0 * k);
+  const double t = 1.0 - a + z * std::sqrt(a);
+  return k * t * t * t;
+}
+
+}  // namespace
+
+TEST_CASE("each BSDF configuration conserves energy (MC albedo <= 1)") {
+  for (const Config& c : kConfigs) {
+    const MetalRoughBsdf bsdf(Spectral(c.base), c.metallic, c.roughness, c.specular);
+    const Vec3f wo = wo_of(c.cos_o);
+    PixelSampler rng(7, 0, 0);
+    const int n = 200000;
+    double sum = 0, sum2 = 0;
+    for (int i = 0; i < n; ++i) {
+      const auto s = bsdf.sample(wo, rng.next(), rng.next(), rng.next());
+      const double v = s ? double(s->f[0]) * s->wi.z / s->pdf : 0.0;
+      sum += v, sum2 += v * v;
+    }
+    const double mean = sum / n, sigma = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);
+    INFO("base " << c.base << " metallic " << c.metallic << " roughness " << c.roughness << " albedo " << mean);
+    CHECK(mean <= 1.0 + 3 * sigma + 1e-3);
+    CHECK(mean > 0.3);
+    if (c.specular == 0 && c.metallic == 0) CHECK(mean == doctest::Approx(c.base).epsilon(1e-3));
+  }
+}
+
+// Lobes narrow enough to fall inside one bin make the bin-integration of
+// the pdf inaccurate, so this test uses moderate roughness.
+const Config kChi2Configs[] = {
+    {1.0f, 0.0f, 1.0f, 0.0f, 0.7f}, {1.0f, 0.0f, 0.5f, 1.0f, 0.9f}, {1.0f, 0.0f, 0.3f, 1.0f, 0.3f},
+    {1.0f, 1.0f, 0.3f, 1.0f, 0.6f}, {0.8f, 1.0f, 0.6f, 1.0f, 0.95f}, {0.5f, 0.5f, 0.7f, 1.0f, 0.2f},
+};
+
+TEST_CASE("BSDF sampling matches its pdf (chi-square)") {
+  constexpr int kTheta = 16, kPhi = 32;
+  for (const Config& c : kChi2Configs) {
+    const MetalRoughBsdf bsdf(Spectral(c.base), c.metallic, c.roughness, c.specular);
+    const Vec3f wo = wo_of(c.cos_o);
+    // Observed counts; bin by cos θ (uniform) and φ.
+    const int n = 300000;
+    std::vector<double> observed(kTheta * kPhi + 1, 0.0);
+    PixelSampler rng(11, 1, 0);
+    for (int i = 0; i < n; ++i) {
+      const auto s = bsdf.sample(wo, rng.next(), rng.next(), rng.next());
+      if (!s) {
+        observed.back() += 1;
+        continue;
+      }
+      const int bt = std::min(kTheta - 1, int(s->wi.z * kTheta));
+      float phi = std::atan2(s->wi.y, s->wi.x);
+      if (phi < 0) phi += 2 * kPi;
+      const int bp = std::min(kPhi - 1, int(phi / (2 * kPi) * kPhi));
+      observed[size_t(bt * kPhi + bp)] += 1;
+    }
+    // Expected counts: integrate the pdf over each bin (dω = d cosθ dφ).
+    std::vector<double> expected(kTheta * kPhi + 1, 0.0);
+    constexpr int kSub = 16;
+    double total = 0;
+    for (int bt = 0; bt < kTheta; ++bt)
+      for (int bp = 0; bp < kPhi; ++bp) {
+        double acc = 0;
+        for (int i = 0; i < kSub; ++i)
+          for (int j = 0; j < kSub; ++j) {
+            const double ct = (bt + (i + 0.5) / kSub) / kTheta;
+            const double ph = (bp + (j + 0.5) / kSub) / kPhi * 2 * M_PI;
+            const double st = std::sqrt(std::max(0.0, 1 - ct * ct));
+            acc += bsdf.pdf(wo, {float(st * std::cos(ph)), float(st * std::sin(ph)), float(ct)});
+          }
+        const double mass = acc / (kSub * kSub) * (1.0 / kTheta) * (2 * M_PI / kPhi);
+        expected[size_t(bt * kPhi + bp)] = mass * n;
+        total += mass;
+      }
+    expected.back() = std::max(0.0, 1.0 - total) * n;
+    // Pool bins with small expectations, as the test requires.
+    double chi2 = 0, pool_o = 0, pool_e = 0;
+    int dof = -1;
+    for (size_t i = 0; i < expected.size(); ++i) {
+      if (expected[i] < 5) {
+        pool_o += observed[i], pool_e += expected[i];
+        continue;
+      }
+      chi2 += (observed[i] - expected[i]) * (observed[i] - expected[i]) / expected[i];
+      ++dof;
+    }
+    if (pool_e >= 5) {
+      chi2 += (pool_o - pool_e) * (pool_o - pool_e) / pool_e;
+      ++dof;
+    }
+    INFO("roughness " << c.roughness << " metallic " << c.metallic << " chi2 " << chi2 << " dof " << dof
+                      << " pdf mass " << total);
+    CHECK(total <= 1.0 + 1e-2);
+    CHECK(chi2 < chi2_quantile(dof, 4.0));  // ~3e-5 false-alarm rate
+  }
+}
