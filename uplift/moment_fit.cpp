@@ -13,6 +13,7 @@
 #include "uplift/gamut.h"
 #include "uplift/lattice.h"
 #include "uplift/moments.h"
+#include "uplift/sigmoid_fit.h"
 
 namespace prism {
 namespace {
@@ -173,6 +174,7 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
   const RgbSpace& space = rgb_space(opt.space);
   const Illuminant il = illuminant(opt.illuminant.empty() ? space.white_name : opt.illuminant);
   const SpectrumToRgb to_rgb(space, il);
+  const SigmoidPointFitter sigmoid_fitter(space, il);
   const Lattice lattice{opt.res};
   const int res = opt.res;
   rep.points = lattice.size();
@@ -311,6 +313,17 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
           }
         }
         f = fit_point(to_rgb, tgt, trigonometric_moments(prior, 3), nullptr, 50);
+        if (!f.ok || f.delta_e > 0.01) {
+          // Far from the seeds a neighbour's prior can lead LM astray for
+          // saturated colours: restart from the 3 moments of the sigmoid
+          // spectrum fitted to the same RGB (always smooth and close).
+          double c[3] = {0, 0, sigmoid_inverse((tgt[0] + tgt[1] + tgt[2]) / 3)};
+          sigmoid_fitter.fit(tgt, c);
+          GridSpectrum s;
+          for (int i = 0; i < kGridCount; ++i) s[i] = evaluate_sigmoid(c, grid_lambda(i));
+          Fitted g = fit_point(to_rgb, tgt, trigonometric_moments(s, 3), nullptr, 50);
+          if (g.ok && (!f.ok || g.delta_e < f.delta_e)) f = std::move(g);
+        }
         if (!f.ok) {
           GridSpectrum flat;
           flat.fill(std::clamp((tgt[0] + tgt[1] + tgt[2]) / 3, 0.0, 1.0));
