@@ -14,7 +14,9 @@ target_link_libraries(prism_renderer PUBLIC prism_uplift
 if(PRISM_BUILD_BENCHMARKS)
   # Not a test: prints rays/s of prism vs plain Embree on DamagedHelmet.
   add_executable(bench_render ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_render.cpp)
-  target_link_libraries(bench_render PRIVATE prism_renderer prism_uplift embree TBB::tbb)
+  # The built-in cubes live in tools/ (an object library defined after us).
+  target_link_libraries(bench_render PRIVATE $<TARGET_NAME_IF_EXISTS:prism_builtin_cubes> prism_renderer
+                        prism_uplift embree TBB::tbb)
   target_compile_definitions(bench_render PRIVATE
     PRISM_DEFAULT_BENCH_SCENE="${PROJECT_SOURCE_DIR}/tests/data/models/DamagedHelmet/DamagedHelmet.gltf")
 endif()

@@ -1,6 +1,6 @@
 #pragma once
 // The film: per-pixel CIE XYZ, the average over samples of
-//   (Δλ / 4) Σ_j L(λ_j) · x̄ȳz̄(λ_j)        (each λ_j has pdf 1/Δλ)
+//   (1/4) Σ_j L(λ_j) · x̄ȳz̄(λ_j) / pdf(λ_j)
 // in the units of the emission convention: a white diffuser lit by a
 // unit environment has Y = 1. Conversion to an output RGB space happens
 // once at the end (optionally white-balanced with Bradford).
@@ -31,10 +31,10 @@ class CmfTable {
 inline Vec3 xyz_of_sample(const Spectral& L, const Wavelengths& wl) {
   Vec3 xyz{0, 0, 0};
   const CmfTable& cmf = CmfTable::get();
-  const double w = 1.0 / (double(Wavelengths::pdf()) * kSpectralSamples);
   for (int j = 0; j < kSpectralSamples; ++j) {
     float c[3];
     cmf.at(wl.lambda[j], c);
+    const double w = 1.0 / (double(wl.pdf[j]) * kSpectralSamples);
     for (int k = 0; k < 3; ++k) xyz[k] += w * double(L[j]) * double(c[k]);
   }
   return xyz;

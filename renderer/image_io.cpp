@@ -1,5 +1,6 @@
 #include "renderer/image_io.h"
 
+#include <Imath/half.h>
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
@@ -38,12 +39,16 @@ std::string encode_exr(int width, int height, const std::vector<float>& rgb, con
     if (!std::isfinite(v)) v = 0;
     if (half) v = std::clamp(v, -65504.0f, 65504.0f);
   }
+  // The frame buffer's pixel type must match the file's.
+  std::vector<Imath::half> halves;
+  if (half) halves.assign(data.begin(), data.end());
+  const size_t elem = half ? sizeof(Imath::half) : sizeof(float);
+  const size_t xs = 3 * elem, ys = xs * size_t(width);
+  char* base = half ? reinterpret_cast<char*>(halves.data()) : reinterpret_cast<char*>(data.data());
   Imf::FrameBuffer fb;
-  const size_t xs = 3 * sizeof(float), ys = xs * size_t(width);
-  char* base = reinterpret_cast<char*>(data.data());
-  fb.insert("R", Imf::Slice(Imf::FLOAT, base, xs, ys));
-  fb.insert("G", Imf::Slice(Imf::FLOAT, base + sizeof(float), xs, ys));
-  fb.insert("B", Imf::Slice(Imf::FLOAT, base + 2 * sizeof(float), xs, ys));
+  fb.insert("R", Imf::Slice(type, base, xs, ys));
+  fb.insert("G", Imf::Slice(type, base + elem, xs, ys));
+  fb.insert("B", Imf::Slice(type, base + 2 * elem, xs, ys));
   Imf::StdOSStream stream;
   {
     Imf::OutputFile file(stream, header);

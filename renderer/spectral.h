@@ -1,8 +1,9 @@
 #pragma once
 // Hero wavelength sampling (Wilkie et al. 2014, DESIGN.md §8): every camera
-// sample carries 4 wavelengths, a hero λ_h uniform in [λmin, λmax) and three
-// more at equal offsets of Δ/4, wrapped into the range. Each has the marginal
-// pdf 1/Δ, so the film estimate of ∫ L(λ) x̄(λ) dλ is (Δ/4) Σ_j L(λ_j) x̄(λ_j).
+// sample carries 4 wavelengths, a hero and three more at equal offsets
+// (rotated, wrapped). By default the offsets are taken in the domain of a
+// visible-response CDF (importance sampling, which DESIGN.md allows), see
+// Wavelengths::sample; sample_uniform is the plain form.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -45,18 +46,45 @@ inline Spectral operator/(const Spectral& a, float s) { return a * (1.0f / s); }
 
 struct Wavelengths {
   float lambda[kSpectralSamples];
-  // Marginal pdf of every wavelength (uniform hero sampling).
-  static constexpr float pdf() { return float(1.0 / kLambdaRange); }
+  float pdf[kSpectralSamples];  // marginal pdf of each wavelength (1/nm)
 
-  // u in [0, 1): the hero wavelength, then the rotated equal offsets.
+  // Visible-response importance sampling (pbrt-v4's sech² fit to the
+  // luminous efficiency, normalised to [λmin, λmax]): the hero is drawn in
+  // the CDF's domain and the other three sit at equal offsets of 1/4 there,
+  // so each λ_j has this pdf marginally and the 4 are stratified.
+  // Estimate of ∫ L x̄ dλ: (1/4) Σ_j L(λ_j) x̄(λ_j) / pdf_j.
+  static constexpr float kB = 0.0072f, kCentre = 538.0f;
+  static float warp_pdf(float l) {
+    const float lo = std::tanh(kB * (float(kLambdaMin) - kCentre)), hi = std::tanh(kB * (float(kLambdaMax) - kCentre));
+    const float c = std::cosh(kB * (l - kCentre));
+    return kB / (hi - lo) / (c * c);
+  }
+  static float warp(float u) {
+    const float lo = std::tanh(kB * (float(kLambdaMin) - kCentre)), hi = std::tanh(kB * (float(kLambdaMax) - kCentre));
+    const float l = kCentre + std::atanh(lo + u * (hi - lo)) / kB;
+    return std::clamp(l, float(kLambdaMin), float(kLambdaMax));
+  }
+
+  // u in [0, 1): the hero, then the rotated equal offsets.
   static Wavelengths sample(float u) {
     Wavelengths w;
-    const float range = float(kLambdaRange);
-    const float hero = u * range;
     for (int j = 0; j < kSpectralSamples; ++j) {
-      float o = hero + float(j) * range / kSpectralSamples;
+      float uj = u + float(j) / kSpectralSamples;
+      if (uj >= 1.0f) uj -= 1.0f;
+      w.lambda[j] = warp(uj);
+      w.pdf[j] = warp_pdf(w.lambda[j]);
+    }
+    return w;
+  }
+  // Uniform hero sampling (DESIGN.md §8's basic form), for tests.
+  static Wavelengths sample_uniform(float u) {
+    Wavelengths w;
+    const float range = float(kLambdaRange);
+    for (int j = 0; j < kSpectralSamples; ++j) {
+      float o = u * range + float(j) * range / kSpectralSamples;
       if (o >= range) o -= range;
       w.lambda[j] = float(kLambdaMin) + std::min(o, std::nextafter(range, 0.0f));
+      w.pdf[j] = 1.0f / range;
     }
     return w;
   }

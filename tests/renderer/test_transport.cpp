@@ -149,3 +149,25 @@ TEST_CASE("same seed gives a bitwise identical image with 1 and 2 threads") {
   const Film c = render_image(*rig.integrator, cam, s, st);
   CHECK(std::memcmp(a.xyz.data(), c.xyz.data(), a.xyz.size() * sizeof(float)) != 0);
 }
+
+TEST_CASE("hero wavelengths: both samplers estimate the luminance of the unit illuminant") {
+  const Illuminant il = illuminant("FL11");
+  const EmissionSpectrum em(il);
+  for (bool uniform : {false, true}) {
+    double y = 0;
+    const int n = 20000;
+    for (int i = 0; i < n; ++i) {
+      const float u = (float(i) + 0.5f) / float(n);
+      const Wavelengths wl = uniform ? Wavelengths::sample_uniform(u) : Wavelengths::sample(u);
+      Spectral E;
+      for (int j = 0; j < kSpectralSamples; ++j) {
+        CHECK(wl.lambda[j] >= kLambdaMin);
+        CHECK(wl.lambda[j] <= kLambdaMax);
+        E[j] = em.at(wl.lambda[j]);
+      }
+      y += xyz_of_sample(E, wl)[1] / n;
+    }
+    INFO("uniform " << uniform);
+    CHECK(y == doctest::Approx(1.0).epsilon(0.005));
+  }
+}
