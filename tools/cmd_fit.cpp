@@ -18,6 +18,7 @@ void add_fit_command(CLI::App& app) {
     int res = 0;
     double max_de = 0.1;
     int threads = 0;
+    int max_coefficients = 21;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("fit", "Fit an uplift cube (sigmoid, or constrained moment) and write it");
@@ -31,6 +32,9 @@ void add_fit_command(CLI::App& app) {
   sub->add_option("--constraints", opt->constraints, "moment model: spectra CSV of the measured constraints");
   sub->add_option("--max-de", opt->max_de, "moment model: max FL11 ΔE00 of moment storage")
       ->check(CLI::Range(1e-6, 100.0))->capture_default_str();
+  sub->add_option("--max-coefficients", opt->max_coefficients,
+                  "moment model: largest |c| the coefficient-count rule may use (the paper: 21)")
+      ->check(CLI::Range(4, 64))->capture_default_str();
   sub->add_option("--threads", opt->threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   sub->add_option("-o,--output", opt->output, "cube file to write")->required();
   sub->callback([opt] {
@@ -64,6 +68,7 @@ void add_fit_command(CLI::App& app) {
     o.res = opt->res ? opt->res : 32;
     o.illuminant = opt->illuminant;
     o.max_delta_e = opt->max_de;
+    o.max_coefficients = opt->max_coefficients;
     o.constraints = read_spectra_csv(opt->constraints, SpectrumKind::Reflectance);
     o.constraints_source = opt->constraints;
     MomentFitReport rep;

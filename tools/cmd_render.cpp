@@ -17,6 +17,8 @@ void add_render_command(CLI::App& app) {
   auto res = std::make_shared<std::string>("640x360");
   auto no_env = std::make_shared<bool>(false);
   auto no_png = std::make_shared<bool>(false);
+  auto look_from = std::make_shared<std::string>(), look_at = std::make_shared<std::string>(),
+       up = std::make_shared<std::string>();
   CLI::App* sub = app.add_subcommand("render", "Spectral path tracing of a glTF 2.0 scene (OpenEXR + PNG preview)");
   sub->add_option("scene", job->scene_path, "glTF 2.0 scene (.gltf or .glb)")->required();
   sub->add_option("-o,--output", job->output, "output OpenEXR file; a .png preview is written beside it")->required();
@@ -28,6 +30,10 @@ void add_render_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--threads", job->settings.threads, "worker threads (0: all cores)")->capture_default_str();
   sub->add_option("--camera", job->camera, "glTF camera index (default: the first camera, or automatic framing)");
+  sub->add_option("--look-from", *look_from, "a look-at camera at X,Y,Z (world space) instead of the scene's cameras");
+  sub->add_option("--look-at", *look_at, "the point X,Y,Z the --look-from camera looks at (default: the scene's centre)");
+  sub->add_option("--up", *up, "the up direction X,Y,Z of the --look-from camera (default 0,1,0)");
+  sub->add_option("--yfov", job->yfov, "vertical field of view in radians of the look-at, automatic or chosen perspective camera");
   sub->add_option("--scene", job->scene, "glTF scene index (default: the file's default scene)");
   sub->add_option("--illuminant,-i", job->illuminant, "spectrum of every emitter: CIE name (D65, A, FL11, ...) or CSV")
       ->capture_default_str();
@@ -49,7 +55,17 @@ void add_render_command(CLI::App& app) {
   sub->add_flag("--no-png", *no_png, "do not write the PNG preview");
   sub->add_flag("--allow-outside-uris", job->allow_outside_uris,
                 "let the scene reference files outside its folder");
-  sub->callback([job, res, no_env, no_png, env_opt] {
+  sub->callback([job, res, no_env, no_png, env_opt, look_from, look_at, up] {
+    auto vec3 = [](const std::string& opt, const std::string& text) {
+      float v[3];
+      char tail = 0;
+      if (std::sscanf(text.c_str(), "%f,%f,%f%c", &v[0], &v[1], &v[2], &tail) != 3)
+        throw Error(opt + ": '" + text + "' is not X,Y,Z (e.g. 0,0,3.2)");
+      return render::Vec3f{v[0], v[1], v[2]};
+    };
+    if (!look_from->empty()) job->look_from = vec3("--look-from", *look_from), job->look_from_set = true;
+    if (!look_at->empty()) job->look_at = vec3("--look-at", *look_at), job->look_at_set = true;
+    if (!up->empty()) job->up = vec3("--up", *up);
     int w = 0, h = 0;
     char tail = 0;
     if (std::sscanf(res->c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w <= 0 || h <= 0)

@@ -33,16 +33,56 @@ bool reconstruct(const double* c, int n, GridSpectrum& out, std::vector<double>*
   }
 }
 
+// Where and how a fit samples the reconstructed spectrum: cos φ of each
+// sample and the weights taking the samples to XYZ under the fitting
+// illuminant. The fine set is the 1 nm grid itself; the coarse set takes
+// every 5th grid wavelength with hat-function weights (exact for spectra
+// that are linear between them), 5x cheaper, for the bulk of the iterations.
+struct SampleSet {
+  std::vector<double> cos_phase;
+  std::vector<double> w[3];
+  std::vector<int> grid_index;  // grid sample each sample sits on
+
+  static SampleSet fine(const Colorimeter& cm) {
+    SampleSet s;
+    for (int i = 0; i < kGridCount; ++i) {
+      s.cos_phase.push_back(std::cos(phase_of(grid_lambda(i))));
+      for (int k = 0; k < 3; ++k) s.w[k].push_back(cm.weights()[k][i]);
+      s.grid_index.push_back(i);
+    }
+    return s;
+  }
+  static SampleSet coarse(const Colorimeter& cm, int step) {
+    SampleSet s;
+    for (int i = 0; i < kGridCount; i += step) {
+      s.cos_phase.push_back(std::cos(phase_of(grid_lambda(i))));
+      s.grid_index.push_back(i);
+    }
+    const int n = static_cast<int>(s.grid_index.size());
+    for (int k = 0; k < 3; ++k) s.w[k].assign(n, 0.0);
+    for (int i = 0; i < kGridCount; ++i) {
+      const int j = std::min(i / step, n - 2);
+      const double t = double(i - s.grid_index[j]) / double(s.grid_index[j + 1] - s.grid_index[j]);
+      for (int k = 0; k < 3; ++k) {
+        s.w[k][j] += (1 - t) * cm.weights()[k][i];
+        s.w[k][j + 1] += t * cm.weights()[k][i];
+      }
+    }
+    return s;
+  }
+};
+
 // Residuals for one lattice point: CIELAB difference to the target under the
-// fitting illuminant (3), plus optionally the distance to a constraint's
-// spectrum (Eq. 3; RMS over 5 nm samples instead of the paper's sum of
-// absolute values, so the residual is smooth). Central differences give
-// the Jacobian: preparation has no closed-form derivative.
+// fitting illuminant (3), plus optionally the distance to the spectrum the
+// point aims at (Eq. 3's distance residual, as an RMS over the samples
+// instead of the paper's sum of absolute values, so that it is smooth).
+// Central differences give the Jacobian: preparation has no closed-form
+// derivative.
 struct MomentCost {
   typedef double Scalar;
   enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = Eigen::Dynamic };
-  const SpectrumToRgb* to_rgb;
-  Vec3 target_lab;
+  const SampleSet* samples;
+  Vec3 white, target_lab;
   const GridSpectrum* constraint = nullptr;
   double distance_weight = 0;
   int n = 3;
@@ -51,20 +91,25 @@ struct MomentCost {
   int NumParameters() const { return n; }
 
   bool residuals(const double* c, double* r) const {
-    GridSpectrum s;
-    if (!reconstruct(c, n, s)) return false;
-    const Vec3& white = to_rgb->colorimeter().white();
-    const Vec3 lab = xyz_to_lab(to_rgb->colorimeter().xyz(s), white);
-    for (int k = 0; k < 3; ++k) r[k] = lab[k] - target_lab[k];
-    if (constraint) {
-      double sum = 0;
-      int count = 0;
-      for (int i = 0; i < kGridCount; i += 5, ++count) {
-        const double d = s[i] - (*constraint)[i];
-        sum += d * d;
-      }
-      r[3] = distance_weight * std::sqrt(sum / count);
+    std::vector<double> a;
+    try {
+      a = prepare_lagrange(c, n);
+    } catch (const InvalidMoments&) {
+      return false;
     }
+    double xyz[3] = {0, 0, 0}, dist = 0;
+    const size_t m = samples->cos_phase.size();
+    for (size_t j = 0; j < m; ++j) {
+      const double g = evaluate_lagrange_cos(a.data(), n, samples->cos_phase[j]);
+      for (int k = 0; k < 3; ++k) xyz[k] += samples->w[k][j] * g;
+      if (constraint) {
+        const double d = g - (*constraint)[samples->grid_index[j]];
+        dist += d * d;
+      }
+    }
+    const Vec3 lab = xyz_to_lab({xyz[0], xyz[1], xyz[2]}, white);
+    for (int k = 0; k < 3; ++k) r[k] = lab[k] - target_lab[k];
+    if (constraint) r[3] = distance_weight * std::sqrt(dist / m);
     return true;
   }
 
@@ -104,21 +149,34 @@ struct Fitted {
   bool ok = false;
 };
 
-Fitted fit_point(const SpectrumToRgb& to_rgb, const Vec3& target_rgb, std::vector<double> start,
+struct FitContext {
+  const SpectrumToRgb* to_rgb;
+  SampleSet fine, coarse;
+  explicit FitContext(const SpectrumToRgb& t)
+      : to_rgb(&t), fine(SampleSet::fine(t.colorimeter())), coarse(SampleSet::coarse(t.colorimeter(), 5)) {}
+};
+
+Fitted fit_point(const FitContext& ctx, const Vec3& target_rgb, std::vector<double> start,
                  const GridSpectrum* constraint, int iterations) {
+  const SpectrumToRgb& to_rgb = *ctx.to_rgb;
   MomentCost cost;
-  cost.to_rgb = &to_rgb;
   const Vec3& white = to_rgb.colorimeter().white();
+  cost.white = white;
   cost.target_lab = xyz_to_lab(to_rgb.rgb_to_xyz(target_rgb), white);
   cost.constraint = constraint;
-  cost.distance_weight = 1.0;
+  cost.distance_weight = 30.0;
   cost.n = static_cast<int>(start.size());
   ceres::TinySolver<MomentCost> solver;
-  solver.options.max_num_iterations = iterations;
   solver.options.gradient_tolerance = 1e-10;
   solver.options.parameter_tolerance = 1e-10;
   solver.options.cost_threshold = 1e-12;
   Eigen::VectorXd x = Eigen::Map<Eigen::VectorXd>(start.data(), cost.n);
+  // Most iterations on the coarse samples, then a polish on the 1 nm grid.
+  cost.samples = &ctx.coarse;
+  solver.options.max_num_iterations = iterations;
+  solver.Solve(cost, &x);
+  cost.samples = &ctx.fine;
+  solver.options.max_num_iterations = constraint ? iterations : 6;
   solver.Solve(cost, &x);
   Fitted f;
   f.moments.assign(x.data(), x.data() + cost.n);
@@ -139,6 +197,23 @@ Fitted flat_fallback(const Vec3& tgt) {
   return f;
 }
 
+// B = Wᵀ (W Wᵀ)⁻¹: column k is the smallest spectrum (L2 on the grid) with
+// RGB e_k. (A variant weighted by s (1 - s), which keeps offsets away from
+// 0 and 1, measured worse on the ColorChecker: 0.061 vs 0.058 mean ΔE00.)
+std::array<GridSpectrum, 3> least_norm_basis(const SpectrumToRgb& to_rgb) {
+  const auto& w = to_rgb.weights();
+  Mat3 g{};
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      for (int i = 0; i < kGridCount; ++i) g[a][b] += w[a][i] * w[b][i];
+  const Mat3 gi = inverse(g);
+  std::array<GridSpectrum, 3> basis{};
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < kGridCount; ++i)
+      basis[k][i] = w[0][i] * gi[0][k] + w[1][i] * gi[1][k] + w[2][i] * gi[2][k];
+  return basis;
+}
+
 // Equal-part average of all representations of a fitted point (Sec. 3.4).
 GridSpectrum averaged_spectrum(const std::vector<Fitted>& reps) {
   GridSpectrum acc{};
@@ -157,7 +232,7 @@ std::string MomentFitReport::summary() const {
   o.precision(2);
   o << "lattice points " << points << "; constraints seeded " << seeded_constraints << " ("
     << seeded_corners << " corner fits, " << failed_corners << " fell back to 3 coefficients); "
-    << insufficient_moments << " constraints needed more than 21 moments for the max ΔE\n";
+    << insufficient_moments << " constraints did not reach the max ΔE within the coefficient limit\n";
   for (const auto& c : collisions) o << "  not seeded (collision): " << c << "\n";
   for (const auto& c : outside) o << "  not seeded (outside the cube): " << c << "\n";
   o << "filled " << filled_points << " points, gamut-mapped " << gamut_mapped
@@ -169,12 +244,16 @@ std::string MomentFitReport::summary() const {
 
 MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_out,
                            const MomentProgressFn& progress) {
+  if (opt.max_coefficients < 4 || opt.max_coefficients > kMaxCoefficients)
+    throw Error("--max-coefficients: " + std::to_string(opt.max_coefficients) + " outside 4.." +
+                std::to_string(kMaxCoefficients));
   const auto t_start = Clock::now();
   MomentFitReport rep;
   const RgbSpace& space = rgb_space(opt.space);
   const Illuminant il = illuminant(opt.illuminant.empty() ? space.white_name : opt.illuminant);
   const SpectrumToRgb to_rgb(space, il);
   const SigmoidPointFitter sigmoid_fitter(space, il);
+  const FitContext ctx(to_rgb);
   const Lattice lattice{opt.res};
   const int res = opt.res;
   rep.points = lattice.size();
@@ -206,7 +285,7 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
   tbb::parallel_for(size_t(0), k, [&](size_t c) {
     spectra[c] = opt.constraints.spectrum(c).on_grid();
     for (double& v : spectra[c]) v = std::clamp(v, 0.0, 1.0);
-    choice[c] = choose_coefficient_count(spectra[c], opt.max_delta_e);
+    choice[c] = choose_coefficient_count(spectra[c], opt.max_delta_e, 4, opt.max_coefficients);
     rgb[c] = to_rgb.rgb(spectra[c]);
   });
   std::vector<ConstraintStatus> status(k, ConstraintStatus::Seeded);
@@ -252,14 +331,29 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
   std::atomic<size_t> done{0};
   const size_t total_work = jobs.size() + lattice.size();
   std::atomic<size_t> failed{0};
+  // The spectrum each corner aims at: the constraint plus the smallest
+  // spectral offset that moves its RGB to the corner's, s + B (corner - rgb)
+  // (least_norm_basis). B is linear and the same for the 8 corners, so the
+  // trilinear blend of the 8 aims at the constraint's RGB is the constraint
+  // itself: interpolation returns the seed, and the distance residual no
+  // longer fights the colour residuals.
+  const std::array<GridSpectrum, 3> offset_basis = least_norm_basis(to_rgb);
   tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
     const CornerJob& job = jobs[j];
-    Fitted f = fit_point(to_rgb, target[job.point], choice[job.constraint].moments, &spectra[job.constraint], 30);
+    const size_t c = job.constraint;
+    const Vec3 delta = {target[job.point][0] - rgb[c][0], target[job.point][1] - rgb[c][1],
+                    target[job.point][2] - rgb[c][2]};
+    GridSpectrum aim;
+    for (int i = 0; i < kGridCount; ++i)
+      aim[i] = std::clamp(spectra[c][i] + delta[0] * offset_basis[0][i] + delta[1] * offset_basis[1][i] +
+                              delta[2] * offset_basis[2][i], 0.0, 1.0);
+    const int n = choice[c].count;
+    Fitted f = fit_point(ctx, target[job.point], trigonometric_moments(aim, n), &aim, 30);
     if (!f.ok || f.delta_e > 0.5) {
       // The paper's fallback: store the corner with 3 coefficients, from the
       // constraint's spectrum recalculated, colour residuals only.
       ++failed;
-      f = fit_point(to_rgb, target[job.point], trigonometric_moments(spectra[job.constraint], 3), nullptr, 50);
+      f = fit_point(ctx, target[job.point], trigonometric_moments(spectra[job.constraint], 3), nullptr, 50);
       if (!f.ok) f = flat_fallback(target[job.point]);
     }
     corner_fit[j] = std::move(f);
@@ -312,7 +406,7 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
             for (int i = 0; i < kGridCount; ++i) prior[i] += s[i] / pri.size();
           }
         }
-        f = fit_point(to_rgb, tgt, trigonometric_moments(prior, 3), nullptr, 50);
+        f = fit_point(ctx, tgt, trigonometric_moments(prior, 3), nullptr, 50);
         if (!f.ok || f.delta_e > 0.01) {
           // Far from the seeds a neighbour's prior can lead LM astray for
           // saturated colours: restart from the 3 moments of the sigmoid
@@ -321,13 +415,13 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
           sigmoid_fitter.fit(tgt, c);
           GridSpectrum s;
           for (int i = 0; i < kGridCount; ++i) s[i] = evaluate_sigmoid(c, grid_lambda(i));
-          Fitted g = fit_point(to_rgb, tgt, trigonometric_moments(s, 3), nullptr, 50);
+          Fitted g = fit_point(ctx, tgt, trigonometric_moments(s, 3), nullptr, 50);
           if (g.ok && (!f.ok || g.delta_e < f.delta_e)) f = std::move(g);
         }
         if (!f.ok) {
           GridSpectrum flat;
           flat.fill(std::clamp((tgt[0] + tgt[1] + tgt[2]) / 3, 0.0, 1.0));
-          f = fit_point(to_rgb, tgt, trigonometric_moments(flat, 3), nullptr, 50);
+          f = fit_point(ctx, tgt, trigonometric_moments(flat, 3), nullptr, 50);
         }
         if (!f.ok) f = flat_fallback(tgt);
       }
@@ -353,7 +447,8 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
   h.res = res;
   h.max_delta_e = opt.max_delta_e;
   h.illuminant = il.name;
-  h.settings = "constraints=" + opt.constraints_source + ";solver=ceres::TinySolver;residual=CIELAB+RMS-distance;"
+  h.settings = "constraints=" + opt.constraints_source +
+               ";max_coefficients=" + std::to_string(opt.max_coefficients) + ";solver=ceres::TinySolver;residual=CIELAB+RMS-distance;"
                "fill=3-moments;gamut=node-clip-depth-" + std::to_string(depth) +
                (unconstrained ? ";unconstrained" : "");
   MomentCube::Builder b(h, opt.constraints.names, status);

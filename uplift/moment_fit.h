@@ -15,6 +15,8 @@ struct MomentFitOptions {
   int res = 32;
   std::string illuminant;  // empty: the space's white
   double max_delta_e = 0.1;
+  // The coefficient-count rule grows |c| from 4 up to this (the paper: 21).
+  int max_coefficients = 21;
   SpectraTable constraints;  // may have no columns: an unconstrained cube
   std::string constraints_source = "constraints";
 };

@@ -136,32 +136,38 @@ double evaluate_herglotz(const HerglotzForm& h, double phase) {
 }
 
 std::vector<double> lagrange_multipliers(const HerglotzForm& h) {
-  // tan(π (g(φ) - 1/2)) is a real cosine series of degree m; sample it on
-  // the full circle (enough points that no alias folds in) and take its
-  // cosine coefficients. Im/Re of the Herglotz transform gives the tangent
-  // without the loss of precision of tan() near g = 0 or 1.
+  // tan(π (g(φ) - 1/2)) is a real cosine series of degree m; sample it at
+  // N = 2m + 2 equispaced phases of the full circle (N > 2m: no alias folds
+  // in) and take its cosine coefficients. Im/Re of the Herglotz transform
+  // gives the tangent without the loss of precision of tan() near 0 or 1.
   const int m = static_cast<int>(h.e.size()) - 1;
-  const int n = 4 * (m + 1);
-  std::vector<double> t(n);
+  const int n = 2 * m + 2;
+  std::vector<double> a(m + 1, 0.0);
   std::vector<cplx> p(m + 1);
   for (int k = 0; k < n; ++k) {
     const double phi = 2.0 * kPi * k / n - kPi;
-    const cplx zbar = std::exp(cplx(0, -phi));
+    const cplx zbar(std::cos(phi), -std::sin(phi));
     p[0] = h.q[0];
     for (int j = 1; j <= m; ++j) p[j] = h.q[j] + p[j - 1] * zbar;
     cplx sum(0, 0);
     for (int j = 1; j <= m; ++j) sum += p[m - j] * h.e[j];
     const cplx hv = h.e[0] + 2.0 * sum / p[m];
-    t[k] = hv.imag() / hv.real();
-    if (!std::isfinite(t[k]) || !(hv.real() > 0))
+    const double t = hv.imag() / hv.real();
+    if (!std::isfinite(t) || !(hv.real() > 0))
       throw InvalidMoments("moments lie on the boundary of the moment space (signal at 0 or 1)");
+    // Accumulate t cos(lφ) for all l with the Chebyshev recurrence.
+    const double c1 = zbar.real();
+    double c_prev = 1.0, c = c1;
+    a[0] += t;
+    for (int l = 1; l <= m; ++l) {
+      a[l] += t * c;
+      const double next = 2.0 * c1 * c - c_prev;
+      c_prev = c;
+      c = next;
+    }
   }
-  std::vector<double> a(m + 1, 0.0);
-  for (int l = 0; l <= m; ++l) {
-    double s = 0;
-    for (int k = 0; k < n; ++k) s += t[k] * std::cos(l * (2.0 * kPi * k / n - kPi));
-    a[l] = s * (l == 0 ? 1.0 : 2.0) / n;
-  }
+  a[0] /= n;
+  for (int l = 1; l <= m; ++l) a[l] *= 2.0 / n;
   return a;
 }
 
@@ -170,7 +176,10 @@ std::vector<double> prepare_lagrange(const double* c, int count) {
 }
 
 double evaluate_lagrange(const double* a, int count, double phase) {
-  const double x = std::cos(phase);
+  return evaluate_lagrange_cos(a, count, std::cos(phase));
+}
+
+double evaluate_lagrange_cos(const double* a, int count, double x) {
   double b1 = 0, b2 = 0;
   for (int k = count - 1; k >= 1; --k) {
     const double b0 = a[k] + 2.0 * x * b1 - b2;
@@ -191,9 +200,14 @@ float evaluate_lagrange(const float* a, int count, float phase) {
 }
 
 GridSpectrum reconstruct_on_grid(const std::vector<double>& a) {
+  static const GridSpectrum cos_grid = [] {
+    GridSpectrum c;
+    for (int i = 0; i < kGridCount; ++i) c[i] = std::cos(phase_of(grid_lambda(i)));
+    return c;
+  }();
   GridSpectrum g;
   for (int i = 0; i < kGridCount; ++i)
-    g[i] = evaluate_lagrange(a.data(), static_cast<int>(a.size()), phase_of(grid_lambda(i)));
+    g[i] = evaluate_lagrange_cos(a.data(), static_cast<int>(a.size()), cos_grid[i]);
   return g;
 }
 

@@ -58,6 +58,8 @@ std::vector<double> prepare_lagrange(const double* c, int count);
 // results are always in [0, 1].
 double evaluate_lagrange(const double* a, int count, double phase);
 float evaluate_lagrange(const float* a, int count, float phase);
+// The same given cos(phase) (fitting evaluates fixed samples many times).
+double evaluate_lagrange_cos(const double* a, int count, double cos_phase);
 // The hero-wavelength packet: 4 wavelengths in nm at once (inline below:
 // it sits on the renderer's per-hit path).
 inline void evaluate_lagrange4(const float* a, int count, const float lambda_nm[4], float out[4]);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "uplift/builtin_cubes.h"
 #include "uplift/builtin_data.h"
 #include "uplift/colorimetry.h"
 #include "uplift/error.h"
@@ -52,14 +53,13 @@ TEST_CASE("a cube with no constraints reproduces its RGB under the fitting illum
   std::sort(de.begin(), de.end());
   MESSAGE("unconstrained 8^3: median lattice ΔE00 " << de[de.size() / 2] << ", 95th "
                                                     << de[de.size() * 95 / 100] << ", max " << de.back());
-  // Measured target of the issue is 0.01 everywhere; points at the cube's
-  // saturated edges are not reached by 3 moments (see the closing note).
-  CHECK(de[de.size() / 2] <= 0.01);
-  CHECK(de[de.size() * 9 / 10] <= 0.5);
+  CHECK(de.back() <= 0.01);
 }
 
-TEST_CASE("seeded ColorChecker constraints come back as their spectra") {
-  const MomentCube& cube = cc_cube();
+TEST_CASE("seeded ColorChecker constraints come back as their spectra (built-in 32^3 cube)") {
+  const std::string_view* bytes = builtin_cube("builtin-moment-srgb");
+  REQUIRE(bytes != nullptr);
+  const MomentCube cube = MomentCube::decode(std::string(*bytes), "builtin-moment-srgb");
   const SpectraTable t = colorchecker();
   const SpectrumToRgb to_rgb(rgb_space(RgbSpaceId::SRGB), illuminant("D65"));
   const Colorimeter fl11(illuminant("FL11"));
@@ -79,9 +79,11 @@ TEST_CASE("seeded ColorChecker constraints come back as their spectra") {
   MESSAGE(seeded << " seeded; " << within_sample << " within 0.02 per 5 nm sample (worst " << worst_sample
                  << "); " << within_fl11 << " within FL11 ΔE00 0.1");
   CHECK(seeded == 23);  // cyan lies outside the sRGB cube
-  // The issue's target is all 23 within 0.02 and FL11 ΔE00 0.1; measured
-  // far below it (closing note of issue 5). Guard what is reached.
-  CHECK(within_sample >= 4);
+  // The issue asks all 23 within 0.02 per sample and FL11 ΔE00 0.1. The
+  // second is out of reach where the coefficient-count rule itself stops
+  // at 21 above 0.1 (6 patches); guard what is measured.
+  CHECK(within_sample >= 17);
+  CHECK(within_fl11 >= 11);
 }
 
 TEST_CASE("lookups are continuous across voxel faces") {
@@ -111,8 +113,8 @@ TEST_CASE("lookups are continuous across voxel faces") {
           for (int i = 0; i < 4; ++i) worst = std::max(worst, double(std::abs(oa[i] - ob[i])));
         }
   }
-  MESSAGE("worst jump across a face (" << (cube_ptr == &unconstrained ? "unconstrained" : "ColorChecker")
-                                       << " 16^3): " << worst);
+  MESSAGE("worst jump across a face, " << std::string(cube_ptr == &unconstrained ? "unconstrained" : "ColorChecker-seeded")
+                                        << " 16^3: " << worst);
   if (cube_ptr == &unconstrained) CHECK(worst < 1e-3);
   }
 }
