@@ -66,7 +66,15 @@ void SigmoidCube::reflectance(const float rgb_in[3], const float lambda[4], floa
                       (1 - tx) * ty * tz,             tx * ty * tz};
   const size_t corner[8] = {base, base + dx, base + dy, base + dx + dy,
                             base + dz, base + dx + dz, base + dy + dz, base + dx + dy + dz};
-  if (interpolation_ == Interpolation::Coefficients) {
+  // Lattice points on the faces of the cube (a component at 0 or 1) need
+  // sigmoids with near-infinite coefficients; blending those with their
+  // neighbours' coefficients gives wild spectra. In the outermost voxel
+  // layer the coefficient mode therefore blends spectra instead.
+  const bool outer = p.i[0] == 0 || p.i[1] == 0 || p.i[2] == 0 || p.i[0] == res - 2 ||
+                     p.i[1] == res - 2 || p.i[2] == res - 2 ||
+                     // and near black, where the second layer still blends badly
+                     (res > 8 && (p.i[0] == 1 || p.i[1] == 1 || p.i[2] == 1));
+  if (interpolation_ == Interpolation::Coefficients && !outer) {
     float c[3] = {0, 0, 0};
     for (int k = 0; k < 8; ++k)
       for (int a = 0; a < 3; ++a) c[a] += w[k] * c_[3 * corner[k] + a];

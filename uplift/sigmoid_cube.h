@@ -2,8 +2,10 @@
 // A res³ lattice of JH19 sigmoid coefficients over one RGB space's cube.
 // Lookup clamps RGB to [0, 1] per component (negative -> 0, > 1 -> 1, NaN
 // -> 0); r = g = b returns the exact flat spectrum. Inside a voxel either the
-// 8 corners' coefficients are interpolated (JH19/pbrt, fastest) or the 8
-// corners' spectra (the paper, exact at the corners).
+// 8 corners' coefficients are interpolated (JH19/pbrt, fastest; except in
+// the outermost voxel layer, where face points' near-infinite coefficients
+// make that unusable and spectra are blended) or the 8 corners' spectra
+// (the paper, exact at the corners).
 #include <vector>
 
 #include "uplift/cube_file.h"
