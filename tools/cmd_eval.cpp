@@ -7,6 +7,9 @@
 #include <map>
 
 #include "tools/commands.h"
+#include "tools/spectrum_plot.h"
+#include "uplift/moments.h"
+#include "uplift/rgb_space.h"
 #include "uplift/cube_file.h"
 #include "uplift/error.h"
 #include "uplift/evaluation.h"
@@ -34,7 +37,7 @@ struct Stats {
 
 void add_eval_command(CLI::App& app) {
   struct Options {
-    std::string constraints, illuminants = "table1", interp = "spectral";
+    std::string constraints, illuminants = "table1", interp = "spectral", plot;
     std::vector<std::string> cubes;
     bool csv = false, json = false;
   };
@@ -44,6 +47,9 @@ void add_eval_command(CLI::App& app) {
   sub->add_option("--cube", opt->cubes, "cube file or builtin name (repeatable)")->required();
   sub->add_option("--illuminants", opt->illuminants, "table1 (the 24 non-LED CIE illuminants) or a list")
       ->capture_default_str();
+  sub->add_option("--plot", opt->plot,
+                  "write an SVG sheet (paper Fig. 5): per constraint the measured spectrum, its moment "
+                  "round trip and every cube's uplift");
   sub->add_option("--interp", opt->interp, "sigmoid cubes: coeff or spectral")
       ->check(CLI::IsMember({"coeff", "spectral"}))->capture_default_str();
   auto* csv = sub->add_flag("--csv", opt->csv, "CSV: cube,constraint,seeded,illuminant,delta_e00");
@@ -54,6 +60,12 @@ void add_eval_command(CLI::App& app) {
     if (ils.empty()) throw Error("--illuminants: empty list");
     for (const auto& n : ils) illuminant(n);  // fail early on a bad name
     if (opt->csv) std::printf("cube,constraint,seeded,illuminant,delta_e00\n");
+    // The plot: measured spectrum and its moment round trip (at the first
+    // moment cube's max ΔE, or 0.1), then one uplift curve per cube.
+    std::vector<PlotCurve> legend = {{"measured", "black", false}, {"moment round trip", "#1f77b4", true}};
+    std::vector<PlotPanel> panels(table.names.size());
+    const char* colours[] = {"#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b"};
+    double plot_max_de = 0;
     if (opt->json) std::printf("{\"cubes\": [\n");
     for (size_t ci = 0; ci < opt->cubes.size(); ++ci) {
       const std::string& name = opt->cubes[ci];
@@ -77,6 +89,18 @@ void add_eval_command(CLI::App& app) {
         }
       }
       const std::vector<RoundTrip> rt = round_trips(*up, d.header, table, seeded, ils);
+      if (!opt->plot.empty()) {
+        if (d.header.model == CubeModel::Moment && plot_max_de == 0) plot_max_de = d.header.max_delta_e;
+        legend.push_back({"uplift: " + name, colours[ci % 5], false});
+        const SpectrumToRgb to_rgb(rgb_space(d.header.space), illuminant(d.header.illuminant));
+        for (size_t c = 0; c < table.names.size(); ++c) {
+          GridSpectrum s = table.spectrum(c).on_grid();
+          for (double& v : s) v = std::clamp(v, 0.0, 1.0);
+          panels[c].title = table.names[c] + (seeded[c] ? "" : " (not seeded)");
+          panels[c].curves.resize(2);
+          panels[c].curves.push_back(uplift_on_grid(*up, to_rgb.rgb(s)));
+        }
+      }
       std::map<std::string, Stats> per;
       Stats all;
       for (const RoundTrip& r : rt) {
@@ -118,6 +142,17 @@ void add_eval_command(CLI::App& app) {
                   all.max, all.n);
     }
     if (opt->json) std::printf("]}\n");
+    if (!opt->plot.empty()) {
+      for (size_t c = 0; c < table.names.size(); ++c) {
+        GridSpectrum s = table.spectrum(c).on_grid();
+        for (double& v : s) v = std::clamp(v, 0.0, 1.0);
+        const CoefficientChoice ch = choose_coefficient_count(s, plot_max_de > 0 ? plot_max_de : 0.1);
+        panels[c].curves[0] = s;
+        panels[c].curves[1] = reconstruct_on_grid(prepare_lagrange(ch.moments.data(), ch.count));
+      }
+      write_file_atomically(opt->plot, spectrum_sheet_svg(legend, panels));
+      std::fprintf(stderr, "wrote %s\n", opt->plot.c_str());
+    }
   });
 }
 
