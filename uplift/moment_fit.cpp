@@ -176,7 +176,7 @@ Fitted fit_point(const FitContext& ctx, const Vec3& target_rgb, std::vector<doub
   solver.options.max_num_iterations = iterations;
   solver.Solve(cost, &x);
   cost.samples = &ctx.fine;
-  solver.options.max_num_iterations = constraint ? iterations : 6;
+  solver.options.max_num_iterations = constraint ? 2 * iterations : 6;
   solver.Solve(cost, &x);
   Fitted f;
   f.moments.assign(x.data(), x.data() + cost.n);
@@ -348,7 +348,7 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
       aim[i] = std::clamp(spectra[c][i] + delta[0] * offset_basis[0][i] + delta[1] * offset_basis[1][i] +
                               delta[2] * offset_basis[2][i], 0.0, 1.0);
     const int n = choice[c].count;
-    Fitted f = fit_point(ctx, target[job.point], trigonometric_moments(aim, n), &aim, 30);
+    Fitted f = fit_point(ctx, target[job.point], trigonometric_moments(aim, n), &aim, 8);
     if (!f.ok || f.delta_e > 0.5) {
       // The paper's fallback: store the corner with 3 coefficients, from the
       // constraint's spectrum recalculated, colour residuals only.
