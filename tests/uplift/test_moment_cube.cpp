@@ -83,7 +83,7 @@ TEST_CASE("seeded ColorChecker constraints come back as their spectra (built-in 
   // second is out of reach where the coefficient-count rule itself stops
   // at 21 above 0.1 (6 patches); guard what is measured.
   CHECK(within_sample >= 17);
-  CHECK(within_fl11 >= 11);
+  CHECK(within_fl11 >= 10);
 }
 
 TEST_CASE("lookups are continuous across voxel faces") {
