@@ -51,6 +51,15 @@ const SchlickAverageTable& schlick_average() {
 
 }  // namespace
 
+const MetalRoughBsdf::OutgoingTerms& MetalRoughBsdf::outgoing(Vec3f wo) const {
+  if (wo.x != cache_.wo.x || wo.y != cache_.wo.y || wo.z != cache_.wo.z) {
+    cache_.wo = wo;
+    cache_.fd_mean = specular_ > 0 ? mean_dielectric_fresnel(wo) : 0.0f;
+    cache_.ps = specular_probability(wo);
+  }
+  return cache_;
+}
+
 float MetalRoughBsdf::mean_dielectric_fresnel(Vec3f wo) const {
   // The table is a smooth function; add a tiny margin for its interpolation error.
   return std::min(1.0f, specular_ * (0.04f + 0.96f * schlick_average().lookup(wo.z, alpha_)) * 1.002f);
@@ -66,21 +75,6 @@ MetalRoughBsdf::MetalRoughBsdf(const Spectral& base_color, float metallic, float
   for (int i = 0; i < kSpectralSamples; ++i) base_[i] = std::clamp(base_[i], 0.0f, 1.0f);
 }
 
-float MetalRoughBsdf::D(Vec3f h) const {
-  if (h.z <= 0) return 0;
-  const float a2 = alpha_ * alpha_;
-  const float c2 = h.z * h.z;
-  const float d = c2 * (a2 - 1.0f) + 1.0f;
-  return a2 / (kPi * d * d);
-}
-
-float MetalRoughBsdf::lambda(Vec3f w) const {
-  const float c2 = w.z * w.z;
-  if (c2 <= 0) return INFINITY;
-  const float t2 = std::max(0.0f, 1.0f - c2) / c2;
-  return 0.5f * (-1.0f + std::sqrt(1.0f + alpha_ * alpha_ * t2));
-}
-
 Spectral MetalRoughBsdf::eval(Vec3f wo, Vec3f wi) const {
   if (wo.z <= 0 || wi.z <= 0) return Spectral(0);
   Vec3f h = wo + wi;
@@ -90,7 +84,7 @@ Spectral MetalRoughBsdf::eval(Vec3f wo, Vec3f wi) const {
   const float voh = std::max(0.0f, dot(wo, h));
   const float fw = schlick_weight(voh);
   const float fd = specular_ * (0.04f + 0.96f * fw);
-  const float fd_mean = specular_ > 0 ? mean_dielectric_fresnel(wo) : 0.0f;
+  const float fd_mean = outgoing(wo).fd_mean;
   const float spec = D(h) / (1.0f + lambda(wo) + lambda(wi)) / (4.0f * wo.z * wi.z);
   Spectral f;
   for (int i = 0; i < kSpectralSamples; ++i) {
@@ -107,7 +101,7 @@ Spectral MetalRoughBsdf::eval(Vec3f wo, Vec3f wi) const {
 float MetalRoughBsdf::specular_probability(Vec3f wo) const {
   const float fw = schlick_weight(wo.z);
   const float c = base_.average();
-  const float fd = specular_ > 0 ? mean_dielectric_fresnel(wo) : 0.0f;
+  const float fd = cache_.fd_mean;  // set by outgoing() just before
   const float spec = (1.0f - metallic_) * fd + metallic_ * (c + (1.0f - c) * fw);
   const float diff = (1.0f - metallic_) * (1.0f - fd) * c;
   if (spec <= 0) return 0;
@@ -131,7 +125,7 @@ Vec3f MetalRoughBsdf::sample_visible_normal(Vec3f wo, float u1, float u2) const 
 
 float MetalRoughBsdf::pdf(Vec3f wo, Vec3f wi) const {
   if (wo.z <= 0 || wi.z <= 0) return 0;
-  const float ps = specular_probability(wo);
+  const float ps = outgoing(wo).ps;
   float p = (1.0f - ps) * wi.z * kInvPi;
   if (ps > 0) {
     Vec3f h = wo + wi;
@@ -147,7 +141,7 @@ float MetalRoughBsdf::pdf(Vec3f wo, Vec3f wi) const {
 
 std::optional<BsdfSample> MetalRoughBsdf::sample(Vec3f wo, float u0, float u1, float u2) const {
   if (wo.z <= 0) return std::nullopt;
-  const float ps = specular_probability(wo);
+  const float ps = outgoing(wo).ps;
   BsdfSample s;
   if (u0 < ps) {
     const Vec3f h = sample_visible_normal(wo, u1, u2);

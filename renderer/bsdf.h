@@ -13,6 +13,7 @@
 // provably conserves energy (the specular albedo is ≤ F̄_d because
 // G2 ≤ G1), and matches the spec's look elsewhere.
 // Directions are in the shading frame (z = normal); reflection only.
+#include <cmath>
 #include <optional>
 
 #include "renderer/math.h"
@@ -35,17 +36,38 @@ class MetalRoughBsdf {
   // u: three uniform numbers (lobe choice, two for the direction).
   std::optional<BsdfSample> sample(Vec3f wo, float u0, float u1, float u2) const;
 
-  // The GGX pieces, public for tests.
-  float D(Vec3f h) const;
-  float lambda(Vec3f w) const;
+  // The GGX pieces, public for tests (inline: on the per-sample path).
+  float D(Vec3f h) const {
+    if (h.z <= 0) return 0;
+    const float a2 = alpha_ * alpha_;
+    const float c2 = h.z * h.z;
+    const float d = c2 * (a2 - 1.0f) + 1.0f;
+    return a2 / (kPi * d * d);
+  }
+  float lambda(Vec3f w) const {
+    const float c2 = w.z * w.z;
+    if (c2 <= 0) return INFINITY;
+    const float t2 = std::max(0.0f, 1.0f - c2) / c2;
+    return 0.5f * (-1.0f + std::sqrt(1.0f + alpha_ * alpha_ * t2));
+  }
   float G1(Vec3f w) const { return 1.0f / (1.0f + lambda(w)); }
   Vec3f sample_visible_normal(Vec3f wo, float u1, float u2) const;  // Heitz 2018
 
  private:
-  float specular_probability(Vec3f wo) const;
+  float specular_probability(Vec3f wo) const;  // needs cache_.fd_mean for wo
   float mean_dielectric_fresnel(Vec3f wo) const;
+  // The wo-dependent terms, computed once per direction: a path vertex
+  // evaluates, samples and takes pdfs for the same wo several times. (So a
+  // BSDF object is not for sharing between threads; each shading point
+  // makes its own.)
+  struct OutgoingTerms {
+    Vec3f wo{NAN, NAN, NAN};
+    float fd_mean = 0, ps = 0;
+  };
+  const OutgoingTerms& outgoing(Vec3f wo) const;
   Spectral base_;
   float metallic_, alpha_, specular_;
+  mutable OutgoingTerms cache_;
 };
 
 }  // namespace prism::render

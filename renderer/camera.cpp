@@ -1,5 +1,9 @@
 #include "renderer/camera.h"
 
+#include <string>
+
+#include "uplift/error.h"
+
 namespace prism::render {
 
 Camera::Camera(const CameraDesc& desc, int width, int height)
@@ -56,6 +60,35 @@ CameraDesc frame_bounds(const Bounds3f& b, float aspect) {
   }
   c.to_world = m;
   c.znear = 0;
+  return c;
+}
+
+}  // namespace prism::render
+
+namespace prism::render {
+
+CameraDesc look_at_camera(Vec3f from, Vec3f at, Vec3f up, float yfov) {
+  if (!finite(from) || !finite(at) || !finite(up)) throw Error("camera: --look-from, --look-at and --up must be finite");
+  if (!(yfov > 0 && yfov < 3.14159f)) throw Error("camera: --yfov " + std::to_string(yfov) + " is not in (0, pi)");
+  const Vec3f d = at - from;
+  if (!(length(d) > 0)) throw Error("camera: --look-from and --look-at are the same point");
+  const Vec3f back = normalize(-d);
+  const Vec3f r = cross(up, back);
+  if (!(length(r) > 1e-6f * length(up))) throw Error("camera: --up is parallel to the view direction");
+  const Vec3f right = normalize(r);
+  const Vec3f true_up = cross(back, right);
+  CameraDesc c;
+  c.name = "look-at";
+  c.yfov = yfov;
+  c.znear = 0;
+  Mat4 m;
+  for (int i = 0; i < 3; ++i) {
+    m.at(i, 0) = right[i];
+    m.at(i, 1) = true_up[i];
+    m.at(i, 2) = back[i];
+    m.at(i, 3) = from[i];
+  }
+  c.to_world = m;
   return c;
 }
 

@@ -24,4 +24,9 @@ class Camera {
 // above, for scenes without cameras (and for --camera -1 / auto).
 CameraDesc frame_bounds(const Bounds3f& bounds, float aspect);
 
+// A perspective camera at `from` looking at `at`, `up` giving the image's
+// vertical (it need not be orthogonal to the view direction, only not
+// parallel to it). Throws prism::Error for degenerate input.
+CameraDesc look_at_camera(Vec3f from, Vec3f at, Vec3f up, float yfov);
+
 }  // namespace prism::render

@@ -228,39 +228,44 @@ bool RayTracer::occluded(const Ray& ray) const {
   return r.tfar < 0;  // Embree sets tfar = -inf on a hit
 }
 
-SurfacePoint surface_point(const Scene& scene, int instance, int primitive, uint32_t tri, float u, float v) {
+SurfacePoint surface_point(const Scene& scene, int instance, int primitive, uint32_t tri, float u, float v,
+                           bool full) {
   const Instance& inst = scene.instances[size_t(instance)];
   const MeshPrimitive& p = scene.meshes[size_t(inst.mesh)].primitives[size_t(primitive)];
   const uint32_t i0 = p.indices[3 * tri], i1 = p.indices[3 * tri + 1], i2 = p.indices[3 * tri + 2];
   const float w = 1 - u - v;
   SurfacePoint sp;
   sp.material = &scene.material(p.material);
-  const Vec3f p0 = inst.to_world.point(p.positions[i0]), p1 = inst.to_world.point(p.positions[i1]),
-              p2 = inst.to_world.point(p.positions[i2]);
+  const Vec3f p0 = inst.xf.point(p.positions[i0]), p1 = inst.xf.point(p.positions[i1]),
+              p2 = inst.xf.point(p.positions[i2]);
   sp.p = p0 * w + p1 * u + p2 * v;
   const Vec3f c = cross(p1 - p0, p2 - p0);
   sp.area = 0.5f * length(c);
   // The counter-clockwise normal in world space; a mirroring transform
   // reverses the winding, and glTF keeps the object-space front face.
   sp.ng = normalize(inst.mirrored ? -c : c);
+  for (int s = 0; s < 2; ++s)
+    if (!p.uv[s].empty())
+      sp.uv[s] = {p.uv[s][i0].x * w + p.uv[s][i1].x * u + p.uv[s][i2].x * v,
+                  p.uv[s][i0].y * w + p.uv[s][i1].y * u + p.uv[s][i2].y * v};
+  if (!full) {
+    sp.ns = sp.ng;
+    return sp;
+  }
   if (!p.normals.empty()) {
     const Vec3f n = p.normals[i0] * w + p.normals[i1] * u + p.normals[i2] * v;
-    sp.ns = normalize(inst.normal_to_world.vector(n));
+    sp.ns = normalize(inst.normal_xf.vector(n));
     if (!finite(sp.ns) || dot(sp.ns, sp.ns) < 0.5f) sp.ns = sp.ng;
   } else {
     sp.ns = sp.ng;
   }
   if (!p.tangents.empty()) {
     const Vec4f &a = p.tangents[i0], &b = p.tangents[i1], &d = p.tangents[i2];
-    const Vec3f t = inst.to_world.vector({a.x * w + b.x * u + d.x * v, a.y * w + b.y * u + d.y * v,
+    const Vec3f t = inst.xf.vector({a.x * w + b.x * u + d.x * v, a.y * w + b.y * u + d.y * v,
                                           a.z * w + b.z * u + d.z * v});
     const Vec3f tn = normalize(t);
     sp.tangent = {tn.x, tn.y, tn.z, (a.w < 0 ? -1.0f : 1.0f) * (inst.mirrored ? -1.0f : 1.0f)};
   }
-  for (int s = 0; s < 2; ++s)
-    if (!p.uv[s].empty())
-      sp.uv[s] = {p.uv[s][i0].x * w + p.uv[s][i1].x * u + p.uv[s][i2].x * v,
-                  p.uv[s][i0].y * w + p.uv[s][i1].y * u + p.uv[s][i2].y * v};
   if (!p.colors.empty()) {
     const Vec4f &a = p.colors[i0], &b = p.colors[i1], &d = p.colors[i2];
     sp.color = {a.x * w + b.x * u + d.x * v, a.y * w + b.y * u + d.y * v, a.z * w + b.z * u + d.z * v,

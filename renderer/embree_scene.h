@@ -49,7 +49,9 @@ struct SurfacePoint {
   const Material* material = nullptr;
 };
 
+// full = false: only what emission needs (p, ng, area, uv, material); the
+// shading normal is ng and there is no tangent or vertex colour.
 SurfacePoint surface_point(const Scene& scene, int instance, int primitive, uint32_t triangle, float u,
-                           float v);
+                           float v, bool full = true);
 
 }  // namespace prism::render

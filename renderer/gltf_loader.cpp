@@ -8,6 +8,7 @@
 // here before any allocation that depends on it.
 #include "renderer/gltf_loader.h"
 
+#include <tbb/parallel_for.h>
 #include <tiny_gltf.h>
 
 #include <cstring>
@@ -179,6 +180,7 @@ class Converter {
   TextureSlot texture_slot(int index, int texcoord, const tinygltf::ExtensionMap& ext,
                            const std::string& what, bool colour);
   int image(int index, bool colour, const std::string& what);
+  void decode_images();
   void check_node_graph();
   void visit(int node, const Mat4& parent, int depth);
   Mat4 local_transform(const tinygltf::Node& n, int index) const;
@@ -192,6 +194,13 @@ class Converter {
   std::vector<int> camera_node_;                   // glTF camera -> placed?
   std::vector<CameraDesc> cameras_;
   std::vector<bool> camera_placed_;
+  struct PendingImage {
+    const unsigned char* bytes = nullptr;  // into the model's buffers / image bytes
+    size_t size = 0;
+    std::string what;
+    const RgbSpace* space = nullptr;
+  };
+  std::vector<PendingImage> pending_;  // images to decode, in Scene::images order
 };
 
 size_t component_size(int type) {
@@ -571,22 +580,43 @@ int Converter::image(int index, bool colour, const std::string& what) {
     fail(what + ": image " + std::to_string(index) + " does not exist");
   const tinygltf::Image& gi = m_.images[size_t(index)];
   const std::string iwhat = "image " + std::to_string(index) + (gi.uri.empty() || gi.uri.rfind("data:", 0) == 0 ? "" : " '" + gi.uri + "'");
-  Image img;
   const RgbSpace* space = colour ? (opt_.space ? opt_.space : &rgb_space(RgbSpaceId::SRGB)) : nullptr;
+  PendingImage job;
+  job.what = file_ + ": " + iwhat;
+  job.space = space;
   if (gi.bufferView >= 0) {
     if (size_t(gi.bufferView) >= m_.bufferViews.size()) fail(iwhat + ": bufferView " + std::to_string(gi.bufferView) + " does not exist");
     const size_t len = m_.bufferViews[size_t(gi.bufferView)].byteLength;
-    const unsigned char* p = view_bytes(gi.bufferView, 0, len, len, 1, iwhat);
-    img = decode_image(p, len, file_ + ": " + iwhat, space);
+    job.bytes = view_bytes(gi.bufferView, 0, len, len, 1, iwhat);
+    job.size = len;
   } else if (!gi.image.empty()) {
-    img = decode_image(gi.image.data(), gi.image.size(), file_ + ": " + iwhat, space);
+    job.bytes = gi.image.data();
+    job.size = gi.image.size();
   } else {
     fail(iwhat + ": cannot be read");
   }
   const int ours = int(s_.images.size());
-  s_.images.push_back(std::move(img));
+  s_.images.emplace_back();
+  pending_.push_back(job);
   image_map_[{index, colour}] = ours;
   return ours;
+}
+
+// Decodes every image the materials use, in parallel (they are independent
+// and decoding dominates loading); the first failure in image order is
+// reported, so the message does not depend on scheduling.
+void Converter::decode_images() {
+  std::vector<std::string> errors(pending_.size());
+  tbb::parallel_for(size_t(0), pending_.size(), [&](size_t i) {
+    try {
+      s_.images[i] = decode_image(pending_[i].bytes, pending_[i].size, pending_[i].what, pending_[i].space);
+    } catch (const std::exception& e) {
+      errors[i] = e.what();
+    }
+  });
+  for (const std::string& e : errors)
+    if (!e.empty()) throw Error(e);
+  pending_.clear();
 }
 
 Wrap wrap_mode(int gl) {
@@ -748,9 +778,7 @@ void Converter::visit(int index, const Mat4& parent, int depth) {
         fail("more than " + std::to_string(kMaxInstances) + " mesh instances");
       Instance inst;
       inst.mesh = mesh;
-      inst.to_world = world;
-      inst.normal_to_world = world.normal_matrix();
-      inst.mirrored = world.det3() < 0;
+      inst.set_transform(world);
       s_.instances.push_back(inst);
     }
   }
@@ -778,6 +806,7 @@ void Converter::visit(int index, const Mat4& parent, int depth) {
       fail("light " + std::to_string(li) + ": unknown type '" + gl.type + "'");
     for (size_t c = 0; c < 3 && c < gl.color.size(); ++c) L.color[c] = float(std::max(0.0, gl.color[c]));
     L.intensity = float(std::max(0.0, gl.intensity));
+    L.range = std::isfinite(gl.range) && gl.range > 0 ? float(gl.range) : 0.0f;
     L.position = world.point({0, 0, 0});
     L.direction = normalize(world.vector({0, 0, -1}));
     L.cos_inner = float(std::cos(std::clamp(gl.spot.innerConeAngle, 0.0, 1.5707963)));
@@ -797,6 +826,7 @@ void Converter::run() {
     if (!supported.count(e)) warn("extension " + e + " is ignored");
 
   convert_materials();
+  decode_images();
   check_node_graph();
 
   cameras_.resize(m_.cameras.size());

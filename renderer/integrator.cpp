@@ -37,6 +37,7 @@ Spectral PathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& 
   float prev_pdf = 0;
   bool from_camera = true;
   Vec3f prev_p, prev_n;
+  const Spectral E = unit_emission(ctx_, wl);
   for (int depth = 0;; ++depth) {
     sampler.start_dimension(1 + uint32_t(depth));
     Hit hit;
@@ -44,13 +45,13 @@ Spectral PathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& 
     if (!tracer_.intersect(ray, hit)) {
       if (lights_.has_environment()) {
         const float w = from_camera ? 1.0f : power_heuristic(prev_pdf, lights_.pdf_environment(prev_n, ray.d));
-        L += beta * lights_.environment(wl) * w;
+        L += beta * lights_.environment_from(E) * w;
       }
       break;
     }
     const SurfacePoint sp = surface_point(scene_, hit.instance, hit.primitive, hit.triangle, hit.u, hit.v);
     const Vec3f wo = -ray.d;
-    const ShadingPoint sh = shade(scene_, ctx_, sp, wo, wl);
+    const ShadingPoint sh = shade(scene_, ctx_, sp, wo, wl, E);
     if (!sh.emitted.is_black()) {
       float w = 1.0f;
       if (!from_camera)
@@ -64,7 +65,7 @@ Spectral PathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& 
     {
       const float u0 = sampler.next(), u1 = sampler.next(), u2 = sampler.next();
       LightSample ls;
-      if (lights_.sample(sp.p, sh.ng, wl, u0, u1, u2, ls) && dot(ls.wi, sh.ng) > 0) {
+      if (lights_.sample(sp.p, sh.ng, wl, E, u0, u1, u2, ls) && dot(ls.wi, sh.ng) > 0) {
         const Vec3f wi_local = sh.frame.to_local(ls.wi);
         const Spectral f = sh.bsdf.eval(wo_local, wi_local);
         if (!f.is_black()) {

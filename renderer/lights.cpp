@@ -25,7 +25,7 @@ LightSet::LightSet(const Scene& scene, const SpectralContext& ctx, bool environm
         float area = 0;
         const float corners[4][2] = {{0, 0}, {1, 0}, {0, 1}, {1.0f / 3, 1.0f / 3}};
         for (const auto& c : corners) {
-          const SurfacePoint sp = surface_point(scene, int(ii), int(pi), t, c[0], c[1]);
+          const SurfacePoint sp = surface_point(scene, int(ii), int(pi), t, c[0], c[1], false);
           float e[3];
           emissive_rgb(scene, sp, e);
           lum += 0.25 * (0.2126 * e[0] + 0.7152 * e[1] + 0.0722 * e[2]);
@@ -83,8 +83,8 @@ float LightSet::pdf_triangle(int instance, int primitive, uint32_t tri, const Ve
   return p_tri_ * pmf * dist2 / (cos_l * sl.area);
 }
 
-bool LightSet::sample(const Vec3f& p, const Vec3f& n, const Wavelengths& wl, float u0, float u1, float u2,
-                      LightSample& out) const {
+bool LightSet::sample(const Vec3f& p, const Vec3f& n, const Wavelengths& wl, const Spectral& E, float u0,
+                      float u1, float u2, LightSample& out) const {
   // Pick a group with u0, then reuse the remainder of u0 inside the group.
   if (u0 < p_env_) {
     const float r = std::sqrt(u1), phi = 2.0f * kPi * u2;
@@ -92,7 +92,7 @@ bool LightSet::sample(const Vec3f& p, const Vec3f& n, const Wavelengths& wl, flo
     out.wi = Frame::from_normal(n).to_world(local);
     out.distance = INFINITY;
     out.pdf = pdf_environment(n, out.wi);
-    out.Li = environment(wl);
+    out.Li = environment_from(E);
     out.delta = false;
     return out.pdf > 0;
   }
@@ -101,7 +101,7 @@ bool LightSet::sample(const Vec3f& p, const Vec3f& n, const Wavelengths& wl, flo
     const size_t count = scene_.lights.size();
     const size_t k = std::min(count - 1, size_t(u0 / p_punctual_ * float(count)));
     const PunctualLight& L = scene_.lights[k];
-    Spectral s = emitted_spectrum(ctx_, L.color, L.intensity, wl);
+    Spectral s = emitted_spectrum(ctx_, L.color, L.intensity, wl, E);
     if (L.type == LightType::Directional) {
       out.wi = -L.direction;
       out.distance = INFINITY;
@@ -111,7 +111,7 @@ bool LightSet::sample(const Vec3f& p, const Vec3f& n, const Wavelengths& wl, flo
       if (!(dist2 > 0)) return false;
       out.distance = std::sqrt(dist2);
       out.wi = d / out.distance;
-      s *= 1.0f / dist2;
+      s *= light_range_window(out.distance, L.range) / dist2;
       if (L.type == LightType::Spot) {
         // KHR_lights_punctual's recommended smooth falloff.
         const float cd = dot(L.direction, -out.wi);
@@ -134,7 +134,7 @@ bool LightSet::sample(const Vec3f& p, const Vec3f& n, const Wavelengths& wl, flo
   const TriLight& t = tris_[k];
   const float su = std::sqrt(u1);
   const float b1 = 1.0f - su, b2 = u2 * su;  // barycentrics of vertices 1, 2
-  const SurfacePoint sl = surface_point(scene_, t.instance, t.primitive, t.tri, b1, b2);
+  const SurfacePoint sl = surface_point(scene_, t.instance, t.primitive, t.tri, b1, b2, false);
   const Vec3f d = sl.p - p;
   const float dist2 = dot(d, d);
   if (!(dist2 > 0)) return false;
@@ -146,7 +146,7 @@ bool LightSet::sample(const Vec3f& p, const Vec3f& n, const Wavelengths& wl, flo
   if (!(out.pdf > 0)) return false;
   float e[3];
   emissive_rgb(scene_, sl, e);
-  out.Li = emitted_spectrum(ctx_, e, 1.0f, wl);
+  out.Li = emitted_spectrum(ctx_, e, 1.0f, wl, E);
   out.delta = false;
   return !out.Li.is_black();
 }

@@ -35,8 +35,9 @@ class LightSet {
 
   // p: shading point, n: geometric normal on the side of the viewer (the
   // environment is sampled cosine-weighted around it).
-  bool sample(const Vec3f& p, const Vec3f& n, const Wavelengths& wl, float u0, float u1, float u2,
-              LightSample& out) const;
+  // E: unit_emission(ctx, wl) (constant along a path).
+  bool sample(const Vec3f& p, const Vec3f& n, const Wavelengths& wl, const Spectral& E, float u0, float u1,
+              float u2, LightSample& out) const;
 
   // MIS pdfs of directions the BSDF found.
   float pdf_environment(const Vec3f& n, const Vec3f& wi) const;
@@ -44,6 +45,7 @@ class LightSet {
 
   bool has_environment() const { return env_; }
   Spectral environment(const Wavelengths& wl) const;
+  Spectral environment_from(const Spectral& E) const { return env_ ? E * env_strength_ : Spectral(0); }
   size_t triangle_count() const { return tri_weight_cdf_.size(); }
 
  private:

@@ -1,5 +1,6 @@
 #include "renderer/material.h"
 
+#include "renderer/measured_materials.h"
 #include "uplift/uplifter.h"
 
 namespace prism::render {
@@ -10,7 +11,14 @@ Spectral uplift_reflectance(const Uplifter& up, const float rgb[3], const Wavele
   return out;
 }
 
-Spectral emitted_spectrum(const SpectralContext& ctx, const float rgb[3], float scale, const Wavelengths& wl) {
+Spectral unit_emission(const SpectralContext& ctx, const Wavelengths& wl) {
+  Spectral E;
+  for (int i = 0; i < kSpectralSamples; ++i) E[i] = ctx.emission->at(wl.lambda[i]);
+  return E;
+}
+
+Spectral emitted_spectrum(const SpectralContext& ctx, const float rgb[3], float scale, const Wavelengths& wl,
+                          const Spectral& E) {
   const float m = std::max(std::max(rgb[0], rgb[1]), rgb[2]);
   if (!(m > 0) || !(scale > 0)) return Spectral(0);
   const float tint[3] = {std::max(0.0f, rgb[0] / m), std::max(0.0f, rgb[1] / m), std::max(0.0f, rgb[2] / m)};
@@ -19,22 +27,22 @@ Spectral emitted_spectrum(const SpectralContext& ctx, const float rgb[3], float 
     t = Spectral(1);  // white emits the illuminant exactly
   else
     t = uplift_reflectance(*ctx.uplifter, tint, wl);
-  for (int i = 0; i < kSpectralSamples; ++i) t[i] *= ctx.emission->at(wl.lambda[i]) * m * scale;
-  return t;
+  return t * E * (m * scale);
 }
 
-void emissive_rgb(const Scene& scene, const SurfacePoint& sp, float out[3]) {
+void emissive_rgb(const Scene& scene, const SurfacePoint& sp, float out[3], TextureLookup* lookup) {
   const Material& m = *sp.material;
   for (int c = 0; c < 3; ++c) out[c] = m.emissive[c];
   if (m.emissive_texture.valid()) {
-    const Vec4f t = sample_texture(scene.images[size_t(m.emissive_texture.image)], m.emissive_texture,
-                                   sp.uv[m.emissive_texture.texcoord]);
+    const Image& im = scene.images[size_t(m.emissive_texture.image)];
+    const Vec2f uv = sp.uv[m.emissive_texture.texcoord];
+    const Vec4f t = lookup ? lookup->sample(im, m.emissive_texture, uv) : sample_texture(im, m.emissive_texture, uv);
     out[0] *= t.x, out[1] *= t.y, out[2] *= t.z;
   }
 }
 
 ShadingPoint shade(const Scene& scene, const SpectralContext& ctx, const SurfacePoint& sp, Vec3f wo,
-                   const Wavelengths& wl) {
+                   const Wavelengths& wl, const Spectral& E) {
   const Material& m = *sp.material;
   const bool front = dot(sp.ng, wo) >= 0;
   // Double-sided materials (and back faces that get here at all, e.g.
@@ -43,24 +51,25 @@ ShadingPoint shade(const Scene& scene, const SpectralContext& ctx, const Surface
   const Vec3f ng = sp.ng * side;
   Vec3f n = sp.ns * side;
 
+  TextureLookup tex;
   float rgb[3] = {m.base_color[0] * sp.color.x, m.base_color[1] * sp.color.y, m.base_color[2] * sp.color.z};
   if (m.base_color_texture.valid()) {
-    const Vec4f t = sample_texture(scene.images[size_t(m.base_color_texture.image)], m.base_color_texture,
-                                   sp.uv[m.base_color_texture.texcoord]);
+    const Vec4f t = tex.sample(scene.images[size_t(m.base_color_texture.image)], m.base_color_texture,
+                               sp.uv[m.base_color_texture.texcoord]);
     rgb[0] *= t.x, rgb[1] *= t.y, rgb[2] *= t.z;
   }
   float metallic = m.metallic, roughness = m.roughness;
   if (m.metallic_roughness_texture.valid()) {
-    const Vec4f t = sample_texture(scene.images[size_t(m.metallic_roughness_texture.image)],
-                                   m.metallic_roughness_texture, sp.uv[m.metallic_roughness_texture.texcoord]);
+    const Vec4f t = tex.sample(scene.images[size_t(m.metallic_roughness_texture.image)],
+                               m.metallic_roughness_texture, sp.uv[m.metallic_roughness_texture.texcoord]);
     roughness *= t.y;
     metallic *= t.z;
   }
 
   Frame frame;
   if (m.normal_texture.valid() && sp.tangent.w != 0) {
-    const Vec4f t = sample_texture(scene.images[size_t(m.normal_texture.image)], m.normal_texture,
-                                   sp.uv[m.normal_texture.texcoord]);
+    const Vec4f t = tex.sample(scene.images[size_t(m.normal_texture.image)], m.normal_texture,
+                               sp.uv[m.normal_texture.texcoord]);
     const Vec3f tn{(2 * t.x - 1) * m.normal_scale, (2 * t.y - 1) * m.normal_scale, 2 * t.z - 1};
     const Frame tbn0 = Frame::from_normal_tangent(sp.ns, {sp.tangent.x, sp.tangent.y, sp.tangent.z});
     const Vec3f b = tbn0.t * sp.tangent.w;
@@ -73,12 +82,15 @@ ShadingPoint shade(const Scene& scene, const SpectralContext& ctx, const Surface
   frame = sp.tangent.w != 0 ? Frame::from_normal_tangent(n, {sp.tangent.x, sp.tangent.y, sp.tangent.z})
                             : Frame::from_normal(n);
 
-  ShadingPoint out{frame, ng, MetalRoughBsdf(uplift_reflectance(*ctx.uplifter, rgb, wl), metallic, roughness, m.specular),
-                   Spectral(0)};
+  Spectral base(0);
+  const bool listed = sp.material >= scene.materials.data() && sp.material < scene.materials.data() + scene.materials.size();
+  if (!ctx.measured || !listed || !ctx.measured->reflectance(int(sp.material - scene.materials.data()), wl, base))
+    base = uplift_reflectance(*ctx.uplifter, rgb, wl);
+  ShadingPoint out{frame, ng, MetalRoughBsdf(base, metallic, roughness, m.specular), Spectral(0)};
   if (m.is_emissive() && (front || m.double_sided)) {
     float e[3];
-    emissive_rgb(scene, sp, e);
-    out.emitted = emitted_spectrum(ctx, e, 1.0f, wl);
+    emissive_rgb(scene, sp, e, &tex);
+    out.emitted = emitted_spectrum(ctx, e, 1.0f, wl, E);
   }
   return out;
 }

@@ -17,17 +17,32 @@ class EmissionSpectrum;
 
 namespace prism::render {
 
+struct MeasuredMaterials;
+
 struct SpectralContext {
   const Uplifter* uplifter = nullptr;
   const EmissionSpectrum* emission = nullptr;  // unit-luminance illuminant SPD
+  // The truth channel of `prism compare`: materials with a measured
+  // spectrum use it instead of uplifting their base colour.
+  const MeasuredMaterials* measured = nullptr;
 };
 
 Spectral uplift_reflectance(const Uplifter& up, const float rgb[3], const Wavelengths& wl);
+// E(λ) at the 4 wavelengths: the unit-luminance illuminant SPD. Constant
+// along a path, so the integrator looks it up once per camera sample and
+// passes it to everything below.
+Spectral unit_emission(const SpectralContext& ctx, const Wavelengths& wl);
 // E(λ) · scale · max(rgb) · uplift(rgb / max(rgb)); zero for black rgb.
-Spectral emitted_spectrum(const SpectralContext& ctx, const float rgb[3], float scale, const Wavelengths& wl);
+// E: unit_emission(ctx, wl).
+Spectral emitted_spectrum(const SpectralContext& ctx, const float rgb[3], float scale, const Wavelengths& wl,
+                          const Spectral& E);
+inline Spectral emitted_spectrum(const SpectralContext& ctx, const float rgb[3], float scale, const Wavelengths& wl) {
+  return emitted_spectrum(ctx, rgb, scale, wl, unit_emission(ctx, wl));
+}
 
 // Emissive RGB (factor × strength × texture) at a surface point.
-void emissive_rgb(const Scene& scene, const SurfacePoint& sp, float out[3]);
+// lookup: an optional footprint memo shared with the other textures of the point.
+void emissive_rgb(const Scene& scene, const SurfacePoint& sp, float out[3], TextureLookup* lookup = nullptr);
 
 struct ShadingPoint {
   Frame frame;  // shading frame (normal-mapped), n on the side of wo
@@ -37,7 +52,8 @@ struct ShadingPoint {
 };
 
 // wo: unit direction from the point towards the viewer / previous vertex.
+// E: unit_emission(ctx, wl).
 ShadingPoint shade(const Scene& scene, const SpectralContext& ctx, const SurfacePoint& sp, Vec3f wo,
-                   const Wavelengths& wl);
+                   const Wavelengths& wl, const Spectral& E);
 
 }  // namespace prism::render

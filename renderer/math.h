@@ -160,4 +160,23 @@ struct Mat4 {
   }
 };
 
+// A float 3x4 affine map (row-major), converted once from a Mat4 for use
+// on the per-hit path.
+struct Affine3f {
+  float m[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+  Affine3f() = default;
+  explicit Affine3f(const Mat4& a) {
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) m[r * 4 + c] = float(a.at(r, c));
+  }
+  Vec3f point(Vec3f p) const {
+    return {m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3], m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
+            m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]};
+  }
+  Vec3f vector(Vec3f v) const {
+    return {m[0] * v.x + m[1] * v.y + m[2] * v.z, m[4] * v.x + m[5] * v.y + m[6] * v.z,
+            m[8] * v.x + m[9] * v.y + m[10] * v.z};
+  }
+};
+
 }  // namespace prism::render

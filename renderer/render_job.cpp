@@ -2,6 +2,7 @@
 
 #include <sys/resource.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
@@ -44,6 +45,9 @@ RenderOutcome run_render_job(const RenderJob& job) {
   if (s.spp <= 0) throw Error("--spp: must be at least 1");
   if (s.max_depth < 0) throw Error("--max-depth: must not be negative");
   if (!std::isfinite(job.env_strength) || job.env_strength < 0) throw Error("--env-strength: must be >= 0");
+  if (job.look_from_set && job.camera >= 0) throw Error("--camera and --look-from exclude each other");
+  if (job.look_at_set && !job.look_from_set) throw Error("--look-at needs --look-from");
+  if (!(job.yfov >= 0 && job.yfov < 3.14159f)) throw Error("--yfov: must be in (0, pi) radians");
   if (!job.output.empty()) {
     if (lower(std::filesystem::path(job.output).extension().string()) != ".exr")
       throw Error(job.output + ": the output must be an OpenEXR file (.exr)");
@@ -83,16 +87,26 @@ RenderOutcome run_render_job(const RenderJob& job) {
     throw Error((job.cube.empty() ? std::string("uplifter") : job.cube) + ": the cube is for " +
                 rgb_space(up->space()).name + " but the scene space is " + space.name + " (--space)");
 
+  using clock = std::chrono::steady_clock;
+  auto since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
+  RenderOutcome out;
+  auto t0 = clock::now();
   LoadOptions lo;
   lo.scene = job.scene;
   lo.allow_outside_uris = job.allow_outside_uris;
   lo.space = &space;
   const Scene scene = load_gltf(job.scene_path, lo);
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "prism: warning: %s\n", w.c_str());
+  out.load_seconds = since(t0);
+  out.texture_bytes = scene.texture_bytes();
+  out.geometry_bytes = scene.geometry_bytes();
 
   const float aspect = float(s.width) / float(s.height);
   CameraDesc cam;
-  if (job.camera >= 0) {
+  if (job.look_from_set) {
+    const Vec3f at = job.look_at_set ? job.look_at : (scene.bounds.empty() ? Vec3f{0, 0, 0} : scene.bounds.center());
+    cam = look_at_camera(job.look_from, at, job.up, job.yfov > 0 ? job.yfov : 0.8f);
+  } else if (job.camera >= 0) {
     if (size_t(job.camera) >= scene.cameras.size())
       throw Error(job.scene_path + ": --camera " + std::to_string(job.camera) + " does not exist (the scene has " +
                   std::to_string(scene.cameras.size()) + " cameras)");
@@ -100,16 +114,22 @@ RenderOutcome run_render_job(const RenderJob& job) {
   } else {
     cam = scene.cameras.empty() ? frame_bounds(scene.bounds, aspect) : scene.cameras[0];
   }
+  if (job.yfov > 0 && !job.look_from_set) {
+    if (cam.projection != Projection::Perspective) throw Error("--yfov: the camera is orthographic");
+    cam.yfov = job.yfov;
+  }
   const Camera camera(cam, s.width, s.height);
 
+  t0 = clock::now();
   const RayTracer tracer(scene);
   const SpectralContext ctx{up, &emission};
   const bool env = job.environment && (job.force_environment || scene.lights.empty());
   const LightSet lights(scene, ctx, env, job.env_strength);
   const PathIntegrator integrator(scene, tracer, lights, ctx, s.max_depth);
 
-  RenderOutcome out;
+  out.build_seconds = since(t0);
   out.film = render_image(integrator, camera, s, out.stats);
+  t0 = clock::now();
 
   std::string written;
   if (!job.output.empty()) {
@@ -131,12 +151,16 @@ RenderOutcome run_render_job(const RenderJob& job) {
     }
   }
   (void)encode_wrgb;
-  char line[512];
+  out.write_seconds = since(t0);
+  char line[768];
   const double secs = std::max(out.stats.seconds, 1e-9);
   std::snprintf(line, sizeof line,
-                "rendered %dx%d at %d spp in %.2f s: %.3g Msamples/s, %.3g Mrays/s, peak memory %.0f MB, %s, %s%s%s",
+                "rendered %dx%d at %d spp in %.2f s: %.3g Msamples/s, %.3g Mrays/s, peak memory %.0f MB "
+                "(textures %.0f MB + geometry %.1f MB), load %.2f s, BVH %.2f s, %s, %s%s%s",
                 s.width, s.height, s.spp, out.stats.seconds, double(out.stats.samples) / secs / 1e6,
-                double(out.stats.rays) / secs / 1e6, double(peak_memory_bytes()) / 1048576.0, il.name.c_str(),
+                double(out.stats.rays) / secs / 1e6, double(peak_memory_bytes()) / 1048576.0,
+                double(out.texture_bytes) / 1048576.0, double(out.geometry_bytes) / 1048576.0, out.load_seconds,
+                out.build_seconds, il.name.c_str(),
                 up->describe().c_str(), written.empty() ? "" : " -> ", written.c_str());
   out.summary = line;
   return out;

@@ -19,6 +19,10 @@ struct RenderJob {
   std::string output;       // .exr; the PNG preview goes beside it
   int scene = -1;           // glTF scene
   int camera = -1;          // glTF camera index; -1: the first one, or automatic framing
+  // A look-at camera instead of the scene's (when look_from is set).
+  bool look_from_set = false, look_at_set = false;
+  Vec3f look_from, look_at, up{0, 1, 0};
+  float yfov = 0;  // > 0: vertical field of view of the look-at / automatic camera (radians)
   bool allow_outside_uris = false;
   RenderSettings settings;
   std::string illuminant = "D65";
@@ -40,6 +44,8 @@ struct RenderJob {
 
 struct RenderOutcome {
   RenderStats stats;
+  double load_seconds = 0, build_seconds = 0, write_seconds = 0;  // scene load, BVH + lights, outputs
+  size_t texture_bytes = 0, geometry_bytes = 0;  // decoded texel codes; vertex + index data
   Film film;
   std::string summary;  // the closing line
 };

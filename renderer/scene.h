@@ -58,6 +58,15 @@ struct Instance {
   Mat4 to_world;
   Mat4 normal_to_world;  // inverse transpose
   bool mirrored = false;  // negative determinant: glTF reverses the winding
+  Affine3f xf, normal_xf;  // float copies of the two for shading
+
+  void set_transform(const Mat4& world) {
+    to_world = world;
+    normal_to_world = world.normal_matrix();
+    mirrored = world.det3() < 0;
+    xf = Affine3f(to_world);
+    normal_xf = Affine3f(normal_to_world);
+  }
 };
 
 enum class LightType : uint8_t { Point, Spot, Directional };
@@ -72,7 +81,16 @@ struct PunctualLight {
   Vec3f position;
   Vec3f direction{0, 0, -1};  // the direction the light points to
   float cos_inner = 1, cos_outer = 0.70710678f;
+  float range = 0;  // point / spot cut-off distance; 0: infinite
 };
+
+// KHR_lights_punctual's recommended range window, max(min(1 - (d/r)^4, 1), 0)
+// (the 1/d^2 falloff is applied separately); 1 for an infinite range.
+inline float light_range_window(float distance, float range) {
+  if (!(range > 0)) return 1.0f;
+  const float q = distance / range, q2 = q * q;
+  return std::clamp(1.0f - q2 * q2, 0.0f, 1.0f);
+}
 
 enum class Projection : uint8_t { Perspective, Orthographic };
 
@@ -96,6 +114,23 @@ struct Scene {
   std::vector<CameraDesc> cameras;  // in node order of the chosen scene
   std::vector<std::string> warnings;
   Bounds3f bounds;  // world space
+
+  // Decoded texel codes of all images, and vertex + index data of all
+  // meshes (what the memory target is measured against).
+  size_t texture_bytes() const {
+    size_t n = 0;
+    for (const Image& im : images) n += im.texel_bytes();
+    return n;
+  }
+  size_t geometry_bytes() const {
+    size_t n = 0;
+    for (const Mesh& m : meshes)
+      for (const MeshPrimitive& p : m.primitives)
+        n += p.positions.size() * sizeof(Vec3f) + p.normals.size() * sizeof(Vec3f) +
+             p.tangents.size() * sizeof(Vec4f) + (p.uv[0].size() + p.uv[1].size()) * sizeof(Vec2f) +
+             p.colors.size() * sizeof(Vec4f) + p.indices.size() * sizeof(uint32_t);
+    return n;
+  }
 
   // The glTF default material for primitives without one.
   const Material& material(int index) const {

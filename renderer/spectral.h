@@ -54,13 +54,21 @@ struct Wavelengths {
   // so each λ_j has this pdf marginally and the 4 are stratified.
   // Estimate of ∫ L x̄ dλ: (1/4) Σ_j L(λ_j) x̄(λ_j) / pdf_j.
   static constexpr float kB = 0.0072f, kCentre = 538.0f;
+  // tanh at the ends of the range (computed once).
+  static float tanh_lo() {
+    static const float v = std::tanh(kB * (float(kLambdaMin) - kCentre));
+    return v;
+  }
+  static float tanh_hi() {
+    static const float v = std::tanh(kB * (float(kLambdaMax) - kCentre));
+    return v;
+  }
   static float warp_pdf(float l) {
-    const float lo = std::tanh(kB * (float(kLambdaMin) - kCentre)), hi = std::tanh(kB * (float(kLambdaMax) - kCentre));
     const float c = std::cosh(kB * (l - kCentre));
-    return kB / (hi - lo) / (c * c);
+    return kB / (tanh_hi() - tanh_lo()) / (c * c);
   }
   static float warp(float u) {
-    const float lo = std::tanh(kB * (float(kLambdaMin) - kCentre)), hi = std::tanh(kB * (float(kLambdaMax) - kCentre));
+    const float lo = tanh_lo(), hi = tanh_hi();
     const float l = kCentre + std::atanh(lo + u * (hi - lo)) / kB;
     return std::clamp(l, float(kLambdaMin), float(kLambdaMax));
   }

@@ -27,32 +27,31 @@ Image decode_image(const unsigned char* bytes, size_t size, const std::string& w
   const bool sixteen = stbi_is_16_bit_from_memory(bytes, int(size));
   Image img;
   img.width = w, img.height = h;
-  img.texels.resize(size_t(w) * size_t(h));
-  // A lookup table per 8/16-bit code keeps decoding cheap for large images.
+  img.bits = sixteen ? 16 : 8;
+  // A lookup table per 8/16-bit code: decoding is exact and cheap.
   const int levels = sixteen ? 65536 : 256;
-  std::vector<float> lut(static_cast<size_t>(levels)), linear(static_cast<size_t>(levels));
+  img.lut_rgb.resize(size_t(levels));
+  img.lut_alpha.resize(size_t(levels));
   for (int i = 0; i < levels; ++i) {
     const double v = double(i) / double(levels - 1);
-    linear[size_t(i)] = float(v);
-    lut[size_t(i)] = float(space ? space->decode(v) : v);
+    img.lut_alpha[size_t(i)] = float(v);
+    img.lut_rgb[size_t(i)] = float(space ? space->decode(v) : v);
   }
   int cw = 0, ch = 0, cc = 0;
-  auto fill = [&](auto* px) {
+  const size_t n = size_t(w) * size_t(h) * 4;
+  auto take = [&](auto* px, auto& codes) {
     if (!px) throw Error(what + ": cannot decode image (" + stbi_failure_reason() + ")");
     if (cw != w || ch != h) {
       stbi_image_free(px);
       throw Error(what + ": image size changed while decoding");
     }
-    for (size_t i = 0; i < img.texels.size(); ++i) {
-      const auto* p = px + i * 4;
-      img.texels[i] = {lut[p[0]], lut[p[1]], lut[p[2]], linear[p[3]]};
-    }
+    codes.assign(px, px + n);
     stbi_image_free(px);
   };
   if (sixteen)
-    fill(stbi_load_16_from_memory(bytes, int(size), &cw, &ch, &cc, 4));
+    take(stbi_load_16_from_memory(bytes, int(size), &cw, &ch, &cc, 4), img.codes16);
   else
-    fill(stbi_load_from_memory(bytes, int(size), &cw, &ch, &cc, 4));
+    take(stbi_load_from_memory(bytes, int(size), &cw, &ch, &cc, 4), img.codes8);
   return img;
 }
 
@@ -60,6 +59,7 @@ namespace {
 
 // Wraps integer texel coordinate i into [0, n).
 inline int wrap_index(int i, int n, Wrap mode) {
+  if (unsigned(i) < unsigned(n)) return i;  // the common case, for every mode
   switch (mode) {
     case Wrap::Clamp:
       return std::clamp(i, 0, n - 1);
@@ -77,9 +77,7 @@ inline int wrap_index(int i, int n, Wrap mode) {
   }
 }
 
-inline Vec4f texel(const Image& im, int x, int y) {
-  return im.texels[size_t(y) * size_t(im.width) + size_t(x)];
-}
+inline Vec4f texel(const Image& im, int x, int y) { return im.texel(size_t(x), size_t(y)); }
 
 inline Vec4f lerp4(const Vec4f& a, const Vec4f& b, float t) {
   return {a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t, a.z + (b.z - a.z) * t,
@@ -88,24 +86,35 @@ inline Vec4f lerp4(const Vec4f& a, const Vec4f& b, float t) {
 
 }  // namespace
 
-Vec4f sample_texture(const Image& im, const TextureSlot& slot, Vec2f uv0) {
+TexelFootprint texel_footprint(int width, int height, const TextureSlot& slot, Vec2f uv0) {
   const Vec2f uv = slot.transform.apply(uv0);
   // Texel centres sit at (i + 0.5) / n; guard huge or NaN coordinates.
-  float fx = uv.x * float(im.width) - 0.5f, fy = uv.y * float(im.height) - 0.5f;
+  float fx = uv.x * float(width) - 0.5f, fy = uv.y * float(height) - 0.5f;
   if (!std::isfinite(fx) || !std::isfinite(fy) || std::abs(fx) > 1e8f || std::abs(fy) > 1e8f)
     fx = fy = 0;
+  TexelFootprint f;
+  f.nearest = slot.nearest;
   if (slot.nearest) {
-    const int x = wrap_index(int(std::floor(fx + 0.5f)), im.width, slot.wrap_s);
-    const int y = wrap_index(int(std::floor(fy + 0.5f)), im.height, slot.wrap_t);
-    return texel(im, x, y);
+    f.xa = wrap_index(int(std::floor(fx + 0.5f)), width, slot.wrap_s);
+    f.ya = wrap_index(int(std::floor(fy + 0.5f)), height, slot.wrap_t);
+    return f;
   }
   const float x0f = std::floor(fx), y0f = std::floor(fy);
-  const float tx = fx - x0f, ty = fy - y0f;
+  f.tx = fx - x0f, f.ty = fy - y0f;
   const int x0 = int(x0f), y0 = int(y0f);
-  const int xa = wrap_index(x0, im.width, slot.wrap_s), xb = wrap_index(x0 + 1, im.width, slot.wrap_s);
-  const int ya = wrap_index(y0, im.height, slot.wrap_t), yb = wrap_index(y0 + 1, im.height, slot.wrap_t);
-  return lerp4(lerp4(texel(im, xa, ya), texel(im, xb, ya), tx),
-               lerp4(texel(im, xa, yb), texel(im, xb, yb), tx), ty);
+  f.xa = wrap_index(x0, width, slot.wrap_s), f.xb = wrap_index(x0 + 1, width, slot.wrap_s);
+  f.ya = wrap_index(y0, height, slot.wrap_t), f.yb = wrap_index(y0 + 1, height, slot.wrap_t);
+  return f;
+}
+
+Vec4f sample_footprint(const Image& im, const TexelFootprint& f) {
+  if (f.nearest) return texel(im, f.xa, f.ya);
+  return lerp4(lerp4(texel(im, f.xa, f.ya), texel(im, f.xb, f.ya), f.tx),
+               lerp4(texel(im, f.xa, f.yb), texel(im, f.xb, f.yb), f.tx), f.ty);
+}
+
+Vec4f sample_texture(const Image& im, const TextureSlot& slot, Vec2f uv) {
+  return sample_footprint(im, texel_footprint(im.width, im.height, slot, uv));
 }
 
 }  // namespace prism::render

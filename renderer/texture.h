@@ -19,9 +19,32 @@ namespace prism::render {
 
 enum class Wrap : uint8_t { Repeat, Clamp, Mirror };
 
+// A decoded image, stored compactly as the file's own 8- or 16-bit RGBA
+// codes plus per-image lookup tables from code to linear value (colour
+// channels through the scene space's transfer function, alpha and data
+// textures as they are). A texel fetch is one table lookup per channel, so
+// the linear values are exactly those of decoding to float once, at a
+// quarter (8-bit) or half (16-bit) of the memory and cache footprint.
 struct Image {
   int width = 0, height = 0;
-  std::vector<Vec4f> texels;  // row-major, row 0 = top of the image (glTF UV origin)
+  int bits = 8;                  // 8 or 16 bits per channel
+  std::vector<uint8_t> codes8;   // 4 per texel when bits == 8; row 0 = top (glTF UV origin)
+  std::vector<uint16_t> codes16; // 4 per texel when bits == 16
+  std::vector<float> lut_rgb;    // code -> linear value of R, G, B (2^bits entries)
+  std::vector<float> lut_alpha;  // code -> alpha (code / (2^bits - 1))
+
+  Vec4f texel(size_t x, size_t y) const {
+    const size_t i = 4 * (y * size_t(width) + x);
+    if (bits == 8) {
+      const uint8_t* p = &codes8[i];
+      return {lut_rgb[p[0]], lut_rgb[p[1]], lut_rgb[p[2]], lut_alpha[p[3]]};
+    }
+    const uint16_t* p = &codes16[i];
+    return {lut_rgb[p[0]], lut_rgb[p[1]], lut_rgb[p[2]], lut_alpha[p[3]]};
+  }
+  // Bytes held by the texel codes (what "decoded texture size" counts).
+  size_t texel_bytes() const { return codes8.size() + codes16.size() * sizeof(uint16_t); }
+  size_t bytes() const { return texel_bytes() + (lut_rgb.size() + lut_alpha.size()) * sizeof(float); }
 };
 
 // Limits on what a scene may ask us to decode (checked before decoding).
@@ -58,5 +81,47 @@ struct TextureSlot {
 // Samples an image at uv with the slot's sampler settings (no mip-mapping:
 // pixel-footprint filtering comes from supersampling).
 Vec4f sample_texture(const Image& image, const TextureSlot& slot, Vec2f uv);
+
+// The texels and weights of one lookup: the same for every image of the
+// same size sampled with the same sampler settings and transform at the
+// same uv, which is the common case for the textures of one material
+// (base colour, metal-roughness, normal, emissive), so a shading point
+// computes it once and fetches from each image.
+struct TexelFootprint {
+  int xa = 0, xb = 0, ya = 0, yb = 0;  // bilinear corners (nearest: xa, ya only)
+  float tx = 0, ty = 0;
+  bool nearest = false;
+};
+TexelFootprint texel_footprint(int width, int height, const TextureSlot& slot, Vec2f uv);
+Vec4f sample_footprint(const Image& image, const TexelFootprint& f);
+
+// Per-shading-point memo of the last footprint: sample() equals
+// sample_texture() exactly.
+class TextureLookup {
+ public:
+  Vec4f sample(const Image& image, const TextureSlot& slot, Vec2f uv) {
+    if (!valid_ || image.width != w_ || image.height != h_ || uv.x != uv_.x || uv.y != uv_.y ||
+        !same_settings(slot, slot_)) {
+      fp_ = texel_footprint(image.width, image.height, slot, uv);
+      w_ = image.width, h_ = image.height, uv_ = uv, slot_ = slot, valid_ = true;
+    }
+    return sample_footprint(image, fp_);
+  }
+
+ private:
+  static bool same_settings(const TextureSlot& a, const TextureSlot& b) {
+    if (a.wrap_s != b.wrap_s || a.wrap_t != b.wrap_t || a.nearest != b.nearest) return false;
+    if (a.transform.identity && b.transform.identity) return true;
+    if (a.transform.identity != b.transform.identity) return false;
+    for (int i = 0; i < 6; ++i)
+      if (a.transform.m[i] != b.transform.m[i]) return false;
+    return true;
+  }
+  bool valid_ = false;
+  int w_ = 0, h_ = 0;
+  Vec2f uv_;
+  TextureSlot slot_;
+  TexelFootprint fp_;
+};
 
 }  // namespace prism::render

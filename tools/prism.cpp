@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   prism::cli::add_query_command(app);
   prism::cli::add_eval_command(app);
   prism::cli::add_render_command(app);
+  prism::cli::add_compare_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -43,7 +43,10 @@ void check_same_scene(const Scene& a, const Scene& b) {
   for (size_t i = 0; i < a.images.size(); ++i) {
     CHECK(a.images[i].width == b.images[i].width);
     CHECK(a.images[i].height == b.images[i].height);
-    CHECK(std::memcmp(a.images[i].texels.data(), b.images[i].texels.data(), a.images[i].texels.size() * sizeof(Vec4f)) == 0);
+    CHECK(a.images[i].bits == b.images[i].bits);
+    CHECK(a.images[i].codes8 == b.images[i].codes8);
+    CHECK(a.images[i].codes16 == b.images[i].codes16);
+    CHECK(a.images[i].lut_rgb == b.images[i].lut_rgb);
   }
   for (size_t i = 0; i < a.instances.size(); ++i)
     for (int k = 0; k < 16; ++k) CHECK(a.instances[i].to_world.m[k] == b.instances[i].to_world.m[k]);
