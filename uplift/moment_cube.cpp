@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "uplift/error.h"
 #include "uplift/lattice.h"
@@ -72,7 +73,9 @@ void MomentCube::reflectance(const float rgb[3], const float lambda[4], float ou
   const size_t dy = size_t(res), dz = size_t(res) * res;
   const size_t corner[8] = {base, base + 1, base + dy, base + 1 + dy,
                             base + dz, base + 1 + dz, base + dy + dz, base + 1 + dy + dz};
-  // A seeded voxel: some constraint id present at all 8 corners.
+  // A seeded voxel: some constraint id present at all 8 corners. Most
+  // voxels are unseeded and their corners hold one unconstrained
+  // representation each, so test corner 0 first.
   int32_t shared = kNoConstraint;
   for (const MomentRep* r = reps_begin(corner[0]); r != reps_end(corner[0]) && shared == kNoConstraint; ++r) {
     if (r->id == kNoConstraint) continue;
@@ -95,14 +98,23 @@ void MomentCube::reflectance(const float rgb[3], const float lambda[4], float ou
                       (1 - tx) * ty * (1 - tz),       tx * ty * (1 - tz),
                       (1 - tx) * (1 - ty) * tz,       tx * (1 - ty) * tz,
                       (1 - tx) * ty * tz,             tx * ty * tz};
-  float acc[4] = {0, 0, 0, 0};
+  using fast::f4;
+  f4 acc = fast::splat(0.0f);
   for (int k = 0; k < 8; ++k) {
     if (w[k] == 0.0f) continue;
-    float s[4];
-    point_reflectance(corner[k], shared, cosp, s);
-    for (int i = 0; i < 4; ++i) acc[i] += w[k] * s[i];
+    float v[4];
+    const MomentRep* b = reps_begin(corner[k]);
+    if (reps_end(corner[k]) - b == 1)  // the common case: one representation
+      evaluate_lagrange4_cos(lagrange(*b), b->count, cosp, v);
+    else
+      point_reflectance(corner[k], shared, cosp, v);
+    f4 s;
+    std::memcpy(&s, v, sizeof s);
+    acc += w[k] * s;
   }
-  for (int i = 0; i < 4; ++i) out[i] = std::clamp(acc[i], 0.0f, 1.0f);
+  acc = acc < 0.0f ? fast::splat(0.0f) : acc;
+  acc = acc > 1.0f ? fast::splat(1.0f) : acc;
+  std::memcpy(out, &acc, sizeof acc);
 }
 
 std::string MomentCube::encode() const {
