@@ -1,0 +1,120 @@
+// Comparison renders (issue 7): channels of one multi-render, measured
+// materials, and the ColorChecker booth check of the moment cube against
+// measured ground truth.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "renderer/measured_materials.h"
+#include "renderer/multi_render.h"
+#include "uplift/colorimetry.h"
+#include "uplift/error.h"
+
+using namespace prism;
+using namespace prism::render;
+
+namespace {
+
+const std::string kBooth = std::string(PRISM_SOURCE_DIR) + "/scenes/colorchecker-booth/";
+
+MultiRenderJob booth_job(const std::string& scene, std::vector<ChannelSpec> channels, int spp) {
+  MultiRenderJob job;
+  job.base.scene_path = kBooth + scene;
+  job.base.settings.width = 150;
+  job.base.settings.height = 100;
+  job.base.settings.spp = spp;
+  job.base.settings.max_depth = 3;
+  job.channels = std::move(channels);
+  job.illuminants = {"FL11"};
+  return job;
+}
+
+// Pixel of a patch centre: the booth camera (make_comparison_scenes.py) is
+// a pinhole at (0, 0.62, 1.35) looking at (0, 0.52, -1), yfov 0.62.
+std::pair<int, int> patch_pixel(int i, int w, int h) {
+  const int r = i / 6, c = i % 6;
+  const double cw = 0.9, ch = 0.6, pw = cw / 6, ph = ch / 4;
+  const double p[3] = {-cw / 2 + (c + 0.5) * pw, 0.25 + (3 - r + 0.5) * ph, -1.0 + 0.007};
+  const double eye[3] = {0, 0.62, 1.35}, at[3] = {0, 0.52, -1.0};
+  double f[3] = {at[0] - eye[0], at[1] - eye[1], at[2] - eye[2]};
+  const double fl = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+  for (double& v : f) v /= fl;
+  // right = f x up, up' = right x f
+  double rt[3] = {-f[2], 0, f[0]};
+  const double rl = std::sqrt(rt[0] * rt[0] + rt[2] * rt[2]);
+  rt[0] /= rl, rt[2] /= rl;
+  const double up[3] = {rt[1] * f[2] - rt[2] * f[1], rt[2] * f[0] - rt[0] * f[2], rt[0] * f[1] - rt[1] * f[0]};
+  const double d[3] = {p[0] - eye[0], p[1] - eye[1], p[2] - eye[2]};
+  const double z = d[0] * f[0] + d[1] * f[1] + d[2] * f[2];
+  const double x = (d[0] * rt[0] + d[1] * rt[1] + d[2] * rt[2]) / z;
+  const double y = (d[0] * up[0] + d[1] * up[1] + d[2] * up[2]) / z;
+  const double t = std::tan(0.62 / 2), aspect = double(w) / h;
+  return {int((x / (t * aspect) * 0.5 + 0.5) * w), int((0.5 - y / t * 0.5) * h)};
+}
+
+Vec3 window_mean(const Film& f, int px, int py) {
+  Vec3 m{0, 0, 0};
+  int n = 0;
+  for (int y = py - 2; y <= py + 2; ++y)
+    for (int x = px - 2; x <= px + 2; ++x) {
+      const float* v = f.pixel(x, y);
+      for (int k = 0; k < 3; ++k) m[k] += v[k];
+      ++n;
+    }
+  for (double& v : m) v /= n;
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("two channels with the same uplifter give bitwise-identical images") {
+  const MultiRenderResult r = run_multi_render(booth_job("texture.gltf", {{"a", "builtin-sigmoid-srgb", false},
+                                                                          {"b", "builtin-sigmoid-srgb", false}}, 2));
+  REQUIRE(r.films.size() == 2);
+  CHECK(r.films[0].xyz == r.films[1].xyz);
+}
+
+TEST_CASE("measured-spectrum materials: read from extras, refused outside the folder") {
+  const MeasuredMaterials m = load_measured_materials(kBooth + "materials.gltf", false);
+  CHECK(m.spectra.size() == 26);  // 24 patches + booth wall + chart surround
+  CHECK(load_measured_materials(kBooth + "texture.gltf", false).spectra.size() == 2);
+  const std::string dir = "/tmp/prism_measured_test";
+  std::filesystem::create_directories(dir + "/scene");
+  std::ofstream(dir + "/outside.csv") << "wavelength_nm,x\n400,0.5\n700,0.5\n";
+  std::ofstream(dir + "/scene/s.gltf")
+      << R"({"asset":{"version":"2.0"},"materials":[{"extras":{"prism:reflectance":{"csv":"../outside.csv","column":"x"}}}]})";
+  CHECK_THROWS_WITH_AS(load_measured_materials(dir + "/scene/s.gltf", false), doctest::Contains("outside the scene's folder"),
+                       Error);
+  CHECK(load_measured_materials(dir + "/scene/s.gltf", true).spectra.size() == 1);
+  std::ofstream(dir + "/scene/s.gltf")
+      << R"({"asset":{"version":"2.0"},"materials":[{"extras":{"prism:reflectance":{"csv":"../outside.csv","column":"y"}}}]})";
+  CHECK_THROWS_WITH_AS(load_measured_materials(dir + "/scene/s.gltf", true), doctest::Contains("no column named 'y'"), Error);
+}
+
+TEST_CASE("ColorChecker booth under FL11: moment texture matches measured truth, sigmoid does not") {
+  const MultiRenderResult truth = run_multi_render(booth_job("materials.gltf", {{"truth", "builtin-moment-srgb", true}}, 32));
+  const MultiRenderResult up = run_multi_render(
+      booth_job("texture.gltf", {{"moment", "builtin-moment-srgb", false}, {"sigmoid", "builtin-sigmoid-srgb", false}}, 32));
+  const Vec3 white = truth.illuminant_white[0];
+  int moment_ok = 0, sigmoid_bad = 0, chromatic = 0;
+  double worst_moment = 0;
+  for (int i = 0; i < 24; ++i) {
+    if (i == 17) continue;  // cyan lies outside sRGB: its texture is clipped
+    const auto [px, py] = patch_pixel(i, 150, 100);
+    const Vec3 t = window_mean(truth.films[0], px, py);
+    const double dm = ciede2000(xyz_to_lab(t, white), xyz_to_lab(window_mean(up.films[0], px, py), white));
+    const double ds = ciede2000(xyz_to_lab(t, white), xyz_to_lab(window_mean(up.films[1], px, py), white));
+    worst_moment = std::max(worst_moment, dm);
+    moment_ok += dm <= 1.0;
+    if (i < 18) {
+      ++chromatic;
+      sigmoid_bad += ds > 1.0;
+    }
+  }
+  MESSAGE("moment within 1.0: " << moment_ok << "/23 (worst " << worst_moment << "); sigmoid above 1.0 on "
+                                << sigmoid_bad << "/" << chromatic << " chromatic patches");
+  CHECK(moment_ok == 23);
+  CHECK(sigmoid_bad * 2 >= chromatic);
+}
