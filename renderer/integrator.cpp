@@ -6,9 +6,12 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 
 #include "renderer/material.h"
 #include "renderer/progress.h"
+#include "uplift/uplifter.h"
 
 namespace prism::render {
 
@@ -32,43 +35,87 @@ constexpr uint32_t kCameraDims = 0;
 
 }  // namespace
 
-Spectral PathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays) const {
-  Spectral L(0), beta(1);
+MultiPathIntegrator::MultiPathIntegrator(const Scene& scene, const RayTracer& tracer, std::vector<Channel> channels,
+                                         std::vector<const EmissionSpectrum*> illuminants, int max_depth,
+                                         bool proxy_sampling)
+    : scene_(scene), tracer_(tracer), channels_(std::move(channels)), illuminants_(std::move(illuminants)),
+      max_depth_(max_depth), proxy_(proxy_sampling || channels_.size() > 1) {
+  if (channels_.empty() || int(channels_.size()) > kMaxChannels || illuminants_.empty() ||
+      int(illuminants_.size()) > kMaxIlluminants)
+    throw std::invalid_argument("MultiPathIntegrator: 1..8 channels and 1..8 illuminants");
+}
+
+void MultiPathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays,
+                                   Spectral* L) const {
+  const int C = channels(), K = illuminants();
+  Spectral beta[kMaxChannels], E[kMaxIlluminants];
+  for (int c = 0; c < C; ++c) beta[c] = Spectral(1);
+  for (int i = 0; i < C * K; ++i) L[i] = Spectral(0);
+  for (int k = 0; k < K; ++k)
+    for (int j = 0; j < kSpectralSamples; ++j) E[k][j] = illuminants_[size_t(k)]->at(wl.lambda[j]);
+  const LightSet& lights0 = *channels_[0].lights;  // selection and pdfs are the same for every channel
   float prev_pdf = 0;
   bool from_camera = true;
   Vec3f prev_p, prev_n;
-  const Spectral E = unit_emission(ctx_, wl);
+  std::optional<MetalRoughBsdf> bsdf[kMaxChannels];
   for (int depth = 0;; ++depth) {
     sampler.start_dimension(1 + uint32_t(depth));
     Hit hit;
     ++rays;
     if (!tracer_.intersect(ray, hit)) {
-      if (lights_.has_environment()) {
-        const float w = from_camera ? 1.0f : power_heuristic(prev_pdf, lights_.pdf_environment(prev_n, ray.d));
-        L += beta * lights_.environment_from(E) * w;
+      if (lights0.has_environment()) {
+        const float w = from_camera ? 1.0f : power_heuristic(prev_pdf, lights0.pdf_environment(prev_n, ray.d));
+        for (int c = 0; c < C; ++c)
+          for (int k = 0; k < K; ++k) L[c * K + k] += beta[c] * channels_[size_t(c)].lights->environment_from(E[k]) * w;
       }
       break;
     }
     const SurfacePoint sp = surface_point(scene_, hit.instance, hit.primitive, hit.triangle, hit.u, hit.v);
     const Vec3f wo = -ray.d;
-    const ShadingPoint sh = shade(scene_, ctx_, sp, wo, wl, E);
-    if (!sh.emitted.is_black()) {
+    const ShadingPoint sh = shade(scene_, channels_[0].ctx, sp, wo, wl, E[0]);
+    // Channel 0 shades with the full material; the others re-use its
+    // textures and frame and only uplift the RGB their own way.
+    bsdf[0].emplace(sh.bsdf);
+    for (int c = 1; c < C; ++c)
+      bsdf[c].emplace(base_reflectance(channels_[size_t(c)].ctx, sh.material, sh.rgb, wl), sh.metallic, sh.roughness,
+                      sh.specular);
+    const bool emits = sh.emissive[0] > 0 || sh.emissive[1] > 0 || sh.emissive[2] > 0;
+    if (emits) {
       float w = 1.0f;
       if (!from_camera)
-        w = power_heuristic(prev_pdf, lights_.pdf_triangle(hit.instance, hit.primitive, hit.triangle, prev_p, sp));
-      L += beta * sh.emitted * w;
+        w = power_heuristic(prev_pdf, lights0.pdf_triangle(hit.instance, hit.primitive, hit.triangle, prev_p, sp));
+      for (int c = 0; c < C; ++c)
+        for (int k = 0; k < K; ++k) {
+          const Spectral Le = (c == 0 && k == 0) ? sh.emitted
+                                                 : emitted_spectrum(channels_[size_t(c)].ctx, sh.emissive, 1.0f, wl, E[k]);
+          L[c * K + k] += beta[c] * Le * w;
+        }
     }
     if (depth >= max_depth_) break;
 
+    // The BSDF that takes the sampling decisions: the channel's own with
+    // one channel, else the channel-independent proxy.
+    std::optional<MetalRoughBsdf> proxy;
+    if (proxy_) {
+      const float y = std::clamp(0.2126f * sh.rgb[0] + 0.7152f * sh.rgb[1] + 0.0722f * sh.rgb[2], 0.0f, 1.0f);
+      proxy.emplace(Spectral(y), sh.metallic, sh.roughness, sh.specular);
+    }
+    const MetalRoughBsdf& leader = proxy_ ? *proxy : *bsdf[0];
+
     const Vec3f wo_local = sh.frame.to_local(wo);
-    // Next-event estimation.
+    // Next-event estimation: one light sample and one shadow ray for all.
     {
       const float u0 = sampler.next(), u1 = sampler.next(), u2 = sampler.next();
       LightSample ls;
-      if (lights_.sample(sp.p, sh.ng, wl, E, u0, u1, u2, ls) && dot(ls.wi, sh.ng) > 0) {
+      if (lights0.sample(sp.p, sh.ng, wl, E[0], u0, u1, u2, ls) && dot(ls.wi, sh.ng) > 0) {
         const Vec3f wi_local = sh.frame.to_local(ls.wi);
-        const Spectral f = sh.bsdf.eval(wo_local, wi_local);
-        if (!f.is_black()) {
+        Spectral f[kMaxChannels];
+        bool any = false;
+        for (int c = 0; c < C; ++c) {
+          f[c] = bsdf[c]->eval(wo_local, wi_local);
+          any |= !f[c].is_black();
+        }
+        if (any) {
           Ray shadow;
           shadow.o = offset_origin(sp.p, sh.ng, ls.wi);
           shadow.d = ls.wi;
@@ -76,24 +123,42 @@ Spectral PathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& 
           shadow.tmax = std::isinf(ls.distance) ? INFINITY : ls.distance * (1.0f - 1e-4f);
           ++rays;
           if (!tracer_.occluded(shadow)) {
-            const float w = ls.delta ? 1.0f : power_heuristic(ls.pdf, sh.bsdf.pdf(wo_local, wi_local));
-            L += beta * f * ls.Li * (std::abs(wi_local.z) * w / ls.pdf);
+            const float w = ls.delta ? 1.0f : power_heuristic(ls.pdf, leader.pdf(wo_local, wi_local));
+            const float scale = std::abs(wi_local.z) * w / ls.pdf;
+            for (int c = 0; c < C; ++c) {
+              if (f[c].is_black()) continue;
+              for (int k = 0; k < K; ++k) {
+                LightSample lk = ls;
+                // The same sample under channel c / illuminant k: same
+                // direction and pdf (the u's are the same), its own Li.
+                if ((c != 0 || k != 0) && !channels_[size_t(c)].lights->sample(sp.p, sh.ng, wl, E[k], u0, u1, u2, lk))
+                  continue;
+                L[c * K + k] += beta[c] * f[c] * lk.Li * scale;
+              }
+            }
           }
         }
       }
     }
     // BSDF sampling for the next vertex.
     const float u0 = sampler.next(), u1 = sampler.next(), u2 = sampler.next();
-    const auto bs = sh.bsdf.sample(wo_local, u0, u1, u2);
+    const auto bs = leader.sample(wo_local, u0, u1, u2);
     if (!bs) break;
     const Vec3f wi = sh.frame.to_world(bs->wi);
     if (dot(wi, sh.ng) <= 0) break;  // below the geometric surface: no transmission
-    beta *= bs->f * (std::abs(bs->wi.z) / bs->pdf);
-    if (beta.is_black()) break;
+    bool alive = false;
+    float largest = 0;
+    for (int c = 0; c < C; ++c) {
+      const Spectral f = proxy_ ? bsdf[c]->eval(wo_local, bs->wi) : bs->f;
+      beta[c] *= f * (std::abs(bs->wi.z) / bs->pdf);
+      alive |= !beta[c].is_black();
+      largest = std::max(largest, beta[c].max());
+    }
+    if (!alive) break;
     if (depth >= 3) {
-      const float q = std::min(0.95f, beta.max());
+      const float q = std::min(0.95f, largest);
       if (sampler.next() >= q) break;
-      beta *= 1.0f / q;
+      for (int c = 0; c < C; ++c) beta[c] *= 1.0f / q;
     }
     prev_pdf = bs->pdf;
     prev_p = sp.p;
@@ -105,14 +170,15 @@ Spectral PathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& 
     ray.tmax = INFINITY;
   }
   // A NaN from a degenerate configuration must not poison the pixel.
-  for (int i = 0; i < kSpectralSamples; ++i)
-    if (!std::isfinite(L[i])) L[i] = 0;
-  return L;
+  for (int i = 0; i < C * K; ++i)
+    for (int j = 0; j < kSpectralSamples; ++j)
+      if (!std::isfinite(L[i][j])) L[i][j] = 0;
 }
 
-Film render_image(const PathIntegrator& integrator, const Camera& camera, const RenderSettings& s,
-                  RenderStats& stats) {
-  Film film(s.width, s.height);
+std::vector<Film> render_images(const MultiPathIntegrator& integrator, const Camera& camera, const RenderSettings& s,
+                                RenderStats& stats) {
+  const int n = integrator.channels() * integrator.illuminants();
+  std::vector<Film> films(size_t(n), Film(s.width, s.height));
   constexpr int kTile = 16;
   const int tiles_x = (s.width + kTile - 1) / kTile, tiles_y = (s.height + kTile - 1) / kTile;
   const int tiles = tiles_x * tiles_y;
@@ -123,12 +189,14 @@ Film render_image(const PathIntegrator& integrator, const Camera& camera, const 
   const auto start = std::chrono::steady_clock::now();
   ProgressBar progress(s.progress, tiles, "rendering");
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
+    std::vector<Spectral> L(static_cast<size_t>(n));
+    std::vector<Vec3> sum(static_cast<size_t>(n));
     for (int t = r.begin(); t != r.end(); ++t) {
       uint64_t local_rays = 0;
       const int x0 = (t % tiles_x) * kTile, y0 = (t / tiles_x) * kTile;
       for (int y = y0; y < std::min(y0 + kTile, s.height); ++y)
         for (int x = x0; x < std::min(x0 + kTile, s.width); ++x) {
-          Vec3 sum{0, 0, 0};
+          std::fill(sum.begin(), sum.end(), Vec3{0, 0, 0});
           const uint64_t pixel = uint64_t(y) * uint64_t(s.width) + uint64_t(x);
           for (int k = 0; k < s.spp; ++k) {
             PixelSampler sampler(s.seed, pixel, uint32_t(k));
@@ -136,12 +204,16 @@ Film render_image(const PathIntegrator& integrator, const Camera& camera, const 
             const float jx = sampler.next(), jy = sampler.next(), ul = sampler.next();
             const Wavelengths wl = Wavelengths::sample(ul);
             const Ray ray = camera.generate(float(x) + jx, float(y) + jy);
-            const Spectral L = integrator.radiance(ray, wl, sampler, local_rays);
-            const Vec3 xyz = xyz_of_sample(L, wl);
-            for (int c = 0; c < 3; ++c) sum[c] += xyz[c];
+            integrator.radiance(ray, wl, sampler, local_rays, L.data());
+            for (int i = 0; i < n; ++i) {
+              const Vec3 xyz = xyz_of_sample(L[size_t(i)], wl);
+              for (int c = 0; c < 3; ++c) sum[size_t(i)][c] += xyz[c];
+            }
           }
-          float* px = film.pixel(x, y);
-          for (int c = 0; c < 3; ++c) px[c] = float(sum[c] / double(s.spp));
+          for (int i = 0; i < n; ++i) {
+            float* px = films[size_t(i)].pixel(x, y);
+            for (int c = 0; c < 3; ++c) px[c] = float(sum[size_t(i)][c] / double(s.spp));
+          }
         }
       rays += local_rays;
       progress.advance(++done);
@@ -151,7 +223,12 @@ Film render_image(const PathIntegrator& integrator, const Camera& camera, const 
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   stats.rays = rays;
   stats.samples = uint64_t(s.width) * uint64_t(s.height) * uint64_t(s.spp);
-  return film;
+  return films;
+}
+
+Film render_image(const PathIntegrator& integrator, const Camera& camera, const RenderSettings& s,
+                  RenderStats& stats) {
+  return std::move(render_images(integrator.multi(), camera, s, stats)[0]);
 }
 
 }  // namespace prism::render

@@ -13,6 +13,7 @@
 // for any number of threads.
 #include <atomic>
 #include <cstdint>
+#include <vector>
 
 #include "renderer/camera.h"
 #include "renderer/embree_scene.h"
@@ -37,26 +38,69 @@ struct RenderStats {
   uint64_t rays = 0;  // camera + bounce + shadow rays
 };
 
-class PathIntegrator {
+// Several uplift channels and illuminants on one set of paths (issue 7).
+// All channels follow the same paths with the same random numbers: lobe
+// choice and its pdf come from a proxy BSDF whose base colour is the RGB's
+// luminance (common to all channels), roulette from the largest throughput
+// of any channel, light choice does not depend on the channel; each
+// channel weights its own throughput by its own BSDF values, so every
+// estimate stays unbiased and channel differences show uplift, not noise.
+// Emission is linear in the illuminant: illuminant k only changes E_k(λ).
+// With one channel the channel's own BSDF samples (the best importance
+// sampling for it), which is `PathIntegrator`.
+class MultiPathIntegrator {
  public:
-  PathIntegrator(const Scene& scene, const RayTracer& tracer, const LightSet& lights, const SpectralContext& ctx,
-                 int max_depth)
-      : scene_(scene), tracer_(tracer), lights_(lights), ctx_(ctx), max_depth_(max_depth) {}
+  static constexpr int kMaxChannels = 8, kMaxIlluminants = 8;
+  struct Channel {
+    SpectralContext ctx;  // uplifter (+ measured spectra); ctx.emission unused
+    const LightSet* lights;
+  };
+  // proxy_sampling: sample with the channel-independent proxy even for one
+  // channel, so that separate passes (e.g. a truth scene rendered on its
+  // own) take the same decisions as a multi-channel pass.
+  MultiPathIntegrator(const Scene& scene, const RayTracer& tracer, std::vector<Channel> channels,
+                      std::vector<const EmissionSpectrum*> illuminants, int max_depth, bool proxy_sampling = false);
 
-  // Radiance arriving along `ray` at the 4 wavelengths.
-  Spectral radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays) const;
+  int channels() const { return int(channels_.size()); }
+  int illuminants() const { return int(illuminants_.size()); }
+  // L[c * illuminants() + k]: radiance along `ray` of channel c under
+  // illuminant k at the 4 wavelengths.
+  void radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L) const;
 
  private:
   const Scene& scene_;
   const RayTracer& tracer_;
-  const LightSet& lights_;
-  SpectralContext ctx_;
+  std::vector<Channel> channels_;
+  std::vector<const EmissionSpectrum*> illuminants_;
   int max_depth_;
+  bool proxy_;
+};
+
+// One channel, one illuminant (ctx.emission).
+class PathIntegrator {
+ public:
+  PathIntegrator(const Scene& scene, const RayTracer& tracer, const LightSet& lights, const SpectralContext& ctx,
+                 int max_depth)
+      : multi_(scene, tracer, {{ctx, &lights}}, {ctx.emission}, max_depth) {}
+
+  // Radiance arriving along `ray` at the 4 wavelengths.
+  Spectral radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays) const {
+    Spectral L;
+    multi_.radiance(ray, wl, sampler, rays, &L);
+    return L;
+  }
+  const MultiPathIntegrator& multi() const { return multi_; }
+
+ private:
+  MultiPathIntegrator multi_;
 };
 
 // Renders the whole image into a Film (XYZ). Tiles of 16x16 pixels in
 // parallel (TBB).
 Film render_image(const PathIntegrator& integrator, const Camera& camera, const RenderSettings& settings,
                   RenderStats& stats);
+// One Film per channel x illuminant (index c * illuminants + k), one pass.
+std::vector<Film> render_images(const MultiPathIntegrator& integrator, const Camera& camera,
+                                const RenderSettings& settings, RenderStats& stats);
 
 }  // namespace prism::render

@@ -11,6 +11,12 @@ Spectral uplift_reflectance(const Uplifter& up, const float rgb[3], const Wavele
   return out;
 }
 
+Spectral base_reflectance(const SpectralContext& ctx, int material, const float rgb[3], const Wavelengths& wl) {
+  Spectral base(0);
+  if (ctx.measured && ctx.measured->reflectance(material, wl, base)) return base;
+  return uplift_reflectance(*ctx.uplifter, rgb, wl);
+}
+
 Spectral unit_emission(const SpectralContext& ctx, const Wavelengths& wl) {
   Spectral E;
   for (int i = 0; i < kSpectralSamples; ++i) E[i] = ctx.emission->at(wl.lambda[i]);
@@ -82,15 +88,18 @@ ShadingPoint shade(const Scene& scene, const SpectralContext& ctx, const Surface
   frame = sp.tangent.w != 0 ? Frame::from_normal_tangent(n, {sp.tangent.x, sp.tangent.y, sp.tangent.z})
                             : Frame::from_normal(n);
 
-  Spectral base(0);
   const bool listed = sp.material >= scene.materials.data() && sp.material < scene.materials.data() + scene.materials.size();
-  if (!ctx.measured || !listed || !ctx.measured->reflectance(int(sp.material - scene.materials.data()), wl, base))
-    base = uplift_reflectance(*ctx.uplifter, rgb, wl);
-  ShadingPoint out{frame, ng, MetalRoughBsdf(base, metallic, roughness, m.specular), Spectral(0)};
+  const int index = listed ? int(sp.material - scene.materials.data()) : -1;
+  ShadingPoint out{frame, ng, MetalRoughBsdf(base_reflectance(ctx, index, rgb, wl), metallic, roughness, m.specular),
+                   Spectral(0)};
+  for (int c = 0; c < 3; ++c) out.rgb[c] = rgb[c];
+  out.metallic = metallic;
+  out.roughness = roughness;
+  out.specular = m.specular;
+  out.material = index;
   if (m.is_emissive() && (front || m.double_sided)) {
-    float e[3];
-    emissive_rgb(scene, sp, e, &tex);
-    out.emitted = emitted_spectrum(ctx, e, 1.0f, wl, E);
+    emissive_rgb(scene, sp, out.emissive, &tex);
+    out.emitted = emitted_spectrum(ctx, out.emissive, 1.0f, wl, E);
   }
   return out;
 }

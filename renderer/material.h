@@ -49,7 +49,19 @@ struct ShadingPoint {
   Vec3f ng;     // geometric normal on the side of wo
   MetalRoughBsdf bsdf;
   Spectral emitted;  // radiance leaving towards wo (0 for back faces of single-sided emitters)
+  // The RGB inputs, for channels that uplift them differently
+  // (MultiPathIntegrator): base colour (factor × texture × vertex colour),
+  // metallic, roughness, specular factor, emissive RGB (0 when not emitting
+  // towards wo), and the material's index in scene.materials (-1: default).
+  float rgb[3] = {0, 0, 0};
+  float metallic = 0, roughness = 1, specular = 1;
+  float emissive[3] = {0, 0, 0};
+  int material = -1;
 };
+
+// The base-colour reflectance of channel `ctx` at a shading point: the
+// measured spectrum of its material in a truth channel, else the uplift.
+Spectral base_reflectance(const SpectralContext& ctx, int material, const float rgb[3], const Wavelengths& wl);
 
 // wo: unit direction from the point towards the viewer / previous vertex.
 // E: unit_emission(ctx, wl).

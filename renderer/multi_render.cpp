@@ -11,17 +11,17 @@
 
 namespace prism::render {
 
-// The scene, its BVH and the camera are built once; each channel x
-// illuminant is then rendered with the same seed, so every pixel draws the
-// same random numbers in every image and sampling decisions that depend
-// only on geometry and roughness repeat exactly. (A single pass carrying
-// all channels through one path, as issue 7 asks, is not written yet: the
-// cost here is one render per image.)
+// The scene, its BVH and the camera are built once, then every channel x
+// illuminant is rendered in a single pass (see MultiPathIntegrator).
 MultiRenderResult run_multi_render(const MultiRenderJob& job) {
   const RenderJob& b = job.base;
   const RenderSettings& s = b.settings;
   if (job.channels.empty()) throw Error("no channels to render");
   if (job.illuminants.empty()) throw Error("no illuminants to render");
+  if (int(job.channels.size()) > MultiPathIntegrator::kMaxChannels)
+    throw Error("--channels: at most " + std::to_string(MultiPathIntegrator::kMaxChannels) + " channels in one pass");
+  if (int(job.illuminants.size()) > MultiPathIntegrator::kMaxIlluminants)
+    throw Error("--illuminant: at most " + std::to_string(MultiPathIntegrator::kMaxIlluminants) + " illuminants in one pass");
   const RgbSpace& space = rgb_space(b.space);
 
   // Colour set-up first: a bad cube or illuminant should not cost a load.
@@ -68,17 +68,19 @@ MultiRenderResult run_multi_render(const MultiRenderJob& job) {
   const auto t0 = std::chrono::steady_clock::now();
   out.width = s.width;
   out.height = s.height;
+  // One pass: channels share paths and random numbers, illuminants are
+  // weights on the emission (MultiPathIntegrator).
+  std::vector<std::unique_ptr<LightSet>> lights;
+  std::vector<MultiPathIntegrator::Channel> chans;
   for (size_t c = 0; c < job.channels.size(); ++c) {
-    for (size_t i = 0; i < ils.size(); ++i) {
-      SpectralContext ctx{ups[c].get(), emissions[i].get(), job.channels[c].truth ? &measured : nullptr};
-      const LightSet lights(scene, ctx, env, b.env_strength);
-      const PathIntegrator integrator(scene, tracer, lights, ctx, s.max_depth);
-      RenderStats st;
-      out.films.push_back(render_image(integrator, camera, s, st));
-      out.stats.samples += st.samples;
-      out.stats.rays += st.rays;
-    }
+    const SpectralContext ctx{ups[c].get(), emissions[0].get(), job.channels[c].truth ? &measured : nullptr};
+    lights.push_back(std::make_unique<LightSet>(scene, ctx, env, b.env_strength));
+    chans.push_back({ctx, lights.back().get()});
   }
+  std::vector<const EmissionSpectrum*> ems;
+  for (const auto& e : emissions) ems.push_back(e.get());
+  const MultiPathIntegrator integrator(scene, tracer, chans, ems, s.max_depth, /*proxy_sampling=*/true);
+  out.films = render_images(integrator, camera, s, out.stats);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.stats.seconds = out.seconds;
   return out;

@@ -118,3 +118,30 @@ TEST_CASE("ColorChecker booth under FL11: moment texture matches measured truth,
   CHECK(moment_ok == 23);
   CHECK(sigmoid_bad * 2 >= chromatic);
 }
+
+TEST_CASE("a channel of a multi-channel pass agrees with its single-channel render within noise") {
+  // Different sampling (proxy vs the channel's own BSDF), so the images
+  // differ by noise only: a z-test on the mean difference of Y, with the
+  // standard error from the per-pixel differences.
+  const MultiRenderResult multi = run_multi_render(
+      booth_job("texture.gltf", {{"moment", "builtin-moment-srgb", false}, {"sigmoid", "builtin-sigmoid-srgb", false}}, 8));
+  RenderJob single = booth_job("texture.gltf", {}, 8).base;
+  single.illuminant = "FL11";
+  single.output.clear();
+  single.uplift = "moment";
+  single.settings.seed = 12345;  // independent noise
+  const RenderOutcome one = run_render_job(single);
+  const Film& a = multi.films[0];
+  const Film& b = one.film;
+  REQUIRE(a.xyz.size() == b.xyz.size());
+  double sum = 0, sum2 = 0;
+  const size_t n = a.xyz.size() / 3;
+  for (size_t i = 0; i < n; ++i) {
+    const double d = double(a.xyz[3 * i + 1]) - double(b.xyz[3 * i + 1]);
+    sum += d;
+    sum2 += d * d;
+  }
+  const double mean = sum / n, se = std::sqrt((sum2 / n - mean * mean) / n);
+  MESSAGE("mean Y difference " << mean << ", standard error " << se);
+  CHECK(std::abs(mean) < 4 * se);
+}
