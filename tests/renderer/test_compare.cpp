@@ -145,3 +145,32 @@ TEST_CASE("a channel of a multi-channel pass agrees with its single-channel rend
   MESSAGE("mean Y difference " << mean << ", standard error " << se);
   CHECK(std::abs(mean) < 4 * se);
 }
+
+TEST_CASE("correlated channels: moment-minus-truth noise is far below that of independent renders") {
+  // Std of the Y difference over a flat patch (neutral 5, patch 21), same
+  // seed (the compare set-up) against different seeds.
+  auto run = [&](const std::string& scene, ChannelSpec ch, uint64_t seed) {
+    MultiRenderJob j = booth_job(scene, {ch}, 8);
+    j.base.settings.seed = seed;
+    return run_multi_render(j).films[0];
+  };
+  const Film truth = run("materials.gltf", {"truth", "builtin-moment-srgb", true}, 1);
+  const Film same = run("texture.gltf", {"moment", "builtin-moment-srgb", false}, 1);
+  const Film other = run("texture.gltf", {"moment", "builtin-moment-srgb", false}, 2);
+  const auto [px, py] = patch_pixel(21, 150, 100);
+  auto diff_std = [&](const Film& a) {
+    double s = 0, s2 = 0;
+    int n = 0;
+    for (int y = py - 3; y <= py + 3; ++y)
+      for (int x = px - 3; x <= px + 3; ++x) {
+        const double d = double(a.pixel(x, y)[1]) - double(truth.pixel(x, y)[1]);
+        s += d, s2 += d * d, ++n;
+      }
+    return std::sqrt(std::max(0.0, s2 / n - (s / n) * (s / n)));
+  };
+  const double correlated = diff_std(same), independent = diff_std(other);
+  MESSAGE("std of Y(moment) - Y(truth) over a flat patch: same seed " << correlated << ", independent "
+                                                                       << independent << " (ratio "
+                                                                       << independent / correlated << ")");
+  CHECK(independent >= 4 * correlated);
+}
