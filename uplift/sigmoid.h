@@ -4,6 +4,8 @@
 // with t = (λ - kLambdaMin) / kLambdaRange in [0, 1]. The coefficients are
 // stored for normalised t (not nm as rgb2spec does): in nm, c0 λ² + c1 λ
 // cancels catastrophically in float for saturated colours.
+#include <immintrin.h>
+
 #include <cmath>
 
 #include "uplift/wavelengths.h"
@@ -24,12 +26,15 @@ inline double evaluate_sigmoid(const double c[3], double lambda) {
   return sigmoid((c[0] * t + c[1]) * t + c[2]);
 }
 
+// The 4 wavelengths in one SSE register: one sqrt and one division.
 inline void evaluate_sigmoid4(const float c[3], const float lambda[4], float out[4]) {
-  constexpr float inv = static_cast<float>(1.0 / kLambdaRange);
-  for (int i = 0; i < 4; ++i) {
-    const float t = (lambda[i] - static_cast<float>(kLambdaMin)) * inv;
-    out[i] = sigmoidf((c[0] * t + c[1]) * t + c[2]);
-  }
+  const __m128 t = _mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(lambda), _mm_set1_ps(static_cast<float>(kLambdaMin))),
+                              _mm_set1_ps(static_cast<float>(1.0 / kLambdaRange)));
+  const __m128 x = _mm_add_ps(_mm_mul_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(c[0]), t), _mm_set1_ps(c[1])), t),
+                              _mm_set1_ps(c[2]));
+  const __m128 root = _mm_sqrt_ps(_mm_add_ps(_mm_set1_ps(1.0f), _mm_mul_ps(x, x)));
+  const __m128 s = _mm_add_ps(_mm_set1_ps(0.5f), _mm_div_ps(x, _mm_add_ps(root, root)));
+  _mm_storeu_ps(out, s);
 }
 
 // Inverse of σ for a flat spectrum of value v in (0, 1): the c2 that gives
