@@ -16,11 +16,16 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(PRISM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PRISM_BUILD_TESTS "Build the doctest suite" ON)
 option(PRISM_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+option(PRISM_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; ctest label fuzz)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(PRISM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(PRISM_FUZZ)
+  # Coverage instrumentation everywhere; only the fuzz targets link libFuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # --- Dependencies: Debian 12 packages only (README lists the apt line) -------

@@ -463,6 +463,13 @@ void Converter::convert_primitive(const tinygltf::Primitive& p, const std::strin
   MeshPrimitive out;
   out.material = p.material;
 
+  // The core spec allows only float positions (integer ones need
+  // KHR_mesh_quantization, which prism does not support).
+  if (pos_it->second >= 0 && size_t(pos_it->second) < m_.accessors.size() &&
+      m_.accessors[size_t(pos_it->second)].componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
+    fail(what + " POSITION (accessor " + std::to_string(pos_it->second) +
+         "): component type " + std::to_string(m_.accessors[size_t(pos_it->second)].componentType) +
+         " is not FLOAT (5126), as glTF requires for positions");
   const Elements pos = read_accessor(pos_it->second, what + " POSITION", {TINYGLTF_TYPE_VEC3});
   const size_t n = pos.count;
   out.positions.resize(n);

@@ -1,0 +1,40 @@
+# Hostile-input suite (DESIGN.md §9), ctest labels `cli` and `hostile`: every
+# line of hostile/cases.txt runs the real prism executable on a committed
+# malformed file and checks the exit code, the one-line error naming the
+# file, and that no output (stdout or file) is left behind (run_case.sh).
+set(HOSTILE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/hostile)
+# Cases that currently fail because of a known loader bug (reported; see
+# tests/README.md): registered but disabled until fixed.
+set(HOSTILE_KNOWN_BUGS)
+
+file(STRINGS ${HOSTILE_DIR}/cases.txt HOSTILE_LINES REGEX "^[a-z]")
+set(HOSTILE_TESTS)
+foreach(line IN LISTS HOSTILE_LINES)
+  string(REPLACE "|" ";" fields "${line}")
+  list(LENGTH fields n)
+  if(NOT n EQUAL 4)
+    message(FATAL_ERROR "tests/cli/hostile/cases.txt: need 4 fields: ${line}")
+  endif()
+  list(GET fields 0 name)
+  list(GET fields 1 rc)
+  list(GET fields 2 text)
+  list(GET fields 3 args)
+  string(STRIP "${name}" name)
+  string(STRIP "${rc}" rc)
+  string(STRIP "${text}" text)
+  string(STRIP "${args}" args)
+  separate_arguments(args UNIX_COMMAND "${args}")
+  add_test(NAME cli.hostile.${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_case.sh $<TARGET_FILE:prism> ${HOSTILE_DIR} ${rc} "${text}" ${args})
+  list(APPEND HOSTILE_TESTS cli.hostile.${name})
+  if(name IN_LIST HOSTILE_KNOWN_BUGS)
+    set_tests_properties(cli.hostile.${name} PROPERTIES DISABLED TRUE)
+  endif()
+endforeach()
+foreach(cube builtin-moment-srgb builtin-sigmoid-srgb cube/good_moment_srgb.cube)
+  string(REGEX REPLACE "[/.]" "_" id ${cube})
+  add_test(NAME cli.hostile.query_clamps_${id}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/query_clamps.sh $<TARGET_FILE:prism> ${HOSTILE_DIR} ${cube})
+  list(APPEND HOSTILE_TESTS cli.hostile.query_clamps_${id})
+endforeach()
+set_tests_properties(${HOSTILE_TESTS} PROPERTIES LABELS "cli;hostile" TIMEOUT 60)

@@ -1,0 +1,268 @@
+#!/usr/bin/env python3
+"""Writes the hostile-input files of tests/cli/hostile/ (DESIGN.md §9).
+Pure Python, deterministic. The three good_*.cube files are inputs (small
+cubes fitted once with `prism fit --res 2`, see tests/README.md); every
+damaged cube is derived from them, re-checksummed (XXH64, implemented here)
+where the damage must get past the checksum to the check it targets.
+
+Run: python3 tests/cli/hostile/make_hostile.py
+"""
+import base64, json, os, struct, zlib
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def write(rel, data):
+    path = os.path.join(HERE, rel)
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    if isinstance(data, str):
+        data = data.encode()
+    with open(path, "wb") as f:
+        f.write(data)
+
+
+# --- XXH64 (seed 0), as in the cube format -------------------------------------
+M64 = (1 << 64) - 1
+P1, P2, P3, P4, P5 = (11400714785074694791, 14029467366897019727, 1609587929392839161,
+                      9650029242287828579, 2870177450012600261)
+
+
+def rotl(x, r):
+    return ((x << r) | (x >> (64 - r))) & M64
+
+
+def xxh64(data, seed=0):
+    n, i = len(data), 0
+
+    def rnd(acc, lane):
+        acc = (acc + lane * P2) & M64
+        return (rotl(acc, 31) * P1) & M64
+
+    def merge(acc, val):
+        acc ^= rnd(0, val)
+        return (acc * P1 + P4) & M64
+
+    if n >= 32:
+        v = [(seed + P1 + P2) & M64, (seed + P2) & M64, seed, (seed - P1) & M64]
+        while i + 32 <= n:
+            for k in range(4):
+                v[k] = rnd(v[k], struct.unpack_from("<Q", data, i + 8 * k)[0])
+            i += 32
+        h = (rotl(v[0], 1) + rotl(v[1], 7) + rotl(v[2], 12) + rotl(v[3], 18)) & M64
+        for k in range(4):
+            h = merge(h, v[k])
+    else:
+        h = (seed + P5) & M64
+    h = (h + n) & M64
+    while i + 8 <= n:
+        h ^= rnd(0, struct.unpack_from("<Q", data, i)[0])
+        h = (rotl(h, 27) * P1 + P4) & M64
+        i += 8
+    if i + 4 <= n:
+        h ^= (struct.unpack_from("<I", data, i)[0] * P1) & M64
+        h = (rotl(h, 23) * P2 + P3) & M64
+        i += 4
+    while i < n:
+        h ^= (data[i] * P5) & M64
+        h = (rotl(h, 11) * P1) & M64
+        i += 1
+    h ^= h >> 33
+    h = (h * P2) & M64
+    h ^= h >> 29
+    h = (h * P3) & M64
+    h ^= h >> 32
+    return h
+
+
+def resum(body):
+    """A cube file body (without checksum) plus its XXH64."""
+    return body + struct.pack("<Q", xxh64(body))
+
+
+# --- cubes ------------------------------------------------------------------
+def cube(name):
+    return open(os.path.join(HERE, "cube", name), "rb").read()
+
+
+good = cube("good_sigmoid_srgb.cube")
+moment = cube("good_moment_srgb.cube")
+assert xxh64(good[:-8]) == struct.unpack("<Q", good[-8:])[0], "XXH64 implementation disagrees with prism"
+
+
+def patched(src, offset, fmt, value):
+    body = bytearray(src[:-8])
+    struct.pack_into(fmt, body, offset, value)
+    return resum(bytes(body))
+
+
+write("cube/empty.cube", b"")
+write("cube/truncated_header.cube", good[:20])
+write("cube/truncated_payload.cube", good[:len(good) // 2 + 20])
+write("cube/truncated_moment.cube", moment[:-40])
+flipped = bytearray(good)
+flipped[len(good) - 40] ^= 0x10  # a payload byte: the checksum no longer holds
+write("cube/corrupted.cube", bytes(flipped))
+write("cube/bad_magic.cube", b"PRISMCUX" + good[8:])
+write("cube/png_renamed.cube", b"\x89PNG\r\n\x1a\n" + b"\0" * 64)
+write("cube/version2.cube", patched(good, 8, "<I", 2))
+write("cube/unknown_model.cube", patched(good, 12, "<B", 7))
+write("cube/unknown_space.cube", patched(good, 13, "<B", 5))
+write("cube/res1.cube", patched(good, 16, "<I", 1))
+write("cube/res100000.cube", patched(good, 16, "<I", 100000))
+# the sigmoid file relabelled as a moment cube (and the reverse): valid container, wrong payload
+write("cube/sigmoid_labelled_moment.cube", patched(good, 12, "<B", 2))
+write("cube/moment_labelled_sigmoid.cube", patched(moment, 12, "<B", 1))
+# header says the illuminant name is 4 GiB long
+write("cube/huge_name.cube", patched(good, 28, "<I", 0xFFFFFFF0))
+# payload length field far beyond the file
+name_len = struct.unpack_from("<I", good, 28)[0]
+set_off = 32 + name_len
+set_len = struct.unpack_from("<I", good, set_off)[0]
+pay_off = set_off + 4 + set_len
+write("cube/huge_payload.cube", patched(good, pay_off, "<Q", 1 << 62))
+# a NaN coefficient in a correctly checksummed sigmoid payload
+write("cube/nan_coefficient.cube", patched(good, pay_off + 8, "<f", float("nan")))
+# moment payload: K = 2^31 constraints declared
+m_name = struct.unpack_from("<I", moment, 28)[0]
+m_set_off = 32 + m_name
+m_pay_off = m_set_off + 4 + struct.unpack_from("<I", moment, m_set_off)[0]
+write("cube/moment_huge_count.cube", patched(moment, m_pay_off + 8, "<I", 0x7FFFFFFF))
+
+# --- spectra CSV (prism spectrum) ----------------------------------------------
+write("csv/missing_column.csv", "wavelength_nm,a,b\n400,0.1,0.2\n410,0.1\n420,0.1,0.2\n")
+write("csv/non_increasing.csv", "wavelength_nm,a\n400,0.1\n410,0.2\n410,0.3\n420,0.4\n")
+write("csv/decreasing.csv", "wavelength_nm,a\n400,0.1\n420,0.2\n410,0.3\n")
+write("csv/nan.csv", "wavelength_nm,a\n400,0.1\n410,nan\n420,0.3\n")
+write("csv/inf.csv", "wavelength_nm,a\n400,0.1\n410,inf\n420,0.3\n")
+write("csv/negative.csv", "wavelength_nm,a\n400,0.1\n410,-0.2\n420,0.3\n")
+write("csv/not_a_number.csv", "wavelength_nm,a\n400,0.1\n410,0.2x\n420,0.3\n")
+write("csv/duplicate_names.csv", "wavelength_nm,a,a\n400,0.1,0.1\n410,0.2,0.2\n")
+write("csv/empty.csv", "")
+write("csv/header_only.csv", "wavelength_nm,a\n")
+write("csv/extra_column.csv", "wavelength_nm,a\n400,0.1\n410,0.2,0.5\n")
+write("csv/html.csv", "<!DOCTYPE html>\n<html><body>404 Not Found</body></html>\n")
+
+# --- RGB CSV (prism query) ------------------------------------------------------
+write("rgb/nan.csv", "r,g,b\n0.5,0.5,0.5\nnan,0.2,0.3\n")
+write("rgb/inf.csv", "r,g,b\n0.5,inf,0.5\n")
+write("rgb/two_cells.csv", "r,g,b\n0.5,0.5\n")
+write("rgb/bad_header.csv", "red,green,blue\n0.5,0.5,0.5\n")
+write("rgb/not_a_number.csv", "r,g,b\n0.5,abc,0.5\n")
+# out-of-gamut and negative: clamped by design (README), compared with the clamped rows
+write("rgb/out_of_gamut.csv", "r,g,b\n-0.5,0.2,1.7\n-3,-3,-3\n2,2,2\n1e30,-1e30,0.5\n")
+write("rgb/out_of_gamut_clamped.csv", "r,g,b\n0,0.2,1\n0,0,0\n1,1,1\n1,0,0.5\n")
+
+
+# --- glTF ----------------------------------------------------------------------
+def b64(data):
+    return "data:application/octet-stream;base64," + base64.b64encode(data).decode()
+
+
+def triangle_gltf(positions=None, indices=(0, 1, 2), pos_accessor=None, idx_accessor=None, extra=None,
+                  buffer_uri=None, nodes=None):
+    pos = positions if positions is not None else [0, 0, 0, 1, 0, 0, 0, 1, 0]
+    pbytes = struct.pack("<%df" % len(pos), *pos)
+    ibytes = struct.pack("<%dI" % len(indices), *indices)
+    data = pbytes + ibytes
+    g = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+         "nodes": nodes if nodes is not None else [{"mesh": 0}],
+         "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+         "buffers": [{"uri": buffer_uri if buffer_uri else b64(data), "byteLength": len(data)}],
+         "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": len(pbytes)},
+                         {"buffer": 0, "byteOffset": len(pbytes), "byteLength": len(ibytes)}],
+         "accessors": [dict({"bufferView": 0, "componentType": 5126, "count": len(pos) // 3, "type": "VEC3"},
+                            **(pos_accessor or {})),
+                       dict({"bufferView": 1, "componentType": 5125, "count": len(indices), "type": "SCALAR"},
+                            **(idx_accessor or {}))]}
+    if extra:
+        g.update(extra)
+    return g, data
+
+
+def gltf(rel, g):
+    write(rel, json.dumps(g, indent=1, sort_keys=True) + "\n")
+
+
+gltf("gltf/good.gltf", triangle_gltf()[0])
+gltf("gltf/bad_indices.gltf", triangle_gltf(indices=(0, 1, 7))[0])
+gltf("gltf/wrong_position_type.gltf", triangle_gltf(pos_accessor={"type": "VEC2", "count": 4})[0])
+gltf("gltf/wrong_component_type.gltf", triangle_gltf(pos_accessor={"componentType": 5121})[0])
+gltf("gltf/float_indices.gltf", triangle_gltf(idx_accessor={"componentType": 5126})[0])
+gltf("gltf/nan_position.gltf", triangle_gltf(positions=[0, 0, 0, float("nan"), 0, 0, 0, 1, 0])[0])
+gltf("gltf/inf_position.gltf", triangle_gltf(positions=[0, 0, 0, 1, 0, 0, 0, float("inf"), 0])[0])
+gltf("gltf/missing_buffer.gltf", triangle_gltf(buffer_uri="missing.bin")[0])
+gltf("gltf/recursive_nodes.gltf", triangle_gltf(nodes=[{"children": [1]}, {"mesh": 0, "children": [0]}])[0])
+gltf("gltf/self_child.gltf", triangle_gltf(nodes=[{"mesh": 0, "children": [0]}])[0])
+deep = [{"children": [i + 1]} for i in range(2000)] + [{"mesh": 0}]
+gltf("gltf/deep_nodes.gltf", triangle_gltf(nodes=deep)[0])
+gltf("gltf/enormous_count.gltf", triangle_gltf(pos_accessor={"count": 1 << 40})[0])
+gltf("gltf/count_past_view.gltf", triangle_gltf(pos_accessor={"count": 1000})[0])
+g, data = triangle_gltf()
+g["bufferViews"][1]["byteLength"] = 1 << 30
+gltf("gltf/view_past_buffer.gltf", g)
+g, data = triangle_gltf()
+g["buffers"][0]["byteLength"] = 1 << 20
+gltf("gltf/buffer_shorter_than_declared.gltf", g)
+g, data = triangle_gltf()
+g["meshes"][0]["primitives"][0]["indices"] = 9
+gltf("gltf/accessor_index_out_of_range.gltf", g)
+g, data = triangle_gltf()
+g["nodes"][0]["mesh"] = 3
+gltf("gltf/mesh_index_out_of_range.gltf", g)
+g, data = triangle_gltf(extra={"extensionsRequired": ["KHR_draco_mesh_compression"],
+                               "extensionsUsed": ["KHR_draco_mesh_compression"]})
+gltf("gltf/required_extension.gltf", g)
+# URIs that leave the scene's folder (outside.bin exists one level up)
+gltf("gltf/outside_uri.gltf", triangle_gltf(buffer_uri="../outside.bin")[0])
+gltf("gltf/absolute_uri.gltf", triangle_gltf(buffer_uri="/etc/hostname")[0])
+gltf("gltf/file_uri.gltf", triangle_gltf(buffer_uri="file:///etc/hostname")[0])
+write("outside.bin", triangle_gltf()[1])
+# an image whose PNG header declares 100000 x 100000 pixels
+def png_header_only(w, h):
+    def chunk(t, d):
+        return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xffffffff)
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(b"\0" * 64)) + chunk(b"IEND", b""))
+g, data = triangle_gltf()
+g["images"] = [{"uri": "missing.png"}]
+g["textures"] = [{"source": 0}]
+g["materials"] = [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]
+g["meshes"][0]["primitives"][0]["material"] = 0
+gltf("gltf/missing_image.gltf", g)
+g["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(png_header_only(20000, 100)).decode()}]
+gltf("gltf/huge_image.gltf", g)
+g["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(png_header_only(16000, 16000)).decode()}]
+gltf("gltf/huge_image_texels.gltf", g)
+g, data = triangle_gltf()
+g["materials"] = [{"pbrMetallicRoughness": {"baseColorFactor": [2, -1, 0.5, 1]}, "emissiveFactor": [3, -2, 0.5]}]
+g["meshes"][0]["primitives"][0]["material"] = 0
+gltf("gltf/out_of_gamut_colour.gltf", g)
+html = "<!DOCTYPE html>\n<html><head><title>Sign in</title></head><body>Please sign in to download.</body></html>\n"
+write("gltf/html.glb", html)
+write("gltf/html.gltf", html)
+write("gltf/empty.gltf", "")
+write("gltf/truncated_json.gltf", json.dumps(triangle_gltf()[0])[:200])
+write("gltf/not_gltf.glb", b"PK\x03\x04" + b"\0" * 60)
+
+
+def glb(js, bin_chunk, declared_length=None, json_len=None, bin_len=None):
+    j = json.dumps(js).encode()
+    j += b" " * ((4 - len(j) % 4) % 4)
+    b = bin_chunk + b"\0" * ((4 - len(bin_chunk) % 4) % 4)
+    body = (struct.pack("<II", json_len if json_len is not None else len(j), 0x4E4F534A) + j +
+            struct.pack("<II", bin_len if bin_len is not None else len(b), 0x004E4942) + b)
+    total = 12 + len(body)
+    return struct.pack("<III", 0x46546C67, 2, declared_length if declared_length is not None else total) + body
+
+
+g, data = triangle_gltf()
+del g["buffers"][0]["uri"]
+write("gltf/good.glb", glb(g, data))
+write("gltf/glb_truncated.glb", glb(g, data)[:40])
+write("gltf/glb_length_mismatch.glb", glb(g, data, declared_length=1 << 20))
+write("gltf/glb_bin_past_end.glb", glb(g, data, bin_len=1 << 20))
+write("gltf/glb_json_past_end.glb", glb(g, data, json_len=1 << 20))
+v1 = bytearray(glb(g, data))
+struct.pack_into("<I", v1, 4, 1)
+write("gltf/glb_version1.glb", bytes(v1))
+print("wrote", HERE)
