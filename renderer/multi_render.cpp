@@ -51,17 +51,7 @@ MultiRenderResult run_multi_render(const MultiRenderJob& job) {
   const MeasuredMaterials measured =
       any_truth ? load_measured_materials(b.scene_path, b.allow_outside_uris) : MeasuredMaterials{};
 
-  const float aspect = float(s.width) / float(s.height);
-  CameraDesc cam;
-  if (b.camera >= 0) {
-    if (size_t(b.camera) >= scene.cameras.size())
-      throw Error(b.scene_path + ": --camera " + std::to_string(b.camera) + " does not exist (the scene has " +
-                  std::to_string(scene.cameras.size()) + " cameras)");
-    cam = scene.cameras[size_t(b.camera)];
-  } else {
-    cam = scene.cameras.empty() ? frame_bounds(scene.bounds, aspect) : scene.cameras[0];
-  }
-  const Camera camera(cam, s.width, s.height);
+  const Camera camera(choose_camera(b, scene), s.width, s.height);
   const RayTracer tracer(scene);
   const bool env = b.environment && (b.force_environment || scene.lights.empty());
 

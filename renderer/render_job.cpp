@@ -38,6 +38,27 @@ double encode_wrgb(double v) { return rgb_space(RgbSpaceId::WRGB).encode(v); }
 
 }  // namespace
 
+CameraDesc choose_camera(const RenderJob& job, const Scene& scene) {
+  const float aspect = float(job.settings.width) / float(job.settings.height);
+  CameraDesc cam;
+  if (job.look_from_set) {
+    const Vec3f at = job.look_at_set ? job.look_at : (scene.bounds.empty() ? Vec3f{0, 0, 0} : scene.bounds.center());
+    cam = look_at_camera(job.look_from, at, job.up, job.yfov > 0 ? job.yfov : 0.8f);
+  } else if (job.camera >= 0) {
+    if (size_t(job.camera) >= scene.cameras.size())
+      throw Error(job.scene_path + ": --camera " + std::to_string(job.camera) + " does not exist (the scene has " +
+                  std::to_string(scene.cameras.size()) + " cameras)");
+    cam = scene.cameras[size_t(job.camera)];
+  } else {
+    cam = scene.cameras.empty() ? frame_bounds(scene.bounds, aspect) : scene.cameras[0];
+  }
+  if (job.yfov > 0 && !job.look_from_set) {
+    if (cam.projection != Projection::Perspective) throw Error("--yfov: the camera is orthographic");
+    cam.yfov = job.yfov;
+  }
+  return cam;
+}
+
 RenderOutcome run_render_job(const RenderJob& job) {
   const RenderSettings& s = job.settings;
   if (s.width <= 0 || s.height <= 0 || s.width > 32768 || s.height > 32768)
@@ -101,24 +122,7 @@ RenderOutcome run_render_job(const RenderJob& job) {
   out.texture_bytes = scene.texture_bytes();
   out.geometry_bytes = scene.geometry_bytes();
 
-  const float aspect = float(s.width) / float(s.height);
-  CameraDesc cam;
-  if (job.look_from_set) {
-    const Vec3f at = job.look_at_set ? job.look_at : (scene.bounds.empty() ? Vec3f{0, 0, 0} : scene.bounds.center());
-    cam = look_at_camera(job.look_from, at, job.up, job.yfov > 0 ? job.yfov : 0.8f);
-  } else if (job.camera >= 0) {
-    if (size_t(job.camera) >= scene.cameras.size())
-      throw Error(job.scene_path + ": --camera " + std::to_string(job.camera) + " does not exist (the scene has " +
-                  std::to_string(scene.cameras.size()) + " cameras)");
-    cam = scene.cameras[size_t(job.camera)];
-  } else {
-    cam = scene.cameras.empty() ? frame_bounds(scene.bounds, aspect) : scene.cameras[0];
-  }
-  if (job.yfov > 0 && !job.look_from_set) {
-    if (cam.projection != Projection::Perspective) throw Error("--yfov: the camera is orthographic");
-    cam.yfov = job.yfov;
-  }
-  const Camera camera(cam, s.width, s.height);
+  const Camera camera(choose_camera(job, scene), s.width, s.height);
 
   t0 = clock::now();
   const RayTracer tracer(scene);

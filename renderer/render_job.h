@@ -53,6 +53,10 @@ struct RenderOutcome {
 // Throws prism::Error for every user mistake, before rendering where it can.
 RenderOutcome run_render_job(const RenderJob& job);
 
+// The camera a job asks for: --look-from/--look-at, --camera N, the scene's
+// first camera, or automatic framing of the scene's bounds; --yfov applied.
+CameraDesc choose_camera(const RenderJob& job, const Scene& scene);
+
 // Peak resident memory of this process in bytes (getrusage).
 size_t peak_memory_bytes();
 
