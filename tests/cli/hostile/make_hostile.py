@@ -233,6 +233,16 @@ g["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(png_header_on
 gltf("gltf/huge_image.gltf", g)
 g["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(png_header_only(16000, 16000)).decode()}]
 gltf("gltf/huge_image_texels.gltf", g)
+# a 4x4 PNG whose IDAT chunk declares 2 GB (found by fuzz_gltf: stb_image
+# allocates the declared chunk length before noticing the data is missing)
+def png_huge_idat():
+    def chunk(t, d, length=None):
+        return (struct.pack(">I", len(d) if length is None else length) + t + d +
+                struct.pack(">I", zlib.crc32(t + d) & 0xffffffff))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 4, 4, 8, 2, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(b"\0" * 52), length=0x7A778018) + chunk(b"IEND", b""))
+g["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(png_huge_idat()).decode()}]
+gltf("gltf/png_huge_idat.gltf", g)
 g, data = triangle_gltf()
 g["materials"] = [{"pbrMetallicRoughness": {"baseColorFactor": [2, -1, 0.5, 1]}, "emissiveFactor": [3, -2, 0.5]}]
 g["meshes"][0]["primitives"][0]["material"] = 0
