@@ -35,6 +35,23 @@ Ray Camera::generate(float px, float py) const {
   return r;
 }
 
+namespace {
+
+// The camera-to-world matrix of an orthonormal frame (the camera looks down
+// -back) placed at `eye`.
+Mat4 camera_to_world(Vec3f right, Vec3f up, Vec3f back, Vec3f eye) {
+  Mat4 m;
+  for (int i = 0; i < 3; ++i) {
+    m.at(i, 0) = right[i];
+    m.at(i, 1) = up[i];
+    m.at(i, 2) = back[i];
+    m.at(i, 3) = eye[i];
+  }
+  return m;
+}
+
+}  // namespace
+
 CameraDesc frame_bounds(const Bounds3f& b, float aspect) {
   CameraDesc c;
   c.name = "auto";
@@ -51,21 +68,10 @@ CameraDesc frame_bounds(const Bounds3f& b, float aspect) {
   const Vec3f eye = center + back * dist;
   const Vec3f right = normalize(cross({0, 1, 0}, back));
   const Vec3f up = cross(back, right);
-  Mat4 m;
-  for (int i = 0; i < 3; ++i) {
-    m.at(i, 0) = right[i];
-    m.at(i, 1) = up[i];
-    m.at(i, 2) = back[i];
-    m.at(i, 3) = eye[i];
-  }
-  c.to_world = m;
+  c.to_world = camera_to_world(right, up, back, eye);
   c.znear = 0;
   return c;
 }
-
-}  // namespace prism::render
-
-namespace prism::render {
 
 CameraDesc look_at_camera(Vec3f from, Vec3f at, Vec3f up, float yfov) {
   if (!finite(from) || !finite(at) || !finite(up)) throw Error("camera: --look-from, --look-at and --up must be finite");
@@ -81,14 +87,7 @@ CameraDesc look_at_camera(Vec3f from, Vec3f at, Vec3f up, float yfov) {
   c.name = "look-at";
   c.yfov = yfov;
   c.znear = 0;
-  Mat4 m;
-  for (int i = 0; i < 3; ++i) {
-    m.at(i, 0) = right[i];
-    m.at(i, 1) = true_up[i];
-    m.at(i, 2) = back[i];
-    m.at(i, 3) = from[i];
-  }
-  c.to_world = m;
+  c.to_world = camera_to_world(right, true_up, back, from);
   return c;
 }
 
