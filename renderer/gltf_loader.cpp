@@ -9,6 +9,7 @@
 #include "renderer/gltf_loader.h"
 
 #include <tbb/parallel_for.h>
+#include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
 #include <cstring>
@@ -38,24 +39,148 @@ constexpr int kMaxNodeDepth = 1000;
 
 struct FsGuard {
   fs::path base;  // canonical scene folder
+  std::string base_dir;  // base as tinygltf's search path
   bool allow_outside = false;
   std::string violation;  // first URI that left the folder
 
-  bool permitted(const std::string& p) {
-    if (allow_outside) return true;
+  bool inside(const fs::path& p) const {
     std::error_code ec;
     const fs::path c = fs::weakly_canonical(fs::absolute(p, ec), ec);
     if (ec) return false;
-    auto b = base.begin(), e = base.end();
     auto i = c.begin();
-    for (; b != e; ++b, ++i)
-      if (i == c.end() || *i != *b) {
-        if (violation.empty()) violation = p;
-        return false;
-      }
+    for (auto b = base.begin(); b != base.end(); ++b, ++i)
+      if (i == c.end() || *i != *b) return false;
     return true;
   }
+  bool permitted(const std::string& p) {
+    if (allow_outside || inside(p)) return true;
+    if (violation.empty()) violation = p;
+    return false;
+  }
 };
+
+// ---------------------------------------------------------------------------
+// URIs in error lines and the URI pre-check.
+
+bool starts_with_ci(const std::string& s, const char* prefix) {
+  for (size_t i = 0; prefix[i]; ++i)
+    if (i >= s.size() || std::tolower(static_cast<unsigned char>(s[i])) != prefix[i]) return false;
+  return true;
+}
+
+bool is_data_uri(const std::string& uri) { return starts_with_ci(uri, "data:"); }
+
+// Printable, one line, at most `max` characters (control characters become '?').
+std::string printable(const std::string& s, size_t max = 160) {
+  std::string out;
+  for (size_t i = 0; i < s.size() && i < max; ++i) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    out += c < 0x20 || c == 0x7f ? '?' : char(c);
+  }
+  if (s.size() > max) out += "... (" + std::to_string(s.size()) + " characters)";
+  return out;
+}
+
+// A URI as error lines show it: a data URI by its header and length (its
+// payload can be megabytes), anything else quoted and cut to one line.
+// Data URIs read "data URI '<header>,...' (N characters)", others "'<uri>'".
+std::string describe_uri(const std::string& uri) {
+  if (is_data_uri(uri)) {
+    const size_t comma = uri.find(',');
+    return "data URI '" + printable(uri.substr(0, std::min(comma, size_t(64))), 64) + ",...' (" +
+           std::to_string(uri.size()) + " characters)";
+  }
+  return "'" + printable(uri) + "'";
+}
+
+// Replaces every data URI in a message (tinygltf quotes whole URIs) by its
+// header, and the rest by its printable form.
+std::string scrub_message(const std::string& msg) {
+  std::string out;
+  size_t i = 0;
+  while (i < msg.size()) {
+    const size_t d = msg.find("data:", i);
+    if (d == std::string::npos) {
+      out += msg.substr(i);
+      break;
+    }
+    out += msg.substr(i, d - i);
+    size_t e = d;
+    while (e < msg.size() && !std::isspace(static_cast<unsigned char>(msg[e])) && msg[e] != '\'' && msg[e] != '"')
+      ++e;
+    const std::string uri = msg.substr(d, e - d);
+    const size_t comma = uri.find(',');
+    out += comma == std::string::npos || uri.size() <= 96
+               ? uri
+               : uri.substr(0, std::min(comma, size_t(64))) + ",...(" + std::to_string(uri.size()) + " characters)";
+    i = e;
+  }
+  return printable(out, 400);
+}
+
+// %XX decoding, as tinygltf applies to external URIs before opening them.
+std::string url_decode(const std::string& s) {
+  auto hex = [](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+  };
+  std::string out;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '%' && i + 2 < s.size() && hex(s[i + 1]) >= 0 && hex(s[i + 2]) >= 0) {
+      out += char(hex(s[i + 1]) * 16 + hex(s[i + 2]));
+      i += 2;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+
+// What a (percent-decoded) URI refers to. Absolute: "/x", "\x", "file:///x",
+// "file://host/x", "file:/x", a Windows drive "C:\x" / "C:/x" (`local`
+// receives the path to open); Remote: any other scheme (http:, ...);
+// Relative: everything else, resolved against the scene's folder.
+enum class UriKind { Relative, Absolute, Remote };
+UriKind uri_kind(const std::string& p, std::string* local = nullptr) {
+  if (!p.empty() && (p[0] == '/' || p[0] == '\\')) {
+    if (local) *local = p;
+    return UriKind::Absolute;
+  }
+  if (p.size() >= 2 && std::isalpha(static_cast<unsigned char>(p[0])) && p[1] == ':') {
+    if (local) *local = p;  // a Windows drive path: absolute, never inside the folder here
+    return UriKind::Absolute;
+  }
+  if (starts_with_ci(p, "file:")) {
+    std::string rest = p.substr(5);
+    if (rest.rfind("//", 0) == 0) {
+      rest = rest.substr(2);
+      const size_t slash = rest.find('/');
+      rest = slash == std::string::npos ? std::string("/") : rest.substr(slash);  // drop the host
+    }
+    if (local) *local = rest;
+    return UriKind::Absolute;
+  }
+  // Any other scheme (RFC 3986: ALPHA *( ALPHA / DIGIT / "+" / "-" / "." ) ":").
+  size_t i = 0;
+  while (i < p.size() && (std::isalnum(static_cast<unsigned char>(p[i])) || p[i] == '+' || p[i] == '-' || p[i] == '.'))
+    ++i;
+  if (i >= 2 && i < p.size() && p[i] == ':' && std::isalpha(static_cast<unsigned char>(p[0]))) return UriKind::Remote;
+  return UriKind::Relative;
+}
+
+// Decoded size of tinygltf's base64 payload: it stops at the first '=' or
+// non-base64 character.
+size_t base64_decoded_size(const std::string& uri, size_t from) {
+  size_t n = 0;
+  for (size_t i = from; i < uri.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(uri[i]);
+    if (c == '=' || !(std::isalnum(c) || c == '+' || c == '/')) break;
+    ++n;
+  }
+  return n / 4 * 3 + (n % 4 > 1 ? n % 4 - 1 : 0);
+}
 
 bool fs_exists(const std::string& path, void* user) {
   auto* g = static_cast<FsGuard*>(user);
@@ -64,7 +189,19 @@ bool fs_exists(const std::string& path, void* user) {
   return g->permitted(path);
 }
 
-std::string fs_expand(const std::string& path, void*) { return path; }
+// tinygltf joins every URI to a search path ("<folder>/" and "./"); an
+// absolute reference (only reachable with --allow-outside-uris, the
+// pre-check refuses it otherwise) is opened as the file it names.
+std::string fs_expand(const std::string& path, void* user) {
+  auto* g = static_cast<FsGuard*>(user);
+  const std::string folder = !g->base_dir.empty() && g->base_dir.back() == '/' ? g->base_dir : g->base_dir + "/";
+  for (const std::string& prefix : {folder, std::string("./")}) {
+    if (path.size() <= prefix.size() || path.compare(0, prefix.size(), prefix) != 0) continue;
+    std::string local;
+    if (uri_kind(path.substr(prefix.size()), &local) == UriKind::Absolute) return local;
+  }
+  return path;
+}
 
 bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path,
              void* user) {
@@ -144,6 +281,58 @@ void check_glb(const std::string& bytes, const std::string& file) {
   if (at + 8 <= length) {
     const uint64_t bin_len = read_u32(bytes, size_t(at));
     if (at + 8 + bin_len > length) throw Error(file + ": GLB BIN chunk runs past the end of the file");
+  }
+}
+
+// Checks the URIs of buffers and images before tinygltf sees them, so that
+// each problem is one line naming the buffer or image and never quoting a
+// data URI's payload (tinygltf's own messages quote whole URIs): data URIs of
+// a media type tinygltf does not decode, data URIs whose decoded size is not
+// byteLength, remote URIs, and (unless allowed) absolute URIs and relative
+// ones that leave the scene's folder. JSON that does not parse is left to
+// tinygltf's error.
+void precheck_uris(const std::string& json_text, const std::string& file, const FsGuard& guard) {
+  const nlohmann::json doc = nlohmann::json::parse(json_text, nullptr, /*allow_exceptions=*/false);
+  if (doc.is_discarded() || !doc.is_object()) return;
+  const std::string escape = " points outside the scene's folder (pass --allow-outside-uris to permit it)";
+  for (const bool buffer : {true, false}) {
+    const auto list = doc.find(buffer ? "buffers" : "images");
+    if (list == doc.end() || !list->is_array()) continue;
+    for (size_t i = 0; i < list->size(); ++i) {
+      const nlohmann::json& o = (*list)[i];
+      if (!o.is_object()) continue;
+      const auto u = o.find("uri");
+      if (u == o.end() || !u->is_string()) continue;
+      const std::string& uri = u->get_ref<const std::string&>();
+      const std::string what = file + ": " + (buffer ? "buffer " : "image ") + std::to_string(i) + ": ";
+      if (is_data_uri(uri)) {
+        if (!tinygltf::IsDataURI(uri))
+          throw Error(what + "unsupported " + describe_uri(uri) +
+                      ": data URIs must be base64 of application/octet-stream, application/gltf-buffer, "
+                      "image/png, image/jpeg, image/bmp or image/gif");
+        const auto bl = o.find("byteLength");
+        if (buffer && bl != o.end() && bl->is_number_unsigned()) {
+          const uint64_t want = bl->get<uint64_t>();
+          const uint64_t have = base64_decoded_size(uri, uri.find(',') + 1);
+          if (have != want)
+            throw Error(what + "data URI holds " + std::to_string(have) + " bytes, byteLength says " +
+                        std::to_string(want));
+        }
+        continue;
+      }
+      const std::string decoded = url_decode(uri);
+      const std::string shown = "URI " + describe_uri(uri) + (decoded != uri ? " (decoded " + describe_uri(decoded) + ")" : "");
+      switch (uri_kind(decoded)) {
+        case UriKind::Remote:
+          throw Error(what + shown + " is not a local file (prism reads files, not remote URIs)");
+        case UriKind::Absolute:
+          if (!guard.allow_outside) throw Error(what + shown + " is an absolute path and" + escape);
+          break;
+        case UriKind::Relative:
+          if (!guard.allow_outside && !guard.inside(guard.base / decoded)) throw Error(what + shown + escape);
+          break;
+      }
+    }
   }
 }
 
@@ -301,7 +490,7 @@ const unsigned char* Converter::view_bytes(int view, size_t offset, size_t elem,
   const tinygltf::Buffer& buf = m_.buffers[size_t(bv.buffer)];
   if (buf.data.empty())
     fail("buffer " + std::to_string(bv.buffer) + " has no data" +
-         (buf.uri.empty() ? std::string() : " ('" + buf.uri.substr(0, 64) + "' could not be read)"));
+         (buf.uri.empty() ? std::string() : " (" + describe_uri(buf.uri) + " could not be read)"));
   const uint64_t size = buf.data.size();
   if (bv.byteOffset > size || bv.byteLength > size - bv.byteOffset)
     fail("bufferView " + std::to_string(view) + ": bytes [" + std::to_string(bv.byteOffset) + ", " +
@@ -586,7 +775,7 @@ int Converter::image(int index, bool colour, const std::string& what) {
   if (index < 0 || size_t(index) >= m_.images.size())
     fail(what + ": image " + std::to_string(index) + " does not exist");
   const tinygltf::Image& gi = m_.images[size_t(index)];
-  const std::string iwhat = "image " + std::to_string(index) + (gi.uri.empty() || gi.uri.rfind("data:", 0) == 0 ? "" : " '" + gi.uri + "'");
+  const std::string iwhat = "image " + std::to_string(index) + (gi.uri.empty() || is_data_uri(gi.uri) ? "" : " '" + printable(gi.uri) + "'");
   const RgbSpace* space = colour ? (opt_.space ? opt_.space : &rgb_space(RgbSpaceId::SRGB)) : nullptr;
   PendingImage job;
   job.what = file_ + ": " + iwhat;
@@ -916,31 +1105,33 @@ Scene load_gltf(const std::string& path, const LoadOptions& options) {
   FsGuard guard;
   guard.base = fs::weakly_canonical(fs::absolute(fs::path(path)).parent_path(), ec);
   guard.allow_outside = options.allow_outside_uris;
+  const std::string base_dir = guard.base.string();
+  guard.base_dir = base_dir;
+  precheck_uris(glb ? bytes.substr(20, read_u32(bytes, 12)) : bytes, path, guard);
   tinygltf::TinyGLTF loader;
   loader.SetFsCallbacks({&fs_exists, &fs_expand, &fs_read, &fs_write, &guard});
   loader.SetImageLoader(&keep_image_bytes, nullptr);
   tinygltf::Model model;
   std::string err, warn;
-  const std::string base_dir = guard.base.string();
   bool ok = false;
   try {
     ok = glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
                                            unsigned(bytes.size()), base_dir)
              : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), base_dir);
   } catch (const std::exception& e) {
-    throw Error(path + ": malformed glTF (" + e.what() + ")");
+    throw Error(path + ": malformed glTF (" + scrub_message(e.what()) + ")");
   }
   if (!guard.violation.empty()) {
     std::error_code ec2;
     const std::string rel = fs::relative(guard.violation, guard.base, ec2).string();
-    throw Error(path + ": URI '" + (rel.empty() ? guard.violation : rel) +
+    throw Error(path + ": URI '" + printable(rel.empty() ? guard.violation : rel) +
                 "' points outside the scene's folder (pass --allow-outside-uris to permit it)");
   }
-  if (!ok) throw Error(path + ": " + first_line(err));
+  if (!ok) throw Error(path + ": " + scrub_message(first_line(err)));
   // tinygltf only warns when an image file cannot be read.
   for (size_t i = 0; i < model.images.size(); ++i)
     if (model.images[i].bufferView < 0 && model.images[i].image.empty())
-      throw Error(path + ": image " + std::to_string(i) + " '" + model.images[i].uri.substr(0, 80) + "' cannot be read");
+      throw Error(path + ": image " + std::to_string(i) + " " + describe_uri(model.images[i].uri) + " cannot be read");
 
   Scene scene;
   scene.source = path;

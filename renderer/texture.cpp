@@ -3,27 +3,111 @@
 
 #include <stb_image.h>
 
+#include <cctype>
 #include <climits>
 #include <cmath>
+#include <cstring>
 
 #include "uplift/error.h"
 #include "uplift/rgb_space.h"
 
 namespace prism::render {
 
+namespace {
+
+std::string chunk_name(const unsigned char* t) {
+  std::string s;
+  for (int i = 0; i < 4; ++i) {
+    const unsigned char c = t[i];
+    if (std::isalnum(c)) {
+      s += char(c);
+    } else {
+      static const char* hex = "0123456789abcdef";
+      s += "\\x";
+      s += hex[c >> 4];
+      s += hex[c & 15];
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+void check_image_structure(const unsigned char* bytes, size_t size, const std::string& what) {
+  static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (size >= 8 && std::memcmp(bytes, kPng, 8) == 0) {
+    // length (4, big-endian) + type (4) + data + CRC (4), until IEND.
+    size_t at = 8;
+    while (size - at >= 12) {
+      const unsigned char* c = bytes + at;
+      const uint32_t len = uint32_t(c[0]) << 24 | uint32_t(c[1]) << 16 | uint32_t(c[2]) << 8 | uint32_t(c[3]);
+      const size_t remain = size - at - 12;
+      if (len > remain)
+        throw Error(what + ": PNG chunk '" + chunk_name(c + 4) + "' at byte " + std::to_string(at) + " declares " +
+                    std::to_string(len) + " bytes of data but only " + std::to_string(remain) +
+                    " bytes follow (truncated or corrupted file)");
+      if (std::memcmp(c + 4, "IEND", 4) == 0) break;
+      at += 12 + size_t(len);
+    }
+    return;
+  }
+  if (size >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF) {
+    // JPEG: marker segments FF xx + length (2, big-endian, counting itself)
+    // up to the first scan; entropy-coded data follows SOS. Anything this
+    // walk does not understand is left to the decoder.
+    size_t at = 2;
+    while (at + 2 <= size && bytes[at] == 0xFF) {
+      const unsigned char m = bytes[at + 1];
+      if (m == 0xFF) {  // fill byte
+        ++at;
+        continue;
+      }
+      if (m == 0xD9) break;  // EOI
+      if (m == 0x01 || (m >= 0xD0 && m <= 0xD8)) {  // no length field
+        at += 2;
+        continue;
+      }
+      if (at + 4 > size) break;
+      const size_t len = size_t(bytes[at + 2]) << 8 | size_t(bytes[at + 3]);
+      const size_t remain = size - at - 2;
+      if (len < 2 || len > remain) {
+        static const char* hex = "0123456789ABCDEF";
+        const std::string marker = std::string("0xFF") + hex[m >> 4] + hex[m & 15];
+        throw Error(what + ": JPEG segment " + marker + " at byte " + std::to_string(at) + " declares " +
+                    std::to_string(len) + " bytes but " +
+                    (len < 2 ? std::string("the length counts its own 2 bytes")
+                             : "only " + std::to_string(remain) + " bytes follow (truncated or corrupted file)"));
+      }
+      if (m == 0xDA) break;  // SOS: scan data follows
+      at += 2 + len;
+    }
+  }
+}
+
 Image decode_image(const unsigned char* bytes, size_t size, const std::string& what,
                    const RgbSpace* space) {
   if (size == 0) throw Error(what + ": empty image data");
-  if (size > size_t(INT_MAX)) throw Error(what + ": image data larger than 2 GiB");
+  if (size > kMaxImageBytes)
+    throw Error(what + ": image data of " + std::to_string(size) + " bytes exceeds the limit of " +
+                std::to_string(kMaxImageBytes) + " bytes");
   int w = 0, h = 0, comp = 0;
   // Check the header before decoding: a hostile file may declare a
   // 65535 x 65535 image in a few bytes.
   if (!stbi_info_from_memory(bytes, int(size), &w, &h, &comp))
     throw Error(what + ": not a decodable image (" + stbi_failure_reason() + ")");
-  if (w <= 0 || h <= 0 || w > kMaxImageSide || h > kMaxImageSide ||
-      uint64_t(w) * uint64_t(h) > kMaxImageTexels)
-    throw Error(what + ": image of " + std::to_string(w) + "x" + std::to_string(h) +
-                " texels exceeds the limit of " + std::to_string(kMaxImageSide) + " per side");
+  const std::string dims = std::to_string(w) + "x" + std::to_string(h);
+  if (w <= 0 || h <= 0) throw Error(what + ": image header declares " + dims + " texels");
+  if (w > kMaxImageSide)
+    throw Error(what + ": image of " + dims + " texels: width " + std::to_string(w) + " exceeds the limit of " +
+                std::to_string(kMaxImageSide) + " texels per side");
+  if (h > kMaxImageSide)
+    throw Error(what + ": image of " + dims + " texels: height " + std::to_string(h) + " exceeds the limit of " +
+                std::to_string(kMaxImageSide) + " texels per side");
+  if (uint64_t(w) * uint64_t(h) > kMaxImageTexels)
+    throw Error(what + ": image of " + dims + " texels: " + std::to_string(uint64_t(w) * uint64_t(h)) +
+                " texels exceed the limit of " + std::to_string(kMaxImageTexels) + " texels per image");
+  // stb_image allocates what a PNG chunk declares before reading it.
+  check_image_structure(bytes, size, what);
   const bool sixteen = stbi_is_16_bit_from_memory(bytes, int(size));
   Image img;
   img.width = w, img.height = h;

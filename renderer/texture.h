@@ -4,6 +4,7 @@
 // normal or metal-roughness maps as they are), so filtering happens in linear
 // RGB. Textures add a glTF sampler (wrap modes, nearest / bilinear) and the
 // KHR_texture_transform of the material slot that uses them.
+#include <climits>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -50,6 +51,14 @@ struct Image {
 // Limits on what a scene may ask us to decode (checked before decoding).
 constexpr int kMaxImageSide = 16384;
 constexpr uint64_t kMaxImageTexels = uint64_t(1) << 27;
+constexpr size_t kMaxImageBytes = size_t(INT_MAX);  // encoded bytes (stb_image takes an int)
+
+// Walks the container structure of PNG (chunk list) and JPEG (marker
+// segments up to the first scan) and throws "<what>: ..." if a declared
+// length runs past the bytes present: stb_image allocates a PNG chunk's
+// declared length before reading it (2 GB for a hostile IDAT). Other
+// formats pass through unchecked.
+void check_image_structure(const unsigned char* bytes, size_t size, const std::string& what);
 
 // Decodes PNG / JPEG / ... bytes with stb_image after checking the header's
 // dimensions against the limits. Colour channels are decoded with the

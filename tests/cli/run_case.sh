@@ -4,7 +4,7 @@
 # Runs `PRISM ARGS...` in HOSTILE_DIR ({out} in ARGS is a fresh empty
 # folder) and asserts: the exit code; for failures exactly one line on
 # stderr, "prism: " + a message containing EXPECTED_TEXT (which names the
-# file; several pieces may be joined by " && "), nothing on stdout and nothing left in {out}; for successes that
+# file; several pieces may be joined by " && "; at most 1024 bytes), nothing on stdout and nothing left in {out}; for successes that
 # EXPECTED_TEXT appears on stdout or stderr (an empty EXPECTED_TEXT: no
 # check). Sanitizer reports or "internal error" always fail.
 set -u
@@ -31,6 +31,9 @@ if [ "$want_rc" != 0 ]; then
   lines=$(wc -l <"$out.stderr")
   [ "$lines" = 1 ] || fail "stderr has $lines lines, expected exactly one"
   head -c 7 "$out.stderr" | grep -q "^prism: " || fail "stderr does not start with 'prism: '"
+  # One readable line: a message that quotes a data URI's payload is not.
+  bytes=$(wc -c <"$out.stderr")
+  [ "$bytes" -le 1024 ] || fail "the error line is $bytes bytes long (limit 1024)"
   # EXPECTED_TEXT may hold several pieces separated by " && " (cases.txt
   # cannot hold square brackets: CMake list syntax).
   rest="$want"

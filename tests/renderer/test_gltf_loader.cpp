@@ -188,3 +188,75 @@ TEST_CASE("hostile glTF files each give their specific one-line error") {
     expect("mat.gltf", j, "material 9 does not exist");
   }
 }
+
+TEST_CASE("buffer and image URIs: data URI sizes, absolute and remote URIs, no payload in errors") {
+  test::TempDir dir("uris");
+  const test::TestMesh m = triangle();
+  std::string bin;
+  test::append(bin, m.indices);
+  test::append(bin, m.positions);
+  test::append(bin, m.normals);
+  const std::string json = test::gltf_json(m, kMat);
+  auto one_short_line = [](const std::string& err) {
+    CHECK(err.find('\n') == std::string::npos);
+    CHECK(err.size() < 400);
+    CHECK(err.find("AAAAAAAA") == std::string::npos);  // no base64 payload
+  };
+  SUBCASE("data URI shorter than byteLength: names the buffer and both sizes") {
+    std::string big;
+    for (int i = 0; i < 2000; ++i) big += bin;  // 240 KB of base64
+    std::string j = std::regex_replace(json, std::regex("base64,[A-Za-z0-9+/=]*"), "base64," + test::base64(big));
+    j = std::regex_replace(j, std::regex(R"("byteLength":)" + std::to_string(bin.size()) + R"(,"uri")"),
+                           R"("byteLength":)" + std::to_string(big.size() + 4096) + R"(,"uri")");
+    const std::string path = dir.write("short.gltf", j);
+    const std::string err = load_error(path);
+    INFO(err);
+    CHECK(err == path + ": buffer 0: data URI holds " + std::to_string(big.size()) + " bytes, byteLength says " +
+                     std::to_string(big.size() + 4096));
+    one_short_line(err);
+  }
+  SUBCASE("absolute paths leave the folder unless allowed; then they are read") {
+    const std::string abs = dir.write("elsewhere/mesh.bin", bin);
+    for (const std::string& uri : {abs, "file://" + abs}) {
+      INFO(uri);
+      const std::string path = dir.write("scene/abs.gltf", externalise(json, uri));
+      const std::string err = load_error(path);
+      CHECK(err == path + ": buffer 0: URI '" + uri +
+                       "' is an absolute path and points outside the scene's folder (pass --allow-outside-uris to "
+                       "permit it)");
+      LoadOptions o;
+      o.allow_outside_uris = true;
+      CHECK(load_error(path, o) == "");
+      CHECK(load_gltf(path, o).meshes.size() == 1);
+    }
+  }
+  SUBCASE("remote URIs are refused even when outside URIs are allowed") {
+    const std::string path = dir.write("remote.gltf", externalise(json, "http://example.com/a.bin"));
+    LoadOptions o;
+    o.allow_outside_uris = true;
+    CHECK(load_error(path, o) == path + ": buffer 0: URI 'http://example.com/a.bin' is not a local file (prism reads "
+                                        "files, not remote URIs)");
+  }
+  SUBCASE("relative escapes name the buffer") {
+    dir.write("out.bin", bin);
+    const std::string path = dir.write("sub/esc.gltf", externalise(json, "..%2Fout.bin"));
+    const std::string err = load_error(path);
+    CHECK(err.find(": buffer 0: URI '..%2Fout.bin' (decoded '../out.bin') points outside the scene's folder") !=
+          std::string::npos);
+    LoadOptions o;
+    o.allow_outside_uris = true;
+    CHECK(load_error(path, o) == "");
+  }
+  SUBCASE("an image data URI of an unsupported type: header and length only") {
+    std::string payload;
+    for (int i = 0; i < 30000; ++i) payload += 'A';
+    const std::string j = test::gltf_json(m, R"({"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}})",
+                                          R"("textures":[{"source":0}],"images":[{"uri":"data:image/webp;base64,)" +
+                                              payload + R"("}])");
+    const std::string path = dir.write("webp.gltf", j);
+    const std::string err = load_error(path);
+    INFO(err);
+    CHECK(err.rfind(path + ": image 0: unsupported data URI 'data:image/webp;base64,...' (30023 characters)", 0) == 0);
+    one_short_line(err);
+  }
+}

@@ -203,6 +203,19 @@ gltf("gltf/view_past_buffer.gltf", g)
 g, data = triangle_gltf()
 g["buffers"][0]["byteLength"] = 1 << 20
 gltf("gltf/buffer_shorter_than_declared.gltf", g)
+# a 6 KB data URI that holds fewer bytes than byteLength: the error names the
+# buffer and both sizes, never the payload (run_case.sh also bounds the line length)
+g, data = triangle_gltf()
+g["buffers"][0]["uri"] = b64(data * 100)
+g["buffers"][0]["byteLength"] = len(data) * 100 + 4096
+gltf("gltf/buffer_data_uri_short_large.gltf", g)
+g, data = triangle_gltf()
+g["buffers"][0]["byteLength"] = len(data) - 8
+gltf("gltf/buffer_data_uri_longer.gltf", g)
+# data URIs tinygltf does not decode (it would look for a file of that name)
+g, data = triangle_gltf()
+g["buffers"][0]["uri"] = "data:application/octet-stream," + "%00" * 2000
+gltf("gltf/buffer_data_uri_not_base64.gltf", g)
 g, data = triangle_gltf()
 g["meshes"][0]["primitives"][0]["indices"] = 9
 gltf("gltf/accessor_index_out_of_range.gltf", g)
@@ -217,6 +230,9 @@ gltf("gltf/outside_uri.gltf", triangle_gltf(buffer_uri="../outside.bin")[0])
 gltf("gltf/absolute_uri.gltf", triangle_gltf(buffer_uri="/etc/hostname")[0])
 gltf("gltf/file_uri.gltf", triangle_gltf(buffer_uri="file:///etc/hostname")[0])
 write("outside.bin", triangle_gltf()[1])
+gltf("gltf/windows_uri.gltf", triangle_gltf(buffer_uri="C:\\Windows\\win.ini")[0])
+gltf("gltf/encoded_absolute_uri.gltf", triangle_gltf(buffer_uri="%2Fetc%2Fhostname")[0])
+gltf("gltf/remote_uri.gltf", triangle_gltf(buffer_uri="https://example.com/scene.bin")[0])
 # an image whose PNG header declares 100000 x 100000 pixels
 def png_header_only(w, h):
     def chunk(t, d):
@@ -233,6 +249,12 @@ g["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(png_header_on
 gltf("gltf/huge_image.gltf", g)
 g["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(png_header_only(16000, 16000)).decode()}]
 gltf("gltf/huge_image_texels.gltf", g)
+g["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(png_header_only(100, 20000)).decode()}]
+gltf("gltf/huge_image_height.gltf", g)
+g["images"] = [{"uri": "file:///etc/passwd"}]
+gltf("gltf/image_absolute_uri.gltf", g)
+g["images"] = [{"uri": "data:image/webp;base64," + base64.b64encode(bytes(range(256)) * 16).decode()}]
+gltf("gltf/image_data_uri_unsupported.gltf", g)
 # a 4x4 PNG whose IDAT chunk declares 2 GB (found by fuzz_gltf: stb_image
 # allocates the declared chunk length before noticing the data is missing)
 def png_huge_idat():
@@ -243,6 +265,14 @@ def png_huge_idat():
             chunk(b"IDAT", zlib.compress(b"\0" * 52), length=0x7A778018) + chunk(b"IEND", b""))
 g["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(png_huge_idat()).decode()}]
 gltf("gltf/png_huge_idat.gltf", g)
+# a 4x4 baseline JPEG header (SOI, SOF0) followed by a DHT segment that
+# declares 16 KB in a file of a few dozen bytes
+def jpeg_huge_segment():
+    sof = struct.pack(">BHHB", 8, 4, 4, 3) + bytes([1, 0x11, 0, 2, 0x11, 1, 3, 0x11, 1])
+    return (b"\xff\xd8" + b"\xff\xc0" + struct.pack(">H", 2 + len(sof)) + sof +
+            b"\xff\xc4" + struct.pack(">H", 0x4000) + b"\0" * 20 + b"\xff\xd9")
+g["images"] = [{"uri": "data:image/jpeg;base64," + base64.b64encode(jpeg_huge_segment()).decode()}]
+gltf("gltf/jpeg_huge_segment.gltf", g)
 g, data = triangle_gltf()
 g["materials"] = [{"pbrMetallicRoughness": {"baseColorFactor": [2, -1, 0.5, 1]}, "emissiveFactor": [3, -2, 0.5]}]
 g["meshes"][0]["primitives"][0]["material"] = 0
