@@ -18,7 +18,8 @@ void add_fit_command(CLI::App& app) {
     int res = 0;
     double max_de = 0.1;
     int threads = 0;
-    int max_coefficients = 21;
+    int max_coefficients = 64;
+    double max_sample_error = 0.01;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("fit", "Fit an uplift cube (sigmoid, or constrained moment) and write it");
@@ -35,6 +36,10 @@ void add_fit_command(CLI::App& app) {
   sub->add_option("--max-coefficients", opt->max_coefficients,
                   "moment model: largest |c| the coefficient-count rule may use (the paper: 21)")
       ->check(CLI::Range(4, 64))->capture_default_str();
+  sub->add_option("--max-sample-error", opt->max_sample_error,
+                  "moment model: largest deviation of a constraint's stored spectrum from the measured one at "
+                  "any 5 nm sample (the rule's second criterion; 1 turns it off)")
+      ->check(CLI::Range(1e-4, 1.0))->capture_default_str();
   sub->add_option("--threads", opt->threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   sub->add_option("-o,--output", opt->output, "cube file to write")->required();
   sub->callback([opt] {
@@ -69,6 +74,7 @@ void add_fit_command(CLI::App& app) {
     o.illuminant = opt->illuminant;
     o.max_delta_e = opt->max_de;
     o.max_coefficients = opt->max_coefficients;
+    o.max_sample_error = opt->max_sample_error;
     o.constraints = read_spectra_csv(opt->constraints, SpectrumKind::Reflectance);
     o.constraints_source = opt->constraints;
     MomentFitReport rep;

@@ -23,7 +23,7 @@
 
 namespace prism {
 
-constexpr uint32_t kCubeFormatVersion = 1;
+constexpr uint32_t kCubeFormatVersion = 2;  // 2: moment cubes store their seeds
 enum class CubeModel : uint8_t { Sigmoid = 1, Moment = 2 };
 const char* model_name(CubeModel m);
 

@@ -32,13 +32,33 @@ void MomentCube::Builder::add(int32_t id, const std::vector<double>& m, const st
 
 void MomentCube::Builder::end_point() { cube.first_.push_back(static_cast<uint32_t>(cube.reps_.size())); }
 
-MomentCube MomentCube::Builder::finish() { return std::move(cube); }
+void MomentCube::Builder::add_seed(size_t c, const float rgb[3], const std::vector<double>& m,
+                                   const std::vector<double>& a) {
+  if (cube.seed_of_.size() < cube.names_.size()) cube.seed_of_.resize(cube.names_.size(), -1);
+  SeedRep s;
+  std::copy(rgb, rgb + 3, s.rgb);
+  s.count = static_cast<uint8_t>(m.size());
+  s.offset = static_cast<uint32_t>(cube.moments_.size());
+  for (size_t i = 0; i < m.size(); ++i) {
+    cube.moments_.push_back(static_cast<float>(m[i]));
+    cube.lagrange_.push_back(static_cast<float>(a[i]));
+  }
+  cube.seed_of_[c] = static_cast<int32_t>(cube.seeds_.size());
+  cube.seeds_.push_back(s);
+}
+
+MomentCube MomentCube::Builder::finish() {
+  cube.seed_of_.resize(cube.names_.size(), -1);
+  cube.finish_seeds("the fitted cube");
+  return std::move(cube);
+}
 
 size_t MomentCube::memory_bytes() const {
   size_t names = 0;
   for (const auto& n : names_) names += n.size() + sizeof(std::string);
   return first_.size() * sizeof(uint32_t) + reps_.size() * sizeof(MomentRep) +
-         (moments_.size() + lagrange_.size()) * sizeof(float) + names + status_.size();
+         (moments_.size() + lagrange_.size() + residual_.size()) * sizeof(float) + names + status_.size() +
+         seeds_.size() * sizeof(SeedRep) + seed_of_.size() * sizeof(int32_t);
 }
 
 std::string MomentCube::describe() const {
@@ -46,16 +66,9 @@ std::string MomentCube::describe() const {
          "^3 under " + header_.illuminant + ", " + std::to_string(names_.size()) + " constraints";
 }
 
-void MomentCube::point_reflectance(size_t point, int32_t id, const float cos_phase[4], float out[4]) const {
+void MomentCube::average_reflectance(size_t point, const float cos_phase[4], float out[4]) const {
   const MomentRep* b = reps_begin(point);
   const MomentRep* e = reps_end(point);
-  if (id != kNoConstraint) {
-    for (const MomentRep* r = b; r != e; ++r)
-      if (r->id == id) {
-        evaluate_lagrange4_cos(lagrange(*r), r->count, cos_phase, out);
-        return;
-      }
-  }
   float acc[4] = {0, 0, 0, 0};
   for (const MomentRep* r = b; r != e; ++r) {
     float s[4];
@@ -66,18 +79,28 @@ void MomentCube::point_reflectance(size_t point, int32_t id, const float cos_pha
   for (int i = 0; i < 4; ++i) out[i] = acc[i] * inv;
 }
 
-void MomentCube::reflectance(const float rgb[3], const float lambda[4], float out[4]) const {
+void MomentCube::voxel_corners(const float rgb[3], size_t corner[8], float w[8], float t[3]) const {
   const int res = header_.res;
   const VoxelPosition p = locate(res, rgb);
   const size_t base = (size_t(p.i[2]) * res + p.i[1]) * res + p.i[0];
   const size_t dy = size_t(res), dz = size_t(res) * res;
-  const size_t corner[8] = {base, base + 1, base + dy, base + 1 + dy,
-                            base + dz, base + 1 + dz, base + dy + dz, base + 1 + dy + dz};
-  // A seeded voxel: some constraint id present at all 8 corners. Most
-  // voxels are unseeded and their corners hold one unconstrained
-  // representation each, so test corner 0 first.
-  int32_t shared = kNoConstraint;
-  for (const MomentRep* r = reps_begin(corner[0]); r != reps_end(corner[0]) && shared == kNoConstraint; ++r) {
+  const size_t c[8] = {base, base + 1, base + dy, base + 1 + dy, base + dz, base + 1 + dz, base + dy + dz,
+                       base + 1 + dy + dz};
+  std::copy(c, c + 8, corner);
+  const float tx = p.t[0], ty = p.t[1], tz = p.t[2];
+  const float ww[8] = {(1 - tx) * (1 - ty) * (1 - tz), tx * (1 - ty) * (1 - tz), (1 - tx) * ty * (1 - tz),
+                       tx * ty * (1 - tz),             (1 - tx) * (1 - ty) * tz, tx * (1 - ty) * tz,
+                       (1 - tx) * ty * tz,             tx * ty * tz};
+  std::copy(ww, ww + 8, w);
+  std::copy(p.t, p.t + 3, t);
+}
+
+// A seeded voxel: some constraint id present at all 8 corners (only the
+// voxel a constraint seeded has its id everywhere). Most voxels are unseeded
+// and their corners hold one unconstrained representation each, so corner 0
+// is tested first.
+int32_t MomentCube::shared_id(const size_t corner[8]) const {
+  for (const MomentRep* r = reps_begin(corner[0]); r != reps_end(corner[0]); ++r) {
     if (r->id == kNoConstraint) continue;
     bool everywhere = true;
     for (int k = 1; k < 8 && everywhere; ++k) {
@@ -89,32 +112,105 @@ void MomentCube::reflectance(const float rgb[3], const float lambda[4], float ou
         }
       everywhere = found;
     }
-    if (everywhere) shared = r->id;
+    if (everywhere) return r->id;
   }
-  float cosp[4];
-  cos_phase4(lambda, cosp);
-  const float tx = p.t[0], ty = p.t[1], tz = p.t[2];
-  const float w[8] = {(1 - tx) * (1 - ty) * (1 - tz), tx * (1 - ty) * (1 - tz),
-                      (1 - tx) * ty * (1 - tz),       tx * ty * (1 - tz),
-                      (1 - tx) * (1 - ty) * tz,       tx * (1 - ty) * tz,
-                      (1 - tx) * ty * tz,             tx * ty * tz};
-  using fast::f4;
-  f4 acc = fast::splat(0.0f);
+  return kNoConstraint;
+}
+
+void MomentCube::seeded_blend(const size_t corner[8], const float w[8], int32_t id, float beta,
+                              const float cos_phase[4], float out[4]) const {
+  float acc[4] = {0, 0, 0, 0};
   for (int k = 0; k < 8; ++k) {
     if (w[k] == 0.0f) continue;
-    float v[4];
     const MomentRep* b = reps_begin(corner[k]);
-    if (reps_end(corner[k]) - b == 1)  // the common case: one representation
-      evaluate_lagrange4_cos(lagrange(*b), b->count, cosp, v);
-    else
-      point_reflectance(corner[k], shared, cosp, v);
-    f4 s;
-    std::memcpy(&s, v, sizeof s);
-    acc += w[k] * s;
+    const MomentRep* e = reps_end(corner[k]);
+    float v[4];
+    const MomentRep* own = b;
+    while (own != e && own->id != id) ++own;
+    evaluate_lagrange4_cos(lagrange(*own), own->count, cos_phase, v);
+    if (e - b > 1 && beta < 1.0f) {
+      // A corner shared with other families: towards the faces, the
+      // equal-part average that the neighbouring voxels see.
+      float avg[4];
+      average_reflectance(corner[k], cos_phase, avg);
+      for (int i = 0; i < 4; ++i) v[i] = beta * v[i] + (1 - beta) * avg[i];
+    }
+    for (int i = 0; i < 4; ++i) acc[i] += w[k] * v[i];
+  }
+  std::copy(acc, acc + 4, out);
+}
+
+namespace {
+// 1 at q, falling linearly to 0 at t = 0 and t = 1.
+inline float tent(float t, float q) { return t <= q ? t / q : (1 - t) / (1 - q); }
+}  // namespace
+
+void MomentCube::reflectance(const float rgb[3], const float lambda[4], float out[4]) const {
+  size_t corner[8];
+  float w[8], t[3];
+  voxel_corners(rgb, corner, w, t);
+  float cosp[4];
+  cos_phase4(lambda, cosp);
+  using fast::f4;
+  f4 acc = fast::splat(0.0f);
+  const int32_t id = shared_id(corner);
+  if (id == kNoConstraint) {
+    for (int k = 0; k < 8; ++k) {
+      if (w[k] == 0.0f) continue;
+      float v[4];
+      const MomentRep* b = reps_begin(corner[k]);
+      if (reps_end(corner[k]) - b == 1)  // the common case: one representation
+        evaluate_lagrange4_cos(lagrange(*b), b->count, cosp, v);
+      else
+        average_reflectance(corner[k], cosp, v);
+      f4 s;
+      std::memcpy(&s, v, sizeof s);
+      acc += w[k] * s;
+    }
+  } else {
+    const SeedRep& sd = seeds_[seed_of_[id]];
+    const float beta = tent(t[0], sd.q[0]) * tent(t[1], sd.q[1]) * tent(t[2], sd.q[2]);
+    float v[4];
+    seeded_blend(corner, w, id, beta, cosp, v);
+    const float* r = residual_.data() + sd.residual;
+    for (int i = 0; i < 4; ++i) {
+      // R_c on the 1 nm grid, linearly interpolated.
+      float x = lambda[i] - float(kLambdaMin);
+      x = x > 0.0f ? (x < float(kGridCount - 1) ? x : float(kGridCount - 1)) : 0.0f;
+      int j = static_cast<int>(x);
+      j = j > kGridCount - 2 ? kGridCount - 2 : j;
+      const float f = x - float(j);
+      v[i] += beta * (r[j] + f * (r[j + 1] - r[j]));
+    }
+    std::memcpy(&acc, v, sizeof acc);
   }
   acc = acc < 0.0f ? fast::splat(0.0f) : acc;
   acc = acc > 1.0f ? fast::splat(1.0f) : acc;
   std::memcpy(out, &acc, sizeof acc);
+}
+
+void MomentCube::finish_seeds(const std::string& source) {
+  residual_.assign(seeds_.size() * kGridCount, 0.0f);
+  for (size_t c = 0; c < seed_of_.size(); ++c) {
+    if (seed_of_[c] < 0) continue;
+    SeedRep& sd = seeds_[seed_of_[c]];
+    sd.residual = static_cast<uint32_t>(seed_of_[c]) * kGridCount;
+    size_t corner[8];
+    float w[8];
+    voxel_corners(sd.rgb, corner, w, sd.q);
+    if (shared_id(corner) != int32_t(c))
+      throw Error(source + ": seeded constraint '" + names_[c] + "' does not own the voxel of its RGB");
+    // Keep q off the faces so that the tent stays well defined.
+    for (float& q : sd.q) q = std::clamp(q, 1e-4f, 1 - 1e-4f);
+    for (int i = 0; i < kGridCount; i += 4) {
+      float lambda[4], cosp[4], own[4], blend[4];
+      for (int j = 0; j < 4; ++j) lambda[j] = float(grid_lambda(std::min(i + j, kGridCount - 1)));
+      cos_phase4(lambda, cosp);
+      evaluate_lagrange4_cos(seed_lagrange(sd), sd.count, cosp, own);
+      seeded_blend(corner, w, int32_t(c), 1.0f, cosp, blend);
+      for (int j = 0; j < 4 && i + j < kGridCount; ++j) residual_[sd.residual + i + j] = own[j] - blend[j];
+    }
+  }
 }
 
 std::string MomentCube::encode() const {
@@ -124,6 +220,12 @@ std::string MomentCube::encode() const {
     w.u32(static_cast<uint32_t>(names_[i].size()));
     w.bytes(names_[i]);
     w.u8(static_cast<uint8_t>(status_[i]));
+    if (status_[i] != ConstraintStatus::Seeded) continue;
+    const SeedRep& sd = seeds_[seed_of_[i]];
+    for (float v : sd.rgb) w.f32(v);
+    w.u8(sd.count);
+    for (int j = 0; j < sd.count; ++j) w.f32(moments_[sd.offset + j]);
+    for (int j = 0; j < sd.count; ++j) w.f32(lagrange_[sd.offset + j]);
   }
   w.u64(reps_.size());
   for (size_t p = 0; p + 1 < first_.size(); ++p) w.u32(first_[p + 1] - first_[p]);
@@ -153,6 +255,26 @@ MomentCube MomentCube::decode(const std::string& bytes, const std::string& sourc
     const uint8_t s = r.u8();
     if (s > 2) r.fail("bad constraint status " + std::to_string(s));
     c.status_.push_back(static_cast<ConstraintStatus>(s));
+    c.seed_of_.push_back(-1);
+    if (c.status_.back() != ConstraintStatus::Seeded) continue;
+    SeedRep sd;
+    for (float& v : sd.rgb) {
+      v = r.f32();
+      if (!(v >= 0.0f && v <= 1.0f)) r.fail("constraint '" + c.names_.back() + "': RGB outside [0, 1]");
+    }
+    sd.count = r.u8();
+    if (sd.count < 1 || sd.count > kMaxCoefficients)
+      r.fail("constraint '" + c.names_.back() + "' with " + std::to_string(sd.count) + " coefficients (1.." +
+             std::to_string(kMaxCoefficients) + ")");
+    r.require(size_t(sd.count) * 8, "a constraint's coefficients");
+    sd.offset = static_cast<uint32_t>(c.moments_.size());
+    for (int j = 0; j < sd.count; ++j) c.moments_.push_back(r.f32());
+    for (int j = 0; j < sd.count; ++j) c.lagrange_.push_back(r.f32());
+    for (int j = 0; j < sd.count; ++j)
+      if (!std::isfinite(c.moments_[sd.offset + j]) || !std::isfinite(c.lagrange_[sd.offset + j]))
+        r.fail("non-finite coefficient");
+    c.seed_of_.back() = static_cast<int32_t>(c.seeds_.size());
+    c.seeds_.push_back(sd);
   }
   const size_t points = Lattice{d.header.res}.size();
   const uint64_t total = r.u64();
@@ -188,6 +310,7 @@ MomentCube MomentCube::decode(const std::string& bytes, const std::string& sourc
         r.fail("non-finite coefficient");
   }
   if (r.remaining() != 0) r.fail(std::to_string(r.remaining()) + " unexpected bytes after the payload");
+  c.finish_seeds(source);
   return c;
 }
 

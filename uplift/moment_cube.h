@@ -4,11 +4,16 @@
 // constraint that seeded it (or kNoConstraint), its trigonometric moments
 // and the cached Lagrange multipliers (the shading-ready form).
 //
-// Lookup (Sec. 3.5): RGB is clamped to [0, 1] per component; if all 8
-// corners of the voxel share a constraint id, only that family's
-// representations are used (the smallest shared id if several); otherwise
-// each corner averages all its representations in equal parts. The 8 corner
-// spectra (never the moments) are interpolated trilinearly.
+// Lookup (Sec. 3.5, with the seed blend of uplift/MOMENT_CUBE.md): RGB is
+// clamped to [0, 1] per component. Unseeded voxels (no constraint id on all
+// 8 corners) average each corner's representations in equal parts and
+// interpolate the 8 corner spectra (never the moments) trilinearly. In the
+// voxel seeded by constraint c, at local position q, a blend weight
+// β = Π_axis tent(t; q) (1 at q, 0 on every face) mixes the family of c
+// into the corners that carry several families, and adds β·R_c, where R_c is
+// what the corner blend misses of c's own representation at q. So the
+// constraint's RGB returns exactly its stored representation, and lookups
+// are continuous across every face.
 #include <string>
 #include <vector>
 
@@ -20,6 +25,17 @@ namespace prism {
 constexpr int32_t kNoConstraint = -1;
 
 enum class ConstraintStatus : uint8_t { Seeded = 0, Collision = 1, OutsideCube = 2 };
+
+// A seeded constraint: its RGB, its own representation (the coefficient-count
+// rule's result) and, derived on load, its voxel position and the residual
+// spectrum R_c on the 1 nm grid.
+struct SeedRep {
+  float rgb[3] = {0, 0, 0};
+  uint8_t count = 0;
+  uint32_t offset = 0;  // into moments_ / lagrange_
+  float q[3] = {0, 0, 0};
+  uint32_t residual = 0;  // into residual_, kGridCount floats
+};
 
 struct MomentRep {
   int32_t id = kNoConstraint;
@@ -49,21 +65,35 @@ class MomentCube final : public Uplifter {
   const MomentRep* reps_end(size_t point) const { return reps_.data() + first_[point + 1]; }
   const float* moments(const MomentRep& r) const { return moments_.data() + r.offset; }
   const float* lagrange(const MomentRep& r) const { return lagrange_.data() + r.offset; }
-
-  // Spectrum of one lattice point at 4 wavelengths: only the representation
-  // with `id` when given (and present), else the equal-part average.
-  void point_reflectance(size_t point, int32_t id, const float cos_phase[4], float out[4]) const;
+  // The stored representation of seeded constraint c (nullptr otherwise).
+  const SeedRep* seed(size_t c) const { return c < seed_of_.size() && seed_of_[c] >= 0 ? &seeds_[seed_of_[c]] : nullptr; }
+  const float* seed_lagrange(const SeedRep& s) const { return lagrange_.data() + s.offset; }
+  const float* seed_moments(const SeedRep& s) const { return moments_.data() + s.offset; }
 
   MomentCube() = default;
 
  private:
   friend struct Builder;
+  // Equal-part average of a lattice point's representations at 4 wavelengths.
+  void average_reflectance(size_t point, const float cos_phase[4], float out[4]) const;
+  // Corner blend of the voxel seeded by `id` at trilinear weights w and
+  // blend weight beta (without the residual).
+  void seeded_blend(const size_t corner[8], const float w[8], int32_t id, float beta, const float cos_phase[4],
+                    float out[4]) const;
+  // Derives q and R_c of every seed; throws Error naming `source` when a
+  // seeded constraint has no voxel of its own.
+  void finish_seeds(const std::string& source);
+  void voxel_corners(const float rgb[3], size_t corner[8], float w[8], float t[3]) const;
+  int32_t shared_id(const size_t corner[8]) const;
   CubeHeader header_;
   std::vector<std::string> names_;
   std::vector<ConstraintStatus> status_;
   std::vector<uint32_t> first_;  // size = points + 1
   std::vector<MomentRep> reps_;
   std::vector<float> moments_, lagrange_;
+  std::vector<SeedRep> seeds_;
+  std::vector<int32_t> seed_of_;  // per constraint: index into seeds_ or -1
+  std::vector<float> residual_;
 };
 
 // Assembles a cube point by point (in lattice order).
@@ -74,6 +104,8 @@ struct MomentCube::Builder {
   // prepared form of `moments`.
   void add(int32_t id, const std::vector<double>& moments, const std::vector<double>& lagrange);
   void end_point();
+  // The stored representation of seeded constraint c and its RGB.
+  void add_seed(size_t c, const float rgb[3], const std::vector<double>& moments, const std::vector<double>& lagrange);
   MomentCube finish();
 };
 

@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "uplift/constraint_moments.h"
 #include "uplift/error.h"
 #include "uplift/gamut.h"
 #include "uplift/lattice.h"
@@ -280,12 +281,16 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
   t = Clock::now();
   const size_t k = opt.constraints.names.size();
   std::vector<GridSpectrum> spectra(k);
-  std::vector<CoefficientChoice> choice(k);
+  std::vector<ConstraintMoments> choice(k);
   std::vector<Vec3> rgb(k);
   tbb::parallel_for(size_t(0), k, [&](size_t c) {
     spectra[c] = opt.constraints.spectrum(c).on_grid();
     for (double& v : spectra[c]) v = std::clamp(v, 0.0, 1.0);
-    choice[c] = choose_coefficient_count(spectra[c], opt.max_delta_e, 4, opt.max_coefficients);
+    ConstraintMomentOptions co;
+    co.max_delta_e = opt.max_delta_e;
+    co.max_sample_error = opt.max_sample_error;
+    co.last = opt.max_coefficients;
+    choice[c] = represent_constraint(spectra[c], co);
     rgb[c] = to_rgb.rgb(spectra[c]);
   });
   std::vector<ConstraintStatus> status(k, ConstraintStatus::Seeded);
@@ -448,13 +453,19 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
   h.max_delta_e = opt.max_delta_e;
   h.illuminant = il.name;
   h.settings = "constraints=" + opt.constraints_source +
-               ";max_coefficients=" + std::to_string(opt.max_coefficients) + ";solver=ceres::TinySolver;residual=CIELAB+RMS-distance;"
+               ";max_coefficients=" + std::to_string(opt.max_coefficients) +
+               ";max_sample_error=" + std::to_string(opt.max_sample_error) + ";solver=ceres::TinySolver;residual=CIELAB+RMS-distance;"
                "fill=3-moments;gamut=node-clip-depth-" + std::to_string(depth) +
                (unconstrained ? ";unconstrained" : "");
   MomentCube::Builder b(h, opt.constraints.names, status);
   for (size_t i = 0; i < lattice.size(); ++i) {
     for (size_t r = 0; r < reps[i].size(); ++r) b.add(ids[i][r], reps[i][r].moments, reps[i][r].lagrange);
     b.end_point();
+  }
+  for (size_t c = 0; c < k; ++c) {
+    if (status[c] != ConstraintStatus::Seeded) continue;
+    const float f[3] = {float(rgb[c][0]), float(rgb[c][1]), float(rgb[c][2])};
+    b.add_seed(c, f, choice[c].moments, choice[c].lagrange);
   }
   rep.seconds_total = since(t_start);
   if (report_out) *report_out = rep;

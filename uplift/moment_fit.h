@@ -6,6 +6,7 @@
 #include <string>
 
 #include "uplift/moment_cube.h"
+#include "uplift/moments.h"
 #include "uplift/spectra_csv.h"
 
 namespace prism {
@@ -15,8 +16,12 @@ struct MomentFitOptions {
   int res = 32;
   std::string illuminant;  // empty: the space's white
   double max_delta_e = 0.1;
-  // The coefficient-count rule grows |c| from 4 up to this (the paper: 21).
-  int max_coefficients = 21;
+  // The coefficient-count rule (uplift/constraint_moments.h) grows |c| from
+  // 4 up to max_coefficients (the paper stops at 21) until the FL11 round
+  // trip is <= max_delta_e and no 5 nm sample is off by more than
+  // max_sample_error.
+  int max_coefficients = kMaxCoefficients;
+  double max_sample_error = 0.01;
   SpectraTable constraints;  // may have no columns: an unconstrained cube
   std::string constraints_source = "constraints";
 };

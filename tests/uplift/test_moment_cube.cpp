@@ -79,18 +79,15 @@ TEST_CASE("seeded ColorChecker constraints come back as their spectra (built-in 
   MESSAGE(seeded << " seeded; " << within_sample << " within 0.02 per 5 nm sample (worst " << worst_sample
                  << "); " << within_fl11 << " within FL11 ΔE00 0.1");
   CHECK(seeded == 23);  // cyan lies outside the sRGB cube
-  // The issue asks all 23 within 0.02 per sample and FL11 ΔE00 0.1. The
-  // second is out of reach where the coefficient-count rule itself stops
-  // at 21 above 0.1 (6 patches); guard what is measured.
-  CHECK(within_sample >= 17);
-  CHECK(within_fl11 >= 10);
+  CHECK(within_sample == 23);
+  CHECK(within_fl11 == 23);
 }
 
 TEST_CASE("lookups are continuous across voxel faces") {
   // Across faces between unseeded voxels the corners' averaged spectra are
-  // shared, so interpolation is continuous. (At the faces of seeded voxels
-  // the paper's rule switches from one family to the average: the seeded
-  // ColorChecker cube's jump there is reported below, not bounded.)
+  // shared; at the faces of a seeded voxel the seed blend weight is 0, so
+  // the seeded side sees the same averages (uplift/MOMENT_CUBE.md). Both
+  // cubes: every interior face of the 16^3 lattice, ε = 1e-5 either side.
   MomentFitOptions o;
   o.res = 16;
   static const MomentCube unconstrained = fit_moment_cube(o);
@@ -115,7 +112,7 @@ TEST_CASE("lookups are continuous across voxel faces") {
   }
   MESSAGE("worst jump across a face, " << std::string(cube_ptr == &unconstrained ? "unconstrained" : "ColorChecker-seeded")
                                         << " 16^3: " << worst);
-  if (cube_ptr == &unconstrained) CHECK(worst < 1e-3);
+  CHECK(worst < 1e-3);
   }
 }
 
@@ -159,4 +156,44 @@ TEST_CASE("the wRGB moment cube gamut-maps out-of-gamut points to plausible spec
   // than at 450 or 650 nm).
   CHECK(s[530 - 360] > s[450 - 360]);
   CHECK(s[530 - 360] > s[650 - 360]);
+}
+
+TEST_CASE("a seeded constraint must own the voxel of its RGB") {
+  CubeHeader h;
+  h.model = CubeModel::Moment;
+  h.space = RgbSpaceId::SRGB;
+  h.res = 2;
+  h.max_delta_e = 0.1;
+  h.illuminant = "D65";
+  const std::vector<double> m = {0.5, 0.0, 0.0};
+  const std::vector<double> a = prepare_lagrange(m.data(), 3);
+  // Corners carry no constraint id, yet the constraint claims to be seeded.
+  MomentCube::Builder b(h, {"patch"}, {ConstraintStatus::Seeded});
+  for (int p = 0; p < 8; ++p) {
+    b.add(kNoConstraint, m, a);
+    b.end_point();
+  }
+  const float rgb[3] = {0.5f, 0.5f, 0.5f};
+  b.add_seed(0, rgb, m, a);
+  CHECK_THROWS_WITH_AS(b.finish(), "the fitted cube: seeded constraint 'patch' does not own the voxel of its RGB",
+                       Error);
+}
+
+TEST_CASE("the seed blend returns a constraint's stored representation at its RGB") {
+  const MomentCube& cube = cc_cube();
+  const SpectraTable t = colorchecker();
+  const float lambda[4] = {405, 487, 556, 693};
+  float cosp[4];
+  cos_phase4(lambda, cosp);
+  double worst = 0;
+  for (size_t c = 0; c < t.names.size(); ++c) {
+    const SeedRep* s = cube.seed(c);
+    if (!s) continue;
+    float got[4], own[4];
+    cube.reflectance(s->rgb, lambda, got);
+    evaluate_lagrange4_cos(cube.seed_lagrange(*s), s->count, cosp, own);
+    for (int i = 0; i < 4; ++i) worst = std::max(worst, double(std::abs(got[i] - own[i])));
+  }
+  MESSAGE("worst difference to the stored representation: " << worst);
+  CHECK(worst < 1e-5);
 }

@@ -104,7 +104,7 @@ flipped[len(good) - 40] ^= 0x10  # a payload byte: the checksum no longer holds
 write("cube/corrupted.cube", bytes(flipped))
 write("cube/bad_magic.cube", b"PRISMCUX" + good[8:])
 write("cube/png_renamed.cube", b"\x89PNG\r\n\x1a\n" + b"\0" * 64)
-write("cube/version2.cube", patched(good, 8, "<I", 2))
+write("cube/future_version.cube", patched(good, 8, "<I", 9))
 write("cube/unknown_model.cube", patched(good, 12, "<B", 7))
 write("cube/unknown_space.cube", patched(good, 13, "<B", 5))
 write("cube/res1.cube", patched(good, 16, "<I", 1))
