@@ -4,6 +4,7 @@ function(prism_test name)
   target_link_libraries(${name} PRIVATE prism_uplift doctest::doctest)
   target_compile_definitions(${name} PRIVATE PRISM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS unit)
 endfunction()
 
 file(GLOB PRISM_UPLIFT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/uplift/*.cpp)

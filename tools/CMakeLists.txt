@@ -4,15 +4,30 @@
 # embedded with .incbin. They are refitted only when the fitter changes.
 add_executable(make_builtin_cubes make_builtin_cubes.cpp)
 target_link_libraries(make_builtin_cubes PRIVATE prism_uplift)
-set(PRISM_CUBE_DIR ${CMAKE_BINARY_DIR}/cubes)
-file(MAKE_DIRECTORY ${PRISM_CUBE_DIR})
-set(PRISM_CUBES ${PRISM_CUBE_DIR}/sigmoid-srgb.cube ${PRISM_CUBE_DIR}/sigmoid-wrgb.cube
-                ${PRISM_CUBE_DIR}/moment-srgb.cube)
-add_custom_command(
-  OUTPUT ${PRISM_CUBES}
-  COMMAND make_builtin_cubes ${PRISM_CUBE_DIR}
-  DEPENDS make_builtin_cubes
-  COMMENT "Fitting the built-in cubes (sigmoid sRGB/wRGB 64^3, moment sRGB 32^3)")
+# PRISM_PREBUILT_CUBES: a folder holding the three cube files from another
+# build of the same tree. The sanitizer stage of `tools/setup.sh test` points
+# it at build/cubes, because fitting under ASan would take minutes.
+set(PRISM_PREBUILT_CUBES "" CACHE PATH "Folder with the built-in cube files of another build of this tree (skips fitting)")
+set(PRISM_CUBE_NAMES sigmoid-srgb.cube sigmoid-wrgb.cube moment-srgb.cube)
+if(PRISM_PREBUILT_CUBES)
+  set(PRISM_CUBE_DIR ${PRISM_PREBUILT_CUBES})
+  set(PRISM_CUBES)
+  foreach(f IN LISTS PRISM_CUBE_NAMES)
+    if(NOT EXISTS ${PRISM_CUBE_DIR}/${f})
+      message(FATAL_ERROR "PRISM_PREBUILT_CUBES=${PRISM_CUBE_DIR}: ${f} is missing (build the release tree first)")
+    endif()
+    list(APPEND PRISM_CUBES ${PRISM_CUBE_DIR}/${f})
+  endforeach()
+else()
+  set(PRISM_CUBE_DIR ${CMAKE_BINARY_DIR}/cubes)
+  file(MAKE_DIRECTORY ${PRISM_CUBE_DIR})
+  list(TRANSFORM PRISM_CUBE_NAMES PREPEND ${PRISM_CUBE_DIR}/ OUTPUT_VARIABLE PRISM_CUBES)
+  add_custom_command(
+    OUTPUT ${PRISM_CUBES}
+    COMMAND make_builtin_cubes ${PRISM_CUBE_DIR}
+    DEPENDS make_builtin_cubes
+    COMMENT "Fitting the built-in cubes (sigmoid sRGB/wRGB 64^3, moment sRGB 32^3)")
+endif()
 set(PRISM_CUBES_ASM ${CMAKE_CURRENT_BINARY_DIR}/builtin_cubes.S)
 file(WRITE ${PRISM_CUBES_ASM} "    .section .rodata\n")
 foreach(cube sigmoid_srgb sigmoid_wrgb moment_srgb)
@@ -37,6 +52,8 @@ endif()
 if(PRISM_BUILD_BENCHMARKS)
   add_executable(bench_moment_fit bench_moment_fit.cpp)
   target_link_libraries(bench_moment_fit PRIVATE prism_uplift)
+  add_executable(bench_constraint_moments bench_constraint_moments.cpp)
+  target_link_libraries(bench_constraint_moments PRIVATE prism_uplift)
   add_executable(bench_cubes bench_cubes.cpp)
   target_link_libraries(bench_cubes PRIVATE prism_builtin_cubes prism_uplift)
 endif()
