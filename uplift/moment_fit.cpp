@@ -236,8 +236,8 @@ std::string MomentFitReport::summary() const {
     << insufficient_moments << " constraints did not reach the max ΔE within the coefficient limit\n";
   for (const auto& c : collisions) o << "  not seeded (collision): " << c << "\n";
   for (const auto& c : outside) o << "  not seeded (outside the cube): " << c << "\n";
-  o << "filled " << filled_points << " points, gamut-mapped " << gamut_mapped
-    << ", worst fill ΔE00 " << worst_fill_delta_e << "\n";
+  o << "filled " << filled_points << " points (" << fill_more_moments << " needed 4-8 moments), gamut-mapped "
+    << gamut_mapped << ", worst fill ΔE00 " << worst_fill_delta_e << " (" << fill_above_0_1 << " above 0.1)\n";
   o << "time: seeding " << seconds_seeding << " s, fitting " << seconds_fitting << " s, gamut mapping "
     << seconds_gamut << " s, total " << seconds_total << " s\n";
   return o.str();
@@ -423,6 +423,21 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
           Fitted g = fit_point(ctx, tgt, trigonometric_moments(s, 3), nullptr, 50);
           if (g.ok && (!f.ok || g.delta_e < f.delta_e)) f = std::move(g);
         }
+        if (f.ok && f.delta_e > 0.01) {
+          // Near the object-colour boundary (wide gamut) three moments
+          // cannot reach some colours at all: grow |c| up to 8, colour
+          // residuals only, from the best spectrum so far.
+          double c[3] = {0, 0, sigmoid_inverse((tgt[0] + tgt[1] + tgt[2]) / 3)};
+          sigmoid_fitter.fit(tgt, c);
+          GridSpectrum sig;
+          for (int i = 0; i < kGridCount; ++i) sig[i] = evaluate_sigmoid(c, grid_lambda(i));
+          for (int n = 4; n <= 8 && f.delta_e > 0.01; ++n) {
+            for (const GridSpectrum& start : {reconstruct_on_grid(f.lagrange), sig}) {
+              Fitted g = fit_point(ctx, tgt, trigonometric_moments(start, n), nullptr, 50);
+              if (g.ok && g.delta_e < f.delta_e) f = std::move(g);
+            }
+          }
+        }
         if (!f.ok) {
           GridSpectrum flat;
           flat.fill(std::clamp((tgt[0] + tgt[1] + tgt[2]) / 3, 0.0, 1.0));
@@ -430,7 +445,7 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
         }
         if (!f.ok) f = flat_fallback(tgt);
       }
-      fill_de[idx] = mapped[idx] ? 0.0 : f.delta_e;
+      fill_de[idx] = f.delta_e;  // against the (mapped) target
       reps[idx].push_back(std::move(f));
       ids[idx].push_back(kNoConstraint);
       const size_t d = ++done;
@@ -441,6 +456,8 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
     if (ids[i].size() == 1 && ids[i][0] == kNoConstraint) {
       ++rep.filled_points;
       rep.worst_fill_delta_e = std::max(rep.worst_fill_delta_e, fill_de[i]);
+      rep.fill_above_0_1 += fill_de[i] > 0.1;
+      rep.fill_more_moments += reps[i][0].moments.size() > 3;
     }
   }
   rep.seconds_fitting = since(t);

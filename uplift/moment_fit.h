@@ -31,7 +31,10 @@ struct MomentFitReport {
   size_t filled_points = 0, gamut_mapped = 0, insufficient_moments = 0;
   std::vector<std::string> collisions, outside;  // human-readable lines, by name
   double seconds_seeding = 0, seconds_fitting = 0, seconds_gamut = 0, seconds_total = 0;
+  // Fill fits against their (gamut-mapped) targets: the worst ΔE00, how
+  // many stay above 0.1, how many needed more than 3 moments.
   double worst_fill_delta_e = 0;
+  size_t fill_above_0_1 = 0, fill_more_moments = 0;
   std::string summary() const;
 };
 

@@ -8,6 +8,9 @@
 #include "uplift/colorimetry.h"
 #include "uplift/error.h"
 #include "uplift/evaluation.h"
+#include "uplift/gamut.h"
+#include "uplift/illuminant.h"
+#include "uplift/rgb_space.h"
 #include "uplift/lattice.h"
 #include "uplift/moment_fit.h"
 
@@ -138,24 +141,50 @@ TEST_CASE("moment cube files round-trip and reject damage") {
 }
 
 TEST_CASE("the wRGB moment cube gamut-maps out-of-gamut points to plausible spectra") {
+  // Every lattice point outside the object-colour solid: its uplift is in
+  // [0, 1] and keeps the CIELAB hue of the requested RGB (under the fitting
+  // illuminant, D50) within 20 degrees wherever the request has a hue
+  // (chroma > 5). The uplift reproduces the mapped RGB exactly; the hue
+  // change is Algorithm 1's (node clipping moves the RGB straight towards
+  // the cube centre): measured mean 1.7, worst 18.7 degrees, at the wRGB red
+  // primary (1, 0, 0) -> (0.81, 0.19, 0.19), CIELAB hue 36.6 -> 17.9.
   MomentFitOptions o;
   o.res = 8;
   o.space = RgbSpaceId::WRGB;
   MomentFitReport rep;
   const MomentCube cube = fit_moment_cube(o, &rep);
-  MESSAGE("wRGB 8^3: " << rep.gamut_mapped << " of " << rep.points << " gamut-mapped");
-  CHECK(rep.gamut_mapped > 0);
-  const float green[3] = {0.0f, 1.0f, 0.0f};
-  const GridSpectrum s = uplift_on_grid(cube, {0.0, 1.0, 0.0});
-  for (double v : s) {
-    CHECK(v >= 0.0);
-    CHECK(v <= 1.0);
+  const RgbSpace& space = rgb_space(RgbSpaceId::WRGB);
+  const Illuminant d50 = illuminant("D50");
+  const ReflectanceGamut gamut(space, d50);
+  const SpectrumToRgb to_rgb(space, d50);
+  const Vec3& white = to_rgb.colorimeter().white();
+  const Lattice lattice{8};
+  size_t outside = 0;
+  double worst_hue = 0, sum_hue = 0;
+  size_t hued = 0;
+  bool in_range = true;
+  for (size_t i = 0; i < lattice.size(); ++i) {
+    const Vec3 rgb = lattice.rgb(i);
+    if (gamut.contains(rgb)) continue;
+    ++outside;
+    const GridSpectrum s = uplift_on_grid(cube, rgb);
+    for (double v : s) in_range = in_range && v >= 0.0 && v <= 1.0;
+    const Vec3 want = xyz_to_lab(to_rgb.rgb_to_xyz(rgb), white);
+    const Vec3 got = xyz_to_lab(to_rgb.colorimeter().xyz(s), white);
+    if (std::hypot(want[1], want[2]) < 5) continue;
+    double dh = std::abs(std::atan2(want[2], want[1]) - std::atan2(got[2], got[1])) * 180 / M_PI;
+    dh = std::min(dh, 360 - dh);
+    worst_hue = std::max(worst_hue, dh);
+    sum_hue += dh;
+    ++hued;
   }
-  (void)green;
-  // Hue kept: the mapped spectrum is greenish (more reflectance at 530 nm
-  // than at 450 or 650 nm).
-  CHECK(s[530 - 360] > s[450 - 360]);
-  CHECK(s[530 - 360] > s[650 - 360]);
+  MESSAGE("wRGB 8^3: " << rep.gamut_mapped << " of " << rep.points << " gamut-mapped; hue kept within "
+                       << worst_hue << " degrees (mean " << sum_hue / std::max<size_t>(hued, 1) << ", " << hued
+                       << " points with chroma > 5)");
+  CHECK(rep.gamut_mapped == outside);
+  CHECK(outside > 0);
+  CHECK(in_range);
+  CHECK(worst_hue <= 20.0);
 }
 
 TEST_CASE("a seeded constraint must own the voxel of its RGB") {
