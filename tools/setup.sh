@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets prism up on a Debian 12 machine (as root) and runs one job:
 #   tools/setup.sh demo   install what is missing, build, run the main job
-#   tools/setup.sh test   install what is missing, build, run the whole suite
+#   tools/setup.sh test   install what is missing, build, run the whole suite, then
+#                         the unit and hostile-input tests under ASan + UBSan
 # Idempotent: packages already present are not reinstalled, builds are
 # incremental.
 set -euo pipefail
@@ -29,7 +30,19 @@ cmake --build build -j "$JOBS"
 
 case "${1:-demo}" in
   test)
-    cd build && ctest --output-on-failure -j "$JOBS"
+    (cd build && ctest --output-on-failure -j "$JOBS")
+    # Then the unit suites (incl. the glTF loader tests) and the hostile-input
+    # suite again under AddressSanitizer + UndefinedBehaviorSanitizer. The
+    # built-in cubes are taken from build/ (same tree) instead of being
+    # refitted under the sanitizers; -O1 without debug info keeps this build
+    # within the CI budget (the asan preset builds with -g for debugging).
+    cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O1 -DCMAKE_C_FLAGS=-O1 -DPRISM_SANITIZE=ON \
+      -DPRISM_BUILD_BENCHMARKS=OFF -DPRISM_PREBUILT_CUBES="$PWD/build/cubes" >/dev/null
+    cmake --build build-asan -j "$JOBS" --target test_uplift test_renderer prism
+    (cd build-asan && \
+      ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1 \
+      UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+      ctest --output-on-failure -j "$JOBS" -L "unit|hostile")
     ;;
   demo)
     exec tools/demo.sh

@@ -32,6 +32,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     const prism::MomentCube c = prism::MomentCube::decode(bytes, "fuzz.cube");
     probe(c);
+    // Seeded voxels take the seed-blend path.
+    const float lambda[4] = {360, 500, 650, 830};
+    float out[4];
+    for (size_t i = 0; i < c.constraint_names().size(); ++i)
+      if (const prism::SeedRep* s = c.seed(i)) c.reflectance(s->rgb, lambda, out);
   } catch (const prism::Error&) {
   }
   return 0;
