@@ -1,4 +1,5 @@
 #include <doctest/doctest.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <cstring>
@@ -225,4 +226,20 @@ TEST_CASE("the seed blend returns a constraint's stored representation at its RG
   }
   MESSAGE("worst difference to the stored representation: " << worst);
   CHECK(worst < 1e-5);
+}
+
+TEST_CASE("a seeded moment cube is the same bytes from 1 and 2 threads") {
+  MomentFitOptions o;
+  o.res = 8;
+  o.constraints = colorchecker();
+  std::string one, two;
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+    one = fit_moment_cube(o).encode();
+  }
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+    two = fit_moment_cube(o).encode();
+  }
+  CHECK(one == two);
 }
