@@ -8,6 +8,7 @@
 
 #include "tools/commands.h"
 #include "tools/spectrum_plot.h"
+#include "uplift/constraint_moments.h"
 #include "uplift/moments.h"
 #include "uplift/rgb_space.h"
 #include "uplift/cube_file.h"
@@ -60,12 +61,13 @@ void add_eval_command(CLI::App& app) {
     if (ils.empty()) throw Error("--illuminants: empty list");
     for (const auto& n : ils) illuminant(n);  // fail early on a bad name
     if (opt->csv) std::printf("cube,constraint,seeded,illuminant,delta_e00\n");
-    // The plot: measured spectrum and its moment round trip (at the first
-    // moment cube's max ΔE, or 0.1), then one uplift curve per cube.
+    // The plot: measured spectrum and its moment round trip (the first
+    // moment cube's stored representation), then one uplift curve per cube.
     std::vector<PlotCurve> legend = {{"measured", "black", false}, {"moment round trip", "#1f77b4", true}};
     std::vector<PlotPanel> panels(table.names.size());
     const char* colours[] = {"#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b"};
     double plot_max_de = 0;
+    std::map<std::string, GridSpectrum> plot_seeds;
     if (opt->json) std::printf("{\"cubes\": [\n");
     for (size_t ci = 0; ci < opt->cubes.size(); ++ci) {
       const std::string& name = opt->cubes[ci];
@@ -80,8 +82,15 @@ void add_eval_command(CLI::App& app) {
       if (d.header.model == CubeModel::Moment) {
         const MomentCube mc = MomentCube::decode(bytes, name);
         std::map<std::string, ConstraintStatus> st;
-        for (size_t i = 0; i < mc.constraint_names().size(); ++i)
+        for (size_t i = 0; i < mc.constraint_names().size(); ++i) {
           st[mc.constraint_names()[i]] = mc.constraint_status()[i];
+          // The plot's round trip: the first moment cube's stored seeds.
+          const SeedRep* sd = mc.seed(i);
+          if (sd && !plot_seeds.count(mc.constraint_names()[i])) {
+            const float* a = mc.seed_lagrange(*sd);
+            plot_seeds[mc.constraint_names()[i]] = reconstruct_on_grid(std::vector<double>(a, a + sd->count));
+          }
+        }
         for (size_t c = 0; c < table.names.size(); ++c) {
           auto it = st.find(table.names[c]);
           seeded[c] = it != st.end() && it->second == ConstraintStatus::Seeded;
@@ -146,9 +155,16 @@ void add_eval_command(CLI::App& app) {
       for (size_t c = 0; c < table.names.size(); ++c) {
         GridSpectrum s = table.spectrum(c).on_grid();
         for (double& v : s) v = std::clamp(v, 0.0, 1.0);
-        const CoefficientChoice ch = choose_coefficient_count(s, plot_max_de > 0 ? plot_max_de : 0.1);
         panels[c].curves[0] = s;
-        panels[c].curves[1] = reconstruct_on_grid(prepare_lagrange(ch.moments.data(), ch.count));
+        if (auto it = plot_seeds.find(table.names[c]); it != plot_seeds.end()) {
+          panels[c].curves[1] = it->second;
+        } else {
+          // Not seeded by a moment cube: what the coefficient-count rule
+          // would store (defaults of prism fit, at the cube's max ΔE).
+          ConstraintMomentOptions co;
+          co.max_delta_e = plot_max_de > 0 ? plot_max_de : 0.1;
+          panels[c].curves[1] = reconstruct_on_grid(represent_constraint(s, co).lagrange);
+        }
       }
       write_file_atomically(opt->plot, spectrum_sheet_svg(legend, panels));
       std::fprintf(stderr, "wrote %s\n", opt->plot.c_str());
