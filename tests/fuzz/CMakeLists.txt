@@ -31,4 +31,4 @@ endfunction()
 
 prism_fuzzer(fuzz_gltf prism_renderer prism_uplift)
 prism_fuzzer(fuzz_spectra_csv prism_uplift)
-prism_fuzzer(fuzz_cube prism_uplift)
+prism_fuzzer(fuzz_cube prism_uplift PkgConfig::XXHASH)

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <string>
 
+#include <xxhash.h>
+
 #include "uplift/error.h"
 #include "uplift/moment_cube.h"
 #include "uplift/sigmoid_cube.h"
@@ -20,8 +22,23 @@ void probe(const prism::Uplifter& u) {
 }
 }  // namespace
 
+void decode_both(const std::string& bytes);
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string bytes(reinterpret_cast<const char*>(data), size);
+  decode_both(bytes);
+  // Most mutations break the checksum and stop there; the same input with
+  // its last 8 bytes replaced by a valid XXH64 reaches the payload parsers.
+  if (size >= 8) {
+    std::string fixed = bytes;
+    const uint64_t h = XXH64(fixed.data(), fixed.size() - 8, 0);
+    for (int i = 0; i < 8; ++i) fixed[fixed.size() - 8 + i] = static_cast<char>((h >> (8 * i)) & 0xff);
+    decode_both(fixed);
+  }
+  return 0;
+}
+
+void decode_both(const std::string& bytes) {
   try {
     prism::SigmoidCube c = prism::SigmoidCube::decode(bytes, "fuzz.cube");
     probe(c);
@@ -39,5 +56,4 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (const prism::SeedRep* s = c.seed(i)) c.reflectance(s->rgb, lambda, out);
   } catch (const prism::Error&) {
   }
-  return 0;
 }
