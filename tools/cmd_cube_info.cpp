@@ -1,12 +1,16 @@
-// prism cube-info FILE: the header of a cube file and whether its checksum holds.
+// prism cube-info FILE: the header of a cube file, whether its checksum holds,
+// and what the decoded cube holds (loaded size; a moment cube's constraints).
 #include <CLI/CLI.hpp>
 #include <cinttypes>
+#include <algorithm>
 #include <cstdio>
 
 #include "tools/commands.h"
 #include "uplift/builtin_cubes.h"
 #include "uplift/cube_file.h"
 #include "uplift/error.h"
+#include "uplift/moment_cube.h"
+#include "uplift/sigmoid_cube.h"
 #include "uplift/spectra_csv.h"
 
 namespace prism::cli {
@@ -33,6 +37,33 @@ void add_cube_info_command(CLI::App& app) {
     std::printf("checksum:    %016" PRIx64 " %s\n", d.stored_checksum,
                 d.checksum_ok() ? "ok" : "MISMATCH (file corrupted)");
     if (!d.checksum_ok()) throw Error(*file + ": checksum mismatch: the file is corrupted");
+    if (h.model == CubeModel::Sigmoid) {
+      const SigmoidCube c = SigmoidCube::decode(bytes, *file);
+      std::printf("loaded:      %zu bytes\n", c.memory_bytes());
+      return;
+    }
+    const MomentCube c = MomentCube::decode(bytes, *file);
+    std::printf("loaded:      %zu bytes\n", c.memory_bytes());
+    std::printf("representations: %zu over %zu lattice points\n", c.representation_count(),
+                size_t(h.res) * h.res * h.res);
+    size_t seeded = 0, sum_count = 0;
+    int min_count = 1 << 30, max_count = 0;
+    std::string others;
+    for (size_t i = 0; i < c.constraint_names().size(); ++i) {
+      if (const SeedRep* sd = c.seed(i)) {
+        ++seeded;
+        sum_count += sd->count;
+        min_count = std::min<int>(min_count, sd->count);
+        max_count = std::max<int>(max_count, sd->count);
+      } else {
+        others += (others.empty() ? "" : ", ") + c.constraint_names()[i] +
+                  (c.constraint_status()[i] == ConstraintStatus::Collision ? " (collision)" : " (outside the cube)");
+      }
+    }
+    std::printf("constraints: %zu, %zu seeded", c.constraint_names().size(), seeded);
+    if (seeded) std::printf(" (|c| %d..%d, mean %.1f)", min_count, max_count, double(sum_count) / seeded);
+    std::printf("\n");
+    if (!others.empty()) std::printf("not seeded:  %s\n", others.c_str());
   });
 }
 
