@@ -56,6 +56,8 @@ const MetalRoughBsdf::OutgoingTerms& MetalRoughBsdf::outgoing(Vec3f wo) const {
     cache_.wo = wo;
     cache_.fd_mean = specular_ > 0 ? mean_dielectric_fresnel(wo) : 0.0f;
     cache_.ps = specular_probability(wo);
+    cache_.lambda = lambda(wo);
+    cache_.g1 = 1.0f / (1.0f + cache_.lambda);  // G1(wo)
   }
   return cache_;
 }
@@ -75,17 +77,13 @@ MetalRoughBsdf::MetalRoughBsdf(const Spectral& base_color, float metallic, float
   for (int i = 0; i < kSpectralSamples; ++i) base_[i] = std::clamp(base_[i], 0.0f, 1.0f);
 }
 
-Spectral MetalRoughBsdf::eval(Vec3f wo, Vec3f wi) const {
-  if (wo.z <= 0 || wi.z <= 0) return Spectral(0);
-  Vec3f h = wo + wi;
-  const float hl = length(h);
-  if (!(hl > 0)) return Spectral(0);
-  h = h / hl;
+// f for unit h = normalize(wo + wi) and d = D(h) (wo.z, wi.z > 0).
+Spectral MetalRoughBsdf::eval_terms(const OutgoingTerms& o, Vec3f wo, Vec3f wi, Vec3f h, float d) const {
   const float voh = std::max(0.0f, dot(wo, h));
   const float fw = schlick_weight(voh);
   const float fd = specular_ * (0.04f + 0.96f * fw);
-  const float fd_mean = outgoing(wo).fd_mean;
-  const float spec = D(h) / (1.0f + lambda(wo) + lambda(wi)) / (4.0f * wo.z * wi.z);
+  const float fd_mean = o.fd_mean;
+  const float spec = d / (1.0f + o.lambda + lambda(wi)) / (4.0f * wo.z * wi.z);
   Spectral f;
   for (int i = 0; i < kSpectralSamples; ++i) {
     const float c = base_[i];
@@ -93,6 +91,33 @@ Spectral MetalRoughBsdf::eval(Vec3f wo, Vec3f wi) const {
     f[i] = (1.0f - metallic_) * ((1.0f - fd_mean) * c * kInvPi + fd * spec) + metallic_ * fm * spec;
   }
   return f;
+}
+
+Spectral MetalRoughBsdf::eval(Vec3f wo, Vec3f wi) const {
+  if (wo.z <= 0 || wi.z <= 0) return Spectral(0);
+  Vec3f h = wo + wi;
+  const float hl = length(h);
+  if (!(hl > 0)) return Spectral(0);
+  h = h / hl;
+  return eval_terms(outgoing(wo), wo, wi, h, D(h));
+}
+
+Spectral MetalRoughBsdf::eval_pdf(Vec3f wo, Vec3f wi, float& pdf) const {
+  pdf = 0;
+  if (wo.z <= 0 || wi.z <= 0) return Spectral(0);
+  const OutgoingTerms& o = outgoing(wo);
+  float p = (1.0f - o.ps) * wi.z * kInvPi;
+  Vec3f h = wo + wi;
+  const float hl = length(h);
+  if (!(hl > 0)) {
+    pdf = p;
+    return Spectral(0);
+  }
+  h = h / hl;
+  const float d = D(h);
+  if (o.ps > 0) p += o.ps * o.g1 * d / (4.0f * wo.z);
+  pdf = p;
+  return eval_terms(o, wo, wi, h, d);
 }
 
 // Lobe selection from the Fresnel-weighted albedos at normal-ish incidence;
@@ -125,7 +150,8 @@ Vec3f MetalRoughBsdf::sample_visible_normal(Vec3f wo, float u1, float u2) const 
 
 float MetalRoughBsdf::pdf(Vec3f wo, Vec3f wi) const {
   if (wo.z <= 0 || wi.z <= 0) return 0;
-  const float ps = outgoing(wo).ps;
+  const OutgoingTerms& o = outgoing(wo);
+  const float ps = o.ps;
   float p = (1.0f - ps) * wi.z * kInvPi;
   if (ps > 0) {
     Vec3f h = wo + wi;
@@ -133,7 +159,7 @@ float MetalRoughBsdf::pdf(Vec3f wo, Vec3f wi) const {
     if (hl > 0) {
       h = h / hl;
       // VNDF: D_wo(h) = G1(wo) max(0, wo·h) D(h) / wo.z; Jacobian 1/(4 wo·h).
-      p += ps * G1(wo) * D(h) / (4.0f * wo.z);
+      p += ps * o.g1 * D(h) / (4.0f * wo.z);
     }
   }
   return p;
@@ -152,9 +178,8 @@ std::optional<BsdfSample> MetalRoughBsdf::sample(Vec3f wo, float u0, float u1, f
     s.wi = {r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0f, 1.0f - u1))};
   }
   if (s.wi.z <= 0) return std::nullopt;
-  s.pdf = pdf(wo, s.wi);
+  s.f = eval_pdf(wo, s.wi, s.pdf);
   if (!(s.pdf > 0)) return std::nullopt;
-  s.f = eval(wo, s.wi);
   return s;
 }
 

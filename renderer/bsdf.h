@@ -33,6 +33,9 @@ class MetalRoughBsdf {
 
   Spectral eval(Vec3f wo, Vec3f wi) const;
   float pdf(Vec3f wo, Vec3f wi) const;
+  // eval() and pdf() together (they share the half vector and D): the same
+  // values as the two calls.
+  Spectral eval_pdf(Vec3f wo, Vec3f wi, float& pdf) const;
   // u: three uniform numbers (lobe choice, two for the direction).
   std::optional<BsdfSample> sample(Vec3f wo, float u0, float u1, float u2) const;
 
@@ -63,7 +66,9 @@ class MetalRoughBsdf {
   struct OutgoingTerms {
     Vec3f wo{NAN, NAN, NAN};
     float fd_mean = 0, ps = 0;
+    float lambda = 0, g1 = 0;  // lambda(wo), G1(wo)
   };
+  Spectral eval_terms(const OutgoingTerms& o, Vec3f wo, Vec3f wi, Vec3f h, float d) const;
   const OutgoingTerms& outgoing(Vec3f wo) const;
   Spectral base_;
   float metallic_, alpha_, specular_;

@@ -47,8 +47,17 @@ MultiPathIntegrator::MultiPathIntegrator(const Scene& scene, const RayTracer& tr
 
 void MultiPathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays,
                                    Spectral* L) const {
-  const int C = channels(), K = illuminants();
-  Spectral beta[kMaxChannels], E[kMaxIlluminants];
+  // One channel under one illuminant (prism render) gets its own
+  // instantiation: arrays of one, loops the compiler removes.
+  if (channels_.size() == 1 && illuminants_.size() == 1) trace<1, 1>(ray, wl, sampler, rays, L);
+  else trace<kMaxChannels, kMaxIlluminants>(ray, wl, sampler, rays, L);
+}
+
+template <int MC, int MK>
+void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays,
+                                Spectral* L) const {
+  const int C = MC == 1 ? 1 : channels(), K = MK == 1 ? 1 : illuminants();
+  Spectral beta[MC], E[MK];
   for (int c = 0; c < C; ++c) beta[c] = Spectral(1);
   for (int i = 0; i < C * K; ++i) L[i] = Spectral(0);
   for (int k = 0; k < K; ++k)
@@ -57,7 +66,7 @@ void MultiPathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler&
   float prev_pdf = 0;
   bool from_camera = true;
   Vec3f prev_p, prev_n;
-  std::optional<MetalRoughBsdf> bsdf[kMaxChannels];
+  std::optional<MetalRoughBsdf> bsdf[MC];
   for (int depth = 0;; ++depth) {
     sampler.start_dimension(1 + uint32_t(depth));
     Hit hit;
@@ -70,8 +79,32 @@ void MultiPathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler&
       }
       break;
     }
-    const SurfacePoint sp = surface_point(scene_, hit.instance, hit.primitive, hit.triangle, hit.u, hit.v);
     const Vec3f wo = -ray.d;
+    // Emission towards wo (emissive: its RGB, Le0: channel 0 under
+    // illuminant 0), MIS-weighted against the light sampling of the vertex before.
+    auto add_emission = [&](const SurfacePoint& sp, const float emissive[3], const Spectral& Le0) {
+      if (!(emissive[0] > 0 || emissive[1] > 0 || emissive[2] > 0)) return;
+      float w = 1.0f;
+      if (!from_camera)
+        w = power_heuristic(prev_pdf, lights0.pdf_triangle(hit.instance, hit.primitive, hit.triangle, prev_p, sp));
+      for (int c = 0; c < C; ++c)
+        for (int k = 0; k < K; ++k) {
+          const Spectral Le = (c == 0 && k == 0) ? Le0
+                                                 : emitted_spectrum(channels_[size_t(c)].ctx, emissive, 1.0f, wl, E[k]);
+          L[c * K + k] += beta[c] * Le * w;
+        }
+    };
+    if (depth >= max_depth_) {
+      // The last vertex: only its emission counts, so no shading frame,
+      // BSDF or base-colour uplift (the same emission shade() computes).
+      const SurfacePoint sp = surface_point(scene_, hit.instance, hit.primitive, hit.triangle, hit.u, hit.v, false);
+      float emissive[3];
+      Spectral Le0;
+      surface_emission(scene_, channels_[0].ctx, sp, wo, wl, E[0], emissive, Le0);
+      add_emission(sp, emissive, Le0);
+      break;
+    }
+    const SurfacePoint sp = surface_point(scene_, hit.instance, hit.primitive, hit.triangle, hit.u, hit.v);
     const ShadingPoint sh = shade(scene_, channels_[0].ctx, sp, wo, wl, E[0]);
     // Channel 0 shades with the full material; the others re-use its
     // textures and frame and only uplift the RGB their own way.
@@ -79,19 +112,7 @@ void MultiPathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler&
     for (int c = 1; c < C; ++c)
       bsdf[c].emplace(base_reflectance(channels_[size_t(c)].ctx, sh.material, sh.rgb, wl), sh.metallic, sh.roughness,
                       sh.specular);
-    const bool emits = sh.emissive[0] > 0 || sh.emissive[1] > 0 || sh.emissive[2] > 0;
-    if (emits) {
-      float w = 1.0f;
-      if (!from_camera)
-        w = power_heuristic(prev_pdf, lights0.pdf_triangle(hit.instance, hit.primitive, hit.triangle, prev_p, sp));
-      for (int c = 0; c < C; ++c)
-        for (int k = 0; k < K; ++k) {
-          const Spectral Le = (c == 0 && k == 0) ? sh.emitted
-                                                 : emitted_spectrum(channels_[size_t(c)].ctx, sh.emissive, 1.0f, wl, E[k]);
-          L[c * K + k] += beta[c] * Le * w;
-        }
-    }
-    if (depth >= max_depth_) break;
+    add_emission(sp, sh.emissive, sh.emitted);
 
     // The BSDF that takes the sampling decisions: the channel's own with
     // one channel, else the channel-independent proxy.
@@ -104,15 +125,18 @@ void MultiPathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler&
 
     const Vec3f wo_local = sh.frame.to_local(wo);
     // Next-event estimation: one light sample and one shadow ray for all.
+    // The light's spectrum (an uplift for emissive surfaces) is computed
+    // only for a sample that the BSDF and the shadow ray let through.
     {
       const float u0 = sampler.next(), u1 = sampler.next(), u2 = sampler.next();
       LightSample ls;
-      if (lights0.sample(sp.p, sh.ng, wl, E[0], u0, u1, u2, ls) && dot(ls.wi, sh.ng) > 0) {
+      if (lights0.sample_direction(sp.p, sh.ng, wl, E[0], u0, u1, u2, ls) && dot(ls.wi, sh.ng) > 0) {
         const Vec3f wi_local = sh.frame.to_local(ls.wi);
-        Spectral f[kMaxChannels];
+        Spectral f[MC];
+        float leader_pdf = 0;  // without a proxy, channel 0 leads: its pdf comes with its value
         bool any = false;
         for (int c = 0; c < C; ++c) {
-          f[c] = bsdf[c]->eval(wo_local, wi_local);
+          f[c] = c == 0 && !proxy_ ? bsdf[0]->eval_pdf(wo_local, wi_local, leader_pdf) : bsdf[c]->eval(wo_local, wi_local);
           any |= !f[c].is_black();
         }
         if (any) {
@@ -122,8 +146,9 @@ void MultiPathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler&
           shadow.tmin = 0;
           shadow.tmax = std::isinf(ls.distance) ? INFINITY : ls.distance * (1.0f - 1e-4f);
           ++rays;
-          if (!tracer_.occluded(shadow)) {
-            const float w = ls.delta ? 1.0f : power_heuristic(ls.pdf, leader.pdf(wo_local, wi_local));
+          if (!tracer_.occluded(shadow) && lights0.resolve(ls, wl, E[0])) {
+            const float w =
+                ls.delta ? 1.0f : power_heuristic(ls.pdf, proxy_ ? leader.pdf(wo_local, wi_local) : leader_pdf);
             const float scale = std::abs(wi_local.z) * w / ls.pdf;
             for (int c = 0; c < C; ++c) {
               if (f[c].is_black()) continue;

@@ -68,6 +68,9 @@ class MultiPathIntegrator {
   void radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L) const;
 
  private:
+  // radiance() for at most MC channels and MK illuminants.
+  template <int MC, int MK>
+  void trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L) const;
   const Scene& scene_;
   const RayTracer& tracer_;
   std::vector<Channel> channels_;

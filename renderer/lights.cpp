@@ -83,8 +83,18 @@ float LightSet::pdf_triangle(int instance, int primitive, uint32_t tri, const Ve
   return p_tri_ * pmf * dist2 / (cos_l * sl.area);
 }
 
-bool LightSet::sample(const Vec3f& p, const Vec3f& n, const Wavelengths& wl, const Spectral& E, float u0,
-                      float u1, float u2, LightSample& out) const {
+bool LightSet::resolve(LightSample& s, const Wavelengths& wl, const Spectral& E) const {
+  if (!s.pending) return true;
+  s.pending = false;
+  s.Li = emitted_spectrum(ctx_, s.rgb, s.scale, wl, E);
+  s.Li *= s.factor[0];
+  s.Li *= s.factor[1];
+  return !s.Li.is_black();
+}
+
+bool LightSet::sample_direction(const Vec3f& p, const Vec3f& n, const Wavelengths&, const Spectral& E, float u0,
+                                float u1, float u2, LightSample& out) const {
+  out.pending = false;
   // Pick a group with u0, then reuse the remainder of u0 inside the group.
   if (u0 < p_env_) {
     const float r = std::sqrt(u1), phi = 2.0f * kPi * u2;
@@ -101,7 +111,8 @@ bool LightSet::sample(const Vec3f& p, const Vec3f& n, const Wavelengths& wl, con
     const size_t count = scene_.lights.size();
     const size_t k = std::min(count - 1, size_t(u0 / p_punctual_ * float(count)));
     const PunctualLight& L = scene_.lights[k];
-    Spectral s = emitted_spectrum(ctx_, L.color, L.intensity, wl, E);
+    // Li = emitted_spectrum(color, intensity) × window / d² × spot falloff².
+    out.factor[0] = out.factor[1] = 1.0f;
     if (L.type == LightType::Directional) {
       out.wi = -L.direction;
       out.distance = INFINITY;
@@ -111,19 +122,24 @@ bool LightSet::sample(const Vec3f& p, const Vec3f& n, const Wavelengths& wl, con
       if (!(dist2 > 0)) return false;
       out.distance = std::sqrt(dist2);
       out.wi = d / out.distance;
-      s *= light_range_window(out.distance, L.range) / dist2;
+      out.factor[0] = light_range_window(out.distance, L.range) / dist2;
       if (L.type == LightType::Spot) {
         // KHR_lights_punctual's recommended smooth falloff.
         const float cd = dot(L.direction, -out.wi);
         const float scale = 1.0f / std::max(1e-3f, L.cos_inner - L.cos_outer);
         const float a = std::clamp((cd - L.cos_outer) * scale, 0.0f, 1.0f);
-        s *= a * a;
+        out.factor[1] = a * a;
       }
     }
-    out.Li = s;
     out.pdf = p_punctual_ / float(count);
     out.delta = true;
-    return !s.is_black();
+    // Black for certain (emitted_spectrum gives 0 for these): no uplift.
+    const float m = std::max(std::max(L.color[0], L.color[1]), L.color[2]);
+    if (!(m > 0) || !(L.intensity > 0) || out.factor[0] == 0 || out.factor[1] == 0) return false;
+    for (int c = 0; c < 3; ++c) out.rgb[c] = L.color[c];
+    out.scale = L.intensity;
+    out.pending = true;
+    return true;
   }
   if (tris_.empty()) return false;
   // Triangle by weight, then uniform by area.
@@ -144,11 +160,13 @@ bool LightSet::sample(const Vec3f& p, const Vec3f& n, const Wavelengths& wl, con
   if (cos_l <= 0 && !sl.material->double_sided) return false;
   out.pdf = pdf_triangle(t.instance, t.primitive, t.tri, p, sl);
   if (!(out.pdf > 0)) return false;
-  float e[3];
-  emissive_rgb(scene_, sl, e);
-  out.Li = emitted_spectrum(ctx_, e, 1.0f, wl, E);
+  emissive_rgb(scene_, sl, out.rgb);
   out.delta = false;
-  return !out.Li.is_black();
+  if (!(std::max(std::max(out.rgb[0], out.rgb[1]), out.rgb[2]) > 0)) return false;  // emitted_spectrum: 0
+  out.scale = 1.0f;
+  out.factor[0] = out.factor[1] = 1.0f;
+  out.pending = true;
+  return true;
 }
 
 }  // namespace prism::render

@@ -27,6 +27,11 @@ struct LightSample {
   Spectral Li;          // incident radiance (or irradiance-like for delta lights)
   float pdf = 0;        // selection × solid-angle pdf; for delta lights the selection pmf
   bool delta = false;   // punctual: no MIS
+  // Left by sample_direction() for resolve(): Li = emitted_spectrum(rgb,
+  // scale) × factor[0] × factor[1] (an uplift), when `pending`.
+  bool pending = false;
+  float rgb[3] = {0, 0, 0};
+  float scale = 0, factor[2] = {1, 1};
 };
 
 class LightSet {
@@ -37,7 +42,18 @@ class LightSet {
   // environment is sampled cosine-weighted around it).
   // E: unit_emission(ctx, wl) (constant along a path).
   bool sample(const Vec3f& p, const Vec3f& n, const Wavelengths& wl, const Spectral& E, float u0, float u1,
-              float u2, LightSample& out) const;
+              float u2, LightSample& out) const {
+    return sample_direction(p, n, wl, E, u0, u1, u2, out) && resolve(out, wl, E);
+  }
+  // sample() in two steps, so that a sample the BSDF or the shadow ray
+  // discards costs no uplift: sample_direction() sets everything but Li
+  // when Li needs an uplift (emissive triangles, punctual lights) and
+  // returns false where sample() does, except for a non-black emissive RGB
+  // whose spectrum at the 4 wavelengths is black, which resolve() (Li,
+  // false when black) catches. Both together give sample()'s values exactly.
+  bool sample_direction(const Vec3f& p, const Vec3f& n, const Wavelengths& wl, const Spectral& E, float u0,
+                        float u1, float u2, LightSample& out) const;
+  bool resolve(LightSample& s, const Wavelengths& wl, const Spectral& E) const;
 
   // MIS pdfs of directions the BSDF found.
   float pdf_environment(const Vec3f& n, const Vec3f& wi) const;

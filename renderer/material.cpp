@@ -58,6 +58,13 @@ ShadingPoint shade(const Scene& scene, const SpectralContext& ctx, const Surface
   Vec3f n = sp.ns * side;
 
   TextureLookup tex;
+  // The textures of a material are mostly large and sampled at one uv:
+  // start all their cache misses at once.
+  const bool emits_here = m.is_emissive() && (front || m.double_sided);
+  for (const TextureSlot* slot : {&m.base_color_texture, &m.metallic_roughness_texture, &m.normal_texture,
+                                  &m.emissive_texture})
+    if (slot->valid() && (slot != &m.emissive_texture || emits_here) && (slot != &m.normal_texture || sp.tangent.w != 0))
+      tex.prefetch(scene.images[size_t(slot->image)], *slot, sp.uv[slot->texcoord]);
   float rgb[3] = {m.base_color[0] * sp.color.x, m.base_color[1] * sp.color.y, m.base_color[2] * sp.color.z};
   if (m.base_color_texture.valid()) {
     const Vec4f t = tex.sample(scene.images[size_t(m.base_color_texture.image)], m.base_color_texture,
@@ -97,11 +104,22 @@ ShadingPoint shade(const Scene& scene, const SpectralContext& ctx, const Surface
   out.roughness = roughness;
   out.specular = m.specular;
   out.material = index;
-  if (m.is_emissive() && (front || m.double_sided)) {
-    emissive_rgb(scene, sp, out.emissive, &tex);
-    out.emitted = emitted_spectrum(ctx, out.emissive, 1.0f, wl, E);
-  }
+  surface_emission(scene, ctx, sp, wo, wl, E, out.emissive, out.emitted, &tex);
   return out;
+}
+
+void surface_emission(const Scene& scene, const SpectralContext& ctx, const SurfacePoint& sp, Vec3f wo,
+                      const Wavelengths& wl, const Spectral& E, float emissive[3], Spectral& emitted,
+                      TextureLookup* lookup) {
+  const Material& m = *sp.material;
+  const bool front = dot(sp.ng, wo) >= 0;
+  if (m.is_emissive() && (front || m.double_sided)) {
+    emissive_rgb(scene, sp, emissive, lookup);
+    emitted = emitted_spectrum(ctx, emissive, 1.0f, wl, E);
+  } else {
+    emissive[0] = emissive[1] = emissive[2] = 0;
+    emitted = Spectral(0);
+  }
 }
 
 }  // namespace prism::render

@@ -59,6 +59,15 @@ struct ShadingPoint {
   int material = -1;
 };
 
+// The emission of a surface point towards wo, all the last vertex of a path
+// needs (shade() computes the same as part of the full material): the
+// emissive RGB, 0 when the point does not emit towards wo (a back face of a
+// single-sided material), and its spectrum under ctx (E: unit_emission).
+// lookup: an optional footprint memo shared with the other textures of the point.
+void surface_emission(const Scene& scene, const SpectralContext& ctx, const SurfacePoint& sp, Vec3f wo,
+                      const Wavelengths& wl, const Spectral& E, float emissive[3], Spectral& emitted,
+                      TextureLookup* lookup = nullptr);
+
 // The base-colour reflectance of channel `ctx` at a shading point: the
 // measured spectrum of its material in a truth channel, else the uplift.
 Spectral base_reflectance(const SpectralContext& ctx, int material, const float rgb[3], const Wavelengths& wl);

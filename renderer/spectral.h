@@ -7,12 +7,45 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "uplift/wavelengths.h"
 
 namespace prism::render {
 
 constexpr int kSpectralSamples = 4;
+
+namespace simd {
+// Four float lanes in one SSE register (GCC / Clang vector extension).
+typedef float f4 __attribute__((vector_size(16)));
+typedef int32_t i4 __attribute__((vector_size(16)));
+
+// Natural logarithm of 4 positive normal floats (Cephes logf: x = m·2^e
+// with m in [√½, √2), a degree-8 polynomial in m − 1; about 1 ulp).
+inline f4 log4(f4 x) {
+  const i4 bits = (i4)x;  // GCC vector casts reinterpret the bits
+  i4 e = ((bits >> 23) & 0xff) - 126;
+  f4 m = (f4)((bits & 0x007fffff) | 0x3f000000);  // [0.5, 1)
+  const i4 small = m < 0.707106781186547524f;     // -1 where true
+  e += small;
+  m = (small ? m + m : m) - 1.0f;
+  const f4 z = m * m;
+  f4 y = 7.0376836292e-2f * m - 1.1514610310e-1f;
+  y = y * m + 1.1676998740e-1f;
+  y = y * m - 1.2420140846e-1f;
+  y = y * m + 1.4249322787e-1f;
+  y = y * m - 1.6668057665e-1f;
+  y = y * m + 2.0000714765e-1f;
+  y = y * m - 2.4999993993e-1f;
+  y = y * m + 3.3333331174e-1f;
+  y = y * m * z;
+  const f4 ef = __builtin_convertvector(e, f4);
+  y += -2.12194440e-4f * ef;
+  y += -0.5f * z;
+  return m + y + 0.693359375f * ef;
+}
+}  // namespace simd
 
 // Per-wavelength values travelling along a path (radiance, throughput,
 // reflectance) at the 4 wavelengths of a camera sample.
@@ -73,15 +106,26 @@ struct Wavelengths {
     return std::clamp(l, float(kLambdaMin), float(kLambdaMax));
   }
 
-  // u in [0, 1): the hero, then the rotated equal offsets.
+  // u in [0, 1): the hero, then the rotated equal offsets. The same
+  // distribution as warp / warp_pdf, without their libm calls (once per
+  // camera sample, they were ~10% of a render): with
+  // x = tanh(kB (λ − kCentre)) = lo + u (hi − lo),
+  //   λ = kCentre + atanh(x) / kB = kCentre + log((1 + x) / (1 − x)) / (2 kB),
+  //   pdf = kB / (hi − lo) · (1 − x²)      (cosh⁻²(atanh x) = 1 − x²),
+  // which is the exact density of the λ drawn; the 4 lanes at once.
   static Wavelengths sample(float u) {
+    using simd::f4;
+    static const float lo = tanh_lo(), hi = tanh_hi();
+    f4 uj = u + f4{0.0f, 0.25f, 0.5f, 0.75f};
+    uj = uj >= 1.0f ? uj - 1.0f : uj;
+    const f4 x = lo + uj * (hi - lo);
+    f4 l = kCentre + simd::log4((1.0f + x) / (1.0f - x)) * (0.5f / kB);
+    l = l < float(kLambdaMin) ? f4{} + float(kLambdaMin) : l;
+    l = l > float(kLambdaMax) ? f4{} + float(kLambdaMax) : l;
+    const f4 pdf = kB / (hi - lo) * (1.0f - x * x);
     Wavelengths w;
-    for (int j = 0; j < kSpectralSamples; ++j) {
-      float uj = u + float(j) / kSpectralSamples;
-      if (uj >= 1.0f) uj -= 1.0f;
-      w.lambda[j] = warp(uj);
-      w.pdf[j] = warp_pdf(w.lambda[j]);
-    }
+    std::memcpy(w.lambda, &l, sizeof l);
+    std::memcpy(w.pdf, &pdf, sizeof pdf);
     return w;
   }
   // Uniform hero sampling (DESIGN.md §8's basic form), for tests.

@@ -104,20 +104,44 @@ struct TexelFootprint {
 TexelFootprint texel_footprint(int width, int height, const TextureSlot& slot, Vec2f uv);
 Vec4f sample_footprint(const Image& image, const TexelFootprint& f);
 
+// Asks the memory system for the texels of a footprint ahead of their use.
+inline void prefetch_footprint(const Image& im, const TexelFootprint& f) {
+  const size_t w = size_t(im.width);
+  const size_t a = 4 * (size_t(f.ya) * w + size_t(f.xa));
+  const size_t b = f.nearest ? a : 4 * (size_t(f.yb) * w + size_t(f.xb));
+  if (im.bits == 8) {
+    __builtin_prefetch(im.codes8.data() + a);
+    if (!f.nearest) __builtin_prefetch(im.codes8.data() + b);
+  } else {
+    __builtin_prefetch(im.codes16.data() + a);
+    if (!f.nearest) __builtin_prefetch(im.codes16.data() + b);
+  }
+}
+
 // Per-shading-point memo of the last footprint: sample() equals
 // sample_texture() exactly.
 class TextureLookup {
  public:
   Vec4f sample(const Image& image, const TextureSlot& slot, Vec2f uv) {
+    update(image, slot, uv);
+    return sample_footprint(image, fp_);
+  }
+  // Prefetches the texels a sample() with the same arguments reads (the
+  // rows of the bilinear corners), so that the cache misses of the
+  // textures of one point overlap instead of following each other.
+  void prefetch(const Image& image, const TextureSlot& slot, Vec2f uv) {
+    update(image, slot, uv);
+    prefetch_footprint(image, fp_);
+  }
+
+ private:
+  void update(const Image& image, const TextureSlot& slot, Vec2f uv) {
     if (!valid_ || image.width != w_ || image.height != h_ || uv.x != uv_.x || uv.y != uv_.y ||
         !same_settings(slot, slot_)) {
       fp_ = texel_footprint(image.width, image.height, slot, uv);
       w_ = image.width, h_ = image.height, uv_ = uv, slot_ = slot, valid_ = true;
     }
-    return sample_footprint(image, fp_);
   }
-
- private:
   static bool same_settings(const TextureSlot& a, const TextureSlot& b) {
     if (a.wrap_s != b.wrap_s || a.wrap_t != b.wrap_t || a.nearest != b.nearest) return false;
     if (a.transform.identity && b.transform.identity) return true;

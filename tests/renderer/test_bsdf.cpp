@@ -123,3 +123,26 @@ TEST_CASE("BSDF sampling matches its pdf (chi-square)") {
     CHECK(chi2 < chi2_quantile(dof, 4.0));  // ~3e-5 false-alarm rate
   }
 }
+
+TEST_CASE("eval_pdf gives exactly eval and pdf; sample's value and pdf are theirs") {
+  PixelSampler rng(7, 0, 0);
+  for (const Config& c : kConfigs) {
+    const MetalRoughBsdf bsdf(Spectral(c.base, 0.5f * c.base, 0.2f, 0.9f), c.metallic, c.roughness, c.specular);
+    const Vec3f wo = wo_of(c.cos_o);
+    for (int i = 0; i < 2000; ++i) {
+      const float z = 2 * rng.next() - 1, phi = 2 * kPi * rng.next();
+      const float r = std::sqrt(std::max(0.0f, 1 - z * z));
+      const Vec3f wi{r * std::cos(phi), r * std::sin(phi), z};
+      float p = -1;
+      const Spectral f = bsdf.eval_pdf(wo, wi, p);
+      const Spectral f2 = bsdf.eval(wo, wi);
+      CHECK(p == bsdf.pdf(wo, wi));
+      for (int j = 0; j < kSpectralSamples; ++j) CHECK(f[j] == f2[j]);
+      if (const auto s = bsdf.sample(wo, rng.next(), rng.next(), rng.next())) {
+        CHECK(s->pdf == bsdf.pdf(wo, s->wi));
+        const Spectral fs = bsdf.eval(wo, s->wi);
+        for (int j = 0; j < kSpectralSamples; ++j) CHECK(s->f[j] == fs[j]);
+      }
+    }
+  }
+}

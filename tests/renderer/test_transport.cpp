@@ -171,3 +171,18 @@ TEST_CASE("hero wavelengths: both samplers estimate the luminance of the unit il
     CHECK(y == doctest::Approx(1.0).epsilon(0.005));
   }
 }
+
+TEST_CASE("hero wavelengths: sample() draws warp()'s wavelengths with warp_pdf()'s density") {
+  for (int i = 0; i < 100000; ++i) {
+    const float u = (float(i) + 0.5f) / 100000.0f;
+    const Wavelengths wl = Wavelengths::sample(u);
+    for (int j = 0; j < kSpectralSamples; ++j) {
+      float uj = u + float(j) / kSpectralSamples;
+      if (uj >= 1.0f) uj -= 1.0f;
+      const float l = Wavelengths::warp(uj);
+      INFO("u " << uj);
+      CHECK(std::abs(wl.lambda[j] - l) < 1e-3f);
+      CHECK(wl.pdf[j] == doctest::Approx(Wavelengths::warp_pdf(l)).epsilon(1e-5));
+    }
+  }
+}
