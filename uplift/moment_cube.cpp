@@ -57,8 +57,8 @@ size_t MomentCube::memory_bytes() const {
   size_t names = 0;
   for (const auto& n : names_) names += n.size() + sizeof(std::string);
   return first_.size() * sizeof(uint32_t) + reps_.size() * sizeof(MomentRep) +
-         (moments_.size() + lagrange_.size() + residual_.size()) * sizeof(float) + names + status_.size() +
-         seeds_.size() * sizeof(SeedRep) + seed_of_.size() * sizeof(int32_t);
+         (moments_.size() + lagrange_.size() + tables_.size()) * sizeof(float) + names + status_.size() +
+         seeds_.size() * sizeof(SeedRep) + seed_of_.size() * sizeof(int32_t) + dense_.size() * sizeof(DensePoint);
 }
 
 std::string MomentCube::describe() const {
@@ -117,84 +117,133 @@ int32_t MomentCube::shared_id(const size_t corner[8]) const {
   return kNoConstraint;
 }
 
-void MomentCube::seeded_blend(const size_t corner[8], const float w[8], int32_t id, float beta,
-                              const float cos_phase[4], float out[4]) const {
-  float acc[4] = {0, 0, 0, 0};
-  for (int k = 0; k < 8; ++k) {
-    if (w[k] == 0.0f) continue;
-    const MomentRep* b = reps_begin(corner[k]);
-    const MomentRep* e = reps_end(corner[k]);
-    float v[4];
-    const MomentRep* own = b;
-    while (own != e && own->id != id) ++own;
-    evaluate_lagrange4_cos(lagrange(*own), own->count, cos_phase, v);
-    if (e - b > 1 && beta < 1.0f) {
-      // A corner shared with other families: towards the faces, the
-      // equal-part average that the neighbouring voxels see.
-      float avg[4];
-      average_reflectance(corner[k], cos_phase, avg);
-      for (int i = 0; i < 4; ++i) v[i] = beta * v[i] + (1 - beta) * avg[i];
-    }
-    for (int i = 0; i < 4; ++i) acc[i] += w[k] * v[i];
-  }
-  std::copy(acc, acc + 4, out);
-}
-
 namespace {
 // 1 at q, falling linearly to 0 at t = 0 and t = 1.
 inline float tent(float t, float q) { return t <= q ? t / q : (1 - t) / (1 - q); }
 }  // namespace
 
+namespace {
+// Linear interpolation in a 1 nm row at 4 wavelengths.
+struct GridLerp {
+  int j[4];
+  float f[4];
+  GridLerp() = default;
+  explicit GridLerp(const float lambda[4]) {
+    for (int i = 0; i < 4; ++i) {
+      float x = lambda[i] - float(kLambdaMin);
+      x = x > 0.0f ? (x < float(kGridCount - 1) ? x : float(kGridCount - 1)) : 0.0f;
+      int k = static_cast<int>(x);
+      j[i] = k > kGridCount - 2 ? kGridCount - 2 : k;
+      f[i] = x - float(j[i]);
+    }
+  }
+  float at(const float* row, int i) const { return row[j[i]] + f[i] * (row[j[i] + 1] - row[j[i]]); }
+};
+}  // namespace
+
 void MomentCube::reflectance(const float rgb[3], const float lambda[4], float out[4]) const {
-  size_t corner[8];
-  float w[8], t[3];
-  voxel_corners(rgb, corner, w, t);
-  float cosp[4];
-  cos_phase4(lambda, cosp);
   using fast::f4;
-  f4 acc = fast::splat(0.0f);
-  const int32_t id = shared_id(corner);
-  if (id == kNoConstraint) {
+  const int res = header_.res;
+  const VoxelPosition p = locate(res, rgb);
+  const size_t base = (size_t(p.i[2]) * res + p.i[1]) * res + p.i[0];
+  const size_t dy = size_t(res), dz = size_t(res) * res;
+  const size_t corner[8] = {base, base + 1, base + dy, base + 1 + dy, base + dz, base + 1 + dz, base + dy + dz,
+                            base + 1 + dy + dz};
+  const DensePoint* d[8];
+  bool all_dense = true;
+  for (int k = 0; k < 8; ++k) {
+    d[k] = &dense_[corner[k]];
+    all_dense = all_dense && d[k]->table < 0;
+  }
+  const float tx = p.t[0], ty = p.t[1], tz = p.t[2];
+  const float w[8] = {(1 - tx) * (1 - ty) * (1 - tz), tx * (1 - ty) * (1 - tz), (1 - tx) * ty * (1 - tz),
+                      tx * ty * (1 - tz),             (1 - tx) * (1 - ty) * tz, tx * (1 - ty) * tz,
+                      (1 - tx) * ty * tz,             tx * ty * tz};
+  if (all_dense) {
+    // The common case, straight-line: 8 corners with one 3-moment
+    // representation each, Σ a_l cos(lφ) = a0 + a1 x + a2 (2x² - 1), the 8
+    // atans independent of each other.
+    f4 lam;
+    std::memcpy(&lam, lambda, sizeof lam);
+    const f4 x = fast::cos_phase4(lam);
+    const f4 x2 = 2.0f * x * x - 1.0f;
+    f4 acc = fast::splat(0.0f);
     for (int k = 0; k < 8; ++k) {
-      if (w[k] == 0.0f) continue;
-      float v[4];
-      const MomentRep* b = reps_begin(corner[k]);
-      if (reps_end(corner[k]) - b == 1)  // the common case: one representation
-        evaluate_lagrange4_cos(lagrange(*b), b->count, cosp, v);
-      else
-        average_reflectance(corner[k], cosp, v);
-      f4 s;
-      std::memcpy(&s, v, sizeof s);
-      acc += w[k] * s;
+      const f4 series = d[k]->a[0] + d[k]->a[1] * x + d[k]->a[2] * x2;
+      acc += w[k] * (fast::atan4(series) * 0.318309886183790672f + 0.5f);
+    }
+    acc = acc < 0.0f ? fast::splat(0.0f) : acc;
+    acc = acc > 1.0f ? fast::splat(1.0f) : acc;
+    std::memcpy(out, &acc, sizeof acc);
+    return;
+  }
+  const float t[3] = {tx, ty, tz};
+  float v[4] = {0, 0, 0, 0};
+  // Only a tabulated corner can belong to a seeded voxel.
+  const int32_t id = d[0]->table < 0 ? kNoConstraint : shared_id(corner);
+  if (id == kNoConstraint) {
+    const GridLerp g(lambda);
+    float cosp[4];
+    cos_phase4(lambda, cosp);
+    for (int k = 0; k < 8; ++k) {
+      float s[4];
+      if (d[k]->table >= 0) {
+        for (int i = 0; i < 4; ++i) s[i] = g.at(row(d[k]->table), i);
+      } else {
+        evaluate_lagrange4_cos(d[k]->a, 3, cosp, s);
+      }
+      for (int i = 0; i < 4; ++i) v[i] += w[k] * s[i];
     }
   } else {
     const SeedRep& sd = seeds_[seed_of_[id]];
     const float beta = tent(t[0], sd.q[0]) * tent(t[1], sd.q[1]) * tent(t[2], sd.q[2]);
-    float v[4];
-    seeded_blend(corner, w, id, beta, cosp, v);
-    const float* r = residual_.data() + sd.residual;
+    const GridLerp g(lambda);
     for (int i = 0; i < 4; ++i) {
-      // R_c on the 1 nm grid, linearly interpolated.
-      float x = lambda[i] - float(kLambdaMin);
-      x = x > 0.0f ? (x < float(kGridCount - 1) ? x : float(kGridCount - 1)) : 0.0f;
-      int j = static_cast<int>(x);
-      j = j > kGridCount - 2 ? kGridCount - 2 : j;
-      const float f = x - float(j);
-      v[i] += beta * (r[j] + f * (r[j + 1] - r[j]));
+      float family = 0;
+      for (int k = 0; k < 8; ++k) family += w[k] * g.at(row(sd.table + 1 + k), i);
+      float average = family;
+      if (sd.shared) {
+        average = 0;
+        for (int k = 0; k < 8; ++k) average += w[k] * g.at(row(dense_[corner[k]].table), i);
+      }
+      v[i] = beta * (family + g.at(row(sd.table), i)) + (1 - beta) * average;
     }
-    std::memcpy(&acc, v, sizeof acc);
   }
-  acc = acc < 0.0f ? fast::splat(0.0f) : acc;
-  acc = acc > 1.0f ? fast::splat(1.0f) : acc;
-  std::memcpy(out, &acc, sizeof acc);
+  for (int i = 0; i < 4; ++i) out[i] = v[i] < 0.0f ? 0.0f : (v[i] > 1.0f ? 1.0f : v[i]);
 }
 
 void MomentCube::finish_seeds(const std::string& source) {
-  residual_.assign(seeds_.size() * kGridCount, 0.0f);
+  tables_.clear();
+  const size_t points = first_.size() - 1;
+  dense_.assign(points, DensePoint{{0, 0, 0}, -1});
+  auto new_row = [&] {
+    tables_.resize(tables_.size() + kGridCount);
+    return static_cast<uint32_t>(tables_.size() / kGridCount - 1);
+  };
+  // Evaluates f(cos φ of 4 grid wavelengths, out) over the whole grid into row r.
+  auto fill_row = [&](uint32_t r, auto&& f) {
+    for (int i = 0; i < kGridCount; i += 4) {
+      float lambda[4], cosp[4], v[4];
+      for (int j = 0; j < 4; ++j) lambda[j] = float(grid_lambda(std::min(i + j, kGridCount - 1)));
+      cos_phase4(lambda, cosp);
+      f(cosp, v);
+      for (int j = 0; j < 4 && i + j < kGridCount; ++j) tables_[size_t(r) * kGridCount + i + j] = v[j];
+    }
+  };
+  for (size_t p = 0; p < points; ++p) {
+    bool seeded = false;
+    for (const MomentRep* r = reps_begin(p); r != reps_end(p); ++r) seeded = seeded || r->id != kNoConstraint;
+    if (!seeded && reps_end(p) - reps_begin(p) == 1 && reps_begin(p)->count == 3) {
+      std::copy(lagrange(*reps_begin(p)), lagrange(*reps_begin(p)) + 3, dense_[p].a);
+      continue;
+    }
+    const uint32_t r = new_row();
+    dense_[p].table = static_cast<int32_t>(r);
+    fill_row(r, [&](const float* cosp, float* v) { average_reflectance(p, cosp, v); });
+  }
   for (size_t c = 0; c < seed_of_.size(); ++c) {
     if (seed_of_[c] < 0) continue;
     SeedRep& sd = seeds_[seed_of_[c]];
-    sd.residual = static_cast<uint32_t>(seed_of_[c]) * kGridCount;
     size_t corner[8];
     float w[8];
     voxel_corners(sd.rgb, corner, w, sd.q);
@@ -202,14 +251,19 @@ void MomentCube::finish_seeds(const std::string& source) {
       throw Error(source + ": seeded constraint '" + names_[c] + "' does not own the voxel of its RGB");
     // Keep q off the faces so that the tent stays well defined.
     for (float& q : sd.q) q = std::clamp(q, 1e-4f, 1 - 1e-4f);
-    for (int i = 0; i < kGridCount; i += 4) {
-      float lambda[4], cosp[4], own[4], blend[4];
-      for (int j = 0; j < 4; ++j) lambda[j] = float(grid_lambda(std::min(i + j, kGridCount - 1)));
-      cos_phase4(lambda, cosp);
-      evaluate_lagrange4_cos(seed_lagrange(sd), sd.count, cosp, own);
-      seeded_blend(corner, w, int32_t(c), 1.0f, cosp, blend);
-      for (int j = 0; j < 4 && i + j < kGridCount; ++j) residual_[sd.residual + i + j] = own[j] - blend[j];
+    sd.shared = false;
+    sd.table = new_row();  // R_c
+    for (int k = 0; k < 8; ++k) new_row();
+    for (int k = 0; k < 8; ++k) {
+      const MomentRep* own = reps_begin(corner[k]);
+      while (own->id != int32_t(c)) ++own;
+      sd.shared = sd.shared || reps_end(corner[k]) - reps_begin(corner[k]) > 1;
+      fill_row(sd.table + 1 + k, [&](const float* cosp, float* v) { evaluate_lagrange4_cos(lagrange(*own), own->count, cosp, v); });
     }
+    // R_c = own_c - Σ_k w_k(q) family_k, on the grid.
+    fill_row(sd.table, [&](const float* cosp, float* v) { evaluate_lagrange4_cos(seed_lagrange(sd), sd.count, cosp, v); });
+    for (int i = 0; i < kGridCount; ++i)
+      for (int k = 0; k < 8; ++k) tables_[size_t(sd.table) * kGridCount + i] -= w[k] * row(sd.table + 1 + k)[i];
   }
 }
 

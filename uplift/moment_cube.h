@@ -27,14 +27,19 @@ constexpr int32_t kNoConstraint = -1;
 enum class ConstraintStatus : uint8_t { Seeded = 0, Collision = 1, OutsideCube = 2 };
 
 // A seeded constraint: its RGB, its own representation (the coefficient-count
-// rule's result) and, derived on load, its voxel position and the residual
-// spectrum R_c on the 1 nm grid.
+// rule's result) and, derived on load, its voxel position and the seeded
+// voxel's spectra tabulated on the 1 nm grid: R_c and the 8 corners' family
+// spectra. (Every lattice point that carries a seeded representation also
+// has its equal-part average tabulated: seeded representations have up to
+// 64 coefficients, and the voxels around a seed would otherwise evaluate
+// them at every lookup.)
 struct SeedRep {
   float rgb[3] = {0, 0, 0};
   uint8_t count = 0;
   uint32_t offset = 0;  // into moments_ / lagrange_
   float q[3] = {0, 0, 0};
-  uint32_t residual = 0;  // into residual_, kGridCount floats
+  bool shared = false;  // some corner also carries another family
+  uint32_t table = 0;   // first of 9 rows of tables_: R_c, then the 8 family spectra
 };
 
 struct MomentRep {
@@ -76,13 +81,10 @@ class MomentCube final : public Uplifter {
   friend struct Builder;
   // Equal-part average of a lattice point's representations at 4 wavelengths.
   void average_reflectance(size_t point, const float cos_phase[4], float out[4]) const;
-  // Corner blend of the voxel seeded by `id` at trilinear weights w and
-  // blend weight beta (without the residual).
-  void seeded_blend(const size_t corner[8], const float w[8], int32_t id, float beta, const float cos_phase[4],
-                    float out[4]) const;
-  // Derives q and R_c of every seed; throws Error naming `source` when a
-  // seeded constraint has no voxel of its own.
+  // Derives q and the tables; throws Error naming `source` when a seeded
+  // constraint has no voxel of its own.
   void finish_seeds(const std::string& source);
+  const float* row(uint32_t r) const { return tables_.data() + size_t(r) * kGridCount; }
   void voxel_corners(const float rgb[3], size_t corner[8], float w[8], float t[3]) const;
   int32_t shared_id(const size_t corner[8]) const;
   CubeHeader header_;
@@ -93,7 +95,17 @@ class MomentCube final : public Uplifter {
   std::vector<float> moments_, lagrange_;
   std::vector<SeedRep> seeds_;
   std::vector<int32_t> seed_of_;  // per constraint: index into seeds_ or -1
-  std::vector<float> residual_;
+  std::vector<float> tables_;        // rows of kGridCount floats
+  // Per lattice point, in lattice order, what the lookup reads: the
+  // Lagrange multipliers of its one 3-moment representation (the common
+  // case: one 16-byte load per corner), or table >= 0, the row holding its
+  // tabulated equal-part average (points with seeded or larger
+  // representations).
+  struct DensePoint {
+    float a[3];
+    int32_t table;
+  };
+  std::vector<DensePoint> dense_;
 };
 
 // Assembles a cube point by point (in lattice order).
