@@ -102,8 +102,11 @@ SpectraTable parse_spectra_csv(const std::string& text, const std::string& sourc
     const double lambda = parse_number(cells[0], source, line_no, 0, "wavelength_nm");
     if (lambda <= 0) fail(source, line_no, "wavelength " + cells[0] + " nm is not positive");
     if (!t.wavelengths.empty() && !(lambda > t.wavelengths.back()))
-      fail(source, line_no, "wavelength " + cells[0] + " nm does not increase (previous row: " +
-                                std::to_string(t.wavelengths.back()) + " nm)");
+    {
+      char prev[32];
+      std::snprintf(prev, sizeof prev, "%g", t.wavelengths.back());
+      fail(source, line_no, "wavelength " + cells[0] + " nm does not increase (previous row: " + prev + " nm)");
+    }
     t.wavelengths.push_back(lambda);
     for (size_t c = 1; c < cells.size(); ++c) {
       const double v = parse_number(cells[c], source, line_no, c, t.names[c - 1]);

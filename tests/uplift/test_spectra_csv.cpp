@@ -39,7 +39,7 @@ TEST_CASE("each malformed CSV case gives its own error with file and line") {
   CHECK(error_of("wavelength_nm,a\n400,0.5x\n") == "t.csv:2: column 2 (a): '0.5x' is not a number");
   CHECK(error_of("wavelength_nm,a\n400,\n") == "t.csv:2: column 2 (a): '' is not a number");
   CHECK(error_of("wavelength_nm,a\n400,0.1\n400,0.2\n") ==
-        "t.csv:3: wavelength 400 nm does not increase (previous row: 400.000000 nm)");
+        "t.csv:3: wavelength 400 nm does not increase (previous row: 400 nm)");
   CHECK(error_of("wavelength_nm,a\n500,0.1\n400,0.2\n").find("t.csv:3: wavelength 400 nm does not increase") == 0);
   CHECK(error_of("wavelength_nm,a,b\n400,0.1\n") == "t.csv:2: row has 2 cells, header has 3");
   CHECK(error_of("wavelength_nm,a\n400,0.1,0.3\n") == "t.csv:2: row has 3 cells, header has 2");
