@@ -21,6 +21,14 @@
 
 namespace prism::render {
 
+namespace detail {
+inline float schlick_weight(float cos_theta) {
+  const float m = std::clamp(1.0f - cos_theta, 0.0f, 1.0f);
+  const float m2 = m * m;
+  return m2 * m2 * m;
+}
+}  // namespace detail
+
 struct BsdfSample {
   Vec3f wi;
   Spectral f;     // BSDF value (without the cosine)
@@ -74,5 +82,101 @@ class MetalRoughBsdf {
   float metallic_, alpha_, specular_;
   mutable OutgoingTerms cache_;
 };
+
+// Inline: per-sample path (called from the integrator for every vertex).
+inline MetalRoughBsdf::MetalRoughBsdf(const Spectral& base_color, float metallic, float roughness, float specular)
+    : base_(base_color),
+      metallic_(std::clamp(metallic, 0.0f, 1.0f)),
+      // α below ~1e-3 makes D a near-delta that float precision cannot
+      // represent; clamp (a mirror is then very slightly rough).
+      alpha_(std::max(roughness * roughness, 1e-3f)),
+      specular_(std::clamp(specular, 0.0f, 1.0f)) {
+  for (int i = 0; i < kSpectralSamples; ++i) base_[i] = std::clamp(base_[i], 0.0f, 1.0f);
+}
+
+inline const MetalRoughBsdf::OutgoingTerms& MetalRoughBsdf::outgoing(Vec3f wo) const {
+  if (wo.x != cache_.wo.x || wo.y != cache_.wo.y || wo.z != cache_.wo.z) {
+    cache_.wo = wo;
+    cache_.fd_mean = specular_ > 0 ? mean_dielectric_fresnel(wo) : 0.0f;
+    cache_.ps = specular_probability(wo);
+    cache_.lambda = lambda(wo);
+    cache_.g1 = 1.0f / (1.0f + cache_.lambda);  // G1(wo)
+  }
+  return cache_;
+}
+
+// f for unit h = normalize(wo + wi) and d = D(h) (wo.z, wi.z > 0).
+inline Spectral MetalRoughBsdf::eval_terms(const OutgoingTerms& o, Vec3f wo, Vec3f wi, Vec3f h, float d) const {
+  const float voh = std::max(0.0f, dot(wo, h));
+  const float fw = detail::schlick_weight(voh);
+  const float fd = specular_ * (0.04f + 0.96f * fw);
+  const float fd_mean = o.fd_mean;
+  const float spec = d / (1.0f + o.lambda + lambda(wi)) / (4.0f * wo.z * wi.z);
+  Spectral f;
+  for (int i = 0; i < kSpectralSamples; ++i) {
+    const float c = base_[i];
+    const float fm = c + (1.0f - c) * fw;
+    f[i] = (1.0f - metallic_) * ((1.0f - fd_mean) * c * kInvPi + fd * spec) + metallic_ * fm * spec;
+  }
+  return f;
+}
+
+inline Spectral MetalRoughBsdf::eval(Vec3f wo, Vec3f wi) const {
+  if (wo.z <= 0 || wi.z <= 0) return Spectral(0);
+  Vec3f h = wo + wi;
+  const float hl = length(h);
+  if (!(hl > 0)) return Spectral(0);
+  h = h / hl;
+  return eval_terms(outgoing(wo), wo, wi, h, D(h));
+}
+
+inline Spectral MetalRoughBsdf::eval_pdf(Vec3f wo, Vec3f wi, float& pdf) const {
+  pdf = 0;
+  if (wo.z <= 0 || wi.z <= 0) return Spectral(0);
+  const OutgoingTerms& o = outgoing(wo);
+  float p = (1.0f - o.ps) * wi.z * kInvPi;
+  Vec3f h = wo + wi;
+  const float hl = length(h);
+  if (!(hl > 0)) {
+    pdf = p;
+    return Spectral(0);
+  }
+  h = h / hl;
+  const float d = D(h);
+  if (o.ps > 0) p += o.ps * o.g1 * d / (4.0f * wo.z);
+  pdf = p;
+  return eval_terms(o, wo, wi, h, d);
+}
+
+// Lobe selection from the Fresnel-weighted albedos at normal-ish incidence;
+// the same for all 4 wavelengths (it uses their average), so the path pdf
+// does not depend on λ and the hero weights stay equal.
+inline float MetalRoughBsdf::specular_probability(Vec3f wo) const {
+  const float fw = detail::schlick_weight(wo.z);
+  const float c = base_.average();
+  const float fd = cache_.fd_mean;  // set by outgoing() just before
+  const float spec = (1.0f - metallic_) * fd + metallic_ * (c + (1.0f - c) * fw);
+  const float diff = (1.0f - metallic_) * (1.0f - fd) * c;
+  if (spec <= 0) return 0;
+  if (diff <= 0) return 1;
+  return std::clamp(spec / (spec + diff), 0.05f, 0.95f);
+}
+
+inline float MetalRoughBsdf::pdf(Vec3f wo, Vec3f wi) const {
+  if (wo.z <= 0 || wi.z <= 0) return 0;
+  const OutgoingTerms& o = outgoing(wo);
+  const float ps = o.ps;
+  float p = (1.0f - ps) * wi.z * kInvPi;
+  if (ps > 0) {
+    Vec3f h = wo + wi;
+    const float hl = length(h);
+    if (hl > 0) {
+      h = h / hl;
+      // VNDF: D_wo(h) = G1(wo) max(0, wo·h) D(h) / wo.z; Jacobian 1/(4 wo·h).
+      p += ps * o.g1 * D(h) / (4.0f * wo.z);
+    }
+  }
+  return p;
+}
 
 }  // namespace prism::render

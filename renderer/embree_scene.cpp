@@ -236,8 +236,8 @@ SurfacePoint surface_point(const Scene& scene, int instance, int primitive, uint
   const float w = 1 - u - v;
   SurfacePoint sp;
   sp.material = &scene.material(p.material);
-  const Vec3f p0 = inst.xf.point(p.positions[i0]), p1 = inst.xf.point(p.positions[i1]),
-              p2 = inst.xf.point(p.positions[i2]);
+  const Vec3f p0 = inst.xf.point_fast(p.positions[i0]), p1 = inst.xf.point_fast(p.positions[i1]),
+              p2 = inst.xf.point_fast(p.positions[i2]);
   sp.p = p0 * w + p1 * u + p2 * v;
   const Vec3f c = cross(p1 - p0, p2 - p0);
   sp.area = 0.5f * length(c);
@@ -254,14 +254,14 @@ SurfacePoint surface_point(const Scene& scene, int instance, int primitive, uint
   }
   if (!p.normals.empty()) {
     const Vec3f n = p.normals[i0] * w + p.normals[i1] * u + p.normals[i2] * v;
-    sp.ns = normalize(inst.normal_xf.vector(n));
+    sp.ns = normalize(inst.normal_xf.vector_fast(n));
     if (!finite(sp.ns) || dot(sp.ns, sp.ns) < 0.5f) sp.ns = sp.ng;
   } else {
     sp.ns = sp.ng;
   }
   if (!p.tangents.empty()) {
     const Vec4f &a = p.tangents[i0], &b = p.tangents[i1], &d = p.tangents[i2];
-    const Vec3f t = inst.xf.vector({a.x * w + b.x * u + d.x * v, a.y * w + b.y * u + d.y * v,
+    const Vec3f t = inst.xf.vector_fast({a.x * w + b.x * u + d.x * v, a.y * w + b.y * u + d.y * v,
                                           a.z * w + b.z * u + d.z * v});
     const Vec3f tn = normalize(t);
     sp.tangent = {tn.x, tn.y, tn.z, (a.w < 0 ? -1.0f : 1.0f) * (inst.mirrored ? -1.0f : 1.0f)};

@@ -22,20 +22,6 @@ const CmfTable& CmfTable::get() {
   return table;
 }
 
-void CmfTable::at(float lambda, float out[3]) const {
-  const float x = lambda - float(kLambdaMin);
-  if (!(x >= 0) || x > float(kGridCount - 1)) {
-    out[0] = out[1] = out[2] = 0;
-    return;
-  }
-  const int i = std::min(int(x), kGridCount - 2);
-  const float t = x - float(i);
-  for (int k = 0; k < 3; ++k) {
-    const float a = xyz_[size_t(i) * 3 + size_t(k)], b = xyz_[size_t(i + 1) * 3 + size_t(k)];
-    out[k] = a + t * (b - a);
-  }
-}
-
 Mat3 output_matrix(const RgbSpace* space, bool white_balance, const Vec3& scene_white) {
   Mat3 m = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
   if (white_balance) {

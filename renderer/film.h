@@ -20,7 +20,18 @@ class CmfTable {
  public:
   static const CmfTable& get();
   // x̄, ȳ, z̄ at λ (linear interpolation on the 1 nm grid; 0 outside).
-  void at(float lambda, float out[3]) const;
+  // Inline: 4 calls per camera sample.
+  void at(float lambda, float out[3]) const {
+    const float x = lambda - float(kLambdaMin);
+    if (!(x >= 0) || x > float(kGridCount - 1)) {
+      out[0] = out[1] = out[2] = 0;
+      return;
+    }
+    const int i = std::min(int(x), kGridCount - 2);
+    const float t = x - float(i);
+    const float* g = xyz_.data() + size_t(i) * 3;
+    for (int k = 0; k < 3; ++k) out[k] = g[k] + t * (g[3 + k] - g[k]);
+  }
 
  private:
   CmfTable();

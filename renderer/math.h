@@ -164,11 +164,20 @@ struct Mat4 {
 // on the per-hit path.
 struct Affine3f {
   float m[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+  // Exactly the identity (meshes baked into world space): point() and
+  // vector() would return their argument (up to the sign of a zero), so
+  // the per-hit path skips them.
+  bool identity = true;
   Affine3f() = default;
   explicit Affine3f(const Mat4& a) {
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 4; ++c) m[r * 4 + c] = float(a.at(r, c));
+    const Affine3f id;
+    identity = true;
+    for (int i = 0; i < 12; ++i) identity = identity && m[i] == id.m[i];
   }
+  Vec3f point_fast(Vec3f p) const { return identity ? p : point(p); }
+  Vec3f vector_fast(Vec3f v) const { return identity ? v : vector(v); }
   Vec3f point(Vec3f p) const {
     return {m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3], m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
             m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]};
