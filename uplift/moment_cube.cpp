@@ -277,19 +277,36 @@ std::string MomentCube::encode() const {
     if (status_[i] != ConstraintStatus::Seeded) continue;
     const SeedRep& sd = seeds_[seed_of_[i]];
     for (float v : sd.rgb) w.f32(v);
-    w.u8(sd.count);
-    for (int j = 0; j < sd.count; ++j) w.f32(moments_[sd.offset + j]);
-    for (int j = 0; j < sd.count; ++j) w.f32(lagrange_[sd.offset + j]);
+    write_coefficients(w, sd.count, sd.offset);
   }
   w.u64(reps_.size());
   for (size_t p = 0; p + 1 < first_.size(); ++p) w.u32(first_[p + 1] - first_[p]);
   for (const MomentRep& r : reps_) {
     w.i32(r.id);
-    w.u8(r.count);
-    for (int i = 0; i < r.count; ++i) w.f32(moments_[r.offset + i]);
-    for (int i = 0; i < r.count; ++i) w.f32(lagrange_[r.offset + i]);
+    write_coefficients(w, r.count, r.offset);
   }
   return encode_cube(header_, w.str());
+}
+
+// u8 count, then count f32 moments and count f32 Lagrange multipliers,
+// appended to moments_ / lagrange_; returns their offset.
+uint32_t MomentCube::read_coefficients(ByteReader& r, const std::string& who, const char* what, uint8_t& count) {
+  count = r.u8();
+  if (count < 1 || count > kMaxCoefficients)
+    r.fail(who + " with " + std::to_string(count) + " coefficients (1.." + std::to_string(kMaxCoefficients) + ")");
+  r.require(size_t(count) * 8, what);
+  const uint32_t offset = static_cast<uint32_t>(moments_.size());
+  for (int i = 0; i < count; ++i) moments_.push_back(r.f32());
+  for (int i = 0; i < count; ++i) lagrange_.push_back(r.f32());
+  for (int i = 0; i < count; ++i)
+    if (!std::isfinite(moments_[offset + i]) || !std::isfinite(lagrange_[offset + i])) r.fail("non-finite coefficient");
+  return offset;
+}
+
+void MomentCube::write_coefficients(ByteWriter& w, uint8_t count, uint32_t offset) const {
+  w.u8(count);
+  for (int i = 0; i < count; ++i) w.f32(moments_[offset + i]);
+  for (int i = 0; i < count; ++i) w.f32(lagrange_[offset + i]);
 }
 
 MomentCube MomentCube::decode(const std::string& bytes, const std::string& source) {
@@ -316,17 +333,7 @@ MomentCube MomentCube::decode(const std::string& bytes, const std::string& sourc
       v = r.f32();
       if (!(v >= 0.0f && v <= 1.0f)) r.fail("constraint '" + c.names_.back() + "': RGB outside [0, 1]");
     }
-    sd.count = r.u8();
-    if (sd.count < 1 || sd.count > kMaxCoefficients)
-      r.fail("constraint '" + c.names_.back() + "' with " + std::to_string(sd.count) + " coefficients (1.." +
-             std::to_string(kMaxCoefficients) + ")");
-    r.require(size_t(sd.count) * 8, "a constraint's coefficients");
-    sd.offset = static_cast<uint32_t>(c.moments_.size());
-    for (int j = 0; j < sd.count; ++j) c.moments_.push_back(r.f32());
-    for (int j = 0; j < sd.count; ++j) c.lagrange_.push_back(r.f32());
-    for (int j = 0; j < sd.count; ++j)
-      if (!std::isfinite(c.moments_[sd.offset + j]) || !std::isfinite(c.lagrange_[sd.offset + j]))
-        r.fail("non-finite coefficient");
+    sd.offset = c.read_coefficients(r, "constraint '" + c.names_.back() + "'", "a constraint's coefficients", sd.count);
     c.seed_of_.back() = static_cast<int32_t>(c.seeds_.size());
     c.seeds_.push_back(sd);
   }
@@ -351,17 +358,7 @@ MomentCube MomentCube::decode(const std::string& bytes, const std::string& sourc
     rep.id = r.i32();
     if (rep.id != kNoConstraint && (rep.id < 0 || uint32_t(rep.id) >= k))
       r.fail("representation id " + std::to_string(rep.id) + " names no constraint");
-    rep.count = r.u8();
-    if (rep.count < 1 || rep.count > kMaxCoefficients)
-      r.fail("representation with " + std::to_string(rep.count) + " coefficients (1.." +
-             std::to_string(kMaxCoefficients) + ")");
-    r.require(size_t(rep.count) * 8, "a representation's coefficients");
-    rep.offset = static_cast<uint32_t>(c.moments_.size());
-    for (int i = 0; i < rep.count; ++i) c.moments_.push_back(r.f32());
-    for (int i = 0; i < rep.count; ++i) c.lagrange_.push_back(r.f32());
-    for (int i = 0; i < rep.count; ++i)
-      if (!std::isfinite(c.moments_[rep.offset + i]) || !std::isfinite(c.lagrange_[rep.offset + i]))
-        r.fail("non-finite coefficient");
+    rep.offset = c.read_coefficients(r, "representation", "a representation's coefficients", rep.count);
   }
   if (r.remaining() != 0) r.fail(std::to_string(r.remaining()) + " unexpected bytes after the payload");
   c.finish_seeds(source);

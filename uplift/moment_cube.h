@@ -84,6 +84,8 @@ class MomentCube final : public Uplifter {
   // Derives q and the tables; throws Error naming `source` when a seeded
   // constraint has no voxel of its own.
   void finish_seeds(const std::string& source);
+  uint32_t read_coefficients(ByteReader& r, const std::string& who, const char* what, uint8_t& count);
+  void write_coefficients(ByteWriter& w, uint8_t count, uint32_t offset) const;
   const float* row(uint32_t r) const { return tables_.data() + size_t(r) * kGridCount; }
   void voxel_corners(const float rgb[3], size_t corner[8], float w[8], float t[3]) const;
   int32_t shared_id(const size_t corner[8]) const;
