@@ -79,7 +79,7 @@ void MomentCube::average_reflectance(size_t point, const float cos_phase[4], flo
   for (int i = 0; i < 4; ++i) out[i] = acc[i] * inv;
 }
 
-void MomentCube::voxel_corners(const float rgb[3], size_t corner[8], float w[8], float t[3]) const {
+inline void MomentCube::voxel_corners(const float rgb[3], size_t corner[8], float w[8], float t[3]) const {
   const int res = header_.res;
   const VoxelPosition p = locate(res, rgb);
   const size_t base = (size_t(p.i[2]) * res + p.i[1]) * res + p.i[0];
@@ -143,22 +143,15 @@ struct GridLerp {
 
 void MomentCube::reflectance(const float rgb[3], const float lambda[4], float out[4]) const {
   using fast::f4;
-  const int res = header_.res;
-  const VoxelPosition p = locate(res, rgb);
-  const size_t base = (size_t(p.i[2]) * res + p.i[1]) * res + p.i[0];
-  const size_t dy = size_t(res), dz = size_t(res) * res;
-  const size_t corner[8] = {base, base + 1, base + dy, base + 1 + dy, base + dz, base + 1 + dz, base + dy + dz,
-                            base + 1 + dy + dz};
+  size_t corner[8];
+  float w[8], t[3];
+  voxel_corners(rgb, corner, w, t);
   const DensePoint* d[8];
   bool all_dense = true;
   for (int k = 0; k < 8; ++k) {
     d[k] = &dense_[corner[k]];
     all_dense = all_dense && d[k]->table < 0;
   }
-  const float tx = p.t[0], ty = p.t[1], tz = p.t[2];
-  const float w[8] = {(1 - tx) * (1 - ty) * (1 - tz), tx * (1 - ty) * (1 - tz), (1 - tx) * ty * (1 - tz),
-                      tx * ty * (1 - tz),             (1 - tx) * (1 - ty) * tz, tx * (1 - ty) * tz,
-                      (1 - tx) * ty * tz,             tx * ty * tz};
   if (all_dense) {
     // The common case, straight-line: 8 corners with one 3-moment
     // representation each, Σ a_l cos(lφ) = a0 + a1 x + a2 (2x² - 1), the 8
@@ -177,7 +170,6 @@ void MomentCube::reflectance(const float rgb[3], const float lambda[4], float ou
     std::memcpy(out, &acc, sizeof acc);
     return;
   }
-  const float t[3] = {tx, ty, tz};
   float v[4] = {0, 0, 0, 0};
   // Only a tabulated corner can belong to a seeded voxel.
   const int32_t id = d[0]->table < 0 ? kNoConstraint : shared_id(corner);
