@@ -43,18 +43,6 @@ MultiPathIntegrator::MultiPathIntegrator(const Scene& scene, const RayTracer& tr
   if (channels_.empty() || int(channels_.size()) > kMaxChannels || illuminants_.empty() ||
       int(illuminants_.size()) > kMaxIlluminants)
     throw std::invalid_argument("MultiPathIntegrator: 1..8 channels and 1..8 illuminants");
-  // at() on the grid points is the grid value itself (t = 0), except the
-  // last, which at() reaches as a + 1·(b − a) from the one before: that is
-  // b exactly when b − a is exact (Sterbenz: a/2 ≤ b ≤ 2a), which holds for
-  // any smooth illuminant; otherwise keep calling at().
-  illuminant_grid_.resize(illuminants_.size() * size_t(kGridCount));
-  for (size_t k = 0; k < illuminants_.size(); ++k) {
-    float* g = illuminant_grid_.data() + k * size_t(kGridCount);
-    for (int i = 0; i < kGridCount; ++i) g[i] = illuminants_[k]->at(float(kLambdaMin) + float(i));
-    const float a = g[kGridCount - 2], b = g[kGridCount - 1];
-    const bool sterbenz = a >= 0 && b >= 0 && 0.5f * a <= b && b <= 2.0f * a;
-    if (!sterbenz || !(a + 1.0f * (b - a) == b)) grid_exact_ = false;
-  }
 }
 
 void MultiPathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays,
@@ -73,7 +61,7 @@ void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sa
   for (int c = 0; c < C; ++c) beta[c] = Spectral(1);
   for (int i = 0; i < C * K; ++i) L[i] = Spectral(0);
   for (int k = 0; k < K; ++k)
-    for (int j = 0; j < kSpectralSamples; ++j) E[k][j] = grid_exact_ ? illuminant_at(k, wl.lambda[j]) : illuminants_[size_t(k)]->at(wl.lambda[j]);
+    for (int j = 0; j < kSpectralSamples; ++j) E[k][j] = illuminants_[size_t(k)]->at(wl.lambda[j]);
   const LightSet& lights0 = *channels_[0].lights;  // selection and pdfs are the same for every channel
   float prev_pdf = 0;
   bool from_camera = true;

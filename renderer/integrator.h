@@ -75,17 +75,6 @@ class MultiPathIntegrator {
   const RayTracer& tracer_;
   std::vector<Channel> channels_;
   std::vector<const EmissionSpectrum*> illuminants_;
-  // Each illuminant's EmissionSpectrum::at on its 1 nm grid, interpolated
-  // inline the same way (E at the 4 wavelengths of every camera sample).
-  std::vector<float> illuminant_grid_;  // kGridCount per illuminant
-  bool grid_exact_ = true;
-  float illuminant_at(int k, float lambda) const {
-    const float x = std::clamp(lambda - float(kLambdaMin), 0.0f, float(kGridCount - 1));
-    const int i = std::min(int(x), kGridCount - 2);
-    const float t = x - float(i);
-    const float* g = illuminant_grid_.data() + size_t(k) * size_t(kGridCount);
-    return g[i] + t * (g[i + 1] - g[i]);
-  }
   int max_depth_;
   bool proxy_;
 };

@@ -2,6 +2,8 @@
 // The one interface through which the renderer sees uplifting: linear RGB of
 // the uplifter's space + 4 wavelengths -> 4 reflectances in [0, 1].
 // Implementations: the sigmoid cube (JH19) and the constrained moment cube.
+#include <algorithm>
+#include <array>
 #include <memory>
 #include <string>
 
@@ -39,7 +41,13 @@ class EmissionSpectrum {
  public:
   explicit EmissionSpectrum(const Illuminant& illuminant);
   // Unit-luminance SPD at a wavelength (linear interpolation on 1 nm grid).
-  float at(float lambda) const;
+  // Inline: the renderer calls it for every wavelength of every camera sample.
+  float at(float lambda) const {
+    const float x = std::clamp(lambda - static_cast<float>(kLambdaMin), 0.0f, static_cast<float>(kGridCount - 1));
+    const int i = std::min(static_cast<int>(x), kGridCount - 2);
+    const float t = x - static_cast<float>(i);
+    return grid_[i] + t * (grid_[i + 1] - grid_[i]);
+  }
 
  private:
   std::array<float, kGridCount> grid_{};
