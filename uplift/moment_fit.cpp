@@ -418,23 +418,19 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
           // spectrum fitted to the same RGB (always smooth and close).
           double c[3] = {0, 0, sigmoid_inverse((tgt[0] + tgt[1] + tgt[2]) / 3)};
           sigmoid_fitter.fit(tgt, c);
-          GridSpectrum s;
-          for (int i = 0; i < kGridCount; ++i) s[i] = evaluate_sigmoid(c, grid_lambda(i));
-          Fitted g = fit_point(ctx, tgt, trigonometric_moments(s, 3), nullptr, 50);
-          if (g.ok && (!f.ok || g.delta_e < f.delta_e)) f = std::move(g);
-        }
-        if (f.ok && f.delta_e > 0.01) {
-          // Near the object-colour boundary (wide gamut) three moments
-          // cannot reach some colours at all: grow |c| up to 8, colour
-          // residuals only, from the best spectrum so far.
-          double c[3] = {0, 0, sigmoid_inverse((tgt[0] + tgt[1] + tgt[2]) / 3)};
-          sigmoid_fitter.fit(tgt, c);
           GridSpectrum sig;
           for (int i = 0; i < kGridCount; ++i) sig[i] = evaluate_sigmoid(c, grid_lambda(i));
-          for (int n = 4; n <= 8 && f.delta_e > 0.01; ++n) {
-            for (const GridSpectrum& start : {reconstruct_on_grid(f.lagrange), sig}) {
-              Fitted g = fit_point(ctx, tgt, trigonometric_moments(start, n), nullptr, 50);
-              if (g.ok && g.delta_e < f.delta_e) f = std::move(g);
+          Fitted g = fit_point(ctx, tgt, trigonometric_moments(sig, 3), nullptr, 50);
+          if (g.ok && (!f.ok || g.delta_e < f.delta_e)) f = std::move(g);
+          if (f.ok && f.delta_e > 0.01) {
+            // Near the object-colour boundary (wide gamut) three moments
+            // cannot reach some colours at all: grow |c| up to 8, colour
+            // residuals only, from the best spectrum so far and the sigmoid's.
+            for (int n = 4; n <= 8 && f.delta_e > 0.01; ++n) {
+              for (const GridSpectrum& start : {reconstruct_on_grid(f.lagrange), sig}) {
+                Fitted h = fit_point(ctx, tgt, trigonometric_moments(start, n), nullptr, 50);
+                if (h.ok && h.delta_e < f.delta_e) f = std::move(h);
+              }
             }
           }
         }
