@@ -9,6 +9,11 @@ the uniform environment of the chosen illuminant. Pure Python (zlib PNG).
 Run from anywhere: python3 scenes/default/make_default_scene.py
 """
 import json, math, os, struct, zlib, colorsys
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import gltf_shapes as shapes  # noqa: E402
+from gltf_shapes import box  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -70,37 +75,8 @@ def quad(half, v_scale=1.0):
     pos = [-half, 0, half, half, 0, half, half, 0, -half, -half, 0, -half]
     return pos, [0, 1, 0] * 4, [0, v_scale, v_scale, v_scale, v_scale, 0, 0, 0], [0, 1, 2, 0, 2, 3]
 
-def box(sx, sy, sz):
-    pos, nrm, uv, idx = [], [], [], []
-    faces = [((0, 0, 1), (1, 0, 0), (0, 1, 0)), ((0, 0, -1), (-1, 0, 0), (0, 1, 0)),
-             ((1, 0, 0), (0, 0, -1), (0, 1, 0)), ((-1, 0, 0), (0, 0, 1), (0, 1, 0)),
-             ((0, 1, 0), (1, 0, 0), (0, 0, -1)), ((0, -1, 0), (1, 0, 0), (0, 0, 1))]
-    for n, u, v in faces:
-        base = len(pos) // 3
-        for (a, b), (tu, tv) in zip([(-1, -1), (1, -1), (1, 1), (-1, 1)], [(0, 1), (1, 1), (1, 0), (0, 0)]):
-            p = [n[i] + a * u[i] + b * v[i] for i in range(3)]
-            pos += [p[0] * sx, p[1] * sy, p[2] * sz]
-            nrm += list(n)
-            uv += [tu, tv]
-        idx += [base, base + 1, base + 2, base, base + 2, base + 3]
-    return pos, nrm, uv, idx
-
-def sphere(r, slices=64, stacks=32):
-    pos, nrm, uv, idx = [], [], [], []
-    for j in range(stacks + 1):
-        th = math.pi * j / stacks
-        for i in range(slices + 1):
-            ph = 2 * math.pi * i / slices
-            n = (math.sin(th) * math.cos(ph), math.cos(th), -math.sin(th) * math.sin(ph))
-            pos += [r * c for c in n]
-            nrm += list(n)
-            uv += [i / slices, j / stacks]
-    for j in range(stacks):
-        for i in range(slices):
-            a = j * (slices + 1) + i
-            b = a + slices + 1
-            idx += [a, b, a + 1, a + 1, b, b + 1]
-    return pos, nrm, uv, idx
+def sphere(r):
+    return shapes.sphere(r, 64, 32)
 
 materials = [
     {"name": "floor", "pbrMetallicRoughness": {"baseColorFactor": [0.6, 0.6, 0.6, 1], "metallicFactor": 0, "roughnessFactor": 0.8}},

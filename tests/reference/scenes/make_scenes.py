@@ -16,6 +16,11 @@ re-running it reproduces the committed files byte for byte.
 Run: python3 tests/reference/scenes/make_scenes.py
 """
 import base64, json, math, os, struct, zlib
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "scenes"))
+import gltf_shapes as shapes  # noqa: E402
+from gltf_shapes import box  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -131,38 +136,8 @@ def quad(hx, hz, uv_scale=1.0):
     return pos, [0, 1, 0] * 4, [0, s, s, s, s, 0, 0, 0], [0, 1, 2, 0, 2, 3]
 
 
-def box(sx, sy, sz):
-    pos, nrm, uv, idx = [], [], [], []
-    faces = [((0, 0, 1), (1, 0, 0), (0, 1, 0)), ((0, 0, -1), (-1, 0, 0), (0, 1, 0)),
-             ((1, 0, 0), (0, 0, -1), (0, 1, 0)), ((-1, 0, 0), (0, 0, 1), (0, 1, 0)),
-             ((0, 1, 0), (1, 0, 0), (0, 0, -1)), ((0, -1, 0), (1, 0, 0), (0, 0, 1))]
-    for n, u, v in faces:
-        base = len(pos) // 3
-        for (a, b), (tu, tv) in zip([(-1, -1), (1, -1), (1, 1), (-1, 1)], [(0, 1), (1, 1), (1, 0), (0, 0)]):
-            p = [n[i] + a * u[i] + b * v[i] for i in range(3)]
-            pos += [p[0] * sx, p[1] * sy, p[2] * sz]
-            nrm += list(n)
-            uv += [tu, tv]
-        idx += [base, base + 1, base + 2, base, base + 2, base + 3]
-    return pos, nrm, uv, idx
-
-
-def sphere(r, slices=40, stacks=20):
-    pos, nrm, uv, idx = [], [], [], []
-    for j in range(stacks + 1):
-        th = math.pi * j / stacks
-        for i in range(slices + 1):
-            ph = 2 * math.pi * i / slices
-            n = (math.sin(th) * math.cos(ph), math.cos(th), -math.sin(th) * math.sin(ph))
-            pos += [round(r * c, 6) for c in n]
-            nrm += [round(c, 6) for c in n]
-            uv += [i / slices, j / stacks]
-    for j in range(stacks):
-        for i in range(slices):
-            a = j * (slices + 1) + i
-            b = a + slices + 1
-            idx += [a, b, a + 1, a + 1, b, b + 1]
-    return pos, nrm, uv, idx
+def sphere(r):
+    return shapes.sphere(r, 40, 20, digits=6)
 
 
 def look_down_x(angle_deg):
