@@ -12,7 +12,7 @@ add_library(prism_renderer STATIC ${PRISM_RENDERER_SOURCES})
 target_include_directories(prism_renderer PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(prism_renderer PUBLIC prism_uplift
   PRIVATE embree nlohmann_json::nlohmann_json PkgConfig::STB PkgConfig::WEBP PkgConfig::XXHASH draco::draco meshoptimizer::meshoptimizer
-          OpenEXR::OpenEXR Imath::Imath TBB::tbb)
+          OpenEXR::OpenEXR Imath::Imath TBB::tbb ZLIB::ZLIB)
 
 if(PRISM_BUILD_BENCHMARKS)
   # Not a test: prints rays/s of prism vs plain Embree on DamagedHelmet.

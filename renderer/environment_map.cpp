@@ -140,8 +140,6 @@ EnvironmentImage read_hdr(const std::string& path) {
   return im;
 }
 
-inline float luminance(const float* c) { return 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2]; }
-
 }  // namespace
 
 EnvironmentImage read_environment_image(const std::string& path, std::vector<std::string>& warnings) {
@@ -178,7 +176,7 @@ EnvironmentMap::EnvironmentMap(EnvironmentImage image, float strength, float rot
   // over the texel ([1 6 1]/8 in each direction; wraps in u, clamps in v).
   const size_t W = size_t(w_), H = size_t(h_);
   std::vector<double> lum(W * H), rows(W * H), f(W * H);
-  for (size_t i = 0; i < W * H; ++i) lum[i] = std::max(0.0f, luminance(&rgb_[i * 3]));
+  for (size_t i = 0; i < W * H; ++i) lum[i] = std::max(0.0f, rgb_luminance(&rgb_[i * 3]));
   for (size_t y = 0; y < H; ++y)
     for (size_t x = 0; x < W; ++x) {
       const size_t xl = (x + W - 1) % W, xr = (x + 1) % W;

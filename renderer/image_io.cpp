@@ -8,10 +8,13 @@
 #include <ImfOutputFile.h>
 #include <ImfStandardAttributes.h>
 #include <ImfStdIO.h>
-#include <stb_image_write.h>
+#include <ImfThreading.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
+#include <thread>
 
 #include "uplift/error.h"
 #include "uplift/spectra_csv.h"
@@ -24,8 +27,14 @@ Chromaticities wrgb_chromaticities() {
 }
 Chromaticities xyz_chromaticities() { return {{1, 0}, {0, 1}, {0, 0}, {1.0f / 3, 1.0f / 3}}; }
 
+void enable_exr_threads() {
+  static std::once_flag once;
+  std::call_once(once, [] { Imf::setGlobalThreadCount(int(std::max(1u, std::thread::hardware_concurrency()))); });
+}
+
 std::string encode_exr(int width, int height, const std::vector<float>& rgb, const Chromaticities& c, bool half,
                        int spp) {
+  enable_exr_threads();
   Imf::Header header(width, height);
   const Imf::PixelType type = half ? Imf::HALF : Imf::FLOAT;
   header.channels().insert("R", Imf::Channel(type));
@@ -77,8 +86,52 @@ double srgb_encode(double v) {
   return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
 }
 
-void write_png(const std::string& path, int width, int height, const std::vector<float>& rgb, float exposure,
-               double (*encode)(double)) {
+namespace {
+
+void put_u32(std::string& out, uint32_t v) {
+  for (int shift = 24; shift >= 0; shift -= 8) out += char((v >> shift) & 0xff);
+}
+
+void put_chunk(std::string& out, const char type[4], const unsigned char* data, size_t size) {
+  put_u32(out, uint32_t(size));
+  const size_t start = out.size();
+  out.append(type, 4);
+  if (size) out.append(reinterpret_cast<const char*>(data), size);
+  put_u32(out, uint32_t(crc32(0, reinterpret_cast<const Bytef*>(out.data() + start), uInt(size + 4))));
+}
+
+// An 8-bit RGB PNG: every row with the "Up" filter and zlib's fastest level.
+// A rendered preview is noise at the pixel level, where adaptive filters and
+// higher levels gain a few percent of size at several times the time (stb's
+// encoder took 4x longer for a 25% larger file at 1920x1080).
+std::string png_bytes(const std::string& path, int width, int height, const std::vector<unsigned char>& px) {
+  const size_t stride = size_t(width) * 3;
+  std::vector<unsigned char> filtered(size_t(height) * (stride + 1));
+  for (size_t y = 0; y < size_t(height); ++y) {
+    unsigned char* out = &filtered[y * (stride + 1)];
+    const unsigned char* row = &px[y * stride];
+    out[0] = 2;  // Up
+    for (size_t i = 0; i < stride; ++i) out[1 + i] = static_cast<unsigned char>(row[i] - (y ? row[i - stride] : 0));
+  }
+  uLongf size = compressBound(uLong(filtered.size()));
+  std::vector<unsigned char> z(size);
+  if (compress2(z.data(), &size, filtered.data(), uLong(filtered.size()), Z_BEST_SPEED) != Z_OK)
+    throw Error(path + ": cannot encode PNG");
+  std::string bytes("\x89PNG\r\n\x1a\n", 8);
+  unsigned char ihdr[13] = {};
+  for (int k = 0; k < 4; ++k) ihdr[k] = (uint32_t(width) >> (24 - 8 * k)) & 0xff, ihdr[4 + k] = (uint32_t(height) >> (24 - 8 * k)) & 0xff;
+  ihdr[8] = 8;   // bits per channel
+  ihdr[9] = 2;   // RGB
+  put_chunk(bytes, "IHDR", ihdr, sizeof ihdr);
+  put_chunk(bytes, "IDAT", z.data(), size);
+  put_chunk(bytes, "IEND", nullptr, 0);
+  return bytes;
+}
+
+}  // namespace
+
+std::string encode_png(const std::string& path, int width, int height, const std::vector<float>& rgb, float exposure,
+                       double (*encode)(double)) {
   const float scale = std::exp2(exposure);
   std::vector<unsigned char> px(rgb.size());
   for (size_t i = 0; i < rgb.size(); ++i) {
@@ -86,13 +139,12 @@ void write_png(const std::string& path, int width, int height, const std::vector
     if (!std::isfinite(v)) v = 0;
     px[i] = static_cast<unsigned char>(std::lround(255.0 * encode(std::clamp(double(v), 0.0, 1.0))));
   }
-  std::string bytes;
-  auto sink = [](void* ctx, void* data, int size) {
-    static_cast<std::string*>(ctx)->append(static_cast<const char*>(data), size_t(size));
-  };
-  if (!stbi_write_png_to_func(sink, &bytes, width, height, 3, px.data(), width * 3))
-    throw Error(path + ": cannot encode PNG");
-  write_file_atomically(path, bytes);
+  return png_bytes(path, width, height, px);
+}
+
+void write_png(const std::string& path, int width, int height, const std::vector<float>& rgb, float exposure,
+               double (*encode)(double)) {
+  write_file_atomically(path, encode_png(path, width, height, rgb, exposure, encode));
 }
 
 }  // namespace prism::render

@@ -22,6 +22,10 @@ Chromaticities xyz_chromaticities();  // the convention for XYZ stored as RGB
 // rgb: 3 floats per pixel, top row first. spp > 0: recorded as the int
 // attribute "prism:spp" (the samples per pixel the image holds).
 constexpr const char* kSppAttribute = "prism:spp";
+// Lets OpenEXR compress and decompress line blocks on every core (once per
+// process; the bytes written do not depend on it).
+void enable_exr_threads();
+
 std::string encode_exr(int width, int height, const std::vector<float>& rgb, const Chromaticities& c, bool half,
                        int spp = 0);
 void write_exr(const std::string& path, int width, int height, const std::vector<float>& rgb,
@@ -30,6 +34,9 @@ void write_exr(const std::string& path, int width, int height, const std::vector
 // encode: linear -> encoded value in [0, 1] (e.g. the sRGB curve).
 void write_png(const std::string& path, int width, int height, const std::vector<float>& rgb, float exposure,
                double (*encode)(double));
+// The PNG's bytes (path only names it in errors).
+std::string encode_png(const std::string& path, int width, int height, const std::vector<float>& rgb, float exposure,
+                       double (*encode)(double));
 
 double srgb_encode(double linear);
 

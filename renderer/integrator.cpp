@@ -185,7 +185,7 @@ void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sa
     if (proxy_) {
       if (sh.inputs.extended) proxy.emplace(make_bsdf(sh.inputs, nullptr, sh.material, wl));
       else {
-        const float y = std::clamp(0.2126f * sh.rgb[0] + 0.7152f * sh.rgb[1] + 0.0722f * sh.rgb[2], 0.0f, 1.0f);
+        const float y = std::clamp(rgb_luminance(sh.rgb), 0.0f, 1.0f);
         proxy.emplace(Spectral(y), sh.metallic, sh.roughness, sh.specular);
       }
     }

@@ -5,10 +5,6 @@
 
 namespace prism::render {
 
-namespace {
-inline float luminance(const float* c) { return 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2]; }
-}  // namespace
-
 LightSet::LightSet(const Scene& scene, const SpectralContext& ctx, bool environment, float env_strength,
                    const EnvironmentMap* env_map, bool env_hidden, LightSelection selection)
     : scene_(scene), ctx_(ctx),
@@ -67,7 +63,7 @@ LightSet::LightSet(const Scene& scene, const SpectralContext& ctx, bool environm
           const SurfacePoint sp = surface_point(scene, int(ii), int(pi), t, corners[k][0], corners[k][1], false);
           float e[3];
           emissive_rgb(scene, sp, e);
-          lum += 0.25 * double(luminance(e));
+          lum += 0.25 * double(rgb_luminance(e));
           area = sp.area;
           b.bounds.extend(sp.p);
           b.w = sp.ng;

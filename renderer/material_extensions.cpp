@@ -18,7 +18,6 @@ Vec4f fetch(const Scene& scene, const TextureSlot& slot, const SurfacePoint& sp,
 
 bool is_white(const float c[3]) { return c[0] == 1 && c[1] == 1 && c[2] == 1; }
 
-float luminance(const float c[3]) { return std::clamp(0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2], 0.0f, 1.0f); }
 
 }  // namespace
 
@@ -149,11 +148,11 @@ void read_extensions(const Scene& scene, const Material& m, const SurfacePoint& 
 Bsdf make_bsdf(const ShadingInputs& in, const SpectralContext* ctx, int material, const Wavelengths& wl) {
   auto uplift = [&](const float rgb[3]) {
     if (is_white(rgb)) return Spectral(1);
-    if (!ctx) return Spectral(luminance(rgb));
+    if (!ctx) return Spectral(std::clamp(rgb_luminance(rgb), 0.0f, 1.0f));
     return uplift_reflectance(*ctx->uplifter, rgb, wl);
   };
   BsdfParams p;
-  p.base = ctx ? base_reflectance(*ctx, material, in.rgb, wl) : Spectral(luminance(in.rgb));
+  p.base = ctx ? base_reflectance(*ctx, material, in.rgb, wl) : Spectral(std::clamp(rgb_luminance(in.rgb), 0.0f, 1.0f));
   p.metallic = in.metallic;
   p.roughness = in.roughness;
   p.specular = in.specular;

@@ -11,6 +11,9 @@ namespace prism::render {
 constexpr float kPi = 3.14159265358979323846f;
 constexpr float kInvPi = 0.31830988618379067154f;
 
+// Luminance (CIE Y) of linear Rec. 709 / sRGB values.
+inline float rgb_luminance(const float* c) { return 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2]; }
+
 struct Vec2f {
   float x = 0, y = 0;
 };

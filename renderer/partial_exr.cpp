@@ -8,9 +8,15 @@
 #include <ImfStringAttribute.h>
 #include <xxhash.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <exception>
 #include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <thread>
 
 #include "uplift/error.h"
 
@@ -18,6 +24,7 @@ namespace prism::render {
 namespace {
 
 const char* const kComponents[] = {"X", "Y", "Z"};
+const SampleSum kPartSumLimit = SampleSum(1) << 117;
 
 std::string channel(int c, int word) { return std::string("sum.") + kComponents[c] + "." + std::to_string(word); }
 
@@ -39,12 +46,24 @@ std::string hex64(uint64_t v) {
 
 uint64_t hash_bytes(const void* data, size_t size, uint64_t seed) { return XXH64(data, size, seed); }
 
+int sum_words(SampleSum v) {
+  int words = 1;
+  while (words < 4) {
+    const SampleSum limit = SampleSum(1) << (32 * words - 1);
+    if (v >= -limit && v < limit) break;
+    ++words;
+  }
+  return words;
+}
+
 void write_partial_exr(const std::string& path, const PartialHeader& hd, const SampleSums& sums) {
   const int w = sums.width, h = sums.height;
+  const size_t n = size_t(w) * size_t(h);
   Imf::Header header(w, h);
-  // RLE: the high words of the sums are mostly zero and RLE packs them at
-  // a fraction of ZIP's cost (a part is written once and read once).
-  header.compression() = std::getenv("PRISM_PARTIAL_ZIP") ? Imf::ZIP_COMPRESSION : Imf::RLE_COMPRESSION;
+  // No compression: the low words of the sums are noise that no codec
+  // shrinks, and the words a component does not need are not stored at
+  // all; reading uncompressed planes is what keeps a merge at memory speed.
+  header.compression() = Imf::NO_COMPRESSION;
   set(header, "prism:partial", "1");
   set(header, "prism:seed", std::to_string(hd.seed));
   set(header, "prism:samples", std::to_string(hd.first) + ":" + std::to_string(hd.end));
@@ -52,15 +71,17 @@ void write_partial_exr(const std::string& path, const PartialHeader& hd, const S
   set(header, "prism:scene_hash", hd.scene_hash);
   set(header, "prism:options", hd.options);
   set(header, "prism:options_hash", hd.options_hash);
+  int words[3] = {1, 1, 1};
+  for (size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) words[c] = std::max(words[c], sum_words(sums.xyz[3 * i + size_t(c)]));
   for (int c = 0; c < 3; ++c)
-    for (int k = 0; k < 4; ++k) header.channels().insert(channel(c, k), Imf::Channel(Imf::UINT));
+    for (int k = 0; k < words[c]; ++k) header.channels().insert(channel(c, k), Imf::Channel(Imf::UINT));
   // Words of each 128-bit sum, planar per channel.
-  const size_t n = size_t(w) * size_t(h);
-  std::vector<uint32_t> words(n * 12);
+  std::vector<uint32_t> planes(n * size_t(words[0] + words[1] + words[2]));
   Imf::FrameBuffer fb;
+  uint32_t* plane = planes.data();
   for (int c = 0; c < 3; ++c)
-    for (int k = 0; k < 4; ++k) {
-      uint32_t* plane = words.data() + size_t(c * 4 + k) * n;
+    for (int k = 0; k < words[c]; ++k, plane += n) {
       for (size_t i = 0; i < n; ++i) plane[i] = uint32_t(static_cast<unsigned __int128>(sums.xyz[3 * i + size_t(c)]) >> (32 * k));
       fb.insert(channel(c, k), Imf::Slice(Imf::UINT, reinterpret_cast<char*>(plane), sizeof(uint32_t),
                                           sizeof(uint32_t) * size_t(w)));
@@ -80,52 +101,201 @@ void write_partial_exr(const std::string& path, const PartialHeader& hd, const S
   if (ec) throw Error(path + ": cannot write (" + ec.message() + ")");
 }
 
-Partial read_partial_exr(const std::string& path) {
-  Partial p;
+namespace {
+
+PartialHeader parse_header(const Imf::Header& h, const std::string& path) {
+  if (get(h, "prism:partial", path) != "1") throw Error(path + ": not a prism partial render");
+  PartialHeader hd;
   try {
-    Imf::InputFile file(path.c_str());
-    const Imf::Header& h = file.header();
-    if (get(h, "prism:partial", path) != "1") throw Error(path + ": not a prism partial render");
-    PartialHeader& hd = p.header;
     hd.seed = std::stoull(get(h, "prism:seed", path));
-    if (std::sscanf(get(h, "prism:samples", path).c_str(), "%d:%d", &hd.first, &hd.end) != 2 || hd.first < 0 ||
-        hd.end <= hd.first)
-      throw Error(path + ": bad prism:samples attribute");
     hd.spp = std::stoi(get(h, "prism:spp", path));
-    if (hd.end > hd.spp) throw Error(path + ": sample range ends after the render's " + std::to_string(hd.spp) + " spp");
-    hd.scene_hash = get(h, "prism:scene_hash", path);
-    hd.options = get(h, "prism:options", path);
-    hd.options_hash = get(h, "prism:options_hash", path);
-    const Imath::Box2i dw = h.dataWindow();
-    const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, ht = int64_t(dw.max.y) - dw.min.y + 1;
-    if (dw.min.x != 0 || dw.min.y != 0 || w <= 0 || ht <= 0 || w > 32768 || ht > 32768)
-      throw Error(path + ": unexpected data window");
-    hd.width = int(w), hd.height = int(ht);
-    const size_t n = size_t(w) * size_t(ht);
-    std::vector<uint32_t> words(n * 12);
-    Imf::FrameBuffer fb;
-    for (int c = 0; c < 3; ++c)
-      for (int k = 0; k < 4; ++k) {
-        const Imf::Channel* ch = h.channels().findChannel(channel(c, k));
-        if (!ch || ch->type != Imf::UINT) throw Error(path + ": channel " + channel(c, k) + " is missing or not UINT");
-        fb.insert(channel(c, k), Imf::Slice(Imf::UINT, reinterpret_cast<char*>(words.data() + size_t(c * 4 + k) * n),
-                                            sizeof(uint32_t), sizeof(uint32_t) * size_t(w)));
-      }
-    file.setFrameBuffer(fb);
-    file.readPixels(0, int(ht) - 1);
-    p.sums = SampleSums(int(w), int(ht));
-    for (size_t i = 0; i < n; ++i)
+  } catch (const std::logic_error&) {
+    throw Error(path + ": bad prism:seed or prism:spp attribute");
+  }
+  if (std::sscanf(get(h, "prism:samples", path).c_str(), "%d:%d", &hd.first, &hd.end) != 2 || hd.first < 0 ||
+      hd.end <= hd.first)
+    throw Error(path + ": bad prism:samples attribute");
+  if (hd.end > hd.spp) throw Error(path + ": sample range ends after the render's " + std::to_string(hd.spp) + " spp");
+  hd.scene_hash = get(h, "prism:scene_hash", path);
+  hd.options = get(h, "prism:options", path);
+  hd.options_hash = get(h, "prism:options_hash", path);
+  const Imath::Box2i dw = h.dataWindow();
+  const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, ht = int64_t(dw.max.y) - dw.min.y + 1;
+  if (dw.min.x != 0 || dw.min.y != 0 || w <= 0 || ht <= 0 || w > 32768 || ht > 32768)
+    throw Error(path + ": unexpected data window");
+  hd.width = int(w), hd.height = int(ht);
+  return hd;
+}
+
+// One open partial, read a band of rows at a time: the word planes of a
+// band stay in cache, and no whole-image buffer is allocated per part.
+class SumReader {
+ public:
+  explicit SumReader(const std::string& path) : path_(path) {
+    guarded([&] {
+      file_ = std::make_unique<Imf::InputFile>(path.c_str());
+      const Imf::Header& h = file_->header();
+      header_ = parse_header(h, path);
       for (int c = 0; c < 3; ++c) {
-        unsigned __int128 v = 0;
-        for (int k = 3; k >= 0; --k) v = (v << 32) | words[size_t(c * 4 + k) * n + i];
-        p.sums.xyz[3 * i + size_t(c)] = static_cast<SampleSum>(v);
+        while (words_[c] < 4 && h.channels().findChannel(channel(c, words_[c]))) ++words_[c];
+        if (words_[c] == 0) throw Error(path + ": channel " + channel(c, 0) + " is missing");
       }
-  } catch (const Error&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw Error(path + ": not a readable prism partial render (" + std::string(e.what()).substr(0, 200) + ")");
+      for (auto it = h.channels().begin(); it != h.channels().end(); ++it) {
+        bool known = false;
+        for (int c = 0; c < 3; ++c)
+          for (int k = 0; k < words_[c]; ++k) known |= channel(c, k) == it.name();
+        if (!known) throw Error(path + ": unexpected channel " + std::string(it.name()));
+        if (it.channel().type != Imf::UINT || it.channel().xSampling != 1 || it.channel().ySampling != 1)
+          throw Error(path + ": channel " + std::string(it.name()) + " is not a full-resolution UINT channel");
+        const std::string name = it.name();
+        order_.push_back({name[4] == 'X' ? 0 : name[4] == 'Y' ? 1 : 2, name[6] - '0'});
+      }
+      // What prism writes: scanlines without compression, read raw below.
+      raw_ = h.compression() == Imf::NO_COMPRESSION && !h.hasTileDescription();
+    });
+  }
+  const PartialHeader& header() const { return header_; }
+
+  // Hands the sums of rows [y0, y1) to add(index in the band, component, value).
+  template <class Add>
+  void read_rows(int y0, int y1, Add add) {
+    guarded([&] {
+      const size_t row = size_t(header_.width), count = row * size_t(y1 - y0);
+      if (capacity_ < count) {
+        planes_.reset(new uint32_t[count * size_t(words_[0] + words_[1] + words_[2])]);
+        capacity_ = count;
+      }
+      Imf::FrameBuffer fb;
+      uint32_t* plane = planes_.get();
+      uint32_t* word[3][4] = {};
+      for (int c = 0; c < 3; ++c)
+        for (int k = 0; k < words_[c]; ++k, plane += count) {
+          word[c][k] = plane;
+          // The slice's origin is shifted so that row y0 lands at the plane's start.
+          char* base = reinterpret_cast<char*>(plane) - ptrdiff_t(y0) * ptrdiff_t(row * sizeof(uint32_t));
+          fb.insert(channel(c, k), Imf::Slice(Imf::UINT, base, sizeof(uint32_t), sizeof(uint32_t) * row));
+        }
+      if (raw_) {
+        // An uncompressed scanline chunk is the row of each channel in the
+        // channel list's (alphabetical) order, little-endian like this
+        // machine: copied straight into the planes, without OpenEXR's
+        // per-pixel conversion (most of a merge's time otherwise).
+        const size_t row_bytes = row * sizeof(uint32_t);
+        for (int y = y0; y < y1; ++y) {
+          const char* data = nullptr;
+          int size = 0;
+          file_->rawPixelData(y, data, size);
+          if (size < 0 || size_t(size) != row_bytes * order_.size())
+            throw Error(path_ + ": scanline " + std::to_string(y) + " has " + std::to_string(size) + " bytes, not " +
+                        std::to_string(row_bytes * order_.size()));
+          for (size_t j = 0; j < order_.size(); ++j)
+            std::memcpy(word[order_[j].first][order_[j].second] + row * size_t(y - y0), data + j * row_bytes, row_bytes);
+        }
+      } else {
+        file_->setFrameBuffer(fb);
+        file_->readPixels(y0, y1 - 1);
+      }
+      for (int c = 0; c < 3; ++c) {
+        const int top = words_[c] - 1;
+        for (size_t i = 0; i < count; ++i) {
+          SampleSum v = SampleSum(int32_t(word[c][top][i]));  // the top word carries the sign
+          for (int k = top - 1; k >= 0; --k)
+            v = SampleSum(static_cast<unsigned __int128>(v) << 32) | SampleSum(word[c][k][i]);
+          // A render's sums stay below 2^117 (sample_sums.h); a file claiming
+          // more is not one of ours, and adding it could overflow.
+          if (top == 3 && (v >= kPartSumLimit || v <= -kPartSumLimit))
+            throw Error(path_ + ": a sum of channel " + channel(c, 0) + " is out of range");
+          add(i, c, v);
+        }
+      }
+    });
+  }
+
+ private:
+  template <class Body>
+  void guarded(Body body) {
+    try {
+      body();
+    } catch (const Error&) {
+      throw;
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw Error(path_ + ": not a readable prism partial render (" + std::string(e.what()).substr(0, 200) + ")");
+    }
+  }
+
+  std::string path_;
+  std::unique_ptr<Imf::InputFile> file_;
+  PartialHeader header_;
+  int words_[3] = {0, 0, 0};
+  std::vector<std::pair<int, int>> order_;  // (component, word) of the file's channels in order
+  bool raw_ = false;
+  std::unique_ptr<uint32_t[]> planes_;
+  size_t capacity_ = 0;
+};
+
+}  // namespace
+
+PartialHeader read_partial_header(const std::string& path) { return SumReader(path).header(); }
+
+Partial read_partial_exr(const std::string& path) {
+  SumReader reader(path);
+  Partial p;
+  p.header = reader.header();
+  p.sums = SampleSums(p.header.width, p.header.height);
+  const size_t row = size_t(p.header.width);
+  for (int y = 0; y < p.header.height; y += 32) {
+    const int y1 = std::min(p.header.height, y + 32);
+    reader.read_rows(y, y1, [&](size_t i, int c, SampleSum v) { p.sums.xyz[3 * (row * size_t(y) + i) + size_t(c)] = v; });
   }
   return p;
+}
+
+Film merge_partials(const std::vector<std::string>& paths, int threads) {
+  if (paths.empty()) throw Error("merge: no parts");
+  const PartialHeader h0 = read_partial_header(paths[0]);
+  const int w = h0.width, h = h0.height;
+  const size_t row = size_t(w);
+  // Bands of about 64k pixels, dealt to the threads in turn; each thread
+  // opens every part once and, band by band, adds the parts' sums in
+  // integers (exact, so in any order) and divides once into the film.
+  const int band = std::max(1, int(65536 / row));
+  const int bands = (h + band - 1) / band;
+  threads = std::clamp(threads, 1, bands);
+  Film film(w, h);
+  std::vector<std::exception_ptr> failed(static_cast<size_t>(threads));
+  auto work = [&](int t) {
+    try {
+      std::vector<SumReader> readers;
+      readers.reserve(paths.size());
+      for (const std::string& p : paths) {
+        readers.emplace_back(p);
+        const PartialHeader& hd = readers.back().header();
+        if (hd.width != w || hd.height != h)
+          throw Error(p + ": " + std::to_string(hd.width) + "x" + std::to_string(hd.height) + " pixels, not " +
+                      std::to_string(w) + "x" + std::to_string(h) + " like " + paths[0]);
+      }
+      std::vector<SampleSum> acc(row * size_t(band) * 3);
+      for (int b = t; b < bands; b += threads) {
+        const int y0 = b * band, y1 = std::min(h, y0 + band);
+        std::fill(acc.begin(), acc.end(), SampleSum(0));
+        for (SumReader& r : readers) r.read_rows(y0, y1, [&](size_t i, int c, SampleSum v) { acc[3 * i + size_t(c)] += v; });
+        float* out = film.xyz.data() + 3 * row * size_t(y0);
+        const size_t n = 3 * row * size_t(y1 - y0);
+        for (size_t i = 0; i < n; ++i) out[i] = float(from_fixed(acc[i]) / double(h0.spp));
+      }
+    } catch (...) {
+      failed[size_t(t)] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (std::thread& th : pool) th.join();
+  for (const std::exception_ptr& e : failed)
+    if (e) std::rethrow_exception(e);
+  return film;
 }
 
 }  // namespace prism::render

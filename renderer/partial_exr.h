@@ -1,7 +1,9 @@
 #pragma once
 // Partial renders (`prism render --samples A:B`): an OpenEXR holding the
-// exact per-pixel sample sums of samples [A, B) (sample_sums.h, each 128-bit
-// sum as four UINT channels sum.X.0..3, little word first) and what a merge
+// exact per-pixel sample sums of samples [A, B) (sample_sums.h: each 128-bit
+// sum as UINT channels sum.X.0, sum.X.1, ..., little word first, as many
+// words per component as its largest sum needs, the top word sign-extended;
+// a part of 64 spp usually needs two) and what a merge
 // must check: seed, sample range, total spp, resolution, a hash of the
 // scene's bytes and a hash of every option that changes the image (the
 // canonical option string itself is stored too, so a refusal can say which
@@ -9,7 +11,9 @@
 // and writes the image a single `prism render --spp spp` writes.
 #include <cstdint>
 #include <string>
+#include <vector>
 
+#include "renderer/film.h"
 #include "renderer/sample_sums.h"
 
 namespace prism::render {
@@ -37,5 +41,15 @@ void write_partial_exr(const std::string& path, const PartialHeader& header, con
 // Throws prism::Error "<path>: ..." for a file that is not a prism partial
 // or is inconsistent (sizes, range, missing channels).
 Partial read_partial_exr(const std::string& path);
+// The header alone (no pixels are read).
+PartialHeader read_partial_header(const std::string& path);
+// The film of parts that tile [0, spp) (the caller checks that from their
+// headers): every pixel's sums added over the parts, divided by the spp of
+// the first part's header. Streams the parts band by band on `threads`
+// threads; memory is the film plus a band per thread.
+Film merge_partials(const std::vector<std::string>& paths, int threads);
+
+// The 32-bit words a sum needs as two's complement (1..4).
+int sum_words(SampleSum v);
 
 }  // namespace prism::render

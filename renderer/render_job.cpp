@@ -4,8 +4,10 @@
 
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <map>
+#include <thread>
 
 #include "renderer/animation.h"
 #include "renderer/environment_map.h"
@@ -43,7 +45,6 @@ std::string png_path_for(const std::string& exr) {
 }
 
 double encode_srgb(double v) { return rgb_space(RgbSpaceId::SRGB).encode(v); }
-double encode_wrgb(double v) { return rgb_space(RgbSpaceId::WRGB).encode(v); }
 
 }  // namespace
 
@@ -73,89 +74,6 @@ CameraDesc choose_camera(const RenderJob& job, const Scene& scene) {
   return cam;
 }
 
-namespace {
-
-// One field of the canonical option string (floats with round-trip digits).
-void field(std::string& out, const char* key, const std::string& v) { out += std::string(key) + "=" + v + ";"; }
-void field(std::string& out, const char* key, double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  field(out, key, std::string(b));
-}
-std::string vec(const Vec3f& v) {
-  char b[96];
-  std::snprintf(b, sizeof b, "%.9g,%.9g,%.9g", v.x, v.y, v.z);
-  return b;
-}
-
-}  // namespace
-
-std::string image_options(const RenderJob& j) {
-  const RenderSettings& s = j.settings;
-  std::string o;
-  field(o, "scene_index", j.scene);
-  field(o, "camera", j.camera);
-  field(o, "look_from", j.look_from_set ? vec(j.look_from) : "");
-  field(o, "look_at", j.look_at_set ? vec(j.look_at) : "");
-  field(o, "up", vec(j.up));
-  field(o, "yfov", j.yfov);
-  field(o, "variant", j.variant);
-  field(o, "res", std::to_string(s.width) + "x" + std::to_string(s.height));
-  field(o, "spp", s.spp);
-  field(o, "max_depth", s.max_depth);
-  field(o, "seed", double(s.seed));
-  field(o, "illuminant", j.illuminant);
-  field(o, "environment", j.environment ? "1" : "0");
-  field(o, "force_environment", j.force_environment ? "1" : "0");
-  field(o, "env_strength", j.env_strength);
-  field(o, "env_map", j.env_map);
-  field(o, "env_rotate", j.env_rotate);
-  field(o, "env_hidden", j.env_hidden ? "1" : "0");
-  field(o, "light_sampler", j.light_sampler);
-  field(o, "lighting_mode", j.lighting_mode);
-  field(o, "uplift", j.uplift);
-  field(o, "cube", j.cube);
-  field(o, "interp", j.interp);
-  field(o, "space", j.space);
-  field(o, "half", j.half ? "1" : "0");
-  field(o, "xyz", j.xyz ? "1" : "0");
-  field(o, "white_balance", j.white_balance ? "1" : "0");
-  field(o, "png", j.png ? "1" : "0");
-  field(o, "exposure", j.exposure);
-  field(o, "exposure_fixed", j.exposure_fixed ? "1" : "0");
-  field(o, "tonemap", j.tonemap);
-  field(o, "frame_time", j.frame_time);
-  field(o, "animation", j.animation);
-  return o;
-}
-
-RenderJob job_from_image_options(const std::string& options) {
-  std::map<std::string, std::string> kv;
-  size_t i = 0;
-  while (i < options.size()) {
-    const size_t semi = options.find(';', i), eq = options.find('=', i);
-    if (semi == std::string::npos || eq == std::string::npos || eq > semi) break;
-    kv[options.substr(i, eq - i)] = options.substr(eq + 1, semi - eq - 1);
-    i = semi + 1;
-  }
-  auto num = [&](const char* k) { return kv.count(k) ? std::strtod(kv[k].c_str(), nullptr) : 0.0; };
-  RenderJob j;
-  int w = 0, h = 0;
-  std::sscanf(kv["res"].c_str(), "%dx%d", &w, &h);
-  j.settings.width = w, j.settings.height = h;
-  j.settings.spp = int(num("spp"));
-  j.illuminant = kv["illuminant"];
-  j.space = kv["space"];
-  j.half = kv["half"] == "1";
-  j.xyz = kv["xyz"] == "1";
-  j.white_balance = kv["white_balance"] == "1";
-  j.png = kv["png"] == "1";
-  j.exposure = float(num("exposure"));
-  j.exposure_fixed = kv["exposure_fixed"] == "1";
-  j.tonemap = kv["tonemap"];
-  return j;
-}
-
 std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, const SpectralFilm* spectral,
                                const AovImages* aov) {
   if (job.output.empty()) return "";
@@ -170,44 +88,60 @@ std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, 
   const std::vector<float> pixels = transform_pixels(film, output_matrix(target, job.white_balance, white));
   const Chromaticities chroma =
       job.xyz ? xyz_chromaticities() : (space.id == RgbSpaceId::SRGB ? srgb_chromaticities() : wrgb_chromaticities());
-  if (spectral || aov) {
-    // One file: R, G, B (the preview the spectral layout asks for), the
-    // S0.<λ>nm bins, the AOV layers.
-    ExrOutput exr;
-    exr.width = s.width, exr.height = s.height;
-    exr.has_chromaticities = true;
-    exr.chromaticities = chroma;
-    exr.strings.push_back({"prism:spp", std::to_string(spp)});
-    for (int c = 0; c < 3; ++c) exr.channels.push_back({std::string(1, "RGB"[c]), pixels.data() + c, 3, job.half});
-    if (spectral) add_spectral_layout(exr, *spectral);
-    if (aov) add_aov_layers(exr, *aov, job.half);
-    write_exr_channels(job.output, exr);
-  } else {
-    write_exr(job.output, s.width, s.height, pixels, chroma, job.half, spp);
+  // The PNG preview (always display-referred sRGB) is tone-mapped and
+  // encoded on its own thread while the EXR is written, and written only
+  // after the EXR was (no preview without its image).
+  std::exception_ptr png_failed;
+  std::string png_bytes;
+  std::thread png;
+  if (job.png)
+    png = std::thread([&] {
+      try {
+        const std::vector<float> linear =
+            (job.xyz || space.id != RgbSpaceId::SRGB)
+                ? transform_pixels(film, output_matrix(&rgb_space(RgbSpaceId::SRGB), job.white_balance, white))
+                : pixels;
+        png_bytes = encode_png(png_path_for(job.output), s.width, s.height, tonemap_preview(linear, preview), 0.0f,
+                               &encode_srgb);
+      } catch (...) {
+        png_failed = std::current_exception();
+      }
+    });
+  std::exception_ptr exr_failed;
+  try {
+    if (spectral || aov) {
+      // One file: R, G, B (the preview the spectral layout asks for), the
+      // S0.<λ>nm bins, the AOV layers.
+      ExrOutput exr;
+      exr.width = s.width, exr.height = s.height;
+      exr.has_chromaticities = true;
+      exr.chromaticities = chroma;
+      exr.strings.push_back({"prism:spp", std::to_string(spp)});
+      for (int c = 0; c < 3; ++c) exr.channels.push_back({std::string(1, "RGB"[c]), pixels.data() + c, 3, job.half});
+      if (spectral) add_spectral_layout(exr, *spectral);
+      if (aov) add_aov_layers(exr, *aov, job.half);
+      write_exr_channels(job.output, exr);
+    } else {
+      write_exr(job.output, s.width, s.height, pixels, chroma, job.half, spp);
+    }
+  } catch (...) {
+    exr_failed = std::current_exception();
   }
+  if (png.joinable()) png.join();
+  if (exr_failed) std::rethrow_exception(exr_failed);
+  if (png_failed) std::rethrow_exception(png_failed);
   std::string written = job.output;
   if (job.png) {
-    // The preview is always display-referred sRGB.
-    const std::vector<float> linear =
-        (job.xyz || space.id != RgbSpaceId::SRGB)
-            ? transform_pixels(film, output_matrix(&rgb_space(RgbSpaceId::SRGB), job.white_balance, white))
-            : pixels;
-    write_png(png_path_for(job.output), s.width, s.height, tonemap_preview(linear, preview), 0.0f, &encode_srgb);
+    write_file_atomically(png_path_for(job.output), png_bytes);
     written += ", " + png_path_for(job.output);
   }
   return written;
 }
 
-std::string scene_hash(const Scene& scene) {
-  uint64_t h = 0;
-  for (const std::string& f : scene.info.files) {
-    const std::string bytes = read_text_file(f, size_t(1) << 31);
-    h = hash_bytes(bytes.data(), bytes.size(), h);
-  }
-  return hex64(h);
-}
+namespace {
 
-RenderOutcome run_render_job(const RenderJob& job) {
+// Every option checked before any work (a mistake costs no scene load).
+void check_job(const RenderJob& job) {
   const RenderSettings& s = job.settings;
   const bool partial = job.sample_end > 0;
   if (partial) {
@@ -233,7 +167,6 @@ RenderOutcome run_render_job(const RenderJob& job) {
   const std::string sampler_name = lower(job.light_sampler);
   if (sampler_name != "bvh" && sampler_name != "power")
     throw Error("--light-sampler: '" + job.light_sampler + "' is not one of bvh, power");
-  const LightSelection selection = sampler_name == "bvh" ? LightSelection::Bvh : LightSelection::Power;
   const std::string mode = lower(job.lighting_mode);
   if (mode != "photometric" && mode != "standard" && mode != "unitless" && mode != "raw")
     throw Error("--lighting-mode: '" + job.lighting_mode + "' is not one of photometric, standard, unitless, raw");
@@ -248,32 +181,14 @@ RenderOutcome run_render_job(const RenderJob& job) {
     if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
       throw Error(job.output + ": the folder " + dir.string() + " does not exist");
   }
+}
 
-  // Spectral film and AOVs: parsed, and the film's memory checked, before
-  // anything is loaded or allocated.
-  SpectralBins bins;
-  const bool spectral = !job.spectral.empty();
-  size_t spectral_bytes = 0;
-  if (spectral) {
-    bins = SpectralBins::parse(job.spectral);
-    spectral_bytes = SpectralFilm::bytes_for(s.width, s.height, bins.count);
-    if (!(job.max_film_mb > 0) || double(spectral_bytes) > job.max_film_mb * 1048576.0) {
-      char msg[256];
-      std::snprintf(msg, sizeof msg,
-                    "--spectral %s: the spectral film of %dx%d pixels x %d bins needs %.0f MB, above the limit of %.0f MB "
-                    "(--max-film-memory)",
-                    job.spectral.c_str(), s.width, s.height, bins.count, double(spectral_bytes) / 1048576.0,
-                    job.max_film_mb);
-      throw Error(msg);
-    }
-  }
-  const AovSet aovs = job.aov.empty() ? AovSet{} : AovSet::parse(job.aov);
+LightSelection light_selection(const RenderJob& job) {
+  return lower(job.light_sampler) == "bvh" ? LightSelection::Bvh : LightSelection::Power;
+}
 
-  // Colour set-up first: a bad cube or illuminant should not cost a scene load.
-  const RgbSpace& space = rgb_space(job.space);
-  const Illuminant il = illuminant(job.illuminant);
-  const EmissionSpectrum emission(il);
-  std::unique_ptr<Uplifter> owned;
+// The uplifter a job names (or its override); `owned` keeps a loaded one.
+const Uplifter& choose_uplifter(const RenderJob& job, const RgbSpace& space, std::unique_ptr<Uplifter>& owned) {
   const Uplifter* up = job.uplifter_override;
   if (!up) {
     std::string name = job.cube;
@@ -298,58 +213,45 @@ RenderOutcome run_render_job(const RenderJob& job) {
   if (up->space() != space.id)
     throw Error((job.cube.empty() ? std::string("uplifter") : job.cube) + ": the cube is for " +
                 rgb_space(up->space()).name + " but the scene space is " + space.name + " (--space)");
+  return *up;
+}
 
-  using clock = std::chrono::steady_clock;
-  auto since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// What every frame of a job shares: loaded once.
+struct LoadedJob {
+  const Uplifter* up = nullptr;
+  const Illuminant* il = nullptr;
+  SpectralContext ctx;
+  const EnvironmentMap* env_map = nullptr;
+  Scene* scene = nullptr;
+  const RayTracer* tracer = nullptr;
+  bool spectral = false;
+  SpectralBins bins;
+  size_t spectral_bytes = 0;
+  AovSet aovs;
+};
+
+// One frame of a loaded job (job.frame_time already posed): lights, the
+// integrator and the camera for this pose, the passes, the outputs.
+RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load_seconds, double build_seconds) {
+  const RenderSettings& s = job.settings;
+  const Scene& scene = *L.scene;
+  const bool partial = job.sample_end > 0;
+  const bool spectral = L.spectral;
   RenderOutcome out;
-  auto t0 = clock::now();
-  std::unique_ptr<EnvironmentMap> env_map;
-  if (!job.env_map.empty() && job.environment) {
-    std::vector<std::string> warnings;
-    EnvironmentImage image = read_environment_image(job.env_map, warnings);
-    for (const std::string& w : warnings) std::fprintf(stderr, "prism: warning: %s\n", w.c_str());
-    env_map = std::make_unique<EnvironmentMap>(std::move(image), job.env_strength,
-                                               float(double(job.env_rotate) * M_PI / 180.0));
-    if (!env_map->emits()) std::fprintf(stderr, "prism: warning: %s: the environment map is black\n", job.env_map.c_str());
-  }
-  LoadOptions lo;
-  lo.scene = job.scene;
-  lo.allow_outside_uris = job.allow_outside_uris;
-  lo.variant = job.variant;
-  lo.space = &space;
-  Scene loaded = load_gltf(job.scene_path, lo);
-  // Blender's exporter (gltf2_blender_gather_lights.py) writes a lamp of P
-  // watts as P/4π cd (sun: S W/m² as S lux), × 683 in its Standard mode,
-  // and P itself in Raw mode; emission and the world stay in Blender's
-  // radiance units, which prism reads as nits. Undo the lamp factor so the
-  // lamps keep Cycles' balance with the environment.
-  for (PunctualLight& L : loaded.lights) {
-    if (mode == "standard") L.intensity /= 683.0f;
-    else if (mode == "raw" && L.type != LightType::Directional) L.intensity /= 4.0f * kPi;
-  }
-  if (!std::isnan(job.frame_time)) {
-    if (loaded.animations.empty()) throw Error(job.scene_path + ": --frame-time/--frame: the scene has no animations");
-    pose_scene(loaded, job.animation.empty() ? 0 : find_animation(loaded, job.animation), job.frame_time);
-  } else if (!job.animation.empty()) {
-    throw Error("--animation needs --frame-time or --frame");
-  }
-  const Scene& scene = loaded;
-  for (const std::string& w : scene.warnings) std::fprintf(stderr, "prism: warning: %s\n", w.c_str());
-  out.load_seconds = since(t0);
+  out.load_seconds = load_seconds;
   out.texture_bytes = scene.texture_bytes();
   out.geometry_bytes = scene.geometry_bytes();
 
   const Camera camera(choose_camera(job, scene), s.width, s.height);
-
-  t0 = clock::now();
-  const RayTracer tracer(scene);
-  const SpectralContext ctx{up, &emission};
-  const bool env = job.environment && (job.force_environment || env_map || scene.lights.empty());
-  const LightSet lights(scene, ctx, env, job.env_strength, env_map.get(), job.env_hidden, selection);
-  const PathIntegrator integrator(scene, tracer, lights, ctx, s.max_depth);
-  out.build_seconds = since(t0);
-  if (spectral) out.spectral = SpectralFilm(s.width, s.height, bins);
-
+  auto t0 = Clock::now();
+  const bool env = job.environment && (job.force_environment || L.env_map || scene.lights.empty());
+  const LightSet lights(scene, L.ctx, env, job.env_strength, L.env_map, job.env_hidden, light_selection(job));
+  const PathIntegrator integrator(scene, *L.tracer, lights, L.ctx, s.max_depth);
+  out.build_seconds = build_seconds + seconds_since(t0);
+  if (spectral) out.spectral = SpectralFilm(s.width, s.height, L.bins);
   std::string written;
   // EXR (linear, unscaled) and PNG preview of a film of `spp` samples;
   // each file is replaced atomically, so a checkpoint is always readable.
@@ -357,7 +259,7 @@ RenderOutcome run_render_job(const RenderJob& job) {
   // hold the beauty pass only).
   auto write_outputs = [&](const Film& film, int spp, bool with_layers) {
     written = write_film_outputs(job, film, spp, with_layers && spectral ? &out.spectral : nullptr,
-                                 with_layers && aovs.any() ? &out.aov : nullptr);
+                                 with_layers && L.aovs.any() ? &out.aov : nullptr);
   };
 
   PassControl control;
@@ -403,16 +305,16 @@ RenderOutcome run_render_job(const RenderJob& job) {
   out.spp = report.spp;
   if (spectral) out.spectral = std::move(spectral_films[0]);
   signals.reset();
-  if (aovs.any()) {
-    t0 = clock::now();
+  if (L.aovs.any()) {
+    t0 = Clock::now();
     const Mat3 identity = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
-    out.aov = render_aovs(scene, tracer, camera, ctx, s, aovs, job.xyz ? space.rgb_to_xyz : identity);
-    out.aov_seconds = since(t0);
+    const RgbSpace& space = rgb_space(job.space);
+    out.aov = render_aovs(scene, *L.tracer, camera, L.ctx, s, L.aovs, job.xyz ? space.rgb_to_xyz : identity);
+    out.aov_seconds = seconds_since(t0);
   }
-  t0 = clock::now();
+  t0 = Clock::now();
   write_outputs(out.film, report.spp, true);
-  (void)encode_wrgb;
-  out.write_seconds = since(t0);
+  out.write_seconds = seconds_since(t0);
   if (report.stopped)
     throw Error(std::string("interrupted by ") + InterruptHandler::signal_name() + " after " +
                 std::to_string(report.spp) + " of " + std::to_string(s.spp) + " spp" +
@@ -420,11 +322,11 @@ RenderOutcome run_render_job(const RenderJob& job) {
   std::string extra;
   if (spectral) {
     char b[160];
-    std::snprintf(b, sizeof b, ", spectral film %d bins %g-%g nm: %.1f MB", bins.count, bins.lo, bins.hi,
-                  double(spectral_bytes) / 1048576.0);
+    std::snprintf(b, sizeof b, ", spectral film %d bins %g-%g nm: %.1f MB", L.bins.count, L.bins.lo, L.bins.hi,
+                  double(L.spectral_bytes) / 1048576.0);
     extra += b;
   }
-  if (aovs.any()) {
+  if (L.aovs.any()) {
     char b[160];
     std::snprintf(b, sizeof b, ", AOVs %.2f s: %.1f MB", out.aov_seconds, double(out.aov.bytes()) / 1048576.0);
     extra += b;
@@ -437,10 +339,120 @@ RenderOutcome run_render_job(const RenderJob& job) {
                 s.width, s.height, report.spp, report.out_of_time ? " (time limit)" : "", out.stats.seconds, double(out.stats.samples) / secs / 1e6,
                 double(out.stats.rays) / secs / 1e6, double(peak_memory_bytes()) / 1048576.0,
                 double(out.texture_bytes) / 1048576.0, double(out.geometry_bytes) / 1048576.0, extra.c_str(), out.load_seconds,
-                out.build_seconds, il.name.c_str(),
-                up->describe().c_str(), written.empty() ? "" : " -> ", written.c_str());
+                out.build_seconds, L.il->name.c_str(),
+                L.up->describe().c_str(), written.empty() ? "" : " -> ", written.c_str());
   out.summary = line;
   return out;
 }
+
+}  // namespace
+
+RenderOutcome run_render_sequence(const RenderJob& job, const std::vector<FrameRequest>& frames,
+                                  const std::function<void(size_t, const RenderOutcome&)>& done) {
+  check_job(job);
+  const RenderSettings& s = job.settings;
+  LoadedJob L;
+  // Spectral film and AOVs: parsed, and the film's memory checked, before
+  // anything is loaded or allocated.
+  if (!job.spectral.empty()) {
+    L.spectral = true;
+    L.bins = SpectralBins::parse(job.spectral);
+    L.spectral_bytes = SpectralFilm::bytes_for(s.width, s.height, L.bins.count);
+    if (!(job.max_film_mb > 0) || double(L.spectral_bytes) > job.max_film_mb * 1048576.0) {
+      char msg[256];
+      std::snprintf(msg, sizeof msg,
+                    "--spectral %s: the spectral film of %dx%d pixels x %d bins needs %.0f MB, above the limit of %.0f MB "
+                    "(--max-film-memory)",
+                    job.spectral.c_str(), s.width, s.height, L.bins.count, double(L.spectral_bytes) / 1048576.0,
+                    job.max_film_mb);
+      throw Error(msg);
+    }
+  }
+  if (!job.aov.empty()) L.aovs = AovSet::parse(job.aov);
+  for (const FrameRequest& f : frames)
+    if (std::isnan(f.time)) throw Error("a frame of the sequence has no time");
+
+  // Colour set-up first: a bad cube or illuminant should not cost a scene load.
+  const RgbSpace& space = rgb_space(job.space);
+  const Illuminant il = illuminant(job.illuminant);
+  const EmissionSpectrum emission(il);
+  std::unique_ptr<Uplifter> owned;
+  L.up = &choose_uplifter(job, space, owned);
+  L.il = &il;
+  L.ctx = SpectralContext{L.up, &emission};
+
+  auto t0 = Clock::now();
+  std::unique_ptr<EnvironmentMap> env_map;
+  if (!job.env_map.empty() && job.environment) {
+    std::vector<std::string> warnings;
+    EnvironmentImage image = read_environment_image(job.env_map, warnings);
+    for (const std::string& w : warnings) std::fprintf(stderr, "prism: warning: %s\n", w.c_str());
+    env_map = std::make_unique<EnvironmentMap>(std::move(image), job.env_strength,
+                                               float(double(job.env_rotate) * M_PI / 180.0));
+    if (!env_map->emits()) std::fprintf(stderr, "prism: warning: %s: the environment map is black\n", job.env_map.c_str());
+  }
+  L.env_map = env_map.get();
+  LoadOptions lo;
+  lo.scene = job.scene;
+  lo.allow_outside_uris = job.allow_outside_uris;
+  lo.variant = job.variant;
+  lo.space = &space;
+  Scene scene = load_gltf(job.scene_path, lo);
+  L.scene = &scene;
+  // Blender's exporter (gltf2_blender_gather_lights.py) writes a lamp of P
+  // watts as P/4π cd (sun: S W/m² as S lux), × 683 in its Standard mode,
+  // and P itself in Raw mode; emission and the world stay in Blender's
+  // radiance units, which prism reads as nits. Undo the lamp factor so the
+  // lamps keep Cycles' balance with the environment. Posing re-places the
+  // lights but keeps their intensity.
+  const std::string mode = lower(job.lighting_mode);
+  for (PunctualLight& light : scene.lights) {
+    if (mode == "standard") light.intensity /= 683.0f;
+    else if (mode == "raw" && light.type != LightType::Directional) light.intensity /= 4.0f * kPi;
+  }
+  // The frames to render: the job itself, or the sequence.
+  std::vector<FrameRequest> todo = frames;
+  if (todo.empty()) todo.push_back({job.frame_time, job.output});
+  const bool animated = !std::isnan(todo[0].time);
+  int animation = 0;
+  if (animated) {
+    if (scene.animations.empty()) throw Error(job.scene_path + ": --frame-time/--frame: the scene has no animations");
+    animation = job.animation.empty() ? 0 : find_animation(scene, job.animation);
+    pose_scene(scene, animation, todo[0].time);
+  } else if (!job.animation.empty()) {
+    throw Error("--animation needs --frame-time or --frame");
+  }
+  for (const std::string& w : scene.warnings) std::fprintf(stderr, "prism: warning: %s\n", w.c_str());
+  const double load_seconds = seconds_since(t0);
+
+  t0 = Clock::now();
+  RayTracer tracer(scene);
+  L.tracer = &tracer;
+  const double build_seconds = seconds_since(t0);
+
+  RenderOutcome last;
+  for (size_t i = 0; i < todo.size(); ++i) {
+    RenderJob frame_job = job;
+    frame_job.frame_time = todo[i].time;
+    frame_job.output = todo[i].output;
+    double posed = 0, rebuilt = 0;
+    if (i > 0) {
+      // Only the pose changes: the meshes' BVHs are kept, the top level
+      // is recommitted, lights and camera are rebuilt by render_frame.
+      auto t = Clock::now();
+      pose_scene(scene, animation, todo[i].time);
+      posed = seconds_since(t);
+      t = Clock::now();
+      tracer.update_transforms();
+      rebuilt = seconds_since(t);
+    }
+    RenderOutcome out = render_frame(frame_job, L, i == 0 ? load_seconds : posed, i == 0 ? build_seconds : rebuilt);
+    if (done) done(i, out);
+    last = std::move(out);  // a long sequence keeps one film, not all
+  }
+  return last;
+}
+
+RenderOutcome run_render_job(const RenderJob& job) { return run_render_sequence(job, {}, {}); }
 
 }  // namespace prism::render

@@ -3,8 +3,10 @@
 // the uplifter / illuminant / camera, render, write the outputs, report.
 // `prism render` and the benchmark both go through here.
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "renderer/aov.h"
 #include "renderer/gltf_loader.h"
@@ -100,6 +102,18 @@ struct RenderOutcome {
 
 // Throws prism::Error for every user mistake, before rendering where it can.
 RenderOutcome run_render_job(const RenderJob& job);
+
+// A sequence (--frames): the scene, cube, environment and the meshes' BVHs
+// are loaded once; each frame is posed at its time (job.animation), the
+// top-level BVH, lights and camera follow, and the frame is written to its
+// output. `done` (may be empty) is called after every frame; the last
+// frame's outcome is returned. `frames` empty: the job itself, once.
+struct FrameRequest {
+  double time = NAN;  // seconds into the animation
+  std::string output;
+};
+RenderOutcome run_render_sequence(const RenderJob& job, const std::vector<FrameRequest>& frames,
+                                  const std::function<void(size_t, const RenderOutcome&)>& done);
 
 // Every option of `job` that changes the image, as a canonical
 // "key=value;..." string (what a partial render records and `prism merge`

@@ -18,7 +18,9 @@ namespace prism::render {
 using SampleSum = __int128;
 
 constexpr double kSumScale = 1099511627776.0;  // 2^40
-constexpr double kSumLimit = 7.0e25;           // |value| < 2^86: 2^41 samples of it fit in 127 bits
+// Values are clamped to |v| < 2^46 (7e13, far above any radiance), so
+// |v · 2^40| < 2^86 and 2^31 samples of it (an int spp) stay below 2^117.
+constexpr double kSumLimit = 70368744177664.0;  // 2^46
 
 inline SampleSum to_fixed(double v) {
   if (!(std::abs(v) < kSumLimit)) v = std::isnan(v) ? 0.0 : std::copysign(kSumLimit, v);

@@ -18,6 +18,7 @@
 #include <map>
 #include <regex>
 
+#include "renderer/image_io.h"
 #include "renderer/spectral_film.h"
 #include "uplift/error.h"
 
@@ -76,6 +77,7 @@ std::string unsorted_channels(const std::string& path) {
 }  // namespace
 
 void write_exr_channels(const std::string& path, const ExrOutput& out) {
+  enable_exr_threads();
   const size_t n = size_t(out.width) * size_t(out.height);
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
   try {

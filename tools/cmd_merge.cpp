@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <thread>
 
 #include "renderer/partial_exr.h"
 #include "renderer/render_job.h"
@@ -46,25 +47,28 @@ void add_merge_command(CLI::App& app) {
   sub->add_flag("--no-png", opt->no_png, "do not write the PNG preview");
   sub->callback([opt] {
     const auto t0 = std::chrono::steady_clock::now();
-    std::vector<render::Partial> parts;
-    for (const std::string& p : opt->parts) parts.push_back(render::read_partial_exr(p));
-    std::vector<size_t> order(parts.size());
+    // Headers first: a set that does not belong together is refused before
+    // any pixel is read.
+    std::vector<render::PartialHeader> headers;
+    for (const std::string& p : opt->parts) headers.push_back(render::read_partial_header(p));
+    std::vector<size_t> order(headers.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    const render::PartialHeader& h0 = parts[0].header;
-    for (size_t i = 1; i < parts.size(); ++i) {
-      const render::PartialHeader& h = parts[i].header;
+    const render::PartialHeader& h0 = headers[0];
+    for (size_t i = 1; i < headers.size(); ++i) {
+      const render::PartialHeader& h = headers[i];
       const std::string pair = opt->parts[i] + " and " + opt->parts[0];
       if (h.scene_hash != h0.scene_hash) throw Error(pair + " are renders of different scenes (scene hashes differ)");
       if (h.seed != h0.seed)
         throw Error(pair + " use different seeds (" + std::to_string(h.seed) + ", " + std::to_string(h0.seed) + ")");
       if (h.options_hash != h0.options_hash || h.options != h0.options)
         throw Error(pair + " were rendered with different options: " + first_difference(h.options, h0.options));
+      if (h.width != h0.width || h.height != h0.height || h.spp != h0.spp)
+        throw Error(pair + " differ in resolution or spp");
     }
-    std::sort(order.begin(), order.end(),
-              [&](size_t a, size_t b) { return parts[a].header.first < parts[b].header.first; });
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return headers[a].first < headers[b].first; });
     int next = 0;
     for (size_t k : order) {
-      const render::PartialHeader& h = parts[k].header;
+      const render::PartialHeader& h = headers[k];
       if (h.first > next)
         throw Error(opt->parts[k] + ": samples " + std::to_string(next) + ":" + std::to_string(h.first) +
                     " are missing (no part covers them)");
@@ -76,17 +80,17 @@ void add_merge_command(CLI::App& app) {
     if (next != h0.spp)
       throw Error("samples " + std::to_string(next) + ":" + std::to_string(h0.spp) + " of " + std::to_string(h0.spp) +
                   " are missing (no part covers them)");
-    // Exact integer sums: the order of addition does not matter.
-    render::SampleSums sum = std::move(parts[order[0]].sums);
-    for (size_t i = 1; i < order.size(); ++i) sum.add(parts[order[i]].sums);
-    render::Film film(sum.width, sum.height);
-    for (size_t i = 0; i < sum.xyz.size(); ++i) film.xyz[i] = float(render::from_fixed(sum.xyz[i]) / double(h0.spp));
+    // Exact integer sums: the order of addition does not matter, so the
+    // parts are read by several threads, band by band.
+    const render::Film film = render::merge_partials(opt->parts, int(std::max(1u, std::thread::hardware_concurrency())));
+    const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     render::RenderJob job = render::job_from_image_options(h0.options);
     job.output = opt->output;
     if (opt->no_png) job.png = false;
     const std::string written = render::write_film_outputs(job, film, h0.spp);
-    std::fprintf(stderr, "prism: merged %zu parts (%d spp, %dx%d) in %.2f s -> %s\n", parts.size(), h0.spp, sum.width,
-                 sum.height, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+    std::fprintf(stderr, "prism: merged %zu parts (%d spp, %dx%d) in %.2f s (reading and adding %.2f s) -> %s\n",
+                 headers.size(), h0.spp, film.width, film.height,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), read_seconds,
                  written.c_str());
   });
 }

@@ -139,17 +139,19 @@ void add_render_command(CLI::App& app) {
     int a = 0, b = 0;
     if (std::sscanf(frames->c_str(), "%d:%d%c", &a, &b, &tail) != 2 || a < 0 || b <= a)
       throw Error("--frames: '" + *frames + "' is not A:B with 0 <= A < B");
+    if (b - a > 1000000) throw Error("--frames: " + *frames + " is more than a million frames");
     if (*frame >= 0 || !std::isnan(job->frame_time)) throw Error("--frames excludes --frame and --frame-time");
+    // One load for the whole sequence: each frame re-poses the scene.
     const std::filesystem::path out_path(job->output);
+    std::vector<render::FrameRequest> sequence;
     for (int f = a; f < b; ++f) {
-      render::RenderJob one = *job;
-      one.frame_time = f / *fps;
       char num[16];
       std::snprintf(num, sizeof num, ".%04d", f);
-      one.output = (out_path.parent_path() / (out_path.stem().string() + num + out_path.extension().string())).string();
-      const render::RenderOutcome out = render::run_render_job(one);
-      std::fprintf(stderr, "prism: frame %d: %s\n", f, out.summary.c_str());
+      sequence.push_back({f / *fps, (out_path.parent_path() / (out_path.stem().string() + num + out_path.extension().string())).string()});
     }
+    render::run_render_sequence(*job, sequence, [a](size_t i, const render::RenderOutcome& out) {
+      std::fprintf(stderr, "prism: frame %d: %s\n", a + int(i), out.summary.c_str());
+    });
   });
 }
 

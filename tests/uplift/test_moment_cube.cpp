@@ -24,7 +24,7 @@ SpectraTable colorchecker() {
                            SpectrumKind::Reflectance);
 }
 
-const MomentCube& cc_cube() {
+const MomentCube& colorchecker_seeded_cube() {
   static const MomentCube c = [] {
     MomentFitOptions o;
     o.res = 16;
@@ -95,7 +95,7 @@ TEST_CASE("lookups are continuous across voxel faces") {
   MomentFitOptions o;
   o.res = 16;
   static const MomentCube unconstrained = fit_moment_cube(o);
-  for (const MomentCube* cube_ptr : {&unconstrained, &cc_cube()}) {
+  for (const MomentCube* cube_ptr : {&unconstrained, &colorchecker_seeded_cube()}) {
   const MomentCube& cube = *cube_ptr;
   const float lambda[4] = {420, 510, 580, 650};
   double worst = 0;
@@ -121,7 +121,7 @@ TEST_CASE("lookups are continuous across voxel faces") {
 }
 
 TEST_CASE("moment cube files round-trip and reject damage") {
-  const MomentCube& cube = cc_cube();
+  const MomentCube& cube = colorchecker_seeded_cube();
   const std::string bytes = cube.encode();
   const MomentCube back = MomentCube::decode(bytes, "m.cube");
   CHECK(back.encode() == bytes);
@@ -213,7 +213,7 @@ TEST_CASE("a seeded constraint must own the voxel of its RGB") {
 }
 
 TEST_CASE("the seed blend returns a constraint's stored representation at its RGB") {
-  const MomentCube& cube = cc_cube();
+  const MomentCube& cube = colorchecker_seeded_cube();
   const SpectraTable t = colorchecker();
   const float lambda[4] = {405, 487, 556, 693};
   float cosp[4];

@@ -6,7 +6,7 @@
 using namespace prism;
 
 namespace {
-std::string error_of(const std::string& text) {
+std::string csv_error_of(const std::string& text) {
   try {
     parse_spectra_csv(text, "t.csv", SpectrumKind::Reflectance);
   } catch (const Error& e) {
@@ -30,26 +30,26 @@ TEST_CASE("a well-formed spectra CSV parses, with comments and several columns")
 }
 
 TEST_CASE("each malformed CSV case gives its own error with file and line") {
-  CHECK(error_of("") == "t.csv: empty file (no header 'wavelength_nm,...')");
-  CHECK(error_of("# only comments\n\n") == "t.csv: empty file (no header 'wavelength_nm,...')");
-  CHECK(error_of("wavelength_nm,a\n") == "t.csv: no data rows after the header");
-  CHECK(error_of("lambda,a\n400,1\n") ==
+  CHECK(csv_error_of("") == "t.csv: empty file (no header 'wavelength_nm,...')");
+  CHECK(csv_error_of("# only comments\n\n") == "t.csv: empty file (no header 'wavelength_nm,...')");
+  CHECK(csv_error_of("wavelength_nm,a\n") == "t.csv: no data rows after the header");
+  CHECK(csv_error_of("lambda,a\n400,1\n") ==
         "t.csv:1: header must start with 'wavelength_nm', found 'lambda'");
-  CHECK(error_of("wavelength_nm,a\n400,abc\n") == "t.csv:2: column 2 (a): 'abc' is not a number");
-  CHECK(error_of("wavelength_nm,a\n400,0.5x\n") == "t.csv:2: column 2 (a): '0.5x' is not a number");
-  CHECK(error_of("wavelength_nm,a\n400,\n") == "t.csv:2: column 2 (a): '' is not a number");
-  CHECK(error_of("wavelength_nm,a\n400,0.1\n400,0.2\n") ==
+  CHECK(csv_error_of("wavelength_nm,a\n400,abc\n") == "t.csv:2: column 2 (a): 'abc' is not a number");
+  CHECK(csv_error_of("wavelength_nm,a\n400,0.5x\n") == "t.csv:2: column 2 (a): '0.5x' is not a number");
+  CHECK(csv_error_of("wavelength_nm,a\n400,\n") == "t.csv:2: column 2 (a): '' is not a number");
+  CHECK(csv_error_of("wavelength_nm,a\n400,0.1\n400,0.2\n") ==
         "t.csv:3: wavelength 400 nm does not increase (previous row: 400 nm)");
-  CHECK(error_of("wavelength_nm,a\n500,0.1\n400,0.2\n").find("t.csv:3: wavelength 400 nm does not increase") == 0);
-  CHECK(error_of("wavelength_nm,a,b\n400,0.1\n") == "t.csv:2: row has 2 cells, header has 3");
-  CHECK(error_of("wavelength_nm,a\n400,0.1,0.3\n") == "t.csv:2: row has 3 cells, header has 2");
-  CHECK(error_of("wavelength_nm,a\n400,nan\n") == "t.csv:2: column 2 (a): 'nan' is not finite");
-  CHECK(error_of("wavelength_nm,a\n400,inf\n") == "t.csv:2: column 2 (a): 'inf' is not finite");
-  CHECK(error_of("wavelength_nm,a\n400,1e999\n") == "t.csv:2: column 2 (a): '1e999' is not finite");
-  CHECK(error_of("wavelength_nm,a\n400,-0.01\n") == "t.csv:2: column 2 (a): negative reflectance -0.01");
-  CHECK(error_of("wavelength_nm,a,a\n400,1,1\n") == "t.csv:1: column name 'a' appears twice");
-  CHECK(error_of("wavelength_nm\n400\n") == "t.csv:1: header names no spectrum column");
-  CHECK(error_of(std::string("wavelength_nm,a\n400,\0\n", 22)) == "t.csv: binary data, not a CSV file");
+  CHECK(csv_error_of("wavelength_nm,a\n500,0.1\n400,0.2\n").find("t.csv:3: wavelength 400 nm does not increase") == 0);
+  CHECK(csv_error_of("wavelength_nm,a,b\n400,0.1\n") == "t.csv:2: row has 2 cells, header has 3");
+  CHECK(csv_error_of("wavelength_nm,a\n400,0.1,0.3\n") == "t.csv:2: row has 3 cells, header has 2");
+  CHECK(csv_error_of("wavelength_nm,a\n400,nan\n") == "t.csv:2: column 2 (a): 'nan' is not finite");
+  CHECK(csv_error_of("wavelength_nm,a\n400,inf\n") == "t.csv:2: column 2 (a): 'inf' is not finite");
+  CHECK(csv_error_of("wavelength_nm,a\n400,1e999\n") == "t.csv:2: column 2 (a): '1e999' is not finite");
+  CHECK(csv_error_of("wavelength_nm,a\n400,-0.01\n") == "t.csv:2: column 2 (a): negative reflectance -0.01");
+  CHECK(csv_error_of("wavelength_nm,a,a\n400,1,1\n") == "t.csv:1: column name 'a' appears twice");
+  CHECK(csv_error_of("wavelength_nm\n400\n") == "t.csv:1: header names no spectrum column");
+  CHECK(csv_error_of(std::string("wavelength_nm,a\n400,\0\n", 22)) == "t.csv: binary data, not a CSV file");
 }
 
 TEST_CASE("missing files and directories are reported by path") {

@@ -1,0 +1,105 @@
+// The canonical option string of a render job (what a partial render
+// records and `prism merge` compares) and the scene's content hash.
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+
+#include "renderer/partial_exr.h"
+#include "renderer/render_job.h"
+#include "uplift/spectra_csv.h"
+
+namespace prism::render {
+
+namespace {
+
+// One field of the canonical option string (floats with round-trip digits).
+void field(std::string& out, const char* key, const std::string& v) { out += std::string(key) + "=" + v + ";"; }
+void field(std::string& out, const char* key, double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  field(out, key, std::string(b));
+}
+std::string vec(const Vec3f& v) {
+  char b[96];
+  std::snprintf(b, sizeof b, "%.9g,%.9g,%.9g", v.x, v.y, v.z);
+  return b;
+}
+
+}  // namespace
+
+std::string image_options(const RenderJob& j) {
+  const RenderSettings& s = j.settings;
+  std::string o;
+  field(o, "scene_index", j.scene);
+  field(o, "camera", j.camera);
+  field(o, "look_from", j.look_from_set ? vec(j.look_from) : "");
+  field(o, "look_at", j.look_at_set ? vec(j.look_at) : "");
+  field(o, "up", vec(j.up));
+  field(o, "yfov", j.yfov);
+  field(o, "variant", j.variant);
+  field(o, "res", std::to_string(s.width) + "x" + std::to_string(s.height));
+  field(o, "spp", s.spp);
+  field(o, "max_depth", s.max_depth);
+  field(o, "seed", double(s.seed));
+  field(o, "illuminant", j.illuminant);
+  field(o, "environment", j.environment ? "1" : "0");
+  field(o, "force_environment", j.force_environment ? "1" : "0");
+  field(o, "env_strength", j.env_strength);
+  field(o, "env_map", j.env_map);
+  field(o, "env_rotate", j.env_rotate);
+  field(o, "env_hidden", j.env_hidden ? "1" : "0");
+  field(o, "light_sampler", j.light_sampler);
+  field(o, "lighting_mode", j.lighting_mode);
+  field(o, "uplift", j.uplift);
+  field(o, "cube", j.cube);
+  field(o, "interp", j.interp);
+  field(o, "space", j.space);
+  field(o, "half", j.half ? "1" : "0");
+  field(o, "xyz", j.xyz ? "1" : "0");
+  field(o, "white_balance", j.white_balance ? "1" : "0");
+  field(o, "png", j.png ? "1" : "0");
+  field(o, "exposure", j.exposure);
+  field(o, "exposure_fixed", j.exposure_fixed ? "1" : "0");
+  field(o, "tonemap", j.tonemap);
+  field(o, "frame_time", j.frame_time);
+  field(o, "animation", j.animation);
+  return o;
+}
+
+RenderJob job_from_image_options(const std::string& options) {
+  std::map<std::string, std::string> kv;
+  size_t i = 0;
+  while (i < options.size()) {
+    const size_t semi = options.find(';', i), eq = options.find('=', i);
+    if (semi == std::string::npos || eq == std::string::npos || eq > semi) break;
+    kv[options.substr(i, eq - i)] = options.substr(eq + 1, semi - eq - 1);
+    i = semi + 1;
+  }
+  auto num = [&](const char* k) { return kv.count(k) ? std::strtod(kv[k].c_str(), nullptr) : 0.0; };
+  RenderJob j;
+  int w = 0, h = 0;
+  std::sscanf(kv["res"].c_str(), "%dx%d", &w, &h);
+  j.settings.width = w, j.settings.height = h;
+  j.settings.spp = int(num("spp"));
+  j.illuminant = kv["illuminant"];
+  j.space = kv["space"];
+  j.half = kv["half"] == "1";
+  j.xyz = kv["xyz"] == "1";
+  j.white_balance = kv["white_balance"] == "1";
+  j.png = kv["png"] == "1";
+  j.exposure = float(num("exposure"));
+  j.exposure_fixed = kv["exposure_fixed"] == "1";
+  j.tonemap = kv["tonemap"];
+  return j;
+}
+
+std::string scene_hash(const Scene& scene) {
+  uint64_t h = 0;
+  for (const std::string& f : scene.info.files) {
+    const std::string bytes = read_text_file(f, size_t(1) << 31);
+    h = hash_bytes(bytes.data(), bytes.size(), h);
+  }
+  return hex64(h);
+}
+
+}  // namespace prism::render
