@@ -1,6 +1,9 @@
 # doctest suites, one executable per area, all run by ctest.
 function(prism_test_executable name)
   add_executable(${name} ${ARGN})
+  # Test files keep their own file-local fixtures (kGrey, Rig, ...): never
+  # merged into unity sources, even when the libraries are (tools/setup.sh).
+  set_target_properties(${name} PROPERTIES UNITY_BUILD OFF)
   target_link_libraries(${name} PRIVATE prism_uplift doctest::doctest)
   target_compile_definitions(${name} PRIVATE PRISM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
@@ -16,7 +19,15 @@ target_link_libraries(test_uplift PRIVATE prism_builtin_cubes)
 # The adaptive-cube seeding case is a third of the suite's time (six times
 # that under ASan): its own ctest entry, so `ctest -j2` runs it beside the rest.
 set(PRISM_UPLIFT_HEAVY "adaptive: every distinct-RGB constraint inside the cube is seeded and comes back exactly")
-add_test(NAME test_uplift_main COMMAND test_uplift "--test-case-exclude=${PRISM_UPLIFT_HEAVY}")
+# Under the sanitizers, the cases that only repeat lookups the other cases
+# already make (continuity over every voxel face; the same bytes from 1 and
+# 2 threads, a race that ASan cannot see anyway) cost minutes and find
+# nothing new: the release run keeps them.
+set(PRISM_UPLIFT_EXCLUDE "${PRISM_UPLIFT_HEAVY}")
+if(PRISM_SANITIZE)
+  string(APPEND PRISM_UPLIFT_EXCLUDE ",*lookups are continuous across*,*same bytes from 1 and 2 threads*")
+endif()
+add_test(NAME test_uplift_main COMMAND test_uplift "--test-case-exclude=${PRISM_UPLIFT_EXCLUDE}")
 add_test(NAME test_uplift_adaptive_seeding COMMAND test_uplift "--test-case=${PRISM_UPLIFT_HEAVY}")
 set_tests_properties(test_uplift_main test_uplift_adaptive_seeding PROPERTIES LABELS unit)
 

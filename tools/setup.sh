@@ -34,9 +34,13 @@ case "${1:-demo}" in
     # Then the unit suites (incl. the glTF loader tests) and the hostile-input
     # suite again under AddressSanitizer + UndefinedBehaviorSanitizer. The
     # built-in cubes are taken from build/ (same tree) instead of being
-    # refitted under the sanitizers; -O1 without debug info keeps this build
-    # within the CI budget (the asan preset builds with -g for debugging).
-    cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O1 -DCMAKE_C_FLAGS=-O1 -DPRISM_SANITIZE=ON \
+    # refitted under the sanitizers; -O1 without debug info and a unity build
+    # of the libraries and the prism tool (12 sources per unit: the headers
+    # and templates are compiled once per unit, not once per file; the test
+    # files stay separate) keep this build within the CI budget. The asan
+    # preset builds with -g, file by file, for debugging.
+    cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -Wno-subobject-linkage" -DCMAKE_C_FLAGS=-O1 \
+      -DPRISM_SANITIZE=ON -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=12 \
       -DPRISM_BUILD_BENCHMARKS=OFF -DPRISM_PREBUILT_CUBES="$PWD/build/cubes" >/dev/null
     cmake --build build-asan -j "$JOBS" --target test_uplift test_renderer prism
     (cd build-asan && \

@@ -29,7 +29,7 @@ void check_bounds(const Document& doc, const AccessorInfo& a, const Elements& e,
     const double lo = a.min[size_t(c)], hi = a.max[size_t(c)];
     const double tol = 1e-4 * std::max({1.0, std::abs(lo), std::abs(hi)});
     for (size_t i = 0; i < e.count; ++i) {
-      const double raw = std::round(double(e.values[i * 3 + size_t(c)]) * scale * 1e6) / 1e6;
+      const double raw = double(e.values[i * 3 + size_t(c)]) * scale;  // tol covers the float rounding
       if (raw < lo - tol || raw > hi + tol)
         doc.fail(what + ": vertex " + std::to_string(i) + " component " + std::to_string(c) + " (" +
                  std::to_string(raw) + (scale != 1 ? " before normalisation" : "") +
