@@ -137,6 +137,8 @@ Bsdf::Bsdf(const BsdfParams& p) : Bsdf(p.base, p.metallic, p.roughness, p.specul
     g.eta = p.eta;
     g.dispersive = p.dispersive && !p.thin_walled;
     g.thin_walled = p.thin_walled;
+    g.thin_absorbs = p.thin_walled && p.thin_absorbs;
+    g.thin_depth = p.thin_depth;
     g.specular = specular_;
     g.tint = p.tinted ? p.specular_color : Spectral(1);
     g.tint_max = p.tinted ? p.specular_color_max : 1.0f;

@@ -80,6 +80,10 @@ struct BsdfParams {
   float transmission = 0;
   bool thin_walled = true;
   Spectral eta{1.5f};
+  // Thin walled on an open volume mesh: the optical depth σ_a(λ) d of the
+  // wall at normal incidence (the transmitted lobe carries exp(−depth / cos θ_t)).
+  bool thin_absorbs = false;
+  Spectral thin_depth{0};
   bool dispersive = false;
   // KHR_materials_diffuse_transmission.
   float diffuse_transmission = 0;

@@ -262,6 +262,12 @@ SurfacePoint surface_point(const Scene& scene, int instance, int primitive, uint
   // The counter-clockwise normal in world space; a mirroring transform
   // reverses the winding, and glTF keeps the object-space front face.
   sp.ng = normalize(inst.mirrored ? -c : c);
+  if (p.open_volume) {
+    // A unit thickness along the object-space normal n spans 1 / |M^-T n| in the world.
+    const Vec3f n_obj = normalize(cross(p.positions[i1] - p.positions[i0], p.positions[i2] - p.positions[i0]));
+    const float l = length(inst.normal_xf.vector_fast(n_obj));
+    sp.thin_volume_scale = l > 0 && std::isfinite(l) ? 1.0f / l : 1.0f;
+  }
   for (int s = 0; s < kUvSets; ++s)
     if (!p.uv[s].empty())
       sp.uv[s] = {p.uv[s][i0].x * w + p.uv[s][i1].x * u + p.uv[s][i2].x * v,

@@ -50,6 +50,9 @@ struct SurfacePoint {
   Vec4f color{1, 1, 1, 1};
   float area = 0;  // world-space area of the triangle
   const Material* material = nullptr;
+  // > 0 on an open_volume primitive (mesh_topology.h): the world length of
+  // one mesh unit along the surface normal (the scale of thicknessFactor).
+  float thin_volume_scale = 0;
 };
 
 // full = false: only what emission needs (p, ng, area, uv, material); the

@@ -144,7 +144,7 @@ void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sa
     // The interface (medium.h): the IOR on each side, or a false interface
     // the ray passes through.
     const Material& mat = *sp.material;
-    const bool volume = bounds_volume(mat);
+    const bool volume = bounds_volume(sp);
     const int mid = int(sp.material - scene_.materials.data());
     const bool front = dot(sp.ng, wo) >= 0;
     Spectral eta_rel;

@@ -59,6 +59,10 @@ struct ShadingInputs {
   float iridescence = 0, film_ior = 1.3f, film_thickness = 0;
   float transmission = 0;
   bool thin_walled = true, dispersive = false;
+  // The thin-walled approximation of an open volume mesh (mesh_topology.h):
+  // world thickness (thicknessFactor × texture G × scale) and the medium.
+  float thin_thickness = 0, attenuation_distance = INFINITY;
+  float attenuation_color[3] = {1, 1, 1};
   Spectral eta{1.5f};  // relative IOR across the surface at this hit (below / above), per lane
   float diffuse_transmission = 0;
   float diffuse_transmission_color[3] = {1, 1, 1};
@@ -78,6 +82,10 @@ Spectral material_ior(const Material& m, const Wavelengths& wl, bool* dispersive
 // Whether the material's mesh encloses a medium (transmits, not thin-walled).
 inline bool bounds_volume(const Material& m) {
   return !m.thin_walled && (m.transmission > 0 || m.diffuse_transmission > 0);
+}
+// At a hit: also false on an open mesh (rendered thin walled, mesh_topology.h).
+inline bool bounds_volume(const SurfacePoint& sp) {
+  return bounds_volume(*sp.material) && !(sp.thin_volume_scale > 0);
 }
 // σ_a(λ) = −ln c(λ) / attenuationDistance with c the uplifted attenuation
 // colour (KHR_materials_volume); false when the medium does not absorb.

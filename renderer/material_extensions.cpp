@@ -71,7 +71,15 @@ void read_extensions(const Scene& scene, const Material& m, const SurfacePoint& 
   // KHR_materials_transmission (+ _volume, _ior, _dispersion).
   in.transmission = m.transmission;
   if (m.transmission_texture.valid()) in.transmission *= fetch(scene, m.transmission_texture, sp, tex).x;
-  in.thin_walled = !bounds_volume(m);
+  in.thin_walled = !bounds_volume(sp);
+  if (sp.thin_volume_scale > 0) {
+    // An open mesh with a volume: the extension's thin-walled approximation,
+    // absorbing over thicknessFactor × texture G in mesh units.
+    in.thin_thickness = m.thickness * sp.thin_volume_scale;
+    if (m.thickness_texture.valid()) in.thin_thickness *= fetch(scene, m.thickness_texture, sp, tex).y;
+    in.attenuation_distance = m.attenuation_distance;
+    for (int c = 0; c < 3; ++c) in.attenuation_color[c] = m.attenuation_color[c];
+  }
   bool dispersive = false;
   in.eta = eta ? *eta : material_ior(m, wl, &dispersive);
   if (eta) material_ior(m, wl, &dispersive);
@@ -174,6 +182,16 @@ Bsdf make_bsdf(const ShadingInputs& in, const SpectralContext* ctx, int material
   p.film_thickness = in.film_thickness;
   p.transmission = in.transmission;
   p.thin_walled = in.thin_walled;
+  if (in.thin_walled && in.thin_thickness > 0 && in.attenuation_distance > 0 && std::isfinite(in.attenuation_distance) &&
+      !is_white(in.attenuation_color)) {
+    // optical depth across the wall at normal incidence, σ_a(λ) · thickness
+    float rgb[3];
+    for (int c = 0; c < 3; ++c) rgb[c] = std::clamp(in.attenuation_color[c], 0.0f, 1.0f);
+    const Spectral T = uplift(rgb);
+    for (int j = 0; j < kSpectralSamples; ++j)
+      p.thin_depth[j] = -std::log(std::clamp(T[j], 1e-6f, 1.0f)) * in.thin_thickness / in.attenuation_distance;
+    p.thin_absorbs = true;
+  }
   p.eta = in.eta;
   p.dispersive = in.dispersive;
   p.diffuse_transmission = in.diffuse_transmission;

@@ -54,6 +54,8 @@ struct Material {
   TextureSlot transmission_texture;  // R
   // KHR_materials_volume: without it (or thickness 0) the surface is thin
   // walled. attenuation_color is uplifted: σ_a(λ) = −ln T(λ) / distance.
+  // A closed mesh gives the path length; thickness × texture G (mesh units)
+  // is used only on an open mesh (MeshPrimitive::open_volume).
   bool thin_walled = true;
   float thickness = 0;
   TextureSlot thickness_texture;  // G
@@ -141,6 +143,9 @@ struct MeshPrimitive {
   std::vector<Vec4f> colors;    // COLOR_0 (multiplies the base colour)
   std::vector<uint32_t> indices;  // 3 per triangle, all < positions.size()
   int material = -1;              // -1: the glTF default material
+  // Its material bounds a volume but the surface is not closed
+  // (mesh_topology.h): rendered thin walled with the thickness approximation.
+  bool open_volume = false;
   size_t triangle_count() const { return indices.size() / 3; }
 };
 

@@ -12,7 +12,8 @@ DielectricLobe::DielectricLobe(const Params& p, const GgxDistribution& ggx, bool
 }
 
 void DielectricLobe::weights(float cos_oh, Spectral& R, Spectral& T) const {
-  const int lanes = p_.dispersive ? kSpectralSamples : 1;
+  // Per lane when the IOR or the thin film's colour depends on λ.
+  const int lanes = p_.dispersive || p_.iridescence > 0 ? kSpectralSamples : 1;
   float F[kSpectralSamples];
   for (int j = 0; j < lanes; ++j) {
     F[j] = fresnel_dielectric(cos_oh, p_.eta[j]);
@@ -27,6 +28,12 @@ void DielectricLobe::weights(float cos_oh, Spectral& R, Spectral& T) const {
     const float sf = p_.specular * F[j];
     R[j] = p_.weight * sf * p_.tint[j];
     T[j] = p_.weight * std::max(0.0f, 1.0f - sf * p_.tint_max) * p_.transmit[j];
+  }
+  if (p_.thin_absorbs) {
+    const float eta = std::max(p_.eta[0], 1e-3f);
+    const float sin2_t = (1.0f - cos_oh * cos_oh) / (eta * eta);
+    const float cos_t = std::sqrt(std::max(1.0f - sin2_t, 1e-6f));
+    for (int j = 0; j < kSpectralSamples; ++j) T[j] *= std::exp(-p_.thin_depth[j] / cos_t);
   }
 }
 

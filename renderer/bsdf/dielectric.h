@@ -29,6 +29,11 @@ class DielectricLobe {
     Spectral eta{1.5f};  // relative IOR per lane
     bool dispersive = false;
     bool thin_walled = false;
+    // Thin walled with the volume's thickness approximation: the wall's
+    // optical depth at normal incidence per lane; T carries
+    // exp(−depth / cos θ_t), θ_t refracted from wo·h (a slab's path length).
+    bool thin_absorbs = false;
+    Spectral thin_depth{0};
     float specular = 1;
     Spectral tint{1};
     float tint_max = 1;

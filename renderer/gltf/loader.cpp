@@ -8,6 +8,7 @@
 #include "renderer/gltf/materials.h"
 #include "renderer/gltf/nodes.h"
 #include "renderer/gltf_loader.h"
+#include "renderer/mesh_topology.h"
 
 namespace prism::render {
 namespace {
@@ -101,6 +102,7 @@ Scene load_gltf(const std::string& path, const LoadOptions& options) {
   gltf::MeshReader meshes(*doc, scene, variant);
   gltf::read_nodes(*doc, meshes, options.scene, scene);
   gltf::read_animations(*doc, scene);
+  mark_open_volumes(scene);
 
   for (const Instance& inst : scene.instances) {
     const Bounds3f& b = scene.meshes[size_t(inst.mesh)].bounds;

@@ -122,7 +122,10 @@ TEST_CASE("thin film: Airy reflectance at normal and 45 degrees, 5 wavelengths, 
         // Through the BSDF: a smooth thin-walled iridescent glass reflects
         // exactly the film's reflectance (its delta reflection's weight).
         BsdfParams p = glass(0, float(f.n3), true);
+        // The other lanes carry their own wavelengths (the film's colour is
+        // per lane even where the glass does not disperse).
         p.iridescence = 1, p.film_ior = float(f.n2), p.film_thickness = float(f.d), p.lambda = Spectral(float(lambda));
+        p.lambda[1] = 455, p.lambda[2] = 585, p.lambda[3] = 700;
         const Bsdf b(p);
         const Vec3f wo = wo_of(float(c1));
         const auto s = b.sample(wo, 0.0f, 0.5f, 0.5f);
@@ -130,6 +133,11 @@ TEST_CASE("thin film: Airy reflectance at normal and 45 degrees, 5 wavelengths, 
         REQUIRE(s->delta);
         REQUIRE(s->wi.z > 0);
         CHECK(s->f[0] * s->wi.z == doctest::Approx(expected).epsilon(0.01).scale(0));
+        for (int j = 1; j < kSpectralSamples; ++j)
+          CHECK(s->f[j] * s->wi.z ==
+                doctest::Approx(thin_film_reflectance(float(c1), p.lambda[j], float(f.n2), float(f.d), float(f.n3), 0))
+                    .epsilon(0.01)
+                    .scale(0));
       }
   // Zero thickness: the base's own Fresnel.
   for (float c : {1.0f, 0.7f, 0.3f})

@@ -15,6 +15,7 @@
 #include "renderer/integrator.h"
 #include "renderer/lights.h"
 #include "renderer/material.h"
+#include "renderer/mesh_topology.h"
 #include "renderer/optics_catalogue.h"
 #include "test_support.h"
 #include "uplift/illuminant.h"
@@ -36,6 +37,7 @@ struct Rig {
   Rig(const std::string& path, const std::function<void(Material&)>& set, int depth) {
     scene = load_gltf(path);
     for (Material& m : scene.materials) set(m);
+    mark_open_volumes(scene);  // the loader's rule for the materials as set here
     tracer = std::make_unique<RayTracer>(scene);
     lights = std::make_unique<LightSet>(scene, ctx, true, 1.0f);
     integrator = std::make_unique<PathIntegrator>(scene, *tracer, *lights, ctx, depth);
@@ -181,6 +183,68 @@ TEST_CASE("a slab transmits exp(-sigma_a d) per wavelength, sigma_a from the upl
       INFO("lambda " << wl.lambda[j] << " T " << T[j]);
       CHECK(L[j] == doctest::Approx(expected).epsilon(0.01).scale(0));
     }
+  }
+}
+
+// KHR_materials_volume's thickness (issue 13): a closed mesh gives the
+// path length (thicknessFactor only switches the volume on), an open mesh
+// cannot be entered and left, so it is the extension's thin-walled
+// approximation: exp(-sigma_a t / cos theta_t) per crossing with t =
+// thicknessFactor x texture G in mesh units (scaled by the node).
+TEST_CASE("KHR_materials_volume thickness: closed meshes use the geometry, open ones the thin-walled approximation") {
+  test::TempDir dir("thickness");
+  const float dist = 0.25f, color[3] = {0.9f, 0.5f, 0.2f};
+  auto material = [&](float thickness) {
+    return std::string(R"({"pbrMetallicRoughness":{"baseColorFactor":[1,1,1,1],"metallicFactor":0,"roughnessFactor":0},)") +
+           R"("extensions":{"KHR_materials_transmission":{"transmissionFactor":1},"KHR_materials_ior":{"ior":1.0},)" +
+           R"("KHR_materials_volume":{"thicknessFactor":)" + std::to_string(thickness) +
+           R"(,"attenuationDistance":0.25,"attenuationColor":[0.9,0.5,0.2]}}})";
+  };
+  // What reaches the camera along ray (o, d) from the white environment, against E T^(len / dist).
+  auto check = [&](Rig& rig, Vec3f o, Vec3f d, float len) {
+    Wavelengths wl = Wavelengths::sample(0.3f);
+    for (int j = 0; j < kSpectralSamples; ++j) wl.lambda[j] = 430.0f + 70.0f * float(j);
+    Spectral T;
+    rig.up.reflectance(color, wl.lambda, T.v.data());
+    Ray ray;
+    ray.o = o, ray.d = normalize(d);
+    PixelSampler sampler(5, 0, 0);
+    uint64_t rays = 0;
+    const Spectral L = rig.integrator->radiance(ray, wl, sampler, rays);
+    for (int j = 0; j < kSpectralSamples; ++j) {
+      INFO("lambda " << wl.lambda[j] << " path " << len);
+      CHECK(L[j] == doctest::Approx(rig.emission.at(wl.lambda[j]) * std::pow(double(T[j]), len / dist)).epsilon(0.01).scale(0));
+    }
+  };
+  auto keep = [](Material&) {};
+  SUBCASE("closed slab: the geometry's 0.37, not thicknessFactor 5") {
+    Rig rig(dir.write("slab.gltf", test::gltf_json(box({-5, -5, 0}, {5, 5, 0.37f}), material(5.0f))), keep, 8);
+    CHECK_FALSE(rig.scene.meshes[0].primitives[0].open_volume);
+    check(rig, {0.1f, 0.2f, 3}, {0, 0, -1}, 0.37f);
+  }
+  SUBCASE("closed slab with thicknessFactor 0: thin walled, nothing absorbed") {
+    Rig rig(dir.write("thin.gltf", test::gltf_json(box({-5, -5, 0}, {5, 5, 0.37f}), material(0.0f))), keep, 8);
+    check(rig, {0.1f, 0.2f, 3}, {0, 0, -1}, 0.0f);
+  }
+  SUBCASE("open quad: thicknessFactor along the normal, / cos theta at 60 degrees, x node scale") {
+    const std::string q = test::gltf_json(test::quad(5), material(0.3f));
+    Rig rig(dir.write("quad.gltf", q), keep, 8);
+    CHECK(rig.scene.meshes[0].primitives[0].open_volume);
+    check(rig, {0.1f, 2, 0.2f}, {0, -1, 0}, 0.3f);
+    check(rig, {0.1f, 2, 0.2f}, {std::sqrt(3.0f), -1, 0}, 0.6f);  // ior 1: theta_t = theta_i = 60 degrees
+    Rig scaled(dir.write("quad2.gltf", test::gltf_json(test::quad(5), material(0.3f), "", R"([{"mesh":0,"scale":[1,2,1]}])")),
+               keep, 8);
+    check(scaled, {0.1f, 2, 0.2f}, {0, -1, 0}, 0.6f);
+  }
+  SUBCASE("open quad with a thickness texture: factor x G") {
+    Rig rig(dir.write("quadt.gltf", test::gltf_json(test::quad(5), material(0.3f))), keep, 8);
+    Image img;
+    img.width = img.height = 1;
+    img.codes8 = {0, 128, 0, 255};
+    for (int i = 0; i < 256; ++i) img.lut_rgb.push_back(float(i) / 255), img.lut_alpha.push_back(float(i) / 255);
+    rig.scene.images.push_back(img);
+    rig.scene.materials[0].thickness_texture.image = int(rig.scene.images.size()) - 1;
+    check(rig, {0.1f, 2, 0.2f}, {0, -1, 0}, 0.3f * 128.0f / 255.0f);
   }
 }
 
