@@ -22,7 +22,7 @@ environment unless noted). The extensions are read by the glTF loader into
 `struct Material` (renderer/scene.h). Pure Python.
 Run: python3 scenes/make_material_scenes.py
 """
-import json, math, os, struct, sys
+import json, math, os, struct, sys, zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
@@ -103,6 +103,13 @@ class Gltf:
         self.bin = bytearray()
         self.views, self.accessors, self.meshes, self.materials, self.nodes = [], [], [], [], []
         self.used = set()
+        self.images, self.textures = [], []
+
+    def texture(self, png_name):
+        """A texture of a PNG beside the scene (written by write_png)."""
+        self.images.append({"uri": png_name})
+        self.textures.append({"source": len(self.images) - 1})
+        return len(self.textures) - 1
 
     def accessor(self, values, ncomp, ctype, typ):
         fmt = "<%d%s" % (len(values), "I" if ctype == 5125 else "f")
@@ -173,12 +180,27 @@ class Gltf:
              "accessors": self.accessors}
         if self.used:
             g["extensionsUsed"] = sorted(self.used)
+        if self.images:
+            g["images"], g["textures"] = self.images, self.textures
         os.makedirs(OUT, exist_ok=True)
         with open(os.path.join(OUT, name + ".bin"), "wb") as fb:
             fb.write(self.bin)
         with open(os.path.join(OUT, name + ".gltf"), "w") as fj:
             json.dump(g, fj, indent=1)
             fj.write("\n")
+
+
+def write_png(name, w, h, pixel):
+    """An 8-bit RGB PNG in scenes/materials/ (pure Python); pixel(x, y) -> (r, g, b) in 0..255."""
+    raw = b"".join(b"\0" + bytes(c for x in range(w) for c in pixel(x, y)) for y in range(h))
+
+    def chunk(tag, data):
+        return struct.pack(">I", len(data)) + tag + data + struct.pack(">I", zlib.crc32(tag + data) & 0xFFFFFFFF)
+
+    os.makedirs(OUT, exist_ok=True)
+    with open(os.path.join(OUT, name), "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0)) +
+                chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
 
 
 def floor(g, rgb=(0.6, 0.6, 0.6), half=4.0):
@@ -195,22 +217,53 @@ def glass_ext(ior, volume=None, dispersion=None):
 
 
 def prism_spectrum():
-    """Slit lamp -> 60° F2 prism -> white screen. The spectrum on the screen is
-    a caustic of a small emitter through delta refraction: a unidirectional
-    path tracer finds it by BSDF sampling from the screen, so it needs many
-    samples (--spp 4096 and more)."""
+    """A dark room: a lamp strip 25 mm wide, a black aperture wall with a
+    25 mm slit, a 60-degree prism of a very dispersive glass (n_d 1.75,
+    Abbe number 12 through KHR_materials_dispersion: n 1.70-1.81 over the
+    visible) at minimum deviation, and a white screen 0.6 m behind it,
+    perpendicular to the beam; a dim environment (--env-strength 0.03) to
+    see the bench by. The spectrum on the screen is a
+    caustic of the lamp through two delta refractions: a unidirectional path
+    tracer finds it only by BSDF sampling from the screen, so it needs many
+    samples (--spp 4096 and more); render with --no-env."""
     g = Gltf()
-    floor(g, (0.05, 0.05, 0.05))
-    glass = g.material("F2 prism", (1, 1, 1), 0, 0,
-                       glass_ext(1.62004, {"thicknessFactor": 0.5}, 20 / 36.37), {"prism:ior": "F2"})
-    g.node(g.mesh(prism_shape(0.6, 0.8), glass), t=(0, 0, 0))
+    # No floor, and baffles without a specular layer: lamp light scattered by
+    # anything would reach the screen through the prism everywhere.
+    n_d, side, length = 1.75, 0.3, 1.0
+    h = side * math.sqrt(3) / 2
+    dev = 2 * math.asin(n_d * math.sin(math.radians(30))) - math.radians(60)  # minimum deviation
+    # the beam in the prism's own frame (apex up, base on y = 0): horizontal inside at y_b
+    yb = 0.4 * h
+    p1 = (-side / 2 + yb / math.tan(math.radians(60)), yb)
+    p2 = (side / 2 - yb / math.tan(math.radians(60)), yb)
+    d_in = (math.cos(dev / 2), math.sin(dev / 2))
+    d_out = (math.cos(-dev / 2), math.sin(-dev / 2))
+    # the whole bench turned by dev/2 so the beam leaves horizontally at height 0.65
+    phi = dev / 2
+    c, s_ = math.cos(phi), math.sin(phi)
+    rot = lambda v: (c * v[0] - s_ * v[1], s_ * v[0] + c * v[1])
+    q2 = rot(p2)
+    shift = (-q2[0], 0.65 - q2[1])
+    world = lambda v: (rot(v)[0] + shift[0], rot(v)[1] + shift[1], 0.0)
+    along = lambda p, d, t: (p[0] + t * d[0], p[1] + t * d[1])
+    quat = lambda a: (0.0, 0.0, math.sin(a / 2), math.cos(a / 2))  # about z
+
+    glass = g.material("flint prism (n_d 1.75, V 12)", (1, 1, 1), 0, 0,
+                       glass_ext(n_d, {"thicknessFactor": h}, 20 / 12.0))
+    g.node(g.mesh(prism_shape(side, length), glass), t=world((0, 0)), r=quat(phi))
+    lamp = g.material("lamp strip", (1, 1, 1), 0, 1, emissive=(1, 1, 1, 4000.0))
+    g.node(g.mesh(shapes.box(0.0125, 0.0125, length / 2), lamp), t=world(along(p1, d_in, -0.45)), r=quat(phi + dev / 2))
+    black = g.material("black baffle", (0.0, 0.0, 0.0), 0, 1, {"KHR_materials_specular": {"specularFactor": 0.0}})
+    perp = (-d_in[1], d_in[0])
+    wall_c = along(p1, d_in, -0.12)
+    gap, half = 0.0125, 0.35
+    for sgn in (1, -1):
+        cpos = along(wall_c, perp, sgn * (gap + half))
+        g.node(g.mesh(shapes.box(0.004, half, length / 2 + 0.1), black), t=world(cpos), r=quat(phi + dev / 2))
     screen = g.material("screen", (0.9, 0.9, 0.9), 0, 1)
-    g.node(g.mesh(shapes.box(0.01, 0.5, 0.6), screen), t=(1.1, 0.5, 0), r=(0, math.sin(0.3), 0, math.cos(0.3)))
-    slit = g.material("slit lamp", (1, 1, 1), 0, 1, emissive=(1, 1, 1, 300.0))
-    g.node(g.mesh(shapes.box(0.01, 0.04, 0.35), slit), t=(-0.9, 0.12, 0))
-    wall = g.material("black wall", (0.01, 0.01, 0.01), 0, 1)  # keeps the lamp's direct light off the screen
-    g.node(g.mesh(shapes.box(0.01, 0.6, 0.6), wall), t=(0.1, 0.6, 0.0), r=(0, 0, math.sin(0.25), math.cos(0.25)))
-    g.write("prism-spectrum", (0.4, 1.3, 1.9), (0.8, 0.35, 0))
+    g.node(g.mesh(shapes.box(0.005, 0.3, length / 2 + 0.1), screen), t=world(along(p2, d_out, 0.6)), r=quat(phi - dev / 2))
+    scr = world(along(p2, d_out, 0.6))
+    g.write("prism-spectrum", (scr[0] - 0.95, 1.0, 0.95), (scr[0] - 0.3, 0.58, 0.0), yfov=0.6)
 
 
 def liquid_glass():
@@ -230,13 +283,31 @@ def liquid_glass():
 
 
 def soap_bubble():
+    """Thin-walled bubbles (transmission, ior 1.0) with a soap film (n 1.33)
+    120-900 nm thick: thin at the top, thick at the bottom (a draining film)
+    with swirls, from a thickness texture (G). A black backdrop and floor
+    under the white environment: the bubbles show the environment's
+    reflection through the film's interference colours."""
     g = Gltf()
-    floor(g, (0.7, 0.7, 0.7))
+    floor(g, (0.02, 0.02, 0.02))
+    g.node(g.mesh(shapes.box(3.0, 2.0, 0.01), g.material("black backdrop", (0.01, 0.01, 0.01), 0, 1)), t=(0, 1.0, -1.2))
+    w, h = 128, 64
+
+    def film(x, y):
+        u, v = x / w, y / (h - 1)
+        t = v ** 0.7 + 0.06 * math.sin(2 * math.pi * (3 * u + 2 * v)) + 0.04 * math.sin(2 * math.pi * (7 * u - 3 * v))
+        gch = max(0, min(255, int(round(255 * t))))
+        return (0, gch, 0)
+
+    write_png("soap-film.png", w, h, film)
+    tex = g.texture("soap-film.png")
     bubble = g.material("soap film", (1, 1, 1), 0, 0,
                         {"KHR_materials_transmission": {"transmissionFactor": 1.0}, "KHR_materials_ior": {"ior": 1.0},
                          "KHR_materials_iridescence": {"iridescenceFactor": 1.0, "iridescenceIor": 1.33,
-                                                       "iridescenceThicknessMinimum": 250,
-                                                       "iridescenceThicknessMaximum": 650}}, double_sided=True)
+                                                       "iridescenceThicknessMinimum": 120,
+                                                       "iridescenceThicknessMaximum": 900,
+                                                       "iridescenceThicknessTexture": {"index": tex}}},
+                        double_sided=True)
     s = g.mesh(shapes.sphere(0.3, 64, 32), bubble)
     for x, y, sc in ((-0.45, 0.5, 1.0), (0.35, 0.65, 0.7), (0.05, 0.25, 0.5)):
         g.node(s, t=(x, y, 0), s=(sc, sc, sc))

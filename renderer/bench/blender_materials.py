@@ -1,0 +1,182 @@
+# The Blender Cycles peer of `prism render` for the material extensions
+# (issue 13): any glTF through Blender's importer, a uniform white world of
+# strength 1, a look-at camera given in glTF coordinates, a linear OpenEXR
+# for `prism diff` (and an sRGB PNG preview beside it).
+#
+#   blender -b --factory-startup -noaudio -P renderer/bench/blender_materials.py -- \
+#       MODEL.gltf OUT.exr [key=value ...]
+#
+# keys (glTF coordinates, as prism's --look-from/--look-at/--yfov):
+#   res=320x180 spp=256 depth=16 from=0,0,3 at=0,0,0 yfov=0.6 threads=2
+#   distribution=keep|GGX|MULTI_GGX  the Principled BSDFs' microfacet model
+#                                    (keep: what the importer made)
+#   volume=import|spec  import: the importer's Volume Absorption as it is
+#                       (sigma_a = density (1 - colour), density =
+#                       1/attenuationDistance); spec: rewritten to the glTF
+#                       rule sigma_a = -ln(colour) / attenuationDistance
+#                       (density = max sigma_a, colour = 1 - sigma_a/density)
+#   sheen=import|off    off: drop the Velvet BSDF the importer adds for sheen
+#   opaque=principled|spec  spec: every opaque, non-metallic Principled BSDF
+#                       without clear coat or sheen becomes the glTF spec's
+#                       fresnel_mix(Lambert, GGX) as Cycles nodes: Mix Shader
+#                       of Diffuse BSDF (Lambert) and Glossy BSDF (GGX) by a
+#                       Fresnel node of the IOR (Principled v1 uses Disney's
+#                       diffuse, brighter at grazing angles for rough surfaces)
+# Cycles is set to prism's estimator: box pixel filter of 1 px, no denoising,
+# no adaptive sampling, no sample clamping, no light threshold, no glossy
+# filter, reflective and refractive caustics on, `depth` bounces of every
+# kind, Standard view transform (the EXR is scene-linear anyway).
+import math
+import sys
+import time
+
+import bpy
+from mathutils import Vector
+
+try:  # Debian 12's numpy 1.24 dropped np.bool, which Blender 3.4's importer uses
+    import numpy
+
+    if not hasattr(numpy, "bool") or "bool" in getattr(numpy, "__former_attrs__", {}):
+        numpy.bool = bool
+except ImportError:
+    sys.exit("blender_materials.py: Blender's glTF importer needs numpy (apt-get install python3-numpy)")
+
+argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+if len(argv) < 2:
+    sys.exit("usage: blender -b -P blender_materials.py -- MODEL.gltf OUT.exr [key=value ...]")
+model, out = argv[:2]
+opt = {"res": "320x180", "spp": "256", "depth": "16", "from": "0,0,3", "at": "0,0,0", "yfov": "0.6",
+       "threads": "2", "distribution": "keep", "volume": "import", "sheen": "import",
+       "opaque": "principled"}
+for kv in argv[2:]:
+    k, v = kv.split("=", 1)
+    if k not in opt:
+        sys.exit("blender_materials.py: unknown key " + k)
+    opt[k] = v
+
+
+def gltf_to_blender(text):
+    x, y, z = (float(c) for c in text.split(","))
+    return Vector((x, -z, y))  # the importer's axis conversion
+
+
+bpy.ops.object.select_all(action="SELECT")
+bpy.ops.object.delete()
+bpy.ops.import_scene.gltf(filepath=model)
+for o in list(bpy.data.objects):
+    if o.type in ("LIGHT", "CAMERA"):
+        bpy.data.objects.remove(o)
+
+report = []
+for mat in bpy.data.materials:
+    if not mat.use_nodes:
+        continue
+    nodes, links = mat.node_tree.nodes, mat.node_tree.links
+    for node in list(nodes):
+        if node.type == "BSDF_PRINCIPLED" and opt["distribution"] != "keep":
+            node.distribution = opt["distribution"]
+        if node.type == "VOLUME_ABSORPTION" and opt["volume"] == "spec":
+            c, density = node.inputs["Color"].default_value, node.inputs["Density"].default_value
+            sigma = [-math.log(max(c[i], 1e-6)) * density for i in range(3)]
+            top = max(sigma)
+            if top > 0:
+                node.inputs["Density"].default_value = top
+                node.inputs["Color"].default_value = (*(1 - s / top for s in sigma), 1.0)
+            report.append("%s: volume sigma_a %s" % (mat.name, ", ".join("%.3f" % s for s in sigma)))
+        if node.type == "BSDF_VELVET" and opt["sheen"] == "off":
+            # the importer's Add Shader(Velvet, Principled): pass the Principled through
+            for link in list(node.outputs[0].links):
+                add = link.to_node
+                other = [l.from_socket for l in add.inputs[1].links] if add.type == "ADD_SHADER" else []
+                for out_link in list(add.outputs[0].links):
+                    if other:
+                        links.new(other[0], out_link.to_socket)
+            report.append("%s: Velvet dropped" % mat.name)
+        if node.type == "BSDF_PRINCIPLED" and opt["opaque"] == "spec":
+            i = node.inputs
+            if (i["Transmission"].default_value == 0 and not i["Transmission"].is_linked and
+                    i["Metallic"].default_value == 0 and not i["Metallic"].is_linked and
+                    i["Clearcoat"].default_value == 0 and i["Sheen"].default_value == 0):
+                diffuse = nodes.new("ShaderNodeBsdfDiffuse")
+                glossy = nodes.new("ShaderNodeBsdfGlossy")
+                glossy.distribution = "GGX"
+                fresnel = nodes.new("ShaderNodeFresnel")
+                mix = nodes.new("ShaderNodeMixShader")
+                fresnel.inputs["IOR"].default_value = i["IOR"].default_value
+                for dst in (diffuse.inputs["Color"],):
+                    if i["Base Color"].is_linked:
+                        links.new(i["Base Color"].links[0].from_socket, dst)
+                    else:
+                        dst.default_value = i["Base Color"].default_value
+                diffuse.inputs["Roughness"].default_value = 0.0  # Lambert
+                glossy.inputs["Roughness"].default_value = i["Roughness"].default_value
+                links.new(fresnel.outputs[0], mix.inputs[0])
+                links.new(diffuse.outputs[0], mix.inputs[1])
+                links.new(glossy.outputs[0], mix.inputs[2])
+                for l in list(node.outputs[0].links):
+                    links.new(mix.outputs[0], l.to_socket)
+                report.append("%s: Principled -> fresnel_mix(Lambert, GGX)" % mat.name)
+    for node in nodes:
+        if node.type == "BSDF_PRINCIPLED":
+            report.append("%s: Principled %s" % (mat.name, node.distribution))
+
+scene = bpy.context.scene
+cam_data = bpy.data.cameras.new("peer")
+cam_data.sensor_fit = "VERTICAL"
+cam_data.angle_y = float(opt["yfov"])
+cam_data.clip_start = 0.001
+cam = bpy.data.objects.new("peer", cam_data)
+eye, at = gltf_to_blender(opt["from"]), gltf_to_blender(opt["at"])
+cam.location = eye
+cam.rotation_euler = (at - eye).to_track_quat("-Z", "Y").to_euler()
+scene.collection.objects.link(cam)
+scene.camera = cam
+
+world = bpy.data.worlds.new("white")
+world.use_nodes = True
+bg = world.node_tree.nodes["Background"]
+bg.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
+bg.inputs["Strength"].default_value = 1.0
+scene.world = world
+
+w, h = (int(v) for v in opt["res"].split("x"))
+r = scene.render
+r.engine = "CYCLES"
+r.resolution_x, r.resolution_y, r.resolution_percentage = w, h, 100
+r.threads_mode = "FIXED"
+r.threads = int(opt["threads"])
+r.filepath = out
+r.image_settings.file_format = "OPEN_EXR"
+r.image_settings.color_depth = "32"
+r.image_settings.exr_codec = "ZIP"
+r.film_transparent = False
+scene.view_settings.view_transform = "Standard"
+scene.view_settings.look = "None"
+scene.view_settings.exposure = 0
+scene.view_settings.gamma = 1
+cy = scene.cycles
+cy.device = "CPU"
+cy.samples = int(opt["spp"])
+cy.use_adaptive_sampling = False
+cy.use_denoising = False
+cy.pixel_filter_type = "BOX"
+cy.filter_width = 1.0
+cy.sample_clamp_direct = 0
+cy.sample_clamp_indirect = 0
+cy.light_sampling_threshold = 0
+cy.blur_glossy = 0
+cy.caustics_reflective = True
+cy.caustics_refractive = True
+d = int(opt["depth"])
+cy.max_bounces = cy.diffuse_bounces = cy.glossy_bounces = cy.transmission_bounces = d
+cy.transparent_max_bounces = max(d, 8)
+cy.volume_bounces = 0
+for line in sorted(set(report)):
+    print("blender-materials:", line)
+t0 = time.perf_counter()
+bpy.ops.render.render(write_still=True)
+print("blender-cycles: render %.2f s -> %s" % (time.perf_counter() - t0, out))
+# an sRGB preview beside it (Standard view transform, clipped), for looking at
+r.image_settings.file_format = "PNG"
+r.image_settings.color_depth = "8"
+bpy.data.images["Render Result"].save_render(filepath=out.rsplit(".", 1)[0] + ".png", scene=scene)

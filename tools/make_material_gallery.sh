@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Renders the issue-13 material gallery (scenes/materials/*.gltf, written by
+# scenes/make_material_scenes.py) under D65 and under FL11 (white-balanced
+# to the output white, so the spectral difference is the material's, not
+# the lamp's colour) into scenes/gallery/<scene>-d65.png / -fl11.png.
+# Run after building: tools/make_material_gallery.sh  (~20 min on 2 cores;
+# SCALE=0.5 quarters the samples)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+P=build/bin/prism
+OUT=out/material-gallery
+mkdir -p "$OUT" scenes/gallery
+SCALE=${SCALE:-1}
+
+# scene | spp | extra options
+while IFS='|' read -r scene spp opts; do
+  [ -n "$scene" ] || continue
+  n=$(awk -v s="$spp" -v k="$SCALE" 'BEGIN { printf "%d", s * k }')
+  for il in D65 FL11; do
+    wb=""
+    [ "$il" = D65 ] || wb=--white-balance
+    lc=$(echo "$il" | tr 'A-Z' 'a-z')
+    # shellcheck disable=SC2086
+    $P render "scenes/materials/$scene.gltf" -o "$OUT/$scene-$lc.exr" -i "$il" $wb --spp "$n" --threads 2 $opts
+    cp "$OUT/$scene-$lc.png" "scenes/gallery/$scene-$lc.png"
+  done
+done <<'SCENES'
+soap-bubble|512|--res 320x180 --exposure-fixed --exposure 2
+car-paint|256|--res 320x180
+velvet|256|--res 320x180
+liquid-glass|512|--res 320x180 --max-depth 16
+prism-spectrum|4096|--res 240x135 --env-strength 0.03 --max-depth 12 --exposure -1
+SCENES
+echo "material gallery: scenes/gallery/{soap-bubble,car-paint,velvet,liquid-glass,prism-spectrum}-{d65,fl11}.png"
