@@ -9,6 +9,8 @@
                        volume) holding a liquid (ior 1.33, volume with an
                        attenuation colour) whose mesh overlaps the cup's wall
                        by 1 mm, as renderer/README's media rule asks
+  liquid-column.gltf   the same liquid without its glass, 2 cm above the floor
+                       (Cycles peer: no nested media, no coincident surfaces)
   soap-bubble.gltf     thin-walled bubbles (transmission, ior 1.0,
                        iridescence ior 1.33, 250-650 nm film)
   car-paint.gltf       red metallic-flake-like paint under a clear coat,
@@ -280,6 +282,15 @@ def liquid_glass():
     for m in (cup, cavity, drink):
         g.node(m)
     g.write("liquid-glass", (0.0, 0.8, 1.6), (0, 0.3, 0))
+    # The same liquid without its glass, 2 cm above the floor (for the
+    # Cycles peer: no nested media, no surface coincident with the floor)
+    g = Gltf()
+    floor(g)
+    liquid = g.material("red liquid", (1, 1, 1), 0, 0,
+                        glass_ext(1.333, {"thicknessFactor": 0.4, "attenuationDistance": 0.15,
+                                          "attenuationColor": [0.9, 0.15, 0.1]}), {"prism:ior": "water"})
+    g.node(g.mesh(cylinder(0.231, 0.02, 0.44, 64), liquid))
+    g.write("liquid-column", (0.0, 0.8, 1.6), (0, 0.3, 0))
 
 
 def soap_bubble():

@@ -22,6 +22,11 @@
 #                       of Diffuse BSDF (Lambert) and Glossy BSDF (GGX) by a
 #                       Fresnel node of the IOR (Principled v1 uses Disney's
 #                       diffuse, brighter at grazing angles for rough surfaces)
+#   coat=principled|spec  spec: a Principled BSDF with Clearcoat c > 0 becomes
+#                       the spec's layering Mix(base, Glossy GGX(coat
+#                       roughness), c x Fresnel(1.5)) = (1 - c F) base + c F
+#                       coat, base the same Principled with Clearcoat 0
+#                       (Principled v1 adds 0.25 c of its coat, base undimmed)
 # Cycles is set to prism's estimator: box pixel filter of 1 px, no denoising,
 # no adaptive sampling, no sample clamping, no light threshold, no glossy
 # filter, reflective and refractive caustics on, `depth` bounces of every
@@ -47,7 +52,7 @@ if len(argv) < 2:
 model, out = argv[:2]
 opt = {"res": "320x180", "spp": "256", "depth": "16", "from": "0,0,3", "at": "0,0,0", "yfov": "0.6",
        "threads": "2", "distribution": "keep", "volume": "import", "sheen": "import",
-       "opaque": "principled"}
+       "opaque": "principled", "coat": "principled"}
 for kv in argv[2:]:
     k, v = kv.split("=", 1)
     if k not in opt:
@@ -92,6 +97,29 @@ for mat in bpy.data.materials:
                     if other:
                         links.new(other[0], out_link.to_socket)
             report.append("%s: Velvet dropped" % mat.name)
+        if node.type == "BSDF_PRINCIPLED" and opt["coat"] == "spec" and node.inputs["Clearcoat"].default_value > 0 \
+                and not node.inputs["Clearcoat"].is_linked:
+            c = node.inputs["Clearcoat"].default_value
+            node.inputs["Clearcoat"].default_value = 0.0
+            glossy = nodes.new("ShaderNodeBsdfGlossy")
+            glossy.distribution = "GGX"
+            glossy.inputs["Roughness"].default_value = node.inputs["Clearcoat Roughness"].default_value
+            if node.inputs["Clearcoat Normal"].is_linked:
+                links.new(node.inputs["Clearcoat Normal"].links[0].from_socket, glossy.inputs["Normal"])
+            fresnel = nodes.new("ShaderNodeFresnel")
+            fresnel.inputs["IOR"].default_value = 1.5
+            scale = nodes.new("ShaderNodeMath")
+            scale.operation = "MULTIPLY"
+            scale.inputs[1].default_value = c
+            links.new(fresnel.outputs[0], scale.inputs[0])
+            mix = nodes.new("ShaderNodeMixShader")
+            outs = list(node.outputs[0].links)
+            links.new(scale.outputs[0], mix.inputs[0])
+            links.new(node.outputs[0], mix.inputs[1])
+            links.new(glossy.outputs[0], mix.inputs[2])
+            for l in outs:
+                links.new(mix.outputs[0], l.to_socket)
+            report.append("%s: clear coat -> (1 - c F) base + c F GGX" % mat.name)
         if node.type == "BSDF_PRINCIPLED" and opt["opaque"] == "spec":
             i = node.inputs
             if (i["Transmission"].default_value == 0 and not i["Transmission"].is_linked and

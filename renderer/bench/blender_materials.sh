@@ -26,12 +26,16 @@ scenes="\
 blender-glass|scenes/materials/blender-glass/blender-glass.gltf|0,1.3,3.8|0,0.45,0|0.55|
 blender-glass-volume|scenes/materials/blender-glass/blender-glass-volume.gltf|0,1.3,3.8|0,0.45,0|0.55|
 blender-glass-volume-lambert|scenes/materials/blender-glass/blender-glass-volume.gltf|0,1.3,3.8|0,0.45,0|0.55|opaque=spec
+blender-glass-volume-spec|scenes/materials/blender-glass/blender-glass-volume.gltf|0,1.3,3.8|0,0.45,0|0.55|opaque=spec coat=spec
 blender-glass-volume-mggx|scenes/materials/blender-glass/blender-glass-volume.gltf|0,1.3,3.8|0,0.45,0|0.55|distribution=MULTI_GGX
+liquid-column|scenes/materials/liquid-column.gltf|0.0,0.8,1.6|0,0.3,0|0.6|volume=spec
+liquid-column-lambert|scenes/materials/liquid-column.gltf|0.0,0.8,1.6|0,0.3,0|0.6|volume=spec opaque=spec
 liquid-glass-lambert|scenes/materials/liquid-glass.gltf|0.0,0.8,1.6|0,0.3,0|0.6|volume=spec opaque=spec
 liquid-glass|scenes/materials/liquid-glass.gltf|0.0,0.8,1.6|0,0.3,0|0.6|
 liquid-glass-spec-volume|scenes/materials/liquid-glass.gltf|0.0,0.8,1.6|0,0.3,0|0.6|volume=spec
 car-paint|scenes/materials/car-paint.gltf|0,0.6,2.2|0,0.35,0|0.6|
 car-paint-lambert|scenes/materials/car-paint.gltf|0,0.6,2.2|0,0.35,0|0.6|opaque=spec
+car-paint-spec|scenes/materials/car-paint.gltf|0,0.6,2.2|0,0.35,0|0.6|opaque=spec coat=spec
 velvet|scenes/materials/velvet.gltf|0,0.7,2.0|0,0.2,0|0.6|
 velvet-no-velvet|scenes/materials/velvet.gltf|0,0.7,2.0|0,0.2,0|0.6|sheen=off
 velvet-lambert|scenes/materials/velvet.gltf|0,0.7,2.0|0,0.2,0|0.6|opaque=spec
