@@ -27,9 +27,9 @@ struct CellHash {
 // rounding (sin 2π ≠ 0), exporters split them at UV seams.
 class Welder {
  public:
-  explicit Welder(float eps) : eps_(eps) {}
+  Welder(Vec3f origin, float eps) : origin_(origin), eps_(eps) {}
   uint32_t id(const Vec3f& p) {
-    const Cell c{int64_t(std::floor(p.x / eps_)), int64_t(std::floor(p.y / eps_)), int64_t(std::floor(p.z / eps_))};
+    const Cell c{cell(p.x, origin_.x), cell(p.y, origin_.y), cell(p.z, origin_.z)};
     for (int64_t dx = -1; dx <= 1; ++dx)
       for (int64_t dy = -1; dy <= 1; ++dy)
         for (int64_t dz = -1; dz <= 1; ++dz) {
@@ -47,6 +47,13 @@ class Welder {
   }
 
  private:
+  // Cells counted from the bounds' corner (at most ~1e5 of them along an
+  // axis); anything non-finite shares one cell (no out-of-range casts).
+  int64_t cell(float v, float lo) const {
+    const double q = (double(v) - double(lo)) / double(eps_);
+    return std::isfinite(q) ? int64_t(std::clamp(std::floor(q), -2.0, 4e6)) : -4;
+  }
+  Vec3f origin_;
   float eps_;
   std::vector<Vec3f> points_;
   std::unordered_map<Cell, std::vector<uint32_t>, CellHash> cells_;
@@ -60,8 +67,9 @@ bool closed_surface(const std::vector<const MeshPrimitive*>& parts) {
     for (const Vec3f& v : p->positions) b.extend(v);
   const Vec3f ext = b.hi - b.lo;
   const float size = std::max({ext.x, ext.y, ext.z});
-  if (!(size > 0) || !std::isfinite(size)) return false;
-  Welder welder(1e-5f * size);
+  const float eps = 1e-5f * size;
+  if (!(eps > 0) || !std::isfinite(size)) return false;
+  Welder welder(b.lo, eps);
   std::unordered_map<uint64_t, uint32_t> edges;
   for (const MeshPrimitive* p : parts) {
     std::vector<uint32_t> weld(p->positions.size());

@@ -3,7 +3,7 @@
 # scenes/make_material_scenes.py) under D65 and under FL11 (white-balanced
 # to the output white, so the spectral difference is the material's, not
 # the lamp's colour) into scenes/gallery/<scene>-d65.png / -fl11.png.
-# Run after building: tools/make_material_gallery.sh  (~30 min on 2 shared
+# Run after building: tools/make_material_gallery.sh  (~45 min on 2 shared
 # cores; SCALE=0.5 halves the samples, ONLY=scene renders one scene)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,6 +30,6 @@ soap-bubble|512|--res 320x180 --exposure-fixed --exposure 2
 car-paint|256|--res 320x180
 velvet|256|--res 320x180
 liquid-glass|512|--res 320x180 --max-depth 16
-prism-spectrum|2048|--res 240x135 --env-strength 0.03 --max-depth 12 --exposure -1
+prism-spectrum|6144|--res 240x135 --env-strength 0.03 --max-depth 12 --exposure -1
 SCENES
 echo "material gallery: scenes/gallery/{soap-bubble,car-paint,velvet,liquid-glass,prism-spectrum}-{d65,fl11}.png"
