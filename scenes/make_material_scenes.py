@@ -272,7 +272,9 @@ def liquid_glass():
     g = Gltf()
     floor(g)
     glass = g.material("glass", (1, 1, 1), 0, 0, glass_ext(1.5, {"thicknessFactor": 0.01}))
-    cup = g.mesh(cylinder(0.25, 0.0, 0.6, 64), glass)
+    # 2 mm above the floor: a bottom coincident with the floor's top face is
+    # an ill-posed tie that renderers break differently (the Cycles peer)
+    cup = g.mesh(cylinder(0.25, 0.002, 0.6, 64), glass)
     cavity = g.mesh(cylinder(0.23, 0.03, 0.62, 64, inside=True), glass)
     liquid = g.material("red liquid", (1, 1, 1), 0, 0,
                         glass_ext(1.333, {"thicknessFactor": 0.4, "attenuationDistance": 0.15,
