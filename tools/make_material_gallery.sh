@@ -26,7 +26,7 @@ while IFS='|' read -r scene spp opts; do
     cp "$OUT/$scene-$lc.png" "scenes/gallery/$scene-$lc.png"
   done
 done <<'SCENES'
-soap-bubble|512|--res 320x180 --exposure-fixed --exposure 2
+soap-bubble|1024|--res 320x180 --exposure-fixed --exposure 2
 car-paint|256|--res 320x180
 velvet|256|--res 320x180
 liquid-glass|512|--res 320x180 --max-depth 16
