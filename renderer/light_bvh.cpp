@@ -121,23 +121,73 @@ LightBounds union_bounds(const LightBounds& a, const LightBounds& b) {
 
 LightBvh::LightBvh(const std::vector<LightBounds>& lights, const std::vector<int>& group) {
   std::vector<Item> items;
-  trail_.assign(lights.size(), 0);
-  leaf_.assign(lights.size(), -1);
-  phi_.assign(lights.size(), 0.0f);
+  ref_.assign(lights.size(), LightRef{});
+  std::vector<int> group_size;
   for (size_t i = 0; i < lights.size(); ++i)
     if (lights[i].phi > 0 && std::isfinite(lights[i].phi)) {
-      items.push_back({int(i), i < group.size() ? group[i] : -1, lights[i]});
-      phi_[i] = lights[i].phi;
+      const int g = i < group.size() ? group[i] : -1;
+      items.push_back({int(i), g, lights[i]});
+      ref_[i].share = lights[i].phi;
+      if (g >= 0) {
+        if (size_t(g) >= group_size.size()) group_size.resize(size_t(g) + 1, 0);
+        ++group_size[size_t(g)];
+      }
     }
   if (items.empty()) return;
+  capacity_.resize(group_size.size());
+  for (size_t g = 0; g < group_size.size(); ++g)
+    capacity_[g] = std::clamp(group_size[g] / kLeavesPerGroup, kLeafLights, kMaxLeafLights);
   nodes_.reserve(2 * (items.size() / kLeafLights + 1) * 2);
   order_.reserve(items.size());
+  alias_.reserve(items.size());
   build(items, 0, items.size(), 0, 0);
+}
+
+// Walker's alias table over the leaf's lights ∝ power (Vose's method, in
+// double): slot k is chosen with probability phi_k / Σ phi, the share that
+// sample() and pmf() report (the same float).
+void LightBvh::build_alias(const Node& leaf) {
+  const size_t n = size_t(leaf.count), first = size_t(leaf.first);
+  alias_.resize(first + n);
+  double total = 0;
+  for (size_t k = 0; k < n; ++k) total += double(ref_[size_t(order_[first + k])].share);
+  std::vector<double> scaled(n);
+  std::vector<int32_t> small, large;
+  for (size_t k = 0; k < n; ++k) {
+    scaled[k] = double(ref_[size_t(order_[first + k])].share) * double(n) / total;
+    (scaled[k] < 1 ? small : large).push_back(int32_t(k));
+  }
+  for (size_t k = 0; k < n; ++k) alias_[first + k] = {1.0f, int32_t(first + k)};
+  while (!small.empty() && !large.empty()) {
+    const int32_t s = small.back(), l = large.back();
+    small.pop_back();
+    alias_[first + size_t(s)].q = float(scaled[size_t(s)]);
+    alias_[first + size_t(s)].other = int32_t(first) + l;
+    scaled[size_t(l)] -= 1 - scaled[size_t(s)];
+    if (scaled[size_t(l)] < 1) {
+      large.pop_back();
+      small.push_back(l);
+    }
+  }
+  // What is left has probability 1 up to rounding: keeps itself (above).
+  for (size_t k = 0; k < n; ++k) {
+    LightRef& r = ref_[size_t(order_[first + k])];
+    r.share = n == 1 ? 1.0f : float(double(r.share) / total);
+  }
+  for (size_t k = 0; k < n; ++k) {
+    Alias& a = alias_[first + k];
+    for (int c = 0; c < 2; ++c) {
+      const int light = order_[c == 0 ? first + k : size_t(a.other)];
+      a.light[c] = light;
+      a.share[c] = ref_[size_t(light)].share;
+    }
+  }
 }
 
 int LightBvh::build(std::vector<Item>& items, size_t begin, size_t end, uint64_t trail, int depth) {
   const int index = int(nodes_.size());
   nodes_.emplace_back();
+  depth_ = std::max(depth_, depth);
   LightBounds all;
   Bounds3f cb;
   bool one_group = items[begin].group >= 0;
@@ -145,7 +195,8 @@ int LightBvh::build(std::vector<Item>& items, size_t begin, size_t end, uint64_t
     cb.extend(centroid(items[i].lb));
     one_group = one_group && items[i].group == items[begin].group;
   }
-  const bool leaf = end - begin == 1 || (one_group && end - begin <= size_t(kLeafLights));
+  const bool leaf =
+      end - begin == 1 || (one_group && end - begin <= size_t(capacity_[size_t(items[begin].group)]));
   const Vec3f cd = cb.diagonal();
   // The node's bounds: from the buckets below when they are built (one
   // union per light and level), else directly.
@@ -158,9 +209,14 @@ int LightBvh::build(std::vector<Item>& items, size_t begin, size_t end, uint64_t
     leaf.count = int32_t(end - begin);
     for (size_t i = begin; i < end; ++i) {
       order_.push_back(items[i].light);
-      trail_[size_t(items[i].light)] = trail;
-      leaf_[size_t(items[i].light)] = index;
+      ref_[size_t(items[i].light)].trail = trail;
+      ref_[size_t(items[i].light)].leaf = index;
     }
+    // The leaf's power as the sum in double (the denominator of pmf()).
+    double phi = 0;
+    for (size_t i = begin; i < end; ++i) phi += double(items[i].lb.phi);
+    leaf.lb.phi = float(phi);
+    build_alias(leaf);
     return index;
   }
   const int axis = cd.x >= cd.y && cd.x >= cd.z ? 0 : (cd.y >= cd.z ? 1 : 2);
@@ -221,26 +277,16 @@ float LightBvh::child0_probability(size_t i, const Node& node, const Vec3f& p, c
   return f0 / (f0 + f1);
 }
 
-int LightBvh::sample(const Vec3f& p, const Vec3f& n, float u, float& pmf) const {
-  pmf = 0;
-  if (nodes_.empty()) return -1;
+bool LightBvh::descend(const Vec3f& p, const Vec3f& n, float u, Descent& d) const {
+  if (nodes_.empty()) return false;
   size_t i = 0;
   float prob = 1;
   for (;;) {
     const Node& node = nodes_[i];
     if (node.child1 < 0) {
-      if (i == 0 && !(node.lb.importance(p, n) > 0)) return -1;
-      // Inside the leaf by power (the same phi / total as pmf()).
-      const int* lights = &order_[size_t(node.first)];
-      const float target = u * node.lb.phi;
-      float acc = 0;
-      int k = 0;
-      for (; k < node.count - 1; ++k) {
-        acc += phi_[size_t(lights[k])];
-        if (target < acc) break;
-      }
-      pmf = prob * (node.count == 1 ? 1.0f : phi_[size_t(lights[k])] / node.lb.phi);
-      return lights[k];
+      if (i == 0 && !(node.lb.importance(p, n) > 0)) return false;
+      d.first = node.first, d.count = node.count, d.prob = prob, d.u = u;
+      return true;
     }
     const float p0 = child0_probability(i, node, p, n);
     if (u < p0) {
@@ -255,19 +301,30 @@ int LightBvh::sample(const Vec3f& p, const Vec3f& n, float u, float& pmf) const 
   }
 }
 
+int LightBvh::choose(const Descent& d, float& pmf, int* slot) const {
+  // Inside the leaf by power: the alias table (the same share as pmf()).
+  const float x = d.u * float(d.count);
+  const int k = std::min(int(x), d.count - 1);
+  const Alias& a = alias_[size_t(d.first + k)];
+  const int c = x - float(k) < a.q ? 0 : 1;
+  pmf = d.prob * a.share[c];
+  if (slot) *slot = c == 0 ? d.first + k : a.other;
+  return a.light[c];
+}
+
 float LightBvh::pmf(const Vec3f& p, const Vec3f& n, int light) const {
-  if (nodes_.empty() || light < 0 || size_t(light) >= leaf_.size() || leaf_[size_t(light)] < 0) return 0;
-  const uint64_t trail = trail_[size_t(light)];
+  if (nodes_.empty() || light < 0 || size_t(light) >= ref_.size() || ref_[size_t(light)].leaf < 0) return 0;
+  const LightRef& ref = ref_[size_t(light)];
   size_t i = 0;
   float prob = 1;
   for (int depth = 0;; ++depth) {
     const Node& node = nodes_[i];
     if (node.child1 < 0) {
       if (i == 0 && !(node.lb.importance(p, n) > 0)) return 0;
-      return prob * (node.count == 1 ? 1.0f : phi_[size_t(light)] / node.lb.phi);
+      return prob * ref.share;
     }
     const float p0 = child0_probability(i, node, p, n);
-    if (trail >> depth & 1) {
+    if (ref.trail >> depth & 1) {
       prob *= 1 - p0;
       i = size_t(node.child1);
     } else {

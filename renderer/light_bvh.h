@@ -13,6 +13,7 @@
 // Receiver cosine: one-sided, about the normal n passed in (the integrator
 // passes the geometric normal on the viewer's side and only uses light
 // above it); n = 0 drops the receiver term (for points that also transmit).
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -49,10 +50,18 @@ struct CompactLightBounds {
 
 class LightBvh {
  public:
-  // Leaves hold up to this many lights of one group (e.g. the triangles of
-  // one emissive primitive), chosen inside the leaf by power: a mesh of
-  // 10⁵ triangles gets a tree 3 levels shallower and 8× smaller.
+  // Leaves hold lights of one group (e.g. the triangles of one emissive
+  // primitive), chosen inside the leaf by power with an alias table: up to
+  // kLeafLights, and for a large group up to 1/kLeavesPerGroup of it (at
+  // most kMaxLeafLights). A mesh of 262144 triangles thus becomes ~64
+  // clusters of ≤ 4096 instead of a tree 15 levels deep: its nodes stay in
+  // cache and a sample costs a descent as short as for a mesh of a few
+  // hundred triangles plus one alias lookup. 64 clusters resolve a mesh as
+  // finely as 8-triangle leaves resolve a 480-triangle one (README:
+  // Lighting figures, for the noise measured against 1024-triangle leaves).
   static constexpr int kLeafLights = 8;
+  static constexpr int kLeavesPerGroup = 64;
+  static constexpr int kMaxLeafLights = 4096;
   LightBvh() = default;
   // Light i of `lights` is index i; group[i] >= 0 lets lights of the same
   // group share a leaf (-1: a leaf of its own). Lights with phi <= 0 are
@@ -61,10 +70,29 @@ class LightBvh {
   LightBvh(const std::vector<LightBounds>& lights, const std::vector<int>& group);
   bool empty() const { return nodes_.empty(); }
   // A light for a receiver at (p, n) with its probability; -1 if none
-  // has importance.
-  int sample(const Vec3f& p, const Vec3f& n, float u, float& pmf) const;
+  // has importance. slot (optional): the light's position in leaf order
+  // (order()), for callers that keep their light records in that order.
+  int sample(const Vec3f& p, const Vec3f& n, float u, float& pmf, int* slot = nullptr) const {
+    Descent d;
+    return descend(p, n, u, d) ? choose(d, pmf, slot) : (pmf = 0, -1);
+  }
+  // sample() in two steps: the descent to a leaf, then the alias table.
+  // In between a caller can prefetch its record of the slot the alias
+  // table most likely keeps (likely_slot()), so that the table's cache
+  // miss and the record's overlap.
+  struct Descent {
+    int first = 0, count = 0;  // the leaf's slots
+    float prob = 0, u = 0;     // probability of the leaf, u rescaled into it
+    int likely_slot() const { return first + std::min(int(u * float(count)), count - 1); }
+  };
+  bool descend(const Vec3f& p, const Vec3f& n, float u, Descent& d) const;
+  int choose(const Descent& d, float& pmf, int* slot = nullptr) const;
   float pmf(const Vec3f& p, const Vec3f& n, int light) const;
   size_t node_count() const { return nodes_.size(); }
+  // Light indices in leaf order (the lights in the tree).
+  const std::vector<int>& order() const { return order_; }
+  // The deepest leaf (levels below the root), for the benchmarks.
+  int depth() const { return depth_; }
 
  private:
   struct Node {
@@ -77,13 +105,29 @@ class LightBvh {
     int light, group;
     LightBounds lb;
   };
+  // Per slot of order_: Walker's alias table of its leaf, with what a
+  // sample returns of both candidates (one cache line for the choice).
+  struct alignas(32) Alias {
+    float q = 1;        // keep this slot when the fraction of u·count is below q
+    int32_t other = 0;  // else this slot (absolute)
+    float share[2] = {1, 1};  // phi / leaf phi of this slot's light and of other's
+    int32_t light[2] = {0, 0};
+  };
+  // Per light, in one cache line: its path, leaf and share, for pmf().
+  struct LightRef {
+    uint64_t trail = 0;  // bit d = 1 if the path takes child1 at depth d
+    int32_t leaf = -1;   // its leaf node, -1 when not in the tree
+    float share = 0;     // phi / the leaf's phi (1 alone in its leaf); build: phi
+  };
   float child0_probability(size_t i, const Node& node, const Vec3f& p, const Vec3f& n) const;
   int build(std::vector<Item>& items, size_t begin, size_t end, uint64_t trail, int depth);
+  void build_alias(const Node& leaf);
   std::vector<Node> nodes_;
-  std::vector<int> order_;       // light indices in leaf order
-  std::vector<float> phi_;       // per light
-  std::vector<uint64_t> trail_;  // per light: bit d = 1 if the path takes child1 at depth d
-  std::vector<int32_t> leaf_;    // per light: its leaf node, -1 when not in the tree
+  std::vector<int> order_;        // light indices in leaf order
+  std::vector<Alias> alias_;      // per slot
+  std::vector<LightRef> ref_;     // per light
+  std::vector<int> capacity_;     // per group: the most lights a leaf of it holds
+  int depth_ = 0;
 };
 
 }  // namespace prism::render

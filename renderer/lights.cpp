@@ -51,6 +51,12 @@ LightSet::LightSet(const Scene& scene, const SpectralContext& ctx, bool environm
       const Material& mat = scene.material(prim.material);
       if (!mat.is_emissive()) continue;
       tri_base_[ii][pi] = int(tris_.size());
+      Emitter em;
+      for (int c = 0; c < 3; ++c) em.rgb[c] = mat.emissive[c];
+      em.instance = int(ii), em.primitive = int(pi);
+      em.double_sided = mat.double_sided;
+      em.textured = mat.emissive_texture.valid();
+      emitters_.push_back(em);
       const int this_group = primitives++;
       for (uint32_t t = 0; t < prim.triangle_count(); ++t) {
         // Power ∝ area × estimated emitted luminance (from the emissive
@@ -77,10 +83,7 @@ LightSet::LightSet(const Scene& scene, const SpectralContext& ctx, bool environm
         // Vertex 0 at (b1, b2) = (0, 0), vertex 1 at (1, 0), vertex 2 at (0, 1).
         tl.p0 = corner[0], tl.e1 = corner[1] - corner[0], tl.e2 = corner[2] - corner[0];
         tl.ng = b.w, tl.area = area;
-        for (int c = 0; c < 3; ++c) tl.rgb[c] = mat.emissive[c];
-        tl.instance = int(ii), tl.primitive = int(pi), tl.tri = t;
-        tl.double_sided = mat.double_sided;
-        tl.textured = mat.emissive_texture.valid();
+        tl.emitter = int32_t(emitters_.size() - 1), tl.tri = t;
         const double w = std::isfinite(area) && finite(b.bounds.lo) && finite(b.bounds.hi)
                              ? double(area) * std::max(0.0, lum) * kPi * (mat.double_sided ? 2 : 1)
                              : 0.0;
@@ -108,7 +111,16 @@ LightSet::LightSet(const Scene& scene, const SpectralContext& ctx, bool environm
       bvh_power_[i] = float((bvh_power_cdf_[i] - prev) / total);
       prev = bvh_power_cdf_[i];
     }
-    if (selection_ == LightSelection::Bvh) bvh_ = LightBvh(bounds, group);
+    if (selection_ == LightSelection::Bvh) {
+      bvh_ = LightBvh(bounds, group);
+      std::vector<TriLight> by_slot(bvh_.order().size());
+      for (size_t s = 0; s < by_slot.size(); ++s)
+        if (const size_t l = size_t(bvh_.order()[s]); l >= punctual_.size()) by_slot[s] = tris_[l - punctual_.size()];
+      triangles_ = tris_.size();
+      tris_ = std::move(by_slot);
+    } else {
+      triangles_ = tris_.size();
+    }
   } else {
     bvh_power_cdf_.clear();
     tris_.clear();
@@ -144,21 +156,28 @@ float LightSet::bvh_light_pmf(const Vec3f& p, const Vec3f& n, int i) const {
   return selection_ == LightSelection::Bvh ? bvh_.pmf(p, n, i) : bvh_power_[size_t(i)];
 }
 
-int LightSet::sample_bvh_light(const Vec3f& p, const Vec3f& n, float u, float& pmf) const {
+int LightSet::sample_bvh_light(const Vec3f& p, const Vec3f& n, float u, float& pmf, int* slot) const {
   pmf = 0;
   if (bvh_power_.empty()) return -1;
-  if (selection_ == LightSelection::Bvh) return bvh_.sample(p, n, u, pmf);
+  if (selection_ == LightSelection::Bvh) {
+    LightBvh::Descent d;
+    if (!bvh_.descend(p, n, u, d)) return -1;
+    // The record of the likely slot is fetched while the alias table is read.
+    __builtin_prefetch(&tris_[size_t(d.likely_slot())]);
+    return bvh_.choose(d, pmf, slot);
+  }
   const double target = double(u) * bvh_power_cdf_.back();
   size_t k = size_t(std::upper_bound(bvh_power_cdf_.begin(), bvh_power_cdf_.end(), target) - bvh_power_cdf_.begin());
   k = std::min(k, bvh_power_.size() - 1);
   while (k > 0 && bvh_power_[k] == 0) --k;  // guard rounding onto a zero-power entry
   pmf = bvh_power_[k];
+  if (slot) *slot = int(k) - int(punctual_.size());
   return pmf > 0 ? int(k) : -1;
 }
 
 float LightSet::pdf_triangle(int instance, int primitive, uint32_t tri, const Vec3f& p_ref, const Vec3f& n_ref,
                              const SurfacePoint& sl) const {
-  if (tris_.empty()) return 0;
+  if (triangles_ == 0) return 0;
   const int base = tri_base_[size_t(instance)][size_t(primitive)];
   if (base < 0) return 0;
   const float pmf = bvh_light_pmf(p_ref, n_ref, int(punctual_.size()) + base + int(tri));
@@ -213,6 +232,7 @@ bool LightSet::sample_punctual(const PunctualLight& L, const Vec3f& p, float pmf
 
 bool LightSet::sample_triangle(size_t k, const Vec3f& p, float pmf, float u1, float u2, LightSample& out) const {
   const TriLight& t = tris_[k];
+  const Emitter& em = emitters_[size_t(t.emitter)];
   const float su = std::sqrt(u1);
   const float b1 = 1.0f - su, b2 = u2 * su;  // barycentrics of vertices 1, 2
   const Vec3f pl = t.p0 + t.e1 * b1 + t.e2 * b2;
@@ -222,18 +242,18 @@ bool LightSet::sample_triangle(size_t k, const Vec3f& p, float pmf, float u1, fl
   out.distance = std::sqrt(dist2);
   out.wi = d / out.distance;
   const float cos_l = dot(t.ng, -out.wi);
-  if (cos_l <= 0 && !t.double_sided) return false;
+  if (cos_l <= 0 && !em.double_sided) return false;
   // pdf_triangle(..., p, n, sl) without walking the BVH again (the same
   // product of the same factors).
   const float cos_abs = std::abs(cos_l);
   if (!(cos_abs > 0) || !(t.area > 0)) return false;
   out.pdf = p_bvh_ * pmf * dist2 / (cos_abs * t.area);
   if (!(out.pdf > 0)) return false;
-  if (t.textured) {
-    const SurfacePoint sl = surface_point(scene_, t.instance, t.primitive, t.tri, b1, b2, false);
+  if (em.textured) {
+    const SurfacePoint sl = surface_point(scene_, em.instance, em.primitive, t.tri, b1, b2, false);
     emissive_rgb(scene_, sl, out.rgb);
   } else {
-    for (int c = 0; c < 3; ++c) out.rgb[c] = t.rgb[c];
+    for (int c = 0; c < 3; ++c) out.rgb[c] = em.rgb[c];
   }
   out.delta = false;
   if (!(std::max(std::max(out.rgb[0], out.rgb[1]), out.rgb[2]) > 0)) return false;  // emitted_spectrum: 0
@@ -278,10 +298,11 @@ bool LightSet::sample_direction(const Vec3f& p, const Vec3f& n, const Wavelength
   if (!(p_bvh_ > 0)) return false;
   const float u = std::min((u0 - p_dir_all) / p_bvh_, 0x1.fffffep-1f);
   float pmf = 0;
-  const int i = sample_bvh_light(p, n, u, pmf);
+  int slot = -1;
+  const int i = sample_bvh_light(p, n, u, pmf, &slot);
   if (i < 0) return false;
   if (size_t(i) < punctual_.size()) return sample_punctual(scene_.lights[size_t(punctual_[size_t(i)])], p, p_bvh_ * pmf, out);
-  return sample_triangle(size_t(i) - punctual_.size(), p, p_bvh_ > 0 ? pmf : 0, u1, u2, out);
+  return sample_triangle(size_t(slot), p, p_bvh_ > 0 ? pmf : 0, u1, u2, out);
 }
 
 }  // namespace prism::render

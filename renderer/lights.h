@@ -84,12 +84,13 @@ class LightSet {
   bool environment_visible() const { return env_ && !env_hidden_; }
   // Radiance of the environment arriving along -d (d: the ray direction).
   Spectral environment(const Vec3f& d, const Wavelengths& wl, const Spectral& E) const;
-  size_t triangle_count() const { return tris_.size(); }
+  size_t triangle_count() const { return triangles_; }
   // Selection pmf of BVH light i (punctual point/spot lights first, then
   // triangles) for a receiver (p, n), and the count (for tests).
   size_t bvh_light_count() const { return bvh_power_.size(); }
   float bvh_light_pmf(const Vec3f& p, const Vec3f& n, int i) const;
-  int sample_bvh_light(const Vec3f& p, const Vec3f& n, float u, float& pmf) const;
+  // slot (optional): where the light's record is in tris_ (triangles only).
+  int sample_bvh_light(const Vec3f& p, const Vec3f& n, float u, float& pmf, int* slot = nullptr) const;
   float bvh_share() const { return p_bvh_; }
 
  private:
@@ -106,17 +107,29 @@ class LightSet {
   std::vector<int> directional_;  // scene light indices
   std::vector<int> punctual_;     // BVH lights [0, size): scene light indices of point / spot lights
   // An emissive triangle in world space, all that sampling it needs
-  // (surface_point only for an emissive texture).
-  struct TriLight {
+  // (surface_point only for an emissive texture), in one cache line: a
+  // dense emissive mesh's triangles are drawn at random, and each draw
+  // costs a miss.
+  struct alignas(64) TriLight {
     Vec3f p0, e1, e2;  // p0 + b1 e1 + b2 e2
     Vec3f ng;          // unit front-face normal
     float area;
-    float rgb[3];      // emissive factor × strength (textured: × the texture at the point)
-    int instance, primitive;
+    int32_t emitter;   // index into emitters_
     uint32_t tri;
+  };
+  // What the triangles of one emissive primitive share.
+  struct Emitter {
+    float rgb[3];  // emissive factor × strength (textured: × the texture at the point)
+    int instance, primitive;
     bool double_sided, textured;
   };
-  std::vector<TriLight> tris_;  // BVH lights [punctual_.size(), ...)
+  std::vector<Emitter> emitters_;
+  // Power selection: triangle k is BVH light punctual_.size() + k. Light
+  // BVH: in the BVH's leaf order (slot s holds light order()[s], unused for
+  // punctual slots), so that the triangles of a leaf are sampled from
+  // neighbouring memory.
+  std::vector<TriLight> tris_;
+  size_t triangles_ = 0;
   LightBvh bvh_;
   std::vector<double> bvh_power_cdf_;  // inclusive prefix sums of power (LightSelection::Power)
   std::vector<float> bvh_power_;       // power pmf

@@ -3,8 +3,12 @@
 # Release build:  renderer/bench/bench_lights.sh [build/bin] [repeats]
 # 1. Time per sample of the floor lit by an emissive sphere of 262144
 #    triangles against the same sphere of 480, light BVH and power
-#    selection, interleaved runs, fastest of N (render step only, from the
-#    summary line), 320x180, 32 spp, 2 threads.
+#    selection, interleaved runs, fastest of N, 320x180, 32 spp, 2 threads.
+#    Wall: the render step (the summary line). CPU: process CPU time of a
+#    32-spp run minus that of an 8-spp run (load and BVH builds cancel), per
+#    24 spp. The "dark" rows render the same spheres without emission under
+#    the uniform environment: no many-light sampling, so their ratio is the
+#    geometry's own share (Embree traversal, shading of the hit triangles).
 # 2. Noise on 64 small far-apart lights: mean CIEDE2000 (4x4 blocks) of a
 #    16-spp render against a 1024-spp BVH reference, BVH vs power selection.
 set -eu
@@ -12,27 +16,45 @@ bin="${1:-build/bin}"
 reps="${2:-3}"
 scenes=/tmp/prism-light-scenes
 python3 renderer/bench/make_light_scenes.py "$scenes" >/dev/null
-cam=(--look-from 0,3,6 --look-at 0,0.5,0 --yfov 0.8 --no-env --threads 2 --res 320x180 --spp 32)
-declare -A best
+cam=(--look-from 0,3,6 --look-at 0,0.5,0 --yfov 0.8 --threads 2 --res 320x180)
+declare -A best cpu
+TIMEFORMAT='%U %S'
+# run KEY SCENE SPP ARGS...: prints "render_wall cpu"
+run() {
+  local s=$1 spp=$2
+  shift 2
+  local out t
+  out=$( { time "$bin/prism" render "$scenes/$s.gltf" -o /tmp/bench_lights.exr "${cam[@]}" --spp "$spp" "$@" 2>&1 >/dev/null; } 2>&1)
+  t=$(echo "$out" | sed -n 's/.* spp in \([0-9.]*\) s.*/\1/p')
+  echo "$t $(echo "$out" | tail -1 | awk '{print $1 + $2}')"
+}
+keep_min() {  # keep_min ARRAY KEY VALUE
+  local -n arr=$1
+  if [ -z "${arr[$2]:-}" ] || awk "BEGIN{exit !($3 < ${arr[$2]})}"; then arr[$2]=$3; fi
+}
 for r in $(seq "$reps"); do
-  for s in sphere_480 sphere_262k; do
-    for ls in bvh power; do
-      t=$("$bin/prism" render "$scenes/$s.gltf" -o /tmp/bench_lights.exr "${cam[@]}" --light-sampler $ls 2>&1 |
-          sed -n 's/.* spp in \([0-9.]*\) s.*/\1/p')
-      k="$s/$ls"
-      if [ -z "${best[$k]:-}" ] || awk "BEGIN{exit !($t < ${best[$k]})}"; then best[$k]=$t; fi
+  for n in 480 262k; do
+    for ls in bvh power dark; do
+      if [ $ls = dark ]; then s=dark_$n; args=(); else s=sphere_$n; args=(--no-env --light-sampler $ls); fi
+      read -r w32 c32 < <(run $s 32 "${args[@]}")
+      read -r _ c8 < <(run $s 8 "${args[@]}")
+      keep_min best "$n/$ls" "$w32"
+      keep_min cpu "$n/$ls" "$(awk "BEGIN{print ($c32 - $c8) * 32 / 24}")"
     done
   done
 done
 samples=$((320 * 180 * 32))
-echo "| emissive sphere (320x180, 32 spp, 2 threads, fastest of $reps) | render s | us per sample | 262k / 480 |"
-echo "| --- | --- | --- | --- |"
-for ls in bvh power; do
-  for s in sphere_480 sphere_262k; do
-    t=${best[$s/$ls]}
-    ratio=$(awk "BEGIN{printf \"%.2f\", ${best[sphere_262k/$ls]} / ${best[sphere_480/$ls]}}")
-    printf "| %s, %s | %s | %.3f | %s |\n" "$s" "$ls" "$t" "$(awk "BEGIN{print $t * 1e6 / $samples}")" \
-      "$([ $s = sphere_262k ] && echo "$ratio" || echo)"
+echo "| sphere (320x180, 32 spp, 2 threads, fastest of $reps) | render wall s | cpu s (per 32 spp) | cpu us per sample | 262k / 480 wall | 262k / 480 cpu |"
+echo "| --- | --- | --- | --- | --- | --- |"
+for ls in bvh power dark; do
+  for n in 480 262k; do
+    what="emissive, $ls"
+    [ $ls = dark ] && what="not emissive, uniform environment"
+    t=${best[$n/$ls]} c=${cpu[$n/$ls]}
+    rw=$(awk "BEGIN{printf \"%.2f\", ${best[262k/$ls]} / ${best[480/$ls]}}")
+    rc=$(awk "BEGIN{printf \"%.2f\", ${cpu[262k/$ls]} / ${cpu[480/$ls]}}")
+    printf "| %s, %s | %s | %.2f | %.3f | %s | %s |\n" "$n" "$what" "$t" "$c" "$(awk "BEGIN{print $c * 1e6 / $samples}")" \
+      "$([ $n = 262k ] && echo "$rw")" "$([ $n = 262k ] && echo "$rc")"
   done
 done
 many=(--look-from 0,14,14 --look-at 0,0,0 --yfov 0.9 --no-env --threads 2 --res 256x144 --max-depth 1)

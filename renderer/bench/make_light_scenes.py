@@ -6,6 +6,10 @@ written to OUT_DIR (default /tmp/prism-light-scenes):
                          environment is visible (orientation checks)
   sphere_480.gltf        a grey floor lit by an emissive sphere of 480 triangles
   sphere_262k.gltf       the same sphere with 262144 triangles
+  dark_480.gltf,         the two spheres not emissive (same black base), to
+  dark_262k.gltf         render under the uniform environment: the cost of
+                         the geometry alone (Embree, shading), no many-light
+                         sampling
   many_lights.gltf       the floor under 64 small emissive quads spread over
                          20 x 20 m, brightness varying 100x (selection noise)
 
@@ -95,6 +99,8 @@ def main():
         pos = [c + (1.0 if i % 3 == 1 else 0.0) for i, c in enumerate(pos)]
         w.mesh(pos, nrm, idx, w.material(emitter(4.0)))
         w.save(os.path.join(out, name + ".gltf"))
+        w.materials[1] = grey(0.0)
+        w.save(os.path.join(out, name.replace("sphere", "dark") + ".gltf"))
     w = Writer()
     floor(w, w.material(grey(0.5)))
     for k in range(64):

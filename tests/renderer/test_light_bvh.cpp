@@ -39,7 +39,88 @@ std::vector<LightBounds> random_lights(std::mt19937& rng, std::vector<int>& grou
   return out;
 }
 
+// A dense emissive sphere (radius 0.5 at the origin) of `count` small
+// triangles of one group, powers varying 10× (as an emissive texture would).
+std::vector<LightBounds> dense_sphere(std::mt19937& rng, int count, std::vector<int>& group) {
+  std::uniform_real_distribution<float> U(-1, 1), P(0.1f, 1);
+  std::vector<LightBounds> out;
+  for (int i = 0; i < count; ++i) {
+    Vec3f d{U(rng), U(rng), U(rng)};
+    while (dot(d, d) > 1 || dot(d, d) < 1e-4f) d = {U(rng), U(rng), U(rng)};
+    d = normalize(d);
+    LightBounds b;
+    for (int k = 0; k < 3; ++k) b.bounds.extend(d * 0.5f + Vec3f{0.004f * U(rng), 0.004f * U(rng), 0.004f * U(rng)});
+    b.w = d;
+    b.phi = P(rng);
+    out.push_back(b);
+    group.push_back(0);
+  }
+  return out;
+}
+
+// Checks at `receivers` random points that the pmfs sum to 1, that
+// sample() reports pmf(), and (at every 8th receiver) a chi-square of
+// sampled frequencies against pmf(). Returns the receivers tested by chi-square.
+int check_selection(const LightBvh& bvh, size_t lights, std::mt19937& rng, int receivers, float scale) {
+  std::uniform_real_distribution<float> U(-1, 1), U01(0, 1);
+  int tested = 0;
+  for (int r = 0; r < receivers; ++r) {
+    const Vec3f p{scale * 5 * U(rng), scale * 3 * U(rng), scale * 5 * U(rng)};
+    const Vec3f n = r % 5 == 0 ? Vec3f{0, 0, 0} : normalize({U(rng), U(rng), U(rng)});
+    double sum = 0;
+    std::vector<double> pmf(lights);
+    for (size_t i = 0; i < lights; ++i) sum += pmf[i] = bvh.pmf(p, n, int(i));
+    float dummy = 0;
+    if (sum == 0) {
+      CHECK(bvh.sample(p, n, 0.5f, dummy) == -1);
+      continue;
+    }
+    INFO("receiver " << r);
+    REQUIRE(sum == doctest::Approx(1.0).epsilon(1e-4));
+    if (r % 8 != 1) continue;
+    // Chi-square of 200k samples against pmf.
+    const int N = 200000;
+    std::vector<double> count(lights, 0.0);
+    for (int k = 0; k < N; ++k) {
+      float q = 0;
+      const int l = bvh.sample(p, n, U01(rng), q);
+      REQUIRE(l >= 0);
+      REQUIRE(q == doctest::Approx(pmf[size_t(l)]).epsilon(1e-4));
+      count[size_t(l)] += 1;
+    }
+    double chi2 = 0, other_e = 0, other_c = 0;
+    int dof = -1;
+    for (size_t i = 0; i < lights; ++i) {
+      const double e = pmf[i] * N;
+      if (e < 5) {
+        other_e += e, other_c += count[i];
+        continue;
+      }
+      chi2 += (count[i] - e) * (count[i] - e) / e;
+      ++dof;
+    }
+    if (other_e >= 5) chi2 += (other_c - other_e) * (other_c - other_e) / other_e, ++dof;
+    const double k = dof, crit = k * std::pow(1 - 2 / (9 * k) + 4.75 * std::sqrt(2 / (9 * k)), 3);
+    INFO("chi2 " << chi2 << " dof " << dof);
+    CHECK(chi2 < crit);
+    ++tested;
+  }
+  return tested;
+}
+
 }  // namespace
+
+TEST_CASE("light BVH: clusters of a dense mesh (alias tables in the leaves) keep the pmf exact") {
+  std::mt19937 rng(5);
+  std::vector<int> group;
+  const int count = 12000;  // leaves of up to 12000 / 64 = 187 triangles
+  const std::vector<LightBounds> lights = dense_sphere(rng, count, group);
+  const LightBvh bvh(lights, group);
+  // Far fewer nodes and levels than with leaves of 8 (~3000 nodes, 12 levels).
+  CHECK(bvh.node_count() < 2 * size_t(count) / 100);
+  CHECK(bvh.depth() <= 9);
+  CHECK(check_selection(bvh, lights.size(), rng, 24, 0.4f) >= 2);
+}
 
 TEST_CASE("light BVH: selection probabilities sum to 1 and match the sampled frequencies (chi-square)") {
   std::mt19937 rng(23);
