@@ -91,6 +91,10 @@ void add_compare_command(CLI::App& app) {
     bool no_white_balance = false, allow_outside = false, html = false;
     std::string spectral;
     double max_film_mb = 2048;
+    // Lighting, as for `prism render` (issue 14).
+    std::string env_map, light_sampler = "bvh";
+    float env_strength = 1, env_rotate = 0;
+    bool env_hidden = false, no_env = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -112,6 +116,15 @@ void add_compare_command(CLI::App& app) {
   sub->add_option("--max-depth", opt->max_depth, "maximum bounces")->check(CLI::Range(0, 1000))->capture_default_str();
   sub->add_option("--seed", opt->seed, "random seed")->capture_default_str();
   sub->add_option("--camera", opt->camera, "glTF camera index");
+  CLI::Option* env_opt = sub->add_option("--env-strength", opt->env_strength,
+                                         "luminance of the uniform environment (on by default only without lamps), "
+                                         "or the multiplier of --env-map")
+                              ->capture_default_str();
+  sub->add_flag("--no-env", opt->no_env, "no environment light");
+  sub->add_option("--env-map", opt->env_map, "equirectangular environment map (.exr or .hdr), as for render");
+  sub->add_option("--env-rotate", opt->env_rotate, "rotation of the environment map about the up axis in degrees");
+  sub->add_flag("--env-hidden", opt->env_hidden, "the environment lights the scene but camera rays see black");
+  sub->add_option("--light-sampler", opt->light_sampler, "many-light selection: bvh | power")->capture_default_str();
   sub->add_option("--space", opt->space, "RGB space of the scene: srgb | wrgb")
       ->check(CLI::IsMember({"srgb", "wrgb"}))->capture_default_str();
   sub->add_option("--exposure", opt->exposure, "exposure of the sheet's images in stops")->capture_default_str();
@@ -126,7 +139,7 @@ void add_compare_command(CLI::App& app) {
   sub->add_flag("--html", opt->html,
                 "also write DIR/index.html: one self-contained page with the grid, pixel readout, flip/swipe, "
                 "sortable table and (for measured materials) spectra");
-  sub->callback([opt] {
+  sub->callback([opt, env_opt] {
     const std::vector<std::string> ils = split_illuminant_list(opt->illuminants);
     const std::vector<std::string> names = split(opt->channels);
     if (ils.empty()) throw Error("--illuminant: empty list");
@@ -179,6 +192,13 @@ void add_compare_command(CLI::App& app) {
     job.base.settings.seed = opt->seed;
     job.base.spectral = opt->spectral;
     job.base.max_film_mb = opt->max_film_mb;
+    job.base.environment = !opt->no_env;
+    job.base.force_environment = env_opt->count() > 0;
+    job.base.env_strength = opt->env_strength;
+    job.base.env_map = opt->env_map;
+    job.base.env_rotate = opt->env_rotate;
+    job.base.env_hidden = opt->env_hidden;
+    job.base.light_sampler = opt->light_sampler;
     if (!opt->spectral.empty()) render::SpectralBins::parse(opt->spectral);  // fail before rendering
     job.illuminants = ils;
     // The truth channel may come from its own scene (same geometry and
