@@ -55,7 +55,10 @@ CompactLightBounds::CompactLightBounds(const LightBounds& b)
   sin_o = safe_sqrt(1 - cos_o * cos_o);
 }
 
-float CompactLightBounds::importance(const Vec3f& p, const Vec3f& n) const {
+// Inlined into the descent (importance_of below), so that the two
+// children's evaluations (independent chains of square roots and a
+// division) overlap.
+[[gnu::always_inline]] inline float CompactLightBounds::importance_inline(const Vec3f& p, const Vec3f& n) const {
   const Vec3f d = p - center;  // from the lights to the receiver
   const float dc2 = dot(d, d);
   const float inv_len = dc2 > 0 ? 1.0f / std::sqrt(dc2) : 0.0f;
@@ -84,6 +87,12 @@ float CompactLightBounds::importance(const Vec3f& p, const Vec3f& n) const {
   }
   return std::max(imp, 0.0f);
 }
+
+[[gnu::always_inline]] inline float importance_of(const CompactLightBounds& b, const Vec3f& p, const Vec3f& n) {
+  return b.importance_inline(p, n);
+}
+
+float CompactLightBounds::importance(const Vec3f& p, const Vec3f& n) const { return importance_inline(p, n); }
 
 float LightBounds::importance(const Vec3f& p, const Vec3f& n) const { return CompactLightBounds(*this).importance(p, n); }
 
@@ -268,7 +277,7 @@ int LightBvh::build(std::vector<Item>& items, size_t begin, size_t end, uint64_t
 }
 
 float LightBvh::child0_probability(size_t i, const Node& node, const Vec3f& p, const Vec3f& n) const {
-  const float c0 = nodes_[i + 1].lb.importance(p, n), c1 = nodes_[size_t(node.child1)].lb.importance(p, n);
+  const float c0 = importance_of(nodes_[i + 1].lb, p, n), c1 = importance_of(nodes_[size_t(node.child1)].lb, p, n);
   if (c0 + c1 > 0) return c0 / (c0 + c1);
   // A node the parent found important whose children both bound to 0 (the
   // bounds are not monotone): by power, so that the probabilities of all
@@ -283,8 +292,11 @@ bool LightBvh::descend(const Vec3f& p, const Vec3f& n, float u, Descent& d) cons
   float prob = 1;
   for (;;) {
     const Node& node = nodes_[i];
+    // A root leaf (one light, or one cluster: a single area light) is
+    // chosen without its importance (pmf() agrees): a light it bounds to 0
+    // is then rejected by its own sample instead, for the cost of one
+    // importance evaluation per sample saved in the most common scene.
     if (node.child1 < 0) {
-      if (i == 0 && !(node.lb.importance(p, n) > 0)) return false;
       d.first = node.first, d.count = node.count, d.prob = prob, d.u = u;
       return true;
     }
@@ -319,10 +331,7 @@ float LightBvh::pmf(const Vec3f& p, const Vec3f& n, int light) const {
   float prob = 1;
   for (int depth = 0;; ++depth) {
     const Node& node = nodes_[i];
-    if (node.child1 < 0) {
-      if (i == 0 && !(node.lb.importance(p, n) > 0)) return 0;
-      return prob * ref.share;
-    }
+    if (node.child1 < 0) return prob * ref.share;
     const float p0 = child0_probability(i, node, p, n);
     if (ref.trail >> depth & 1) {
       prob *= 1 - p0;

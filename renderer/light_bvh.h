@@ -46,6 +46,7 @@ struct CompactLightBounds {
   CompactLightBounds() = default;
   explicit CompactLightBounds(const LightBounds& b);
   float importance(const Vec3f& p, const Vec3f& n) const;
+  float importance_inline(const Vec3f& p, const Vec3f& n) const;  // the same, for light_bvh.cpp to inline
 };
 
 class LightBvh {

@@ -22,7 +22,11 @@ constexpr double kSumLimit = 7.0e25;           // |value| < 2^86: 2^41 samples o
 
 inline SampleSum to_fixed(double v) {
   if (!(std::abs(v) < kSumLimit)) v = std::isnan(v) ? 0.0 : std::copysign(kSumLimit, v);
-  return SampleSum(std::nearbyint(v * kSumScale));
+  const double x = std::nearbyint(v * kSumScale);
+  // Through int64 while it fits (|v| < 2^22, every ordinary sample): the
+  // same integer, without libgcc's double -> 128-bit conversion call.
+  if (std::abs(x) < 9.2e18) return SampleSum(int64_t(x));
+  return SampleSum(x);
 }
 inline double from_fixed(SampleSum s) { return double(s) / kSumScale; }
 

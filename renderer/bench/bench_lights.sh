@@ -4,9 +4,9 @@
 # 1. Time per sample of the floor lit by an emissive sphere of 262144
 #    triangles against the same sphere of 480, light BVH and power
 #    selection, interleaved runs, fastest of N, 320x180, 32 spp, 2 threads.
-#    Wall: the render step (the summary line). CPU: process CPU time of a
-#    32-spp run minus that of an 8-spp run (load and BVH builds cancel), per
-#    24 spp. The "dark" rows render the same spheres without emission under
+#    Wall: the render step (the summary line). CPU: the fastest process CPU
+#    time of the 32-spp runs minus the fastest of 8-spp runs (load and BVH
+#    builds cancel), scaled to 32 spp. The "dark" rows render the same spheres without emission under
 #    the uniform environment: no many-light sampling, so their ratio is the
 #    geometry's own share (Embree traversal, shading of the hit triangles).
 # 2. Noise on 64 small far-apart lights: mean CIEDE2000 (4x4 blocks) of a
@@ -17,7 +17,7 @@ reps="${2:-3}"
 scenes=/tmp/prism-light-scenes
 python3 renderer/bench/make_light_scenes.py "$scenes" >/dev/null
 cam=(--look-from 0,3,6 --look-at 0,0.5,0 --yfov 0.8 --threads 2 --res 320x180)
-declare -A best cpu
+declare -A best cpu32 cpu8
 TIMEFORMAT='%U %S'
 # run KEY SCENE SPP ARGS...: prints "render_wall cpu"
 run() {
@@ -39,10 +39,13 @@ for r in $(seq "$reps"); do
       read -r w32 c32 < <(run $s 32 "${args[@]}")
       read -r _ c8 < <(run $s 8 "${args[@]}")
       keep_min best "$n/$ls" "$w32"
-      keep_min cpu "$n/$ls" "$(awk "BEGIN{print ($c32 - $c8) * 32 / 24}")"
+      keep_min cpu32 "$n/$ls" "$c32"
+      keep_min cpu8 "$n/$ls" "$c8"
     done
   done
 done
+declare -A cpu
+for k in "${!best[@]}"; do cpu[$k]=$(awk "BEGIN{print (${cpu32[$k]} - ${cpu8[$k]}) * 32 / 24}"); done
 samples=$((320 * 180 * 32))
 echo "| sphere (320x180, 32 spp, 2 threads, fastest of $reps) | render wall s | cpu s (per 32 spp) | cpu us per sample | 262k / 480 wall | 262k / 480 cpu |"
 echo "| --- | --- | --- | --- | --- | --- |"
