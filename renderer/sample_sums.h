@@ -10,6 +10,9 @@
 #include <cmath>
 #include <cstdint>
 #include <vector>
+#if defined(__x86_64__)
+#include <emmintrin.h>
+#endif
 
 #include "uplift/vec3.h"
 
@@ -22,11 +25,19 @@ constexpr double kSumLimit = 7.0e25;           // |value| < 2^86: 2^41 samples o
 
 inline SampleSum to_fixed(double v) {
   if (!(std::abs(v) < kSumLimit)) v = std::isnan(v) ? 0.0 : std::copysign(kSumLimit, v);
-  const double x = std::nearbyint(v * kSumScale);
-  // Through int64 while it fits (|v| < 2^22, every ordinary sample): the
-  // same integer, without libgcc's double -> 128-bit conversion call.
-  if (std::abs(x) < 9.2e18) return SampleSum(int64_t(x));
-  return SampleSum(x);
+  const double x = v * kSumScale;  // exact: a power of two
+  // While it fits in int64 (|v| < 2^22, every ordinary sample): one
+  // round-to-nearest-even conversion, the integer nearbyint gives, without
+  // the libm call (it saves and restores the FP environment) and libgcc's
+  // double -> 128-bit conversion.
+  if (std::abs(x) < 9.2e18) {
+#if defined(__x86_64__)
+    return SampleSum(_mm_cvtsd_si64(_mm_set_sd(x)));
+#else
+    return SampleSum(int64_t(std::nearbyint(x)));
+#endif
+  }
+  return SampleSum(std::nearbyint(x));
 }
 inline double from_fixed(SampleSum s) { return double(s) / kSumScale; }
 
