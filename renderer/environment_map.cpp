@@ -7,6 +7,7 @@
 #include <stb_image.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -241,6 +242,15 @@ float EnvironmentMap::pdf(const Vec3f& d) const {
   const Vec2f t = uv(d);
   const float st = std::sin(kPi * t.y);
   return st > 0 ? dist_.pdf(t.x, t.y) / (2.0f * kPi * kPi * st) : 0.0f;
+}
+
+std::unique_ptr<EnvironmentMap> load_environment_map(const std::string& path, float strength, float rotate_degrees) {
+  std::vector<std::string> warnings;
+  EnvironmentImage image = read_environment_image(path, warnings);
+  for (const std::string& w : warnings) std::fprintf(stderr, "prism: warning: %s\n", w.c_str());
+  auto map = std::make_unique<EnvironmentMap>(std::move(image), strength, float(double(rotate_degrees) * M_PI / 180.0));
+  if (!map->emits()) std::fprintf(stderr, "prism: warning: %s: the environment map is black\n", path.c_str());
+  return map;
 }
 
 }  // namespace prism::render

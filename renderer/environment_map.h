@@ -21,6 +21,7 @@
 // sampling density of a texel is the mean of that bilinear luminance over
 // the texel (a separable [1 6 1]/8 filter), so every direction with
 // radiance has a non-zero pdf.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,12 @@ constexpr float kMaxEnvironmentRadiance = 1e20f;
 // and components above kMaxEnvironmentRadiance are clamped; each of these
 // adds one line to `warnings`.
 EnvironmentImage read_environment_image(const std::string& path, std::vector<std::string>& warnings);
+
+class EnvironmentMap;
+// The map of `path` scaled by `strength` and turned by `rotate_degrees`
+// (Blender's Mapping node Z rotation); its warnings, and one for a black
+// map, go to stderr. What render and compare share.
+std::unique_ptr<EnvironmentMap> load_environment_map(const std::string& path, float strength, float rotate_degrees);
 
 class EnvironmentMap {
  public:

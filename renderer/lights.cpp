@@ -1,9 +1,20 @@
 #include "renderer/lights.h"
 
+#include <cctype>
+
 #include "renderer/environment_map.h"
+#include "uplift/error.h"
 #include "uplift/uplifter.h"
 
 namespace prism::render {
+
+LightSelection parse_light_selection(const std::string& name) {
+  std::string n = name;
+  for (char& c : n) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (n == "bvh") return LightSelection::Bvh;
+  if (n == "power") return LightSelection::Power;
+  throw Error("--light-sampler: '" + name + "' is not one of bvh, power");
+}
 
 LightSet::LightSet(const Scene& scene, const SpectralContext& ctx, bool environment, float env_strength,
                    const EnvironmentMap* env_map, bool env_hidden, LightSelection selection)

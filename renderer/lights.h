@@ -22,6 +22,7 @@
 // it has Y = env_strength), an environment-map texel of rgb t radiance
 // E(λ)·strength·max(t)·uplift(t/max(t)) (luminance in nits when the map's
 // Y is).
+#include <string>
 #include <vector>
 
 #include "renderer/light_bvh.h"
@@ -46,6 +47,8 @@ struct LightSample {
 class EnvironmentMap;
 
 enum class LightSelection : uint8_t { Bvh, Power };
+// "bvh" | "power" (any case); throws prism::Error naming --light-sampler.
+LightSelection parse_light_selection(const std::string& name);
 
 class LightSet {
  public:

@@ -45,9 +45,7 @@ MultiRenderResult run_multi_render(const MultiRenderJob& job) {
   // The lighting options of `prism render` (issue 14), checked before any work.
   if (!std::isfinite(b.env_strength) || b.env_strength < 0) throw Error("--env-strength: must be >= 0");
   if (!std::isfinite(b.env_rotate)) throw Error("--env-rotate: must be a finite angle in degrees");
-  if (b.light_sampler != "bvh" && b.light_sampler != "power")
-    throw Error("--light-sampler: '" + b.light_sampler + "' is not one of bvh, power");
-  const LightSelection selection = b.light_sampler == "bvh" ? LightSelection::Bvh : LightSelection::Power;
+  const LightSelection selection = parse_light_selection(b.light_sampler);
 
   // Colour set-up first: a bad cube or illuminant should not cost a load.
   std::vector<std::unique_ptr<Uplifter>> ups;
@@ -78,14 +76,7 @@ MultiRenderResult run_multi_render(const MultiRenderJob& job) {
       any_truth ? load_measured_materials(b.scene_path, b.allow_outside_uris) : MeasuredMaterials{};
 
   std::unique_ptr<EnvironmentMap> env_map;
-  if (!b.env_map.empty() && b.environment) {
-    std::vector<std::string> warnings;
-    EnvironmentImage image = read_environment_image(b.env_map, warnings);
-    for (const std::string& w : warnings) std::fprintf(stderr, "prism: warning: %s\n", w.c_str());
-    env_map = std::make_unique<EnvironmentMap>(std::move(image), b.env_strength,
-                                               float(double(b.env_rotate) * M_PI / 180.0));
-    if (!env_map->emits()) std::fprintf(stderr, "prism: warning: %s: the environment map is black\n", b.env_map.c_str());
-  }
+  if (!b.env_map.empty() && b.environment) env_map = load_environment_map(b.env_map, b.env_strength, b.env_rotate);
   const Camera camera(choose_camera(b, scene), s.width, s.height);
   const RayTracer tracer(scene);
   const bool env = b.environment && (b.force_environment || env_map || scene.lights.empty());

@@ -164,9 +164,7 @@ void check_job(const RenderJob& job) {
   if (!(job.checkpoint >= 0) || !std::isfinite(job.checkpoint)) throw Error("--checkpoint: must be >= 0 seconds");
   if (job.checkpoint > 0 && job.output.empty()) throw Error("--checkpoint needs an output file");
   parse_tone_curve(lower(job.tonemap));  // a bad --tonemap is refused before any work
-  const std::string sampler_name = lower(job.light_sampler);
-  if (sampler_name != "bvh" && sampler_name != "power")
-    throw Error("--light-sampler: '" + job.light_sampler + "' is not one of bvh, power");
+  parse_light_selection(job.light_sampler);
   const std::string mode = lower(job.lighting_mode);
   if (mode != "photometric" && mode != "standard" && mode != "unitless" && mode != "raw")
     throw Error("--lighting-mode: '" + job.lighting_mode + "' is not one of photometric, standard, unitless, raw");
@@ -181,10 +179,6 @@ void check_job(const RenderJob& job) {
     if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
       throw Error(job.output + ": the folder " + dir.string() + " does not exist");
   }
-}
-
-LightSelection light_selection(const RenderJob& job) {
-  return lower(job.light_sampler) == "bvh" ? LightSelection::Bvh : LightSelection::Power;
 }
 
 // The uplifter a job names (or its override); `owned` keeps a loaded one.
@@ -248,7 +242,7 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
   const Camera camera(choose_camera(job, scene), s.width, s.height);
   auto t0 = Clock::now();
   const bool env = job.environment && (job.force_environment || L.env_map || scene.lights.empty());
-  const LightSet lights(scene, L.ctx, env, job.env_strength, L.env_map, job.env_hidden, light_selection(job));
+  const LightSet lights(scene, L.ctx, env, job.env_strength, L.env_map, job.env_hidden, parse_light_selection(job.light_sampler));
   const PathIntegrator integrator(scene, *L.tracer, lights, L.ctx, s.max_depth);
   out.build_seconds = build_seconds + seconds_since(t0);
   if (spectral) out.spectral = SpectralFilm(s.width, s.height, L.bins);
@@ -383,14 +377,7 @@ RenderOutcome run_render_sequence(const RenderJob& job, const std::vector<FrameR
 
   auto t0 = Clock::now();
   std::unique_ptr<EnvironmentMap> env_map;
-  if (!job.env_map.empty() && job.environment) {
-    std::vector<std::string> warnings;
-    EnvironmentImage image = read_environment_image(job.env_map, warnings);
-    for (const std::string& w : warnings) std::fprintf(stderr, "prism: warning: %s\n", w.c_str());
-    env_map = std::make_unique<EnvironmentMap>(std::move(image), job.env_strength,
-                                               float(double(job.env_rotate) * M_PI / 180.0));
-    if (!env_map->emits()) std::fprintf(stderr, "prism: warning: %s: the environment map is black\n", job.env_map.c_str());
-  }
+  if (!job.env_map.empty() && job.environment) env_map = load_environment_map(job.env_map, job.env_strength, job.env_rotate);
   L.env_map = env_map.get();
   LoadOptions lo;
   lo.scene = job.scene;
