@@ -32,19 +32,16 @@
 # filter, reflective and refractive caustics on, `depth` bounces of every
 # kind, Standard view transform (the EXR is scene-linear anyway).
 import math
+import os
 import sys
 import time
 
 import bpy
-from mathutils import Vector
 
-try:  # Debian 12's numpy 1.24 dropped np.bool, which Blender 3.4's importer uses
-    import numpy
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from blender_common import add_look_at_camera, fix_numpy, set_cycles_like_prism  # noqa: E402
 
-    if not hasattr(numpy, "bool") or "bool" in getattr(numpy, "__former_attrs__", {}):
-        numpy.bool = bool
-except ImportError:
-    sys.exit("blender_materials.py: Blender's glTF importer needs numpy (apt-get install python3-numpy)")
+fix_numpy("blender_materials.py")
 
 argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 if len(argv) < 2:
@@ -59,10 +56,6 @@ for kv in argv[2:]:
         sys.exit("blender_materials.py: unknown key " + k)
     opt[k] = v
 
-
-def gltf_to_blender(text):
-    x, y, z = (float(c) for c in text.split(","))
-    return Vector((x, -z, y))  # the importer's axis conversion
 
 
 bpy.ops.object.select_all(action="SELECT")
@@ -149,16 +142,7 @@ for mat in bpy.data.materials:
             report.append("%s: Principled %s" % (mat.name, node.distribution))
 
 scene = bpy.context.scene
-cam_data = bpy.data.cameras.new("peer")
-cam_data.sensor_fit = "VERTICAL"
-cam_data.angle_y = float(opt["yfov"])
-cam_data.clip_start = 0.001
-cam = bpy.data.objects.new("peer", cam_data)
-eye, at = gltf_to_blender(opt["from"]), gltf_to_blender(opt["at"])
-cam.location = eye
-cam.rotation_euler = (at - eye).to_track_quat("-Z", "Y").to_euler()
-scene.collection.objects.link(cam)
-scene.camera = cam
+add_look_at_camera(scene, opt["from"], opt["at"], opt["yfov"])
 
 world = bpy.data.worlds.new("white")
 world.use_nodes = True
@@ -167,44 +151,16 @@ bg.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
 bg.inputs["Strength"].default_value = 1.0
 scene.world = world
 
-w, h = (int(v) for v in opt["res"].split("x"))
-r = scene.render
-r.engine = "CYCLES"
-r.resolution_x, r.resolution_y, r.resolution_percentage = w, h, 100
-r.threads_mode = "FIXED"
-r.threads = int(opt["threads"])
-r.filepath = out
-r.image_settings.file_format = "OPEN_EXR"
-r.image_settings.color_depth = "32"
-r.image_settings.exr_codec = "ZIP"
-r.film_transparent = False
-scene.view_settings.view_transform = "Standard"
-scene.view_settings.look = "None"
-scene.view_settings.exposure = 0
-scene.view_settings.gamma = 1
-cy = scene.cycles
-cy.device = "CPU"
-cy.samples = int(opt["spp"])
-cy.use_adaptive_sampling = False
-cy.use_denoising = False
-cy.pixel_filter_type = "BOX"
-cy.filter_width = 1.0
-cy.sample_clamp_direct = 0
-cy.sample_clamp_indirect = 0
-cy.light_sampling_threshold = 0
-cy.blur_glossy = 0
+cy = set_cycles_like_prism(scene, opt["res"], opt["spp"], opt["depth"], opt["threads"], out)
 cy.caustics_reflective = True
 cy.caustics_refractive = True
-d = int(opt["depth"])
-cy.max_bounces = cy.diffuse_bounces = cy.glossy_bounces = cy.transmission_bounces = d
-cy.transparent_max_bounces = max(d, 8)
-cy.volume_bounces = 0
 for line in sorted(set(report)):
     print("blender-materials:", line)
 t0 = time.perf_counter()
 bpy.ops.render.render(write_still=True)
 print("blender-cycles: render %.2f s -> %s" % (time.perf_counter() - t0, out))
 # an sRGB preview beside it (Standard view transform, clipped), for looking at
+r = scene.render
 r.image_settings.file_format = "PNG"
 r.image_settings.color_depth = "8"
 bpy.data.images["Render Result"].save_render(filepath=out.rsplit(".", 1)[0] + ".png", scene=scene)
