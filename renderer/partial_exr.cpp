@@ -76,21 +76,31 @@ void write_partial_exr(const std::string& path, const PartialHeader& hd, const S
     for (int c = 0; c < 3; ++c) words[c] = std::max(words[c], sum_words(sums.xyz[3 * i + size_t(c)]));
   for (int c = 0; c < 3; ++c)
     for (int k = 0; k < words[c]; ++k) header.channels().insert(channel(c, k), Imf::Channel(Imf::UINT));
-  // Words of each 128-bit sum, planar per channel.
-  std::vector<uint32_t> planes(n * size_t(words[0] + words[1] + words[2]));
-  Imf::FrameBuffer fb;
-  uint32_t* plane = planes.data();
-  for (int c = 0; c < 3; ++c)
-    for (int k = 0; k < words[c]; ++k, plane += n) {
-      for (size_t i = 0; i < n; ++i) plane[i] = uint32_t(static_cast<unsigned __int128>(sums.xyz[3 * i + size_t(c)]) >> (32 * k));
-      fb.insert(channel(c, k), Imf::Slice(Imf::UINT, reinterpret_cast<char*>(plane), sizeof(uint32_t),
-                                          sizeof(uint32_t) * size_t(w)));
-    }
+  // The words of each 128-bit sum, planar per channel, a band of about 64k
+  // pixels at a time (no whole-image copy of the sums).
+  const size_t row = size_t(w);
+  const int band = std::max(1, int(65536 / row));
+  const size_t planes_per_band = row * size_t(band);
+  std::vector<uint32_t> planes(planes_per_band * size_t(words[0] + words[1] + words[2]));
   const std::string tmp = path + ".tmp";
   try {
     Imf::OutputFile file(tmp.c_str(), header);
-    file.setFrameBuffer(fb);
-    file.writePixels(h);
+    for (int y0 = 0; y0 < h; y0 += band) {
+      const int y1 = std::min(h, y0 + band);
+      const size_t first = row * size_t(y0), count = row * size_t(y1 - y0);
+      Imf::FrameBuffer fb;
+      uint32_t* plane = planes.data();
+      for (int c = 0; c < 3; ++c)
+        for (int k = 0; k < words[c]; ++k, plane += planes_per_band) {
+          for (size_t i = 0; i < count; ++i)
+            plane[i] = uint32_t(static_cast<unsigned __int128>(sums.xyz[3 * (first + i) + size_t(c)]) >> (32 * k));
+          // The slice's origin is shifted so that row y0 lands at the plane's start.
+          char* base = reinterpret_cast<char*>(plane) - ptrdiff_t(y0) * ptrdiff_t(row * sizeof(uint32_t));
+          fb.insert(channel(c, k), Imf::Slice(Imf::UINT, base, sizeof(uint32_t), sizeof(uint32_t) * row));
+        }
+      file.setFrameBuffer(fb);
+      file.writePixels(y1 - y0);
+    }
   } catch (const std::exception& e) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);

@@ -121,15 +121,23 @@ std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Cam
   stats.samples = uint64_t(s.width) * uint64_t(s.height) * uint64_t(rendered);
   report.spp = rendered;
   report.mean_pass_seconds = rendered ? stats.seconds / double((rendered + kPassSamples - 1) / kPassSamples) : 0;
+  std::vector<Film> films = films_of(sum, n, s.width, s.height, rendered);
   if (control.sums) {
-    control.sums->assign(size_t(n), SampleSums(s.width, s.height));
-    const size_t pixels = size_t(s.width) * size_t(s.height);
-    for (size_t p = 0; p < pixels; ++p)
-      for (int i = 0; i < n; ++i)
-        for (int c = 0; c < 3; ++c)
-          (*control.sums)[size_t(i)].xyz[p * 3 + size_t(c)] = sum[(p * size_t(n) + size_t(i)) * 3 + size_t(c)];
+    control.sums->clear();
+    if (n == 1) {
+      // One film: the running sums already are a SampleSums' layout (no
+      // second 48-byte-per-pixel copy to allocate, zero and fault in).
+      control.sums->emplace_back(s.width, s.height, std::move(sum));
+    } else {
+      control.sums->assign(size_t(n), SampleSums(s.width, s.height));
+      const size_t pixels = size_t(s.width) * size_t(s.height);
+      for (size_t p = 0; p < pixels; ++p)
+        for (int i = 0; i < n; ++i)
+          for (int c = 0; c < 3; ++c)
+            (*control.sums)[size_t(i)].xyz[p * 3 + size_t(c)] = sum[(p * size_t(n) + size_t(i)) * 3 + size_t(c)];
+    }
   }
-  return films_of(sum, n, s.width, s.height, rendered);
+  return films;
 }
 
 std::vector<Film> render_images(const MultiPathIntegrator& integrator, const Camera& camera, const RenderSettings& s,

@@ -9,6 +9,7 @@
 // float film holds.
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 #if defined(__x86_64__)
 #include <emmintrin.h>
@@ -49,6 +50,7 @@ struct SampleSums {
   std::vector<SampleSum> xyz;
   SampleSums() = default;
   SampleSums(int w, int h) : width(w), height(h), xyz(size_t(w) * size_t(h) * 3, 0) {}
+  SampleSums(int w, int h, std::vector<SampleSum>&& sums) : width(w), height(h), xyz(std::move(sums)) {}
   void add(size_t pixel, const Vec3& v) {
     for (int c = 0; c < 3; ++c) xyz[pixel * 3 + size_t(c)] += to_fixed(v[size_t(c)]);
   }
