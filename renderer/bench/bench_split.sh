@@ -6,7 +6,8 @@
 #     rendering, from parts of 1 and 3 samples (fastest of 3 each): overhead =
 #     t(1) - (t(3) - t(1)) / 2; and its share of a part
 #     rendering 64 spp;
-#   * merge: PARTS partial EXRs of 1 sample each, merged (fastest of 3).
+#   * merge: PARTS partial EXRs of 1 sample each, merged (fastest of 3, the
+#     parts in the page cache, as after a first read from a shared folder).
 # Defaults: build/bin/prism, 1920x1080, 16 parts. Run it on an idle machine.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -36,6 +37,7 @@ t3=$(wall "$prism" render "$scene" -o "$dir/b.exr" --res "$res" --spp 64 --sampl
 for ((i = 0; i < parts; ++i)); do
   "$prism" render "$scene" -o "$dir/p$i.exr" --res "$res" --spp "$parts" --samples "$i:$((i + 1))" "${cam[@]}" 2>/dev/null
 done
+sync  # the parts' write-back would otherwise compete with the merge's reads
 tm=$(wall "$prism" merge "$dir"/p*.exr -o "$dir/merged.exr")
 "$prism" render "$scene" -o "$dir/whole.exr" --res "$res" --spp "$parts" "${cam[@]}" 2>/dev/null
 same=$(cmp -s "$dir/merged.exr" "$dir/whole.exr" && echo "bitwise identical" || echo "DIFFERENT")
