@@ -1,8 +1,8 @@
 #include "renderer/integrator.h"
 
-#include <optional>
 #include <stdexcept>
 
+#include "renderer/deferred.h"
 #include "renderer/material.h"
 #include "renderer/material_extensions.h"
 #include "renderer/medium.h"
@@ -53,7 +53,7 @@ namespace {
 // The media state of one path (medium.h): engaged at the first medium
 // entered, so paths that meet none pay nothing.
 struct PathMedia {
-  std::optional<MediumStack> stack;
+  Deferred<MediumStack> stack;
   const Medium* top() const { return stack ? stack->top() : nullptr; }
   Spectral ior() const { return stack ? stack->ior() : Spectral(1); }
   int find(int material) const { return stack ? stack->find(material) : -1; }
@@ -96,7 +96,10 @@ void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sa
   int nulls = 0;
   PathMedia media;
   Vec3f prev_p, prev_n;
-  std::optional<MetalRoughBsdf> bsdf[MC];
+  // Channel c's BSDF at the current vertex: channel 0's is the shading
+  // point's own (no copy); the others are built into `own`.
+  const MetalRoughBsdf* bsdf[MC];
+  Deferred<MetalRoughBsdf> own[MC];
   for (int depth = 0;; ++depth) {
     sampler.start_dimension(1 + uint32_t(depth));
     Hit hit;
@@ -170,18 +173,19 @@ void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sa
     const ShadingPoint sh = shade(scene_, channels_[0].ctx, sp, wo, wl, E[0], eta);
     // Channel 0 shades with the full material; the others re-use its
     // textures and frame and only uplift the RGB their own way.
-    bsdf[0].emplace(sh.bsdf);
+    bsdf[0] = &sh.bsdf;
     for (int c = 1; c < C; ++c) {
-      if (sh.inputs.extended) bsdf[c].emplace(make_bsdf(sh.inputs, &channels_[size_t(c)].ctx, sh.material, wl));
+      if (sh.inputs.extended) own[c].emplace(make_bsdf(sh.inputs, &channels_[size_t(c)].ctx, sh.material, wl));
       else
-        bsdf[c].emplace(base_reflectance(channels_[size_t(c)].ctx, sh.material, sh.rgb, wl), sh.metallic, sh.roughness,
-                        sh.specular);
+        own[c].emplace(base_reflectance(channels_[size_t(c)].ctx, sh.material, sh.rgb, wl), sh.metallic, sh.roughness,
+                       sh.specular);
+      bsdf[c] = &*own[c];
     }
     add_emission(sp, sh.emissive, sh.emitted);
 
     // The BSDF that takes the sampling decisions: the channel's own with
     // one channel, else the channel-independent proxy.
-    std::optional<MetalRoughBsdf> proxy;
+    Deferred<MetalRoughBsdf> proxy;
     if (proxy_) {
       if (sh.inputs.extended) proxy.emplace(make_bsdf(sh.inputs, nullptr, sh.material, wl));
       else {
