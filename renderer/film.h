@@ -38,10 +38,10 @@ class CmfTable {
   std::vector<float> xyz_;  // 3 per grid sample
 };
 
-// XYZ contribution of one 4-wavelength radiance sample.
-inline Vec3 xyz_of_sample(const Spectral& L, const Wavelengths& wl) {
+// XYZ contribution of one 4-wavelength radiance sample. cmf:
+// CmfTable::get(), for loops that hoist the guarded static out.
+inline Vec3 xyz_of_sample(const Spectral& L, const Wavelengths& wl, const CmfTable& cmf) {
   Vec3 xyz{0, 0, 0};
-  const CmfTable& cmf = CmfTable::get();
   for (int j = 0; j < kSpectralSamples; ++j) {
     float c[3];
     cmf.at(wl.lambda[j], c);
@@ -50,6 +50,7 @@ inline Vec3 xyz_of_sample(const Spectral& L, const Wavelengths& wl) {
   }
   return xyz;
 }
+inline Vec3 xyz_of_sample(const Spectral& L, const Wavelengths& wl) { return xyz_of_sample(L, wl, CmfTable::get()); }
 
 struct Film {
   int width = 0, height = 0;

@@ -48,6 +48,7 @@ std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Cam
   const size_t nb = control.spectral ? size_t((*control.spectral)[0].bins().count) : 0;
   // Exact running sums (sample_sums.h): pixel-major, then film, then XYZ.
   std::vector<SampleSum> sum(size_t(s.width) * size_t(s.height) * size_t(n) * 3, 0);
+  const CmfTable& cmf = CmfTable::get();
   std::atomic<uint64_t> rays{0};
   std::atomic<int> done{0};
   std::unique_ptr<tbb::global_control> limit;
@@ -80,6 +81,9 @@ std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Cam
     const int k0 = first + pass * kPassSamples, k1 = std::min(s.spp, k0 + kPassSamples);
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
       std::vector<Spectral> L(static_cast<size_t>(n));
+      // The pixel's sums of this pass, added to `sum` once per pixel (the
+      // same integers: integer addition is associative).
+      std::vector<SampleSum> pixel_sum(size_t(n) * 3);
       std::vector<double> bins(size_t(n) * nb);  // the pixel's spectral sums of this pass
       for (int t = r.begin(); t != r.end(); ++t) {
         uint64_t local_rays = 0;
@@ -87,6 +91,7 @@ std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Cam
         for (int y = y0; y < std::min(y0 + kTile, s.height); ++y)
           for (int x = x0; x < std::min(x0 + kTile, s.width); ++x) {
             std::fill(bins.begin(), bins.end(), 0.0);
+            std::fill(pixel_sum.begin(), pixel_sum.end(), SampleSum(0));
             const uint64_t pixel = uint64_t(y) * uint64_t(s.width) + uint64_t(x);
             for (int k = k0; k < k1; ++k) {
               PixelSampler sampler(s.seed, pixel, uint32_t(k));
@@ -95,14 +100,15 @@ std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Cam
               const Wavelengths wl = Wavelengths::sample(ul);
               const Ray ray = camera.generate(float(x) + jx, float(y) + jy);
               integrator.radiance(ray, wl, sampler, local_rays, L.data());
-              SampleSum* acc = &sum[size_t(pixel) * size_t(n) * 3];
               for (int i = 0; i < n; ++i) {
-                const Vec3 xyz = xyz_of_sample(L[size_t(i)], wl);
-                for (int c = 0; c < 3; ++c) acc[i * 3 + c] += to_fixed(xyz[size_t(c)]);
+                const Vec3 xyz = xyz_of_sample(L[size_t(i)], wl, cmf);
+                for (int c = 0; c < 3; ++c) pixel_sum[size_t(i * 3 + c)] += to_fixed(xyz[size_t(c)]);
               }
               if (nb)
                 for (int i = 0; i < n; ++i) (*control.spectral)[size_t(i)].add(&bins[size_t(i) * nb], wl, L[size_t(i)]);
             }
+            SampleSum* acc = &sum[size_t(pixel) * size_t(n) * 3];
+            for (size_t j = 0; j < pixel_sum.size(); ++j) acc[j] += pixel_sum[j];
             if (nb)
               for (int i = 0; i < n; ++i) (*control.spectral)[size_t(i)].accumulate(x, y, &bins[size_t(i) * nb]);
           }
