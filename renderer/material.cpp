@@ -106,11 +106,11 @@ ShadingPoint shade(const Scene& scene, const SpectralContext& ctx, const Surface
   const bool extended = !m.unlit && material_extended(m);
   if (extended) read_extensions(scene, m, sp, side, wl, eta, tex, frame, in);
   const Spectral black(0);
-  ShadingPoint out{frame, ng,
+  ShadingPoint out(frame, ng,
                    m.unlit      ? MetalRoughBsdf(black, 0, 1, 0)
                    : extended ? make_bsdf(in, &ctx, index, wl)
                               : MetalRoughBsdf(base_reflectance(ctx, index, rgb, wl), metallic, roughness, m.specular),
-                   in, Spectral(0)};
+                   in);
   for (int c = 0; c < 3; ++c) out.rgb[c] = rgb[c];
   out.metallic = metallic;
   out.roughness = roughness;

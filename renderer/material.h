@@ -92,6 +92,10 @@ inline bool bounds_volume(const SurfacePoint& sp) {
 bool medium_absorption(const Material& m, const SpectralContext& ctx, const Wavelengths& wl, Spectral& sigma_a);
 
 struct ShadingPoint {
+  // A constructor, not aggregate initialisation: GCC zeroed the whole
+  // ~440-byte aggregate before filling it (a rep stos at every vertex).
+  ShadingPoint(const Frame& f, const Vec3f& n, const MetalRoughBsdf& b, const ShadingInputs& in)
+      : frame(f), ng(n), bsdf(b), inputs(in), emitted(0) {}
   Frame frame;  // shading frame (normal-mapped), n on the side of wo
   Vec3f ng;     // geometric normal on the side of wo
   MetalRoughBsdf bsdf;
