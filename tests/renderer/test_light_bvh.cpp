@@ -88,21 +88,11 @@ int check_selection(const LightBvh& bvh, size_t lights, std::mt19937& rng, int r
       REQUIRE(q == doctest::Approx(pmf[size_t(l)]).epsilon(1e-4));
       count[size_t(l)] += 1;
     }
-    double chi2 = 0, other_e = 0, other_c = 0;
-    int dof = -1;
-    for (size_t i = 0; i < lights; ++i) {
-      const double e = pmf[i] * N;
-      if (e < 5) {
-        other_e += e, other_c += count[i];
-        continue;
-      }
-      chi2 += (count[i] - e) * (count[i] - e) / e;
-      ++dof;
-    }
-    if (other_e >= 5) chi2 += (other_c - other_e) * (other_c - other_e) / other_e, ++dof;
-    const double k = dof, crit = k * std::pow(1 - 2 / (9 * k) + 4.75 * std::sqrt(2 / (9 * k)), 3);
+    std::vector<double> expected(lights);
+    for (size_t i = 0; i < expected.size(); ++i) expected[i] = pmf[i] * N;
+    const auto [chi2, dof] = test::pooled_chi_square(count, expected);
     INFO("chi2 " << chi2 << " dof " << dof);
-    CHECK(chi2 < crit);
+    CHECK(chi2 < test::chi2_quantile(dof, 4.75));
     ++tested;
   }
   return tested;
@@ -154,21 +144,11 @@ TEST_CASE("light BVH: selection probabilities sum to 1 and match the sampled fre
       REQUIRE(q == doctest::Approx(pmf[size_t(l)]).epsilon(1e-4));
       count[size_t(l)] += 1;
     }
-    double chi2 = 0, other_e = 0, other_c = 0;
-    int dof = -1;
-    for (size_t i = 0; i < lights.size(); ++i) {
-      const double e = pmf[i] * N;
-      if (e < 5) {
-        other_e += e, other_c += count[i];
-        continue;
-      }
-      chi2 += (count[i] - e) * (count[i] - e) / e;
-      ++dof;
-    }
-    if (other_e >= 5) chi2 += (other_c - other_e) * (other_c - other_e) / other_e, ++dof;
-    const double k = dof, crit = k * std::pow(1 - 2 / (9 * k) + 4.75 * std::sqrt(2 / (9 * k)), 3);
+    std::vector<double> expected(lights.size());
+    for (size_t i = 0; i < expected.size(); ++i) expected[i] = pmf[i] * N;
+    const auto [chi2, dof] = test::pooled_chi_square(count, expected);
     INFO("chi2 " << chi2 << " dof " << dof);
-    CHECK(chi2 < crit);
+    CHECK(chi2 < test::chi2_quantile(dof, 4.75));
     ++tested;
   }
   CHECK(tested >= 3);

@@ -10,18 +10,13 @@
 #include "renderer/bsdf/thin_film.h"
 #include "renderer/optics_catalogue.h"
 #include "renderer/sampler.h"
+#include "test_support.h"
 
 using namespace prism::render;
 
 namespace {
 
 Vec3f wo_of(float cos_o) { return {std::sqrt(1 - cos_o * cos_o), 0, cos_o}; }
-
-double chi2_quantile(double k, double z) {
-  const double a = 2.0 / (9.0 * k);
-  const double t = 1.0 - a + z * std::sqrt(a);
-  return k * t * t * t;
-}
 
 struct Named {
   const char* name;
@@ -183,23 +178,10 @@ TEST_CASE("every new lobe's sampling matches its pdf (chi-square over the sphere
         total += mass;
       }
     expected.back() = std::max(0.0, 1.0 - total) * n;
-    double chi2 = 0, pool_o = 0, pool_e = 0;
-    int dof = -1;
-    for (size_t i = 0; i < expected.size(); ++i) {
-      if (expected[i] < 5) {
-        pool_o += observed[i], pool_e += expected[i];
-        continue;
-      }
-      chi2 += (observed[i] - expected[i]) * (observed[i] - expected[i]) / expected[i];
-      ++dof;
-    }
-    if (pool_e >= 5) {
-      chi2 += (pool_o - pool_e) * (pool_o - pool_e) / pool_e;
-      ++dof;
-    }
+    const auto [chi2, dof] = prism::test::pooled_chi_square(observed, expected);
     INFO(std::string(cfg.name) << ": chi2 " << chi2 << " dof " << dof << " pdf mass " << total);
     CHECK(total <= 1.0 + 1e-2);
-    CHECK(chi2 < chi2_quantile(dof, 4.0));
+    CHECK(chi2 < prism::test::chi2_quantile(dof, 4.0));
   }
 }
 

@@ -13,6 +13,39 @@
 
 namespace prism::test {
 
+// Pearson's chi-square of observed counts against expected ones; bins that
+// expect fewer than 5 are pooled into one, which counts only if it expects
+// at least 5. dof = bins counted - 1.
+struct ChiSquare {
+  double chi2 = 0;
+  int dof = -1;
+};
+inline ChiSquare pooled_chi_square(const std::vector<double>& observed, const std::vector<double>& expected) {
+  ChiSquare r;
+  double pool_o = 0, pool_e = 0;
+  for (size_t i = 0; i < expected.size(); ++i) {
+    if (expected[i] < 5) {
+      pool_o += observed[i], pool_e += expected[i];
+      continue;
+    }
+    r.chi2 += (observed[i] - expected[i]) * (observed[i] - expected[i]) / expected[i];
+    ++r.dof;
+  }
+  if (pool_e >= 5) {
+    r.chi2 += (pool_o - pool_e) * (pool_o - pool_e) / pool_e;
+    ++r.dof;
+  }
+  return r;
+}
+
+// Upper quantile of chi-square with k degrees of freedom, z standard
+// deviations out (Wilson-Hilferty).
+inline double chi2_quantile(double k, double z) {
+  const double a = 2.0 / (9.0 * k);
+  const double t = 1.0 - a + z * std::sqrt(a);
+  return k * t * t * t;
+}
+
 // Reflectance = r·B_r + g·B_g + b·B_b with three broad logistic bands that
 // sum to 1, so r = g = b gives exactly that flat value.
 class SmoothUplifter : public Uplifter {
