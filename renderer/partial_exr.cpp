@@ -26,6 +26,15 @@ namespace {
 const char* const kComponents[] = {"X", "Y", "Z"};
 const SampleSum kPartSumLimit = SampleSum(1) << 117;
 
+// Partials are written and read in bands of about 64k pixels: the word
+// planes of a band stay in cache, and no whole-image copy is allocated.
+int band_rows(int width) { return std::max(1, 65536 / std::max(1, width)); }
+
+// A slice origin for OpenEXR such that row y0 of the image lands at `plane`.
+char* row_origin(uint32_t* plane, int y0, size_t row) {
+  return reinterpret_cast<char*>(plane) - ptrdiff_t(y0) * ptrdiff_t(row * sizeof(uint32_t));
+}
+
 std::string channel(int c, int word) { return std::string("sum.") + kComponents[c] + "." + std::to_string(word); }
 
 void set(Imf::Header& h, const char* key, const std::string& v) { h.insert(key, Imf::StringAttribute(v)); }
@@ -79,7 +88,7 @@ void write_partial_exr(const std::string& path, const PartialHeader& hd, const S
   // The words of each 128-bit sum, planar per channel, a band of about 64k
   // pixels at a time (no whole-image copy of the sums).
   const size_t row = size_t(w);
-  const int band = std::max(1, int(65536 / row));
+  const int band = band_rows(w);
   const size_t planes_per_band = row * size_t(band);
   std::vector<uint32_t> planes(planes_per_band * size_t(words[0] + words[1] + words[2]));
   const std::string tmp = path + ".tmp";
@@ -94,9 +103,8 @@ void write_partial_exr(const std::string& path, const PartialHeader& hd, const S
         for (int k = 0; k < words[c]; ++k, plane += planes_per_band) {
           for (size_t i = 0; i < count; ++i)
             plane[i] = uint32_t(static_cast<unsigned __int128>(sums.xyz[3 * (first + i) + size_t(c)]) >> (32 * k));
-          // The slice's origin is shifted so that row y0 lands at the plane's start.
-          char* base = reinterpret_cast<char*>(plane) - ptrdiff_t(y0) * ptrdiff_t(row * sizeof(uint32_t));
-          fb.insert(channel(c, k), Imf::Slice(Imf::UINT, base, sizeof(uint32_t), sizeof(uint32_t) * row));
+          fb.insert(channel(c, k),
+                    Imf::Slice(Imf::UINT, row_origin(plane, y0, row), sizeof(uint32_t), sizeof(uint32_t) * row));
         }
       file.setFrameBuffer(fb);
       file.writePixels(y1 - y0);
@@ -175,16 +183,10 @@ class SumReader {
         planes_.reset(new uint32_t[count * size_t(words_[0] + words_[1] + words_[2])]);
         capacity_ = count;
       }
-      Imf::FrameBuffer fb;
       uint32_t* plane = planes_.get();
       uint32_t* word[3][4] = {};
       for (int c = 0; c < 3; ++c)
-        for (int k = 0; k < words_[c]; ++k, plane += count) {
-          word[c][k] = plane;
-          // The slice's origin is shifted so that row y0 lands at the plane's start.
-          char* base = reinterpret_cast<char*>(plane) - ptrdiff_t(y0) * ptrdiff_t(row * sizeof(uint32_t));
-          fb.insert(channel(c, k), Imf::Slice(Imf::UINT, base, sizeof(uint32_t), sizeof(uint32_t) * row));
-        }
+        for (int k = 0; k < words_[c]; ++k, plane += count) word[c][k] = plane;
       if (raw_) {
         // An uncompressed scanline chunk is the row of each channel in the
         // channel list's (alphabetical) order, little-endian like this
@@ -202,6 +204,11 @@ class SumReader {
             std::memcpy(word[order_[j].first][order_[j].second] + row * size_t(y - y0), data + j * row_bytes, row_bytes);
         }
       } else {
+        Imf::FrameBuffer fb;
+        for (int c = 0; c < 3; ++c)
+          for (int k = 0; k < words_[c]; ++k)
+            fb.insert(channel(c, k), Imf::Slice(Imf::UINT, row_origin(word[c][k], y0, row), sizeof(uint32_t),
+                                                sizeof(uint32_t) * row));
         file_->setFrameBuffer(fb);
         file_->readPixels(y0, y1 - 1);
       }
@@ -255,8 +262,9 @@ Partial read_partial_exr(const std::string& path) {
   p.header = reader.header();
   p.sums = SampleSums(p.header.width, p.header.height);
   const size_t row = size_t(p.header.width);
-  for (int y = 0; y < p.header.height; y += 32) {
-    const int y1 = std::min(p.header.height, y + 32);
+  const int band = band_rows(p.header.width);
+  for (int y = 0; y < p.header.height; y += band) {
+    const int y1 = std::min(p.header.height, y + band);
     reader.read_rows(y, y1, [&](size_t i, int c, SampleSum v) { p.sums.xyz[3 * (row * size_t(y) + i) + size_t(c)] = v; });
   }
   return p;
@@ -270,7 +278,7 @@ Film merge_partials(const std::vector<std::string>& paths, int threads) {
   // Bands of about 64k pixels, dealt to the threads in turn; each thread
   // opens every part once and, band by band, adds the parts' sums in
   // integers (exact, so in any order) and divides once into the film.
-  const int band = std::max(1, int(65536 / row));
+  const int band = band_rows(w);
   const int bands = (h + band - 1) / band;
   threads = std::clamp(threads, 1, bands);
   Film film(w, h);
