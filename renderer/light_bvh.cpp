@@ -1,5 +1,7 @@
 #include "renderer/light_bvh.h"
 
+#include <emmintrin.h>
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -55,10 +57,8 @@ CompactLightBounds::CompactLightBounds(const LightBounds& b)
   sin_o = safe_sqrt(1 - cos_o * cos_o);
 }
 
-// Inlined into the descent (importance_of below), so that the two
-// children's evaluations (independent chains of square roots and a
-// division) overlap.
-[[gnu::always_inline]] inline float CompactLightBounds::importance_inline(const Vec3f& p, const Vec3f& n) const {
+// The descent evaluates this four lanes at a time (lane_probabilities).
+float CompactLightBounds::importance(const Vec3f& p, const Vec3f& n) const {
   const Vec3f d = p - center;  // from the lights to the receiver
   const float dc2 = dot(d, d);
   const float inv_len = dc2 > 0 ? 1.0f / std::sqrt(dc2) : 0.0f;
@@ -88,11 +88,6 @@ CompactLightBounds::CompactLightBounds(const LightBounds& b)
   return std::max(imp, 0.0f);
 }
 
-[[gnu::always_inline]] inline float importance_of(const CompactLightBounds& b, const Vec3f& p, const Vec3f& n) {
-  return b.importance_inline(p, n);
-}
-
-float CompactLightBounds::importance(const Vec3f& p, const Vec3f& n) const { return importance_inline(p, n); }
 
 float LightBounds::importance(const Vec3f& p, const Vec3f& n) const { return CompactLightBounds(*this).importance(p, n); }
 
@@ -146,16 +141,21 @@ LightBvh::LightBvh(const std::vector<LightBounds>& lights, const std::vector<int
   capacity_.resize(group_size.size());
   for (size_t g = 0; g < group_size.size(); ++g)
     capacity_[g] = std::clamp(group_size[g] / kLeavesPerGroup, kLeafLights, kMaxLeafLights);
-  nodes_.reserve(2 * (items.size() / kLeafLights + 1) * 2);
+  std::vector<BuildNode> nodes;
+  nodes.reserve(2 * (items.size() / kLeafLights + 1) * 2);
   order_.reserve(items.size());
   alias_.reserve(items.size());
-  build(items, 0, items.size(), 0, 0);
+  build(nodes, items, 0, items.size(), 0);
+  if (nodes[0].child1 < 0)
+    root_ = nodes[0];  // trail 0, depth 0
+  else
+    collapse(nodes, 0, 0, 0);
 }
 
 // Walker's alias table over the leaf's lights ∝ power (Vose's method, in
 // double): slot k is chosen with probability phi_k / Σ phi, the share that
 // sample() and pmf() report (the same float).
-void LightBvh::build_alias(const Node& leaf) {
+void LightBvh::build_alias(const BuildNode& leaf) {
   const size_t n = size_t(leaf.count), first = size_t(leaf.first);
   alias_.resize(first + n);
   double total = 0;
@@ -193,10 +193,9 @@ void LightBvh::build_alias(const Node& leaf) {
   }
 }
 
-int LightBvh::build(std::vector<Item>& items, size_t begin, size_t end, uint64_t trail, int depth) {
-  const int index = int(nodes_.size());
-  nodes_.emplace_back();
-  depth_ = std::max(depth_, depth);
+int LightBvh::build(std::vector<BuildNode>& nodes, std::vector<Item>& items, size_t begin, size_t end, int depth) {
+  const int index = int(nodes.size());
+  nodes.emplace_back();
   LightBounds all;
   Bounds3f cb;
   bool one_group = items[begin].group >= 0;
@@ -212,14 +211,13 @@ int LightBvh::build(std::vector<Item>& items, size_t begin, size_t end, uint64_t
   if (leaf || !(cd.x > 0 || cd.y > 0 || cd.z > 0) || depth >= 40)
     for (size_t i = begin; i < end; ++i) all = union_bounds(all, items[i].lb);
   if (leaf) {
-    Node& leaf = nodes_[size_t(index)];
+    BuildNode& leaf = nodes[size_t(index)];
     leaf.lb = CompactLightBounds(all);
     leaf.first = int32_t(order_.size());
     leaf.count = int32_t(end - begin);
     for (size_t i = begin; i < end; ++i) {
       order_.push_back(items[i].light);
-      ref_[size_t(items[i].light)].trail = trail;
-      ref_[size_t(items[i].light)].leaf = index;
+      ref_[size_t(items[i].light)].leaf = leaf.first;
     }
     // The leaf's power as the sum in double (the denominator of pmf()).
     double phi = 0;
@@ -269,47 +267,161 @@ int LightBvh::build(std::vector<Item>& items, size_t begin, size_t end, uint64_t
                      items.begin() + std::ptrdiff_t(end),
                      [&](const Item& a, const Item& b) { return centroid(a.lb)[axis] < centroid(b.lb)[axis]; });
   if (depth >= 63) throw std::length_error("LightBvh: too deep");
-  build(items, begin, mid, trail, depth + 1);
-  const int right = build(items, mid, end, trail | (uint64_t(1) << depth), depth + 1);
-  nodes_[size_t(index)].child1 = right;
-  nodes_[size_t(index)].lb = CompactLightBounds(all);
+  build(nodes, items, begin, mid, depth + 1);
+  const int right = build(nodes, items, mid, end, depth + 1);
+  nodes[size_t(index)].child1 = right;
+  nodes[size_t(index)].lb = CompactLightBounds(all);
   return index;
 }
 
-float LightBvh::child0_probability(size_t i, const Node& node, const Vec3f& p, const Vec3f& n) const {
-  const float c0 = importance_of(nodes_[i + 1].lb, p, n), c1 = importance_of(nodes_[size_t(node.child1)].lb, p, n);
-  if (c0 + c1 > 0) return c0 / (c0 + c1);
-  // A node the parent found important whose children both bound to 0 (the
+// The wide node of binary interior node `binary`: its children, with each
+// interior child replaced by that child's two children (2 to 4 lanes).
+int LightBvh::collapse(const std::vector<BuildNode>& nodes, size_t binary, uint64_t trail, int depth) {
+  if (depth >= 32) throw std::length_error("LightBvh: too deep");
+  const int index = int(wide_.size());
+  wide_.emplace_back();
+  size_t lane_node[4];
+  int lanes = 0;
+  for (const size_t c : {binary + 1, size_t(nodes[binary].child1)}) {
+    if (nodes[c].child1 < 0) {
+      lane_node[lanes++] = c;
+    } else {
+      lane_node[lanes++] = c + 1;
+      lane_node[lanes++] = size_t(nodes[c].child1);
+    }
+  }
+  for (int k = 0; k < 4; ++k) {
+    WideNode& w = wide_[size_t(index)];
+    if (k >= lanes) {
+      // No child: power 0 and an emission spread no direction passes
+      // (cos_e = 2), a finite d² floor: importance exactly 0.
+      w.cx[k] = w.cy[k] = w.cz[k] = w.radius[k] = w.phi[k] = 0;
+      w.wx[k] = w.wy[k] = 0, w.wz[k] = 1;
+      w.d2_min[k] = 1, w.cos_o[k] = 1, w.sin_o[k] = 0, w.cos_e[k] = 2;
+      w.two_sided[k] = 0;
+      w.child[k] = kEmptyLane, w.first[k] = w.count[k] = 0;
+      continue;
+    }
+    const BuildNode& c = nodes[lane_node[k]];
+    const CompactLightBounds& b = c.lb;
+    w.cx[k] = b.center.x, w.cy[k] = b.center.y, w.cz[k] = b.center.z;
+    w.radius[k] = b.radius, w.d2_min[k] = b.d2_min, w.phi[k] = b.phi;
+    w.wx[k] = b.w.x, w.wy[k] = b.w.y, w.wz[k] = b.w.z;
+    w.cos_o[k] = b.cos_o, w.sin_o[k] = b.sin_o, w.cos_e[k] = b.cos_e;
+    w.two_sided[k] = b.two_sided ? ~0u : 0u;
+    const uint64_t lane_trail = trail | uint64_t(k) << (2 * depth);
+    if (c.child1 < 0) {
+      w.child[k] = kLeafLane, w.first[k] = c.first, w.count[k] = c.count;
+      depth_ = std::max(depth_, depth + 1);
+      for (int32_t s = c.first; s < c.first + c.count; ++s) ref_[size_t(order_[size_t(s)])].trail = lane_trail;
+    } else {
+      w.first[k] = w.count[k] = 0;
+      const int child = collapse(nodes, lane_node[k], lane_trail, depth + 1);
+      wide_[size_t(index)].child[k] = child;  // wide_ may have moved
+    }
+  }
+  return index;
+}
+
+namespace {
+
+// CompactLightBounds::importance_inline for the four lanes of a wide node,
+// operation for operation (the same IEEE results per lane; SSE2 only).
+inline __m128 ld(const float* x) { return _mm_load_ps(x); }
+inline __m128 set1(float x) { return _mm_set1_ps(x); }
+inline __m128 select(__m128 mask, __m128 a, __m128 b) { return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b)); }
+inline __m128 safe_sqrt4(__m128 x) { return _mm_sqrt_ps(_mm_max_ps(x, _mm_setzero_ps())); }
+// cos_sub_clamped / sin_sub_clamped above, per lane.
+inline __m128 cos_sub4(__m128 sin_a, __m128 cos_a, __m128 sin_b, __m128 cos_b) {
+  return select(_mm_cmpgt_ps(cos_a, cos_b), set1(1.0f),
+                _mm_add_ps(_mm_mul_ps(cos_a, cos_b), _mm_mul_ps(sin_a, sin_b)));
+}
+inline __m128 sin_sub4(__m128 sin_a, __m128 cos_a, __m128 sin_b, __m128 cos_b) {
+  return select(_mm_cmpgt_ps(cos_a, cos_b), _mm_setzero_ps(),
+                _mm_sub_ps(_mm_mul_ps(sin_a, cos_b), _mm_mul_ps(cos_a, sin_b)));
+}
+
+}  // namespace
+
+[[gnu::always_inline]] inline bool LightBvh::lane_probabilities(const WideNode& node, const Vec3f& p, const Vec3f& n,
+                                                                float prob[4]) const {
+  const __m128 zero = _mm_setzero_ps(), one = set1(1.0f);
+  const __m128 dx = _mm_sub_ps(set1(p.x), ld(node.cx)), dy = _mm_sub_ps(set1(p.y), ld(node.cy)),
+               dz = _mm_sub_ps(set1(p.z), ld(node.cz));
+  const __m128 dc2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+  const __m128 inv_len = _mm_and_ps(_mm_cmpgt_ps(dc2, zero), _mm_div_ps(one, _mm_sqrt_ps(dc2)));
+  const __m128 wix = _mm_mul_ps(dx, inv_len), wiy = _mm_mul_ps(dy, inv_len), wiz = _mm_mul_ps(dz, inv_len);
+  __m128 cos_w = _mm_add_ps(_mm_add_ps(_mm_mul_ps(ld(node.wx), wix), _mm_mul_ps(ld(node.wy), wiy)),
+                            _mm_mul_ps(ld(node.wz), wiz));
+  const __m128 two_sided = _mm_castsi128_ps(_mm_load_si128(reinterpret_cast<const __m128i*>(node.two_sided)));
+  cos_w = select(two_sided, _mm_andnot_ps(set1(-0.0f), cos_w), cos_w);
+  const __m128 sin_w = safe_sqrt4(_mm_sub_ps(one, _mm_mul_ps(cos_w, cos_w)));
+  const __m128 radius = ld(node.radius);
+  const __m128 far = _mm_cmpgt_ps(dc2, _mm_mul_ps(radius, radius));
+  const __m128 sin_b = _mm_and_ps(far, _mm_mul_ps(radius, inv_len));
+  const __m128 cos_b = select(far, safe_sqrt4(_mm_sub_ps(one, _mm_mul_ps(sin_b, sin_b))), set1(-1.0f));
+  const __m128 sin_o = ld(node.sin_o), cos_o = ld(node.cos_o);
+  const __m128 cos_x = cos_sub4(sin_w, cos_w, sin_o, cos_o), sin_x = sin_sub4(sin_w, cos_w, sin_o, cos_o);
+  const __m128 cos_p = cos_sub4(sin_x, cos_x, sin_b, cos_b);
+  __m128 imp = _mm_div_ps(_mm_mul_ps(ld(node.phi), cos_p), _mm_max_ps(ld(node.d2_min), dc2));
+  if (n.x != 0 || n.y != 0 || n.z != 0) {
+    const __m128 cos_i = _mm_xor_ps(set1(-0.0f), _mm_add_ps(_mm_add_ps(_mm_mul_ps(wix, set1(n.x)), _mm_mul_ps(wiy, set1(n.y))),
+                                                           _mm_mul_ps(wiz, set1(n.z))));
+    const __m128 sin_i = safe_sqrt4(_mm_sub_ps(one, _mm_mul_ps(cos_i, cos_i)));
+    imp = _mm_mul_ps(imp, _mm_max_ps(cos_sub4(sin_i, cos_i, sin_b, cos_b), zero));
+  }
+  imp = _mm_and_ps(_mm_cmpgt_ps(cos_p, ld(node.cos_e)), imp);  // cos_p <= cos_e: 0
+  imp = _mm_max_ps(zero, imp);
+  alignas(16) float c[4];
+  _mm_store_ps(c, imp);
+  const float sum = ((c[0] + c[1]) + c[2]) + c[3];
+  if (sum > 0) {
+    _mm_storeu_ps(prob, _mm_div_ps(imp, set1(sum)));
+    return true;
+  }
+  // A node the parent found important whose children all bound to 0 (the
   // bounds are not monotone): by power, so that the probabilities of all
-  // lights still sum to 1.
-  const float f0 = nodes_[i + 1].lb.phi, f1 = nodes_[size_t(node.child1)].lb.phi;
-  return f0 / (f0 + f1);
+  // lights still sum to 1. (At the root, the caller stops instead.)
+  const __m128 phi = ld(node.phi);
+  _mm_store_ps(c, phi);
+  _mm_storeu_ps(prob, _mm_div_ps(phi, set1(((c[0] + c[1]) + c[2]) + c[3])));
+  return false;
 }
 
 bool LightBvh::descend(const Vec3f& p, const Vec3f& n, float u, Descent& d) const {
-  if (nodes_.empty()) return false;
-  size_t i = 0;
-  float prob = 1;
-  for (;;) {
-    const Node& node = nodes_[i];
+  if (wide_.empty()) {
     // A root leaf (one light, or one cluster: a single area light) is
     // chosen without its importance (pmf() agrees): a light it bounds to 0
     // is then rejected by its own sample instead, for the cost of one
     // importance evaluation per sample saved in the most common scene.
-    if (node.child1 < 0) {
-      d.first = node.first, d.count = node.count, d.prob = prob, d.u = u;
+    if (root_.count == 0) return false;
+    d.first = root_.first, d.count = root_.count, d.prob = 1, d.u = u;
+    return true;
+  }
+  size_t i = 0;
+  float prob = 1;
+  for (;;) {
+    const WideNode& node = wide_[i];
+    float pk[4];
+    // No child of the root has importance: no light can reach (p, n).
+    if (!lane_probabilities(node, p, n, pk) && i == 0) return false;
+    // The lane whose interval of the running sum holds u: the number of
+    // partial sums at or below u (branch-free; a lane of probability 0 has
+    // an empty interval and is never it). Rounding past the end keeps the
+    // last lane that has a probability.
+    float c[4];
+    c[0] = pk[0], c[1] = c[0] + pk[1], c[2] = c[1] + pk[2], c[3] = c[2] + pk[3];
+    int k = int(c[0] <= u) + int(c[1] <= u) + int(c[2] <= u) + int(c[3] <= u);
+    if (k == 4)
+      for (k = 3; k > 0 && !(pk[k] > 0);) --k;
+    const float below = k > 0 ? c[k - 1] : 0.0f;
+    u = std::min(std::max(0.0f, u - below) / pk[k], 0x1.fffffep-1f);
+    prob *= pk[k];
+    if (node.child[k] < 0) {
+      d.first = node.first[k], d.count = node.count[k], d.prob = prob, d.u = u;
       return true;
     }
-    const float p0 = child0_probability(i, node, p, n);
-    if (u < p0) {
-      u = std::min(u / p0, 0x1.fffffep-1f);
-      prob *= p0;
-      i = i + 1;
-    } else {
-      u = std::min((u - p0) / (1 - p0), 0x1.fffffep-1f);
-      prob *= 1 - p0;
-      i = size_t(node.child1);
-    }
+    i = size_t(node.child[k]);
   }
 }
 
@@ -325,21 +437,19 @@ int LightBvh::choose(const Descent& d, float& pmf, int* slot) const {
 }
 
 float LightBvh::pmf(const Vec3f& p, const Vec3f& n, int light) const {
-  if (nodes_.empty() || light < 0 || size_t(light) >= ref_.size() || ref_[size_t(light)].leaf < 0) return 0;
+  if (empty() || light < 0 || size_t(light) >= ref_.size() || ref_[size_t(light)].leaf < 0) return 0;
   const LightRef& ref = ref_[size_t(light)];
+  if (wide_.empty()) return ref.share;
   size_t i = 0;
   float prob = 1;
   for (int depth = 0;; ++depth) {
-    const Node& node = nodes_[i];
-    if (node.child1 < 0) return prob * ref.share;
-    const float p0 = child0_probability(i, node, p, n);
-    if (ref.trail >> depth & 1) {
-      prob *= 1 - p0;
-      i = size_t(node.child1);
-    } else {
-      prob *= p0;
-      i = i + 1;
-    }
+    const WideNode& node = wide_[i];
+    float pk[4];
+    if (!lane_probabilities(node, p, n, pk) && i == 0) return 0;
+    const int k = int(ref.trail >> (2 * depth) & 3);
+    prob *= pk[k];
+    if (node.child[k] < 0) return prob * ref.share;
+    i = size_t(node.child[k]);
   }
 }
 

@@ -7,8 +7,14 @@
 // importance — φ / d² times the bounds of the emitter's and the receiver's
 // cosines — so near, bright, facing lights are chosen often and lights
 // behind a surface or facing away never. The pmf of a given light is the
-// product of the choices along its path (a bit trail per light), so MIS of
+// product of the choices along its path (a trail per light), so MIS of
 // BSDF-sampled hits evaluates exactly the probability the sampler used.
+//
+// The tree is built binary with pbrt-v4's splits and then collapsed to
+// four children per node (their bounds one per SSE lane): a node's four
+// importances cost about one scalar evaluation, over half the levels. A
+// child is chosen with probability importance / the sum of the four, so
+// the pmfs differ from the binary tree's but are as exact.
 //
 // Receiver cosine: one-sided, about the normal n passed in (the integrator
 // passes the geometric normal on the viewer's side and only uses light
@@ -46,7 +52,6 @@ struct CompactLightBounds {
   CompactLightBounds() = default;
   explicit CompactLightBounds(const LightBounds& b);
   float importance(const Vec3f& p, const Vec3f& n) const;
-  float importance_inline(const Vec3f& p, const Vec3f& n) const;  // the same, for light_bvh.cpp to inline
 };
 
 class LightBvh {
@@ -69,7 +74,7 @@ class LightBvh {
   // left out (pmf 0: BSDF sampling alone finds them, which keeps MIS
   // unbiased).
   LightBvh(const std::vector<LightBounds>& lights, const std::vector<int>& group);
-  bool empty() const { return nodes_.empty(); }
+  bool empty() const { return wide_.empty() && root_.count == 0; }
   // A light for a receiver at (p, n) with its probability; -1 if none
   // has importance. slot (optional): the light's position in leaf order
   // (order()), for callers that keep their light records in that order.
@@ -77,30 +82,55 @@ class LightBvh {
     Descent d;
     return descend(p, n, u, d) ? choose(d, pmf, slot) : (pmf = 0, -1);
   }
-  // sample() in two steps: the descent to a leaf, then the alias table.
-  // In between a caller can prefetch its record of the slot the alias
-  // table most likely keeps (likely_slot()), so that the table's cache
-  // miss and the record's overlap.
+  // sample() in two steps: the descent to a leaf, then the alias table
+  // (choose(), or a caller's copy of it, alias()).
   struct Descent {
     int first = 0, count = 0;  // the leaf's slots
     float prob = 0, u = 0;     // probability of the leaf, u rescaled into it
-    int likely_slot() const { return first + std::min(int(u * float(count)), count - 1); }
   };
   bool descend(const Vec3f& p, const Vec3f& n, float u, Descent& d) const;
   int choose(const Descent& d, float& pmf, int* slot = nullptr) const;
+  // Slot s's entry of its leaf's alias table: keep s when the fraction of
+  // u·count is below q, else take slot `other`; share: the probability of
+  // s's light inside its leaf. For callers that keep their own per-slot
+  // records (LightSet), so that one cache line serves the choice and the
+  // light.
+  struct AliasEntry {
+    float q;
+    int32_t other;
+    float share;
+  };
+  AliasEntry alias(int slot) const {
+    const Alias& a = alias_[size_t(slot)];
+    return {a.q, a.other, a.share[0]};
+  }
   float pmf(const Vec3f& p, const Vec3f& n, int light) const;
-  size_t node_count() const { return nodes_.size(); }
+  // Nodes of the 4-wide tree the descent walks.
+  size_t node_count() const { return wide_.size(); }
   // Light indices in leaf order (the lights in the tree).
   const std::vector<int>& order() const { return order_; }
-  // The deepest leaf (levels below the root), for the benchmarks.
+  // The deepest leaf (4-wide levels below the root), for the benchmarks.
   int depth() const { return depth_; }
 
  private:
-  struct Node {
+  // The binary tree of the build (pbrt-v4's splits), collapsed into the
+  // 4-wide tree below: the descent then evaluates four children's
+  // importances at once (SSE, one lane each) on half as many levels.
+  struct BuildNode {
     CompactLightBounds lb;
     int32_t child1 = -1;  // interior: second child (the first is the next node); leaf: -1
     int32_t first = 0;    // leaf: lights order_[first, first + count)
     int32_t count = 0;
+  };
+  // Four children's CompactLightBounds, one SSE lane each (4 cache lines).
+  // child[k] >= 0: a node; kLeafLane: a leaf of slots [first, first +
+  // count); kEmptyLane: no child (importance 0).
+  static constexpr int32_t kLeafLane = -1, kEmptyLane = -2;
+  struct alignas(64) WideNode {
+    float cx[4], cy[4], cz[4], radius[4], d2_min[4], phi[4];
+    float wx[4], wy[4], wz[4], cos_o[4], sin_o[4], cos_e[4];
+    uint32_t two_sided[4];  // all bits set when two-sided
+    int32_t child[4], first[4], count[4];
   };
   struct Item {
     int light, group;
@@ -114,16 +144,18 @@ class LightBvh {
     float share[2] = {1, 1};  // phi / leaf phi of this slot's light and of other's
     int32_t light[2] = {0, 0};
   };
-  // Per light, in one cache line: its path, leaf and share, for pmf().
+  // Per light: its path, leaf and share, for pmf().
   struct LightRef {
-    uint64_t trail = 0;  // bit d = 1 if the path takes child1 at depth d
-    int32_t leaf = -1;   // its leaf node, -1 when not in the tree
+    uint64_t trail = 0;  // bits 2d, 2d+1: the lane its path takes at wide depth d
+    int32_t leaf = -1;   // its leaf's first slot, -1 when not in the tree
     float share = 0;     // phi / the leaf's phi (1 alone in its leaf); build: phi
   };
-  float child0_probability(size_t i, const Node& node, const Vec3f& p, const Vec3f& n) const;
-  int build(std::vector<Item>& items, size_t begin, size_t end, uint64_t trail, int depth);
-  void build_alias(const Node& leaf);
-  std::vector<Node> nodes_;
+  bool lane_probabilities(const WideNode& node, const Vec3f& p, const Vec3f& n, float prob[4]) const;
+  int build(std::vector<BuildNode>& nodes, std::vector<Item>& items, size_t begin, size_t end, int depth);
+  int collapse(const std::vector<BuildNode>& nodes, size_t binary, uint64_t trail, int depth);
+  void build_alias(const BuildNode& leaf);
+  std::vector<WideNode> wide_;    // root first (empty when the root is a leaf)
+  BuildNode root_;                // the root when it is a leaf (count 0: no tree)
   std::vector<int> order_;        // light indices in leaf order
   std::vector<Alias> alias_;      // per slot
   std::vector<LightRef> ref_;     // per light

@@ -63,6 +63,7 @@ LightSet::LightSet(const Scene& scene, const SpectralContext& ctx, bool environm
       em.instance = int(ii), em.primitive = int(pi);
       em.double_sided = mat.double_sided;
       em.textured = mat.emissive_texture.valid();
+      em.mirrored = inst.mirrored;
       emitters_.push_back(em);
       const int this_group = primitives++;
       for (uint32_t t = 0; t < prim.triangle_count(); ++t) {
@@ -89,7 +90,6 @@ LightSet::LightSet(const Scene& scene, const SpectralContext& ctx, bool environm
         TriLight tl;
         // Vertex 0 at (b1, b2) = (0, 0), vertex 1 at (1, 0), vertex 2 at (0, 1).
         tl.p0 = corner[0], tl.e1 = corner[1] - corner[0], tl.e2 = corner[2] - corner[0];
-        tl.ng = b.w, tl.area = area;
         tl.emitter = int32_t(emitters_.size() - 1), tl.tri = t;
         const double w = std::isfinite(area) && finite(b.bounds.lo) && finite(b.bounds.hi)
                              ? double(area) * std::max(0.0, lum) * kPi * (mat.double_sided ? 2 : 1)
@@ -121,8 +121,15 @@ LightSet::LightSet(const Scene& scene, const SpectralContext& ctx, bool environm
     if (selection_ == LightSelection::Bvh) {
       bvh_ = LightBvh(bounds, group);
       std::vector<TriLight> by_slot(bvh_.order().size());
-      for (size_t s = 0; s < by_slot.size(); ++s)
-        if (const size_t l = size_t(bvh_.order()[s]); l >= punctual_.size()) by_slot[s] = tris_[l - punctual_.size()];
+      for (size_t s = 0; s < by_slot.size(); ++s) {
+        TriLight& r = by_slot[s];
+        if (const size_t l = size_t(bvh_.order()[s]); l >= punctual_.size())
+          r = tris_[l - punctual_.size()];
+        else
+          r.emitter = -1 - int32_t(l);
+        const LightBvh::AliasEntry a = bvh_.alias(int(s));
+        r.q = a.q, r.other = a.other, r.share = a.share;
+      }
       triangles_ = tris_.size();
       tris_ = std::move(by_slot);
     } else {
@@ -163,23 +170,36 @@ float LightSet::bvh_light_pmf(const Vec3f& p, const Vec3f& n, int i) const {
   return selection_ == LightSelection::Bvh ? bvh_.pmf(p, n, i) : bvh_power_[size_t(i)];
 }
 
-int LightSet::sample_bvh_light(const Vec3f& p, const Vec3f& n, float u, float& pmf, int* slot) const {
-  pmf = 0;
-  if (bvh_power_.empty()) return -1;
+bool LightSet::sample_bvh(const Vec3f& p, const Vec3f& n, float u, BvhChoice& c) const {
+  if (bvh_power_.empty()) return false;
   if (selection_ == LightSelection::Bvh) {
     LightBvh::Descent d;
-    if (!bvh_.descend(p, n, u, d)) return -1;
-    // The record of the likely slot is fetched while the alias table is read.
-    __builtin_prefetch(&tris_[size_t(d.likely_slot())]);
-    return bvh_.choose(d, pmf, slot);
+    if (!bvh_.descend(p, n, u, d)) return false;
+    // The leaf's alias table, read from the slots' own records
+    // (LightBvh::choose's choice and share, one cache line).
+    const float x = d.u * float(d.count);
+    const int k = std::min(int(x), d.count - 1);
+    int slot = d.first + k;
+    if (!(x - float(k) < tris_[size_t(slot)].q)) slot = tris_[size_t(slot)].other;
+    const TriLight& r = tris_[size_t(slot)];
+    c.pmf = d.prob * r.share;
+    if (r.emitter < 0)
+      c.punctual = -1 - r.emitter;
+    else
+      c.tri = slot;
+    return true;
   }
   const double target = double(u) * bvh_power_cdf_.back();
   size_t k = size_t(std::upper_bound(bvh_power_cdf_.begin(), bvh_power_cdf_.end(), target) - bvh_power_cdf_.begin());
   k = std::min(k, bvh_power_.size() - 1);
   while (k > 0 && bvh_power_[k] == 0) --k;  // guard rounding onto a zero-power entry
-  pmf = bvh_power_[k];
-  if (slot) *slot = int(k) - int(punctual_.size());
-  return pmf > 0 ? int(k) : -1;
+  c.pmf = bvh_power_[k];
+  // Power selection keeps tris_ in light order, after the punctual lights.
+  if (k < punctual_.size())
+    c.punctual = int(k);
+  else
+    c.tri = int(k - punctual_.size());
+  return c.pmf > 0;
 }
 
 float LightSet::pdf_triangle(int instance, int primitive, uint32_t tri, const Vec3f& p_ref, const Vec3f& n_ref,
@@ -248,13 +268,17 @@ bool LightSet::sample_triangle(size_t k, const Vec3f& p, float pmf, float u1, fl
   if (!(dist2 > 0)) return false;
   out.distance = std::sqrt(dist2);
   out.wi = d / out.distance;
-  const float cos_l = dot(t.ng, -out.wi);
+  // surface_point's area and geometric normal, from the same edges.
+  const Vec3f c = cross(t.e1, t.e2);
+  const float area = 0.5f * length(c);
+  const Vec3f ng = normalize(em.mirrored ? -c : c);
+  const float cos_l = dot(ng, -out.wi);
   if (cos_l <= 0 && !em.double_sided) return false;
   // pdf_triangle(..., p, n, sl) without walking the BVH again (the same
   // product of the same factors).
   const float cos_abs = std::abs(cos_l);
-  if (!(cos_abs > 0) || !(t.area > 0)) return false;
-  out.pdf = p_bvh_ * pmf * dist2 / (cos_abs * t.area);
+  if (!(cos_abs > 0) || !(area > 0)) return false;
+  out.pdf = p_bvh_ * pmf * dist2 / (cos_abs * area);
   if (!(out.pdf > 0)) return false;
   if (em.textured) {
     const SurfacePoint sl = surface_point(scene_, em.instance, em.primitive, t.tri, b1, b2, false);
@@ -304,12 +328,10 @@ bool LightSet::sample_direction(const Vec3f& p, const Vec3f& n, const Wavelength
   }
   if (!(p_bvh_ > 0)) return false;
   const float u = std::min((u0 - p_dir_all) / p_bvh_, 0x1.fffffep-1f);
-  float pmf = 0;
-  int slot = -1;
-  const int i = sample_bvh_light(p, n, u, pmf, &slot);
-  if (i < 0) return false;
-  if (size_t(i) < punctual_.size()) return sample_punctual(scene_.lights[size_t(punctual_[size_t(i)])], p, p_bvh_ * pmf, out);
-  return sample_triangle(size_t(slot), p, p_bvh_ > 0 ? pmf : 0, u1, u2, out);
+  BvhChoice c;
+  if (!sample_bvh(p, n, u, c)) return false;
+  if (c.punctual >= 0) return sample_punctual(scene_.lights[size_t(punctual_[size_t(c.punctual)])], p, p_bvh_ * c.pmf, out);
+  return sample_triangle(size_t(c.tri), p, c.pmf, u1, u2, out);
 }
 
 }  // namespace prism::render

@@ -92,11 +92,16 @@ class LightSet {
   // triangles) for a receiver (p, n), and the count (for tests).
   size_t bvh_light_count() const { return bvh_power_.size(); }
   float bvh_light_pmf(const Vec3f& p, const Vec3f& n, int i) const;
-  // slot (optional): where the light's record is in tris_ (triangles only).
-  int sample_bvh_light(const Vec3f& p, const Vec3f& n, float u, float& pmf, int* slot = nullptr) const;
   float bvh_share() const { return p_bvh_; }
 
  private:
+  // A BVH light chosen for (p, n): punctual_[punctual], or the triangle
+  // of record tris_[tri]; with its selection pmf.
+  struct BvhChoice {
+    int punctual = -1, tri = -1;
+    float pmf = 0;
+  };
+  bool sample_bvh(const Vec3f& p, const Vec3f& n, float u, BvhChoice& c) const;
   bool sample_triangle(size_t k, const Vec3f& p, float pmf, float u1, float u2, LightSample& out) const;
   bool sample_punctual(const PunctualLight& L, const Vec3f& p, float pmf, LightSample& out) const;
   const Scene& scene_;
@@ -109,22 +114,26 @@ class LightSet {
   float p_env_ = 0, p_directional_ = 0, p_bvh_ = 0;  // per infinite light; the BVH's share
   std::vector<int> directional_;  // scene light indices
   std::vector<int> punctual_;     // BVH lights [0, size): scene light indices of point / spot lights
-  // An emissive triangle in world space, all that sampling it needs
-  // (surface_point only for an emissive texture), in one cache line: a
-  // dense emissive mesh's triangles are drawn at random, and each draw
-  // costs a miss.
+  // A BVH light slot in one cache line: an emissive triangle in world
+  // space with all that sampling it needs (surface_point only for an
+  // emissive texture), and the slot's entry of its leaf's alias table. A
+  // dense emissive mesh's triangles are drawn at random; this way a draw
+  // costs one cache miss (two when the alias table redirects), not one for
+  // the table and one for the triangle.
   struct alignas(64) TriLight {
-    Vec3f p0, e1, e2;  // p0 + b1 e1 + b2 e2
-    Vec3f ng;          // unit front-face normal
-    float area;
-    int32_t emitter;   // index into emitters_
-    uint32_t tri;
+    Vec3f p0, e1, e2;     // p0 + b1 e1 + b2 e2: e1, e2 as surface_point's edges
+    int32_t emitter = 0;  // index into emitters_; -1 - k: punctual_[k]
+    uint32_t tri = 0;
+    float q = 1;          // alias (LightBvh::alias): keep when frac(u·count) < q,
+    int32_t other = 0;    // else slot `other`
+    float share = 0;      // the light's probability inside its leaf
   };
   // What the triangles of one emissive primitive share.
   struct Emitter {
     float rgb[3];  // emissive factor × strength (textured: × the texture at the point)
     int instance, primitive;
     bool double_sided, textured;
+    bool mirrored;  // the instance mirrors: the front face is -e1 × e2
   };
   std::vector<Emitter> emitters_;
   // Power selection: triangle k is BVH light punctual_.size() + k. Light

@@ -112,6 +112,34 @@ TEST_CASE("light BVH: clusters of a dense mesh (alias tables in the leaves) keep
   CHECK(check_selection(bvh, lights.size(), rng, 24, 0.4f) >= 2);
 }
 
+TEST_CASE("light BVH: a 4-wide node chooses its children in proportion to their importance") {
+  // Four lights of their own (point, spot, one- and two-sided triangle):
+  // one wide node of four leaf lanes, so each light's pmf is its importance
+  // over the sum of all four (the SSE lanes against the scalar bound).
+  std::mt19937 rng(41);
+  std::vector<int> group;
+  std::vector<LightBounds> all = random_lights(rng, group);
+  std::vector<LightBounds> lights = {all[0], all[6], all[9], all[14]};
+  REQUIRE(lights[3].two_sided);
+  const LightBvh bvh(lights, {-1, -1, -1, -1});
+  REQUIRE(bvh.node_count() == 1);
+  std::uniform_real_distribution<float> U(-1, 1);
+  int compared = 0;
+  for (int r = 0; r < 200; ++r) {
+    const Vec3f p{5 * U(rng), 3 * U(rng), 5 * U(rng)};
+    const Vec3f n = r % 4 == 0 ? Vec3f{0, 0, 0} : normalize({U(rng), U(rng), U(rng)});
+    double imp[4], sum = 0;
+    for (int i = 0; i < 4; ++i) sum += imp[i] = lights[size_t(i)].importance(p, n);
+    if (!(sum > 0)) {
+      for (int i = 0; i < 4; ++i) CHECK(bvh.pmf(p, n, i) == 0);
+      continue;
+    }
+    for (int i = 0; i < 4; ++i) CHECK(bvh.pmf(p, n, i) == doctest::Approx(imp[i] / sum).epsilon(1e-5));
+    ++compared;
+  }
+  CHECK(compared > 100);
+}
+
 TEST_CASE("light BVH: selection probabilities sum to 1 and match the sampled frequencies (chi-square)") {
   std::mt19937 rng(23);
   std::vector<int> group;
