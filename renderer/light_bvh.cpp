@@ -274,21 +274,25 @@ int LightBvh::build(std::vector<BuildNode>& nodes, std::vector<Item>& items, siz
   return index;
 }
 
-// The wide node of binary interior node `binary`: its children, with each
-// interior child replaced by that child's two children (2 to 4 lanes).
+// The wide node of binary interior node `binary`: its two children, then
+// while there are fewer than four lanes, the interior lane of most power
+// replaced by its two children (the likeliest path gets shortest; a lopsided
+// power split does not leave lanes empty).
 int LightBvh::collapse(const std::vector<BuildNode>& nodes, size_t binary, uint64_t trail, int depth) {
   if (depth >= 32) throw std::length_error("LightBvh: too deep");
   const int index = int(wide_.size());
   wide_.emplace_back();
-  size_t lane_node[4];
-  int lanes = 0;
-  for (const size_t c : {binary + 1, size_t(nodes[binary].child1)}) {
-    if (nodes[c].child1 < 0) {
-      lane_node[lanes++] = c;
-    } else {
-      lane_node[lanes++] = c + 1;
-      lane_node[lanes++] = size_t(nodes[c].child1);
-    }
+  size_t lane_node[4] = {binary + 1, size_t(nodes[binary].child1), 0, 0};
+  int lanes = 2;
+  while (lanes < 4) {
+    int expand = -1;
+    for (int k = 0; k < lanes; ++k)
+      if (nodes[lane_node[k]].child1 >= 0 && (expand < 0 || nodes[lane_node[k]].lb.phi > nodes[lane_node[size_t(expand)]].lb.phi))
+        expand = k;
+    if (expand < 0) break;
+    const size_t c = lane_node[expand];
+    lane_node[expand] = c + 1;
+    lane_node[lanes++] = size_t(nodes[c].child1);
   }
   for (int k = 0; k < 4; ++k) {
     WideNode& w = wide_[size_t(index)];
