@@ -57,7 +57,7 @@ CompactLightBounds::CompactLightBounds(const LightBounds& b)
   sin_o = safe_sqrt(1 - cos_o * cos_o);
 }
 
-// The descent evaluates this four lanes at a time (lane_probabilities).
+// The descent evaluates this four lanes at a time (lane_weights).
 float CompactLightBounds::importance(const Vec3f& p, const Vec3f& n) const {
   const Vec3f d = p - center;  // from the lights to the receiver
   const float dc2 = dot(d, d);
@@ -347,8 +347,8 @@ inline __m128 sin_sub4(__m128 sin_a, __m128 cos_a, __m128 sin_b, __m128 cos_b) {
 
 }  // namespace
 
-[[gnu::always_inline]] inline bool LightBvh::lane_probabilities(const WideNode& node, const Vec3f& p, const Vec3f& n,
-                                                                float prob[4]) const {
+[[gnu::always_inline]] inline bool LightBvh::lane_weights(const WideNode& node, const Vec3f& p, const Vec3f& n,
+                                                          float weight[4], float& sum) const {
   const __m128 zero = _mm_setzero_ps(), one = set1(1.0f);
   const __m128 dx = _mm_sub_ps(set1(p.x), ld(node.cx)), dy = _mm_sub_ps(set1(p.y), ld(node.cy)),
                dz = _mm_sub_ps(set1(p.z), ld(node.cz));
@@ -367,7 +367,10 @@ inline __m128 sin_sub4(__m128 sin_a, __m128 cos_a, __m128 sin_b, __m128 cos_b) {
   const __m128 sin_o = ld(node.sin_o), cos_o = ld(node.cos_o);
   const __m128 cos_x = cos_sub4(sin_w, cos_w, sin_o, cos_o), sin_x = sin_sub4(sin_w, cos_w, sin_o, cos_o);
   const __m128 cos_p = cos_sub4(sin_x, cos_x, sin_b, cos_b);
-  __m128 imp = _mm_div_ps(_mm_mul_ps(ld(node.phi), cos_p), _mm_max_ps(ld(node.d2_min), dc2));
+  // φ / max(d², floor) as φ × a reciprocal taken beside the square roots
+  // (a division less on the dependent chain).
+  const __m128 phi_d2 = _mm_div_ps(ld(node.phi), _mm_max_ps(ld(node.d2_min), dc2));
+  __m128 imp = _mm_mul_ps(phi_d2, cos_p);
   if (n.x != 0 || n.y != 0 || n.z != 0) {
     const __m128 cos_i = _mm_xor_ps(set1(-0.0f), _mm_add_ps(_mm_add_ps(_mm_mul_ps(wix, set1(n.x)), _mm_mul_ps(wiy, set1(n.y))),
                                                            _mm_mul_ps(wiz, set1(n.z))));
@@ -376,19 +379,14 @@ inline __m128 sin_sub4(__m128 sin_a, __m128 cos_a, __m128 sin_b, __m128 cos_b) {
   }
   imp = _mm_and_ps(_mm_cmpgt_ps(cos_p, ld(node.cos_e)), imp);  // cos_p <= cos_e: 0
   imp = _mm_max_ps(zero, imp);
-  alignas(16) float c[4];
-  _mm_store_ps(c, imp);
-  const float sum = ((c[0] + c[1]) + c[2]) + c[3];
-  if (sum > 0) {
-    _mm_storeu_ps(prob, _mm_div_ps(imp, set1(sum)));
-    return true;
-  }
+  _mm_storeu_ps(weight, imp);
+  sum = ((weight[0] + weight[1]) + weight[2]) + weight[3];
+  if (sum > 0) return true;
   // A node the parent found important whose children all bound to 0 (the
   // bounds are not monotone): by power, so that the probabilities of all
   // lights still sum to 1. (At the root, the caller stops instead.)
-  const __m128 phi = ld(node.phi);
-  _mm_store_ps(c, phi);
-  _mm_storeu_ps(prob, _mm_div_ps(phi, set1(((c[0] + c[1]) + c[2]) + c[3])));
+  _mm_storeu_ps(weight, ld(node.phi));
+  sum = ((weight[0] + weight[1]) + weight[2]) + weight[3];
   return false;
 }
 
@@ -406,21 +404,22 @@ bool LightBvh::descend(const Vec3f& p, const Vec3f& n, float u, Descent& d) cons
   float prob = 1;
   for (;;) {
     const WideNode& node = wide_[i];
-    float pk[4];
+    float w[4], sum;
     // No child of the root has importance: no light can reach (p, n).
-    if (!lane_probabilities(node, p, n, pk) && i == 0) return false;
-    // The lane whose interval of the running sum holds u: the number of
-    // partial sums at or below u (branch-free; a lane of probability 0 has
-    // an empty interval and is never it). Rounding past the end keeps the
-    // last lane that has a probability.
+    if (!lane_weights(node, p, n, w, sum) && i == 0) return false;
+    // The lane whose interval of the running sum holds u × sum: the number
+    // of partial sums at or below it (branch-free; a lane of weight 0 has an
+    // empty interval and is never it). Rounding past the end keeps the last
+    // lane that has a weight. Its probability is w / sum, as in pmf().
+    const float target = u * sum;
     float c[4];
-    c[0] = pk[0], c[1] = c[0] + pk[1], c[2] = c[1] + pk[2], c[3] = c[2] + pk[3];
-    int k = int(c[0] <= u) + int(c[1] <= u) + int(c[2] <= u) + int(c[3] <= u);
+    c[0] = w[0], c[1] = c[0] + w[1], c[2] = c[1] + w[2], c[3] = c[2] + w[3];
+    int k = int(c[0] <= target) + int(c[1] <= target) + int(c[2] <= target) + int(c[3] <= target);
     if (k == 4)
-      for (k = 3; k > 0 && !(pk[k] > 0);) --k;
+      for (k = 3; k > 0 && !(w[k] > 0);) --k;
     const float below = k > 0 ? c[k - 1] : 0.0f;
-    u = std::min(std::max(0.0f, u - below) / pk[k], 0x1.fffffep-1f);
-    prob *= pk[k];
+    u = std::min(std::max(0.0f, target - below) / w[k], 0x1.fffffep-1f);
+    prob *= w[k] / sum;
     if (node.child[k] < 0) {
       d.first = node.first[k], d.count = node.count[k], d.prob = prob, d.u = u;
       return true;
@@ -448,10 +447,10 @@ float LightBvh::pmf(const Vec3f& p, const Vec3f& n, int light) const {
   float prob = 1;
   for (int depth = 0;; ++depth) {
     const WideNode& node = wide_[i];
-    float pk[4];
-    if (!lane_probabilities(node, p, n, pk) && i == 0) return 0;
+    float w[4], sum;
+    if (!lane_weights(node, p, n, w, sum) && i == 0) return 0;
     const int k = int(ref.trail >> (2 * depth) & 3);
-    prob *= pk[k];
+    prob *= w[k] / sum;
     if (node.child[k] < 0) return prob * ref.share;
     i = size_t(node.child[k]);
   }

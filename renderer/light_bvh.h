@@ -150,7 +150,9 @@ class LightBvh {
     int32_t leaf = -1;   // its leaf's first slot, -1 when not in the tree
     float share = 0;     // phi / the leaf's phi (1 alone in its leaf); build: phi
   };
-  bool lane_probabilities(const WideNode& node, const Vec3f& p, const Vec3f& n, float prob[4]) const;
+  // The four lanes' importances (or, when all are 0, their powers) and
+  // their sum; false when the importances are all 0.
+  bool lane_weights(const WideNode& node, const Vec3f& p, const Vec3f& n, float weight[4], float& sum) const;
   int build(std::vector<BuildNode>& nodes, std::vector<Item>& items, size_t begin, size_t end, int depth);
   int collapse(const std::vector<BuildNode>& nodes, size_t binary, uint64_t trail, int depth);
   void build_alias(const BuildNode& leaf);
