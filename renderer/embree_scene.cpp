@@ -146,7 +146,10 @@ RayTracer::RayTracer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) 
   for (size_t ii = 0; ii < scene.instances.size(); ++ii) {
     const Instance& inst = scene.instances[ii];
     const Mesh& mesh = scene.meshes[size_t(inst.mesh)];
-    if (uses[size_t(inst.mesh)] == 1 && !inst.animated) {
+    // An instance whose BVH shadow rays may skip (Instance::shadow_bit) is
+    // an Embree instance even if placed once: ray masks skip a whole
+    // instance, but inside one BVH only its triangles one by one.
+    if (uses[size_t(inst.mesh)] == 1 && !inst.animated && inst.shadow_bit == 0) {
       // Placed once: bake into world space, one geometry per primitive.
       for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
         RTCGeometry g = I.triangles(mesh.primitives[pi], &inst.to_world, inst.mirrored);
@@ -174,6 +177,7 @@ RayTracer::RayTracer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) 
       for (int c = 0; c < 4; ++c)
         for (int r = 0; r < 3; ++r) xf[c * 3 + r] = float(inst.to_world.at(r, c));
       rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xf);
+      if (inst.shadow_bit) rtcSetGeometryMask(g, inst.shadow_bit);  // else all bits
       rtcCommitGeometry(g);
       const unsigned id = rtcAttachGeometry(I.top, g);
       rtcReleaseGeometry(g);
@@ -216,7 +220,7 @@ bool RayTracer::intersect(const Ray& ray, Hit& hit) const {
   rh.ray.org_x = ray.o.x, rh.ray.org_y = ray.o.y, rh.ray.org_z = ray.o.z;
   rh.ray.dir_x = ray.d.x, rh.ray.dir_y = ray.d.y, rh.ray.dir_z = ray.d.z;
   rh.ray.tnear = ray.tmin, rh.ray.tfar = ray.tmax;
-  rh.ray.mask = ~0u, rh.ray.flags = 0, rh.ray.time = 0;
+  rh.ray.mask = ray.mask, rh.ray.flags = 0, rh.ray.time = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(impl_->top, &ctx, &rh);
@@ -241,7 +245,7 @@ bool RayTracer::occluded(const Ray& ray) const {
   r.org_x = ray.o.x, r.org_y = ray.o.y, r.org_z = ray.o.z;
   r.dir_x = ray.d.x, r.dir_y = ray.d.y, r.dir_z = ray.d.z;
   r.tnear = ray.tmin, r.tfar = ray.tmax;
-  r.mask = ~0u, r.flags = 0, r.time = 0;
+  r.mask = ray.mask, r.flags = 0, r.time = 0;
   rtcOccluded1(impl_->top, &ctx, &r);
   return r.tfar < 0;  // Embree sets tfar = -inf on a hit
 }

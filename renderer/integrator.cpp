@@ -236,6 +236,7 @@ void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sa
           shadow.d = ls.wi;
           shadow.tmin = 0;
           shadow.tmax = std::isinf(ls.distance) ? INFINITY : ls.distance * (1.0f - 1e-4f);
+          shadow.mask = ls.shadow_mask;
           ++rays;
           if (!tracer_.occluded(shadow) && lights0.resolve(ls, wl, E[0])) {
             const float w =

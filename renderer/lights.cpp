@@ -64,6 +64,8 @@ LightSet::LightSet(const Scene& scene, const SpectralContext& ctx, bool environm
       em.double_sided = mat.double_sided;
       em.textured = mat.emissive_texture.valid();
       em.mirrored = inst.mirrored;
+      em.self_shadow = mesh.self_shadow;
+      em.shadow_bit = inst.shadow_bit;
       emitters_.push_back(em);
       const int this_group = primitives++;
       for (uint32_t t = 0; t < prim.triangle_count(); ++t) {
@@ -274,6 +276,12 @@ bool LightSet::sample_triangle(size_t k, const Vec3f& p, float pmf, float u1, fl
   const Vec3f ng = normalize(em.mirrored ? -c : c);
   const float cos_l = dot(ng, -out.wi);
   if (cos_l <= 0 && !em.double_sided) return false;
+  // A shadow ray to a planar emitter, or to the side of a convex one that
+  // faces the receiver, cannot be blocked by that emitter: skip its BVH.
+  if (em.shadow_bit &&
+      (em.self_shadow == SelfShadow::Never || (em.self_shadow == SelfShadow::NeverFacingOut && cos_l > 0) ||
+       (em.self_shadow == SelfShadow::NeverFacingIn && cos_l < 0)))
+    out.shadow_mask = ~em.shadow_bit;
   // pdf_triangle(..., p, n, sl) without walking the BVH again (the same
   // product of the same factors).
   const float cos_abs = std::abs(cos_l);
@@ -297,6 +305,7 @@ bool LightSet::sample_triangle(size_t k, const Vec3f& p, float pmf, float u1, fl
 bool LightSet::sample_direction(const Vec3f& p, const Vec3f& n, const Wavelengths&, const Spectral& E, float u0,
                                 float u1, float u2, LightSample& out) const {
   out.pending = false;
+  out.shadow_mask = ~0u;
   // Pick a share with u0, then reuse the remainder of u0 inside it.
   if (u0 < p_env_) {
     out.distance = INFINITY;

@@ -37,6 +37,9 @@ struct LightSample {
   Spectral Li;          // incident radiance (or irradiance-like for delta lights)
   float pdf = 0;        // selection × solid-angle pdf; for delta lights the selection pmf
   bool delta = false;   // punctual: no MIS
+  // The shadow ray's Embree mask: all bits, or ~Instance::shadow_bit when
+  // the light's own mesh cannot block the segment (mesh_topology.h).
+  uint32_t shadow_mask = ~0u;
   // Left by sample_direction() for resolve(): Li = emitted_spectrum(rgb,
   // scale) × factor[0] × factor[1] (an uplift), when `pending`.
   bool pending = false;
@@ -134,6 +137,8 @@ class LightSet {
     int instance, primitive;
     bool double_sided, textured;
     bool mirrored;  // the instance mirrors: the front face is -e1 × e2
+    SelfShadow self_shadow;  // of its mesh
+    uint32_t shadow_bit;     // of its instance
   };
   std::vector<Emitter> emitters_;
   // Power selection: triangle k is BVH light punctual_.size() + k. Light

@@ -89,6 +89,7 @@ struct Bounds3f {
 struct Ray {
   Vec3f o, d;  // d need not be unit for Embree, but the integrator keeps it unit
   float tmin = 0, tmax = INFINITY;
+  uint32_t mask = ~0u;  // Embree ray mask: geometry whose mask shares no bit is skipped
 };
 
 // Column-major 4x4 affine transform in double (glTF stores column-major).

@@ -1,6 +1,7 @@
 #include "renderer/mesh_topology.h"
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cmath>
 #include <unordered_map>
@@ -85,6 +86,142 @@ bool closed_surface(const std::vector<const MeshPrimitive*>& parts) {
   }
   if (edges.empty()) return false;
   return std::all_of(edges.begin(), edges.end(), [](const auto& e) { return e.second % 2 == 0; });
+}
+
+SelfShadow self_shadow(const std::vector<const MeshPrimitive*>& parts) {
+  Bounds3f b;
+  for (const MeshPrimitive* p : parts)
+    for (const Vec3f& v : p->positions) b.extend(v);
+  const Vec3f ext = b.hi - b.lo;
+  const float size = std::max({ext.x, ext.y, ext.z});
+  const float eps = 1e-5f * size;
+  if (!(eps > 0) || !std::isfinite(size)) return SelfShadow::Possible;
+  // Welded triangles (degenerate ones dropped) and the welded points.
+  Welder welder(b.lo, eps);
+  std::vector<Vec3f> point;
+  std::vector<std::array<uint32_t, 3>> tri;
+  for (const MeshPrimitive* p : parts) {
+    std::vector<uint32_t> weld(p->positions.size());
+    for (size_t i = 0; i < weld.size(); ++i) {
+      weld[i] = welder.id(p->positions[i]);
+      if (weld[i] >= point.size()) point.resize(size_t(weld[i]) + 1);
+      point[weld[i]] = p->positions[i];
+    }
+    for (size_t t = 0; t + 2 < p->indices.size(); t += 3) {
+      const std::array<uint32_t, 3> v = {weld[p->indices[t]], weld[p->indices[t + 1]], weld[p->indices[t + 2]]};
+      if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) continue;
+      tri.push_back(v);
+    }
+  }
+  if (tri.empty()) return SelfShadow::Possible;
+  // Unit counter-clockwise normals and plane offsets.
+  std::vector<Vec3f> n(tri.size());
+  std::vector<float> d(tri.size());
+  size_t largest = 0;
+  float largest_area = -1;
+  for (size_t t = 0; t < tri.size(); ++t) {
+    const Vec3f& p0 = point[tri[t][0]];
+    const Vec3f c = cross(point[tri[t][1]] - p0, point[tri[t][2]] - p0);
+    const float l = length(c);
+    if (!(l > 0) || !std::isfinite(l)) return SelfShadow::Possible;
+    n[t] = c / l, d[t] = dot(n[t], p0);
+    if (l > largest_area) largest_area = l, largest = t;
+  }
+  // Planar: every point on the plane of the largest triangle.
+  bool planar = true;
+  for (const Vec3f& v : point) planar = planar && std::abs(dot(n[largest], v) - d[largest]) <= eps;
+  if (planar) return SelfShadow::Never;
+  // Closed and consistently oriented: each undirected edge twice, once in
+  // each direction; the two triangles of every edge recorded.
+  struct Edge {
+    int count = 0;
+    uint32_t tri[2] = {0, 0};
+    bool forward[2] = {false, false};
+  };
+  std::unordered_map<uint64_t, Edge> edges;
+  for (size_t t = 0; t < tri.size(); ++t)
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = tri[t][size_t(e)], c = tri[t][size_t((e + 1) % 3)];
+      Edge& edge = edges[uint64_t(std::min(a, c)) << 32 | std::max(a, c)];
+      if (edge.count == 2) return SelfShadow::Possible;  // non-manifold
+      edge.tri[edge.count] = uint32_t(t);
+      edge.forward[edge.count] = a < c;
+      ++edge.count;
+    }
+  std::vector<uint32_t> parent(tri.size());
+  for (size_t t = 0; t < parent.size(); ++t) parent[t] = uint32_t(t);
+  auto root = [&](uint32_t t) {
+    while (parent[t] != t) t = parent[t] = parent[parent[t]];
+    return t;
+  };
+  // Signed distances of each edge's far vertices to the other triangle's plane.
+  float front = -INFINITY, back = INFINITY;
+  for (const auto& [key, e] : edges) {
+    if (e.count != 2 || e.forward[0] == e.forward[1]) return SelfShadow::Possible;  // open, or flipped
+    parent[root(e.tri[0])] = root(e.tri[1]);
+    const uint32_t a = uint32_t(key >> 32), c = uint32_t(key);
+    auto off_edge = [&](uint32_t t) {
+      for (uint32_t v : tri[t])
+        if (v != a && v != c) return v;
+      return tri[t][0];
+    };
+    const float s0 = dot(n[e.tri[0]], point[off_edge(e.tri[1])]) - d[e.tri[0]];
+    const float s1 = dot(n[e.tri[1]], point[off_edge(e.tri[0])]) - d[e.tri[1]];
+    front = std::max({front, s0, s1});
+    back = std::min({back, s0, s1});
+  }
+  for (size_t t = 0; t < tri.size(); ++t)
+    if (root(uint32_t(t)) != root(0)) return SelfShadow::Possible;  // several pieces
+  const bool outward = front <= eps, inward = back >= -eps;
+  if (outward == inward) return SelfShadow::Possible;  // reflex edges (or flat both ways)
+  // No point in front of (outward) or behind (inward) any triangle's plane.
+  std::vector<uint32_t> probe;
+  if (point.size() <= 2048) {
+    for (uint32_t i = 0; i < point.size(); ++i) probe.push_back(i);
+  } else {
+    for (int x = -1; x <= 1; ++x)
+      for (int y = -1; y <= 1; ++y)
+        for (int z = -1; z <= 1; ++z) {
+          if (x == 0 && y == 0 && z == 0) continue;
+          const Vec3f dir{float(x), float(y), float(z)};
+          uint32_t best = 0;
+          for (uint32_t i = 1; i < point.size(); ++i)
+            if (dot(dir, point[i]) > dot(dir, point[best])) best = i;
+          probe.push_back(best);
+        }
+  }
+  const float sign = outward ? 1.0f : -1.0f;
+  for (size_t t = 0; t < tri.size(); ++t)
+    for (uint32_t i : probe)
+      if (sign * (dot(n[t], point[i]) - d[t]) > eps) return SelfShadow::Possible;
+  return outward ? SelfShadow::NeverFacingOut : SelfShadow::NeverFacingIn;
+}
+
+void mark_self_shadowing(Scene& scene) {
+  std::vector<size_t> triangles(scene.meshes.size(), 0);
+  for (size_t m = 0; m < scene.meshes.size(); ++m) {
+    Mesh& mesh = scene.meshes[m];
+    mesh.self_shadow = SelfShadow::Possible;
+    bool emits = false;
+    std::vector<const MeshPrimitive*> parts;
+    for (const MeshPrimitive& p : mesh.primitives) {
+      emits = emits || scene.material(p.material).is_emissive();
+      parts.push_back(&p);
+      triangles[m] += p.triangle_count();
+    }
+    if (emits) mesh.self_shadow = self_shadow(parts);
+  }
+  std::vector<size_t> order;
+  for (size_t i = 0; i < scene.instances.size(); ++i) {
+    scene.instances[i].shadow_bit = 0;
+    const size_t m = size_t(scene.instances[i].mesh);
+    if (scene.meshes[m].self_shadow != SelfShadow::Possible && triangles[m] >= kMinShadowSkipTriangles)
+      order.push_back(i);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return triangles[size_t(scene.instances[a].mesh)] > triangles[size_t(scene.instances[b].mesh)];
+  });
+  for (size_t k = 0; k < order.size() && k < 31; ++k) scene.instances[order[k]].shadow_bit = 1u << (k + 1);
 }
 
 void mark_open_volumes(Scene& scene) {

@@ -18,6 +18,27 @@ namespace prism::render {
 // shells touch); degenerate triangles are skipped.
 bool closed_surface(const std::vector<const MeshPrimitive*>& parts);
 
+// Whether the triangles of these primitives (one mesh) can shadow light
+// the mesh emits (scene.h SelfShadow): planar within 1e-5 of their size;
+// or a closed convex surface: after welding, every edge shared by exactly
+// two triangles that traverse it in opposite directions, one connected
+// piece, every edge convex (each triangle's neighbour on or behind its
+// plane, within 1e-5 of the size) and no vertex in front of any triangle's
+// plane (every vertex for meshes of ≤ 2048 vertices, else the extreme
+// vertices in 26 directions). A closed, connected, embedded surface whose
+// edges are all convex bounds a convex body; a self-intersecting mesh is
+// not detected.
+SelfShadow self_shadow(const std::vector<const MeshPrimitive*>& parts);
+
+// Sets Mesh::self_shadow for every mesh with an emissive primitive, and
+// Instance::shadow_bit for up to 31 instances of those that never shadow
+// themselves and have at least kMinShadowSkipTriangles, the ones of most
+// triangles first. (A skippable instance is an Embree instance, whose
+// transform every other ray pays: a 480-triangle sphere renders 8% slower
+// that way, a 262144-triangle one ~15% faster; renderer/README.md.)
+constexpr size_t kMinShadowSkipTriangles = 4096;
+void mark_self_shadowing(Scene& scene);
+
 // Sets MeshPrimitive::open_volume on every primitive whose material bounds
 // a volume (bounds_volume) while the mesh's primitives of that material do
 // not form a closed surface. Called by the loader (and by tests that set

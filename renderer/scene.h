@@ -149,10 +149,22 @@ struct MeshPrimitive {
   size_t triangle_count() const { return indices.size() / 3; }
 };
 
+// Whether a mesh can shadow light that it emits itself, for shadow rays
+// towards a point sampled on it (mesh_topology.h): if not, they skip its
+// geometry (Instance::shadow_bit).
+enum class SelfShadow : uint8_t {
+  Possible,
+  Never,           // planar: a segment ending on the plane meets it only there
+  NeverFacingOut,  // a closed convex surface with counter-clockwise normals
+                   // outward: never towards a triangle whose front faces the receiver
+  NeverFacingIn,   // the same with the normals inward: towards a triangle whose back faces it
+};
+
 struct Mesh {
   std::string name;
   std::vector<MeshPrimitive> primitives;
   Bounds3f bounds;  // object space
+  SelfShadow self_shadow = SelfShadow::Possible;  // set for meshes that emit
 };
 
 // A mesh placed in the world by a node's global transform.
@@ -168,6 +180,10 @@ struct Instance {
   Mat4 to_world;
   Mat4 normal_to_world;  // inverse transpose
   bool mirrored = false;  // negative determinant: glTF reverses the winding
+  // Its Embree ray-mask bit when its mesh never shadows its own light (0:
+  // none; at most 31 instances get one): shadow rays towards it then carry
+  // the mask ~shadow_bit and skip its BVH.
+  uint32_t shadow_bit = 0;
   Affine3f xf, normal_xf;  // float copies of the two for shading
 
   void set_transform(const Mat4& world) {

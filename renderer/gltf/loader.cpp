@@ -103,6 +103,7 @@ Scene load_gltf(const std::string& path, const LoadOptions& options) {
   gltf::read_nodes(*doc, meshes, options.scene, scene);
   gltf::read_animations(*doc, scene);
   mark_open_volumes(scene);
+  mark_self_shadowing(scene);
 
   for (const Instance& inst : scene.instances) {
     const Bounds3f& b = scene.meshes[size_t(inst.mesh)].bounds;

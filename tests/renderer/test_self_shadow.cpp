@@ -1,0 +1,146 @@
+// Shadow rays that skip their emitter's own geometry (issue 14's dense
+// emitters): which meshes can never shadow their own light
+// (mesh_topology.h), and that a skipped shadow ray is never one the emitter
+// would have blocked.
+#include <doctest/doctest.h>
+
+#include <random>
+
+#include "renderer/embree_scene.h"
+#include "renderer/lights.h"
+#include "renderer/mesh_topology.h"
+#include "test_support.h"
+#include "uplift/illuminant.h"
+
+using namespace prism;
+using namespace prism::render;
+
+namespace {
+
+MeshPrimitive primitive(const test::TestMesh& m, Vec3f offset = {0, 0, 0}, bool flip = false) {
+  MeshPrimitive p;
+  for (size_t i = 0; i + 2 < m.positions.size(); i += 3)
+    p.positions.push_back(Vec3f{m.positions[i], m.positions[i + 1], m.positions[i + 2]} + offset);
+  p.indices = m.indices;
+  if (flip)
+    for (size_t t = 0; t + 2 < p.indices.size(); t += 3) std::swap(p.indices[t + 1], p.indices[t + 2]);
+  return p;
+}
+
+SelfShadow classify(const MeshPrimitive& p) { return self_shadow({&p}); }
+
+// An emissive mesh (material 0, one-sided unless double_sided) alone.
+Scene emitter_scene(const MeshPrimitive& p, bool double_sided) {
+  Scene s;
+  Mesh m;
+  m.primitives.push_back(p);
+  m.primitives.back().material = 0;
+  s.meshes.push_back(m);
+  Material mat;
+  mat.emissive[0] = mat.emissive[1] = mat.emissive[2] = 1;
+  mat.double_sided = double_sided;
+  s.materials.push_back(mat);
+  Instance inst;
+  inst.mesh = 0;
+  inst.set_transform(Mat4());
+  s.instances.push_back(inst);
+  mark_self_shadowing(s);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("self-shadowing: planar and closed convex meshes cannot shadow their own light, others can") {
+  const test::TestMesh sphere = test::uv_sphere(1, 24, 12);  // poles and seam welded
+  const SelfShadow out = classify(primitive(sphere));
+  CHECK((out == SelfShadow::NeverFacingOut || out == SelfShadow::NeverFacingIn));
+  const SelfShadow flipped = classify(primitive(sphere, {0, 0, 0}, true));
+  CHECK((flipped == SelfShadow::NeverFacingOut || flipped == SelfShadow::NeverFacingIn));
+  CHECK(flipped != out);
+  CHECK(classify(primitive(test::quad(1))) == SelfShadow::Never);
+
+  // A dent (one equator vertex pulled in): reflex edges.
+  test::TestMesh dented = sphere;
+  const size_t v = size_t(6 * 25 + 5);  // stack 6 of 12, slice 5
+  for (int c = 0; c < 3; ++c) dented.positions[3 * v + size_t(c)] *= 0.7f;
+  CHECK(classify(primitive(dented)) == SelfShadow::Possible);
+  // Open: the upper half only.
+  test::TestMesh half = sphere;
+  half.indices.resize(half.indices.size() / 2);
+  CHECK(classify(primitive(half)) == SelfShadow::Possible);
+  // Two separate spheres in one primitive: closed and locally convex, not convex.
+  MeshPrimitive two = primitive(sphere);
+  const MeshPrimitive other = primitive(sphere, {3, 0, 0});
+  const uint32_t base = uint32_t(two.positions.size());
+  two.positions.insert(two.positions.end(), other.positions.begin(), other.positions.end());
+  for (uint32_t i : other.indices) two.indices.push_back(base + i);
+  CHECK(classify(two) == SelfShadow::Possible);
+  // Half the triangles reversed: not consistently oriented.
+  MeshPrimitive mixed = primitive(sphere);
+  for (size_t t = 0; t + 2 < mixed.indices.size() / 2; t += 3) std::swap(mixed.indices[t + 1], mixed.indices[t + 2]);
+  CHECK(classify(mixed) == SelfShadow::Possible);
+}
+
+TEST_CASE("self-shadowing: a shadow ray that skips its convex emitter is one the emitter would not block") {
+  const test::TestMesh sphere = test::uv_sphere(0.5f, 64, 40);  // 5120 triangles: >= kMinShadowSkipTriangles
+  test::SmoothUplifter up;
+  const Illuminant il = illuminant("D65");
+  const EmissionSpectrum emission(il);
+  const SpectralContext ctx{&up, &emission};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> U(0, 1);
+  for (const bool flip : {false, true})
+    for (const bool double_sided : {false, true}) {
+      const Scene scene = emitter_scene(primitive(sphere, {0, 0, 0}, flip), double_sided);
+      REQUIRE(scene.instances[0].shadow_bit != 0);
+      const RayTracer tracer(scene);
+      const LightSet lights(scene, ctx, false, 0);
+      int skipped = 0, tested = 0, unexpected = 0;
+      INFO("flip " << flip << " double-sided " << double_sided << " self-shadow " << int(scene.meshes[0].self_shadow));
+      for (int k = 0; k < 4000; ++k) {
+        const Vec3f p{4 * U(rng) - 2, 4 * U(rng) - 2, 4 * U(rng) - 2};
+        if (length(p) < 0.55f) continue;
+        const Wavelengths wl = Wavelengths::sample(U(rng));
+        Spectral E;
+        for (int j = 0; j < kSpectralSamples; ++j) E[j] = emission.at(wl.lambda[j]);
+        LightSample ls;
+        if (!lights.sample(p, {0, 0, 0}, wl, E, U(rng), U(rng), U(rng), ls)) continue;
+        Ray shadow;
+        shadow.o = p, shadow.d = ls.wi, shadow.tmax = ls.distance * (1 - 1e-3f);
+        ++tested;
+        if (ls.shadow_mask == ~0u) {
+          // Kept: a sample on the far side: the back of a two-sided sphere,
+          // which the near side blocks, or the inward front of a flipped
+          // one-sided one, seen through the near side's culled back.
+          // (On a two-sided sphere a sample just past the silhouette is
+          // blocked beyond the shadow ray's end: a few in a thousand.)
+          if (tracer.occluded(shadow) != double_sided) ++unexpected;
+          continue;
+        }
+        ++skipped;
+        CHECK(ls.shadow_mask == ~scene.instances[0].shadow_bit);
+        CHECK_FALSE(tracer.occluded(shadow));  // unmasked: the sphere does not block it
+        shadow.mask = ls.shadow_mask;
+        shadow.tmax = INFINITY;  // masked, not even the far side
+        CHECK_FALSE(tracer.occluded(shadow));
+      }
+      CHECK(tested > 2000);
+      CHECK(unexpected <= tested / 200);
+      if (!double_sided)
+        CHECK(skipped == (flip ? 0 : tested));  // one-sided: every sample faces out, or none does
+      else
+        CHECK((skipped > tested / 5 && skipped < tested / 2));  // the near cap
+    }
+  // A dented emitter keeps every shadow ray.
+  test::TestMesh dented = sphere;
+  for (int c = 0; c < 3; ++c) dented.positions[3 * size_t(20 * 65 + 5) + size_t(c)] *= 0.7f;
+  const Scene scene = emitter_scene(primitive(dented), false);
+  CHECK(scene.instances[0].shadow_bit == 0);
+  const LightSet lights(scene, ctx, false, 0);
+  for (int k = 0; k < 200; ++k) {
+    const Wavelengths wl = Wavelengths::sample(U(rng));
+    Spectral E(1.0f);
+    LightSample ls;
+    if (lights.sample({0, 2, 0}, {0, 0, 0}, wl, E, U(rng), U(rng), U(rng), ls)) CHECK(ls.shadow_mask == ~0u);
+  }
+}
