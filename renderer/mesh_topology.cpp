@@ -96,23 +96,57 @@ SelfShadow self_shadow(const std::vector<const MeshPrimitive*>& parts) {
   const float size = std::max({ext.x, ext.y, ext.z});
   const float eps = 1e-5f * size;
   if (!(eps > 0) || !std::isfinite(size)) return SelfShadow::Possible;
-  // Welded triangles (degenerate ones dropped) and the welded points.
-  Welder welder(b.lo, eps);
+  // The parts' vertices in one numbering, and their triangles.
   std::vector<Vec3f> point;
   std::vector<std::array<uint32_t, 3>> tri;
   for (const MeshPrimitive* p : parts) {
-    std::vector<uint32_t> weld(p->positions.size());
-    for (size_t i = 0; i < weld.size(); ++i) {
-      weld[i] = welder.id(p->positions[i]);
-      if (weld[i] >= point.size()) point.resize(size_t(weld[i]) + 1);
-      point[weld[i]] = p->positions[i];
+    const uint32_t base = uint32_t(point.size());
+    point.insert(point.end(), p->positions.begin(), p->positions.end());
+    for (size_t t = 0; t + 2 < p->indices.size(); t += 3)
+      tri.push_back({base + p->indices[t], base + p->indices[t + 1], base + p->indices[t + 2]});
+  }
+  // Weld only where the index topology has a border (UV seams, split
+  // poles, generated meshes' repeated seam vertices): the vertices of
+  // edges not used exactly twice. Interior vertices keep their numbers,
+  // which keeps a dense mesh's weld to a few hundred points.
+  std::vector<uint32_t> id(point.size());
+  for (uint32_t i = 0; i < id.size(); ++i) id[i] = i;
+  {
+    std::vector<uint64_t> keys;
+    keys.reserve(3 * tri.size());
+    for (const auto& t : tri)
+      for (int e = 0; e < 3; ++e) {
+        const uint32_t u = t[size_t(e)], w = t[size_t((e + 1) % 3)];
+        keys.push_back(uint64_t(std::min(u, w)) << 32 | std::max(u, w));
+      }
+    std::sort(keys.begin(), keys.end());
+    Welder welder(b.lo, eps);
+    std::vector<uint32_t> welded(point.size(), UINT32_MAX);
+    for (size_t i = 0; i < keys.size();) {
+      size_t j = i;
+      while (j < keys.size() && keys[j] == keys[i]) ++j;
+      if (j - i != 2)
+        for (const uint32_t v : {uint32_t(keys[i] >> 32), uint32_t(keys[i])})
+          if (welded[v] == UINT32_MAX) welded[v] = welder.id(point[v]);
+      i = j;
     }
-    for (size_t t = 0; t + 2 < p->indices.size(); t += 3) {
-      const std::array<uint32_t, 3> v = {weld[p->indices[t]], weld[p->indices[t + 1]], weld[p->indices[t + 2]]};
-      if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) continue;
-      tri.push_back(v);
+    // Border points that weld together share the first one's number.
+    std::vector<uint32_t> first;
+    for (uint32_t v = 0; v < point.size(); ++v) {
+      if (welded[v] == UINT32_MAX) continue;
+      if (welded[v] >= first.size()) first.resize(size_t(welded[v]) + 1, UINT32_MAX);
+      if (first[welded[v]] == UINT32_MAX) first[welded[v]] = v;
+      id[v] = first[welded[v]];
     }
   }
+  std::vector<std::array<uint32_t, 3>> kept;
+  kept.reserve(tri.size());
+  for (const auto& t : tri) {
+    const std::array<uint32_t, 3> v = {id[t[0]], id[t[1]], id[t[2]]};
+    if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) continue;  // degenerate once welded
+    kept.push_back(v);
+  }
+  tri = std::move(kept);
   if (tri.empty()) return SelfShadow::Possible;
   // Unit counter-clockwise normals and plane offsets.
   std::vector<Vec3f> n(tri.size());
@@ -132,22 +166,21 @@ SelfShadow self_shadow(const std::vector<const MeshPrimitive*>& parts) {
   for (const Vec3f& v : point) planar = planar && std::abs(dot(n[largest], v) - d[largest]) <= eps;
   if (planar) return SelfShadow::Never;
   // Closed and consistently oriented: each undirected edge twice, once in
-  // each direction; the two triangles of every edge recorded.
-  struct Edge {
-    int count = 0;
-    uint32_t tri[2] = {0, 0};
-    bool forward[2] = {false, false};
+  // each direction (sorted half-edges: key, triangle, direction).
+  struct HalfEdge {
+    uint64_t key;
+    uint32_t tri;
+    bool forward;
+    bool operator<(const HalfEdge& o) const { return key < o.key || (key == o.key && tri < o.tri); }
   };
-  std::unordered_map<uint64_t, Edge> edges;
+  std::vector<HalfEdge> half;
+  half.reserve(3 * tri.size());
   for (size_t t = 0; t < tri.size(); ++t)
     for (int e = 0; e < 3; ++e) {
       const uint32_t a = tri[t][size_t(e)], c = tri[t][size_t((e + 1) % 3)];
-      Edge& edge = edges[uint64_t(std::min(a, c)) << 32 | std::max(a, c)];
-      if (edge.count == 2) return SelfShadow::Possible;  // non-manifold
-      edge.tri[edge.count] = uint32_t(t);
-      edge.forward[edge.count] = a < c;
-      ++edge.count;
+      half.push_back({uint64_t(std::min(a, c)) << 32 | std::max(a, c), uint32_t(t), a < c});
     }
+  std::sort(half.begin(), half.end());
   std::vector<uint32_t> parent(tri.size());
   for (size_t t = 0; t < parent.size(); ++t) parent[t] = uint32_t(t);
   auto root = [&](uint32_t t) {
@@ -156,17 +189,21 @@ SelfShadow self_shadow(const std::vector<const MeshPrimitive*>& parts) {
   };
   // Signed distances of each edge's far vertices to the other triangle's plane.
   float front = -INFINITY, back = INFINITY;
-  for (const auto& [key, e] : edges) {
-    if (e.count != 2 || e.forward[0] == e.forward[1]) return SelfShadow::Possible;  // open, or flipped
-    parent[root(e.tri[0])] = root(e.tri[1]);
-    const uint32_t a = uint32_t(key >> 32), c = uint32_t(key);
+  for (size_t i = 0; i < half.size(); i += 2) {
+    if (i + 1 >= half.size() || half[i + 1].key != half[i].key || (i + 2 < half.size() && half[i + 2].key == half[i].key))
+      return SelfShadow::Possible;  // open or non-manifold
+    const HalfEdge& e0 = half[i];
+    const HalfEdge& e1 = half[i + 1];
+    if (e0.forward == e1.forward) return SelfShadow::Possible;  // inconsistently oriented
+    parent[root(e0.tri)] = root(e1.tri);
+    const uint32_t a = uint32_t(e0.key >> 32), c = uint32_t(e0.key);
     auto off_edge = [&](uint32_t t) {
       for (uint32_t v : tri[t])
         if (v != a && v != c) return v;
       return tri[t][0];
     };
-    const float s0 = dot(n[e.tri[0]], point[off_edge(e.tri[1])]) - d[e.tri[0]];
-    const float s1 = dot(n[e.tri[1]], point[off_edge(e.tri[0])]) - d[e.tri[1]];
+    const float s0 = dot(n[e0.tri], point[off_edge(e1.tri)]) - d[e0.tri];
+    const float s1 = dot(n[e1.tri], point[off_edge(e0.tri)]) - d[e1.tri];
     front = std::max({front, s0, s1});
     back = std::min({back, s0, s1});
   }
@@ -209,14 +246,14 @@ void mark_self_shadowing(Scene& scene) {
       parts.push_back(&p);
       triangles[m] += p.triangle_count();
     }
-    if (emits) mesh.self_shadow = self_shadow(parts);
+    // Only where a skip can pay (the instance then costs every other ray).
+    if (emits && triangles[m] >= kMinShadowSkipTriangles) mesh.self_shadow = self_shadow(parts);
   }
   std::vector<size_t> order;
   for (size_t i = 0; i < scene.instances.size(); ++i) {
     scene.instances[i].shadow_bit = 0;
     const size_t m = size_t(scene.instances[i].mesh);
-    if (scene.meshes[m].self_shadow != SelfShadow::Possible && triangles[m] >= kMinShadowSkipTriangles)
-      order.push_back(i);
+    if (scene.meshes[m].self_shadow != SelfShadow::Possible) order.push_back(i);
   }
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
     return triangles[size_t(scene.instances[a].mesh)] > triangles[size_t(scene.instances[b].mesh)];

@@ -30,10 +30,11 @@ bool closed_surface(const std::vector<const MeshPrimitive*>& parts);
 // not detected.
 SelfShadow self_shadow(const std::vector<const MeshPrimitive*>& parts);
 
-// Sets Mesh::self_shadow for every mesh with an emissive primitive, and
-// Instance::shadow_bit for up to 31 instances of those that never shadow
-// themselves and have at least kMinShadowSkipTriangles, the ones of most
-// triangles first. (A skippable instance is an Embree instance, whose
+// Sets Mesh::self_shadow for every mesh with an emissive primitive and at
+// least kMinShadowSkipTriangles, and Instance::shadow_bit for up to 31
+// instances of those that never shadow themselves, the ones of most
+// triangles first (the classification of a 262144-triangle sphere takes
+// ~0.2 s of loading). (A skippable instance is an Embree instance, whose
 // transform every other ray pays: a 480-triangle sphere renders 8% slower
 // that way, a 262144-triangle one ~15% faster; renderer/README.md.)
 constexpr size_t kMinShadowSkipTriangles = 4096;

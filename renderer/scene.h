@@ -164,7 +164,7 @@ struct Mesh {
   std::string name;
   std::vector<MeshPrimitive> primitives;
   Bounds3f bounds;  // object space
-  SelfShadow self_shadow = SelfShadow::Possible;  // set for meshes that emit
+  SelfShadow self_shadow = SelfShadow::Possible;  // set for large meshes that emit
 };
 
 // A mesh placed in the world by a node's global transform.

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "renderer/gltf_loader.h"
+#include "renderer/mesh_topology.h"
 #include "tools/commands.h"
 
 namespace prism::cli {
@@ -48,6 +49,12 @@ void print(const render::Scene& s) {
               in.gltf_meshes, s.meshes.size(), prims, tris);
   std::printf("  instances %zu (%zu triangles placed; %zu node(s) with EXT_mesh_gpu_instancing), geometry %s\n",
               s.instances.size(), placed_tris, in.gpu_instanced_nodes, mib(s.geometry_bytes()).c_str());
+  size_t skipped = 0;
+  for (const render::Instance& inst : s.instances) skipped += inst.shadow_bit != 0;
+  if (skipped)
+    std::printf("  emitters that cannot shadow their own light (planar or convex, >= %zu triangles; shadow rays "
+                "to them skip their BVH): %zu instance(s)\n",
+                render::kMinShadowSkipTriangles, skipped);
   std::printf("  bounds (%g, %g, %g) .. (%g, %g, %g)\n", s.bounds.lo.x, s.bounds.lo.y, s.bounds.lo.z, s.bounds.hi.x,
               s.bounds.hi.y, s.bounds.hi.z);
   std::printf("materials (%zu):\n", s.materials.size());
