@@ -9,6 +9,10 @@
                        volume) holding a liquid (ior 1.33, volume with an
                        attenuation colour) whose mesh overlaps the cup's wall
                        by 1 mm, as renderer/README's media rule asks
+  liquid-glass-gap.gltf  the same with the liquid 0.5 mm inside the cavity
+                       (an air gap: glass/air and air/liquid interfaces)
+  liquid-glass(-gap)-grey.gltf  both with a grey liquid (attenuation colour
+                       0.5, uplifted flat: spectral and RGB absorption agree)
   liquid-column.gltf   the same liquid without its glass, 2 cm above the floor
                        (Cycles peer: no nested media, no coincident surfaces)
   soap-bubble.gltf     thin-walled bubbles (transmission, ior 1.0,
@@ -66,6 +70,52 @@ def cylinder(r, y0, y1, slices, inside=False, caps=True):
             for i in range(slices):
                 t = [c, c + 1 + i, c + 2 + i] if ny > 0 else [c, c + 2 + i, c + 1 + i]
                 idx += t if not inside else [t[0], t[2], t[1]]
+    return pos, nrm, uv, idx
+
+
+def open_cup(r_out, r_in, y0, y_in, y_top, slices):
+    """An open glass cup around +y as one closed surface (outward normals):
+    outer wall and bottom from y0, a cavity of radius r_in down to y_in, and
+    the rim annulus at y_top. (Two closed cylinders, one inside out, would
+    leave a lid: ray tracers do not subtract solids.)"""
+    pos, nrm, uv, idx = [], [], [], []
+
+    def ring(r, y, n):  # slices + 1 vertices around +y; n(x, z) gives the normal
+        start = len(pos) // 3
+        for i in range(slices + 1):
+            ph = 2 * math.pi * i / slices
+            x, z = math.cos(ph), -math.sin(ph)
+            pos.extend([r * x, y, r * z])
+            nrm.extend(n(x, z))
+            uv.extend([i / slices, y])
+        return start
+
+    def band(a, b, flip):  # quads between two rings of the same count
+        for i in range(slices):
+            q = [a + i, a + i + 1, b + i + 1, a + i, b + i + 1, b + i]
+            idx.extend(q if not flip else [q[0], q[2], q[1], q[3], q[5], q[4]])
+
+    def disc(r, y, up):
+        c = len(pos) // 3
+        pos.extend([0, y, 0])
+        nrm.extend([0, 1 if up else -1, 0])
+        uv.extend([0.5, 0.5])
+        e = ring(r, y, lambda x, z: (0, 1 if up else -1, 0))
+        for i in range(slices):
+            t = [c, e + i, e + i + 1]
+            idx.extend(t if up else [t[0], t[2], t[1]])
+
+    out_lo = ring(r_out, y0, lambda x, z: (x, 0, z))
+    out_hi = ring(r_out, y_top, lambda x, z: (x, 0, z))
+    band(out_lo, out_hi, False)
+    in_lo = ring(r_in, y_in, lambda x, z: (-x, 0, -z))
+    in_hi = ring(r_in, y_top, lambda x, z: (-x, 0, -z))
+    band(in_lo, in_hi, True)
+    rim_out = ring(r_out, y_top, lambda x, z: (0, 1, 0))
+    rim_in = ring(r_in, y_top, lambda x, z: (0, 1, 0))
+    band(rim_out, rim_in, False)
+    disc(r_out, y0, False)
+    disc(r_in, y_in, True)
     return pos, nrm, uv, idx
 
 
@@ -164,7 +214,8 @@ class Gltf:
             n["scale"] = list(s)
         self.nodes.append(n)
 
-    def write(self, name, eye, target, yfov=0.6):
+    def write(self, name, eye, target, yfov=0.6, bin_name=None):
+        """bin_name: use that scene's .bin (the same geometry) instead of writing one."""
         # look-at camera (glTF cameras look down -Z)
         f = [target[i] - eye[i] for i in range(3)]
         ln = math.sqrt(sum(x * x for x in f))
@@ -178,15 +229,20 @@ class Gltf:
              "scenes": [{"nodes": list(range(len(self.nodes)))}], "nodes": self.nodes, "meshes": self.meshes,
              "materials": self.materials,
              "cameras": [{"type": "perspective", "perspective": {"yfov": yfov, "aspectRatio": 16 / 9, "znear": 0.01}}],
-             "buffers": [{"byteLength": len(self.bin), "uri": name + ".bin"}], "bufferViews": self.views,
+             "buffers": [{"byteLength": len(self.bin), "uri": (bin_name or name) + ".bin"}], "bufferViews": self.views,
              "accessors": self.accessors}
         if self.used:
             g["extensionsUsed"] = sorted(self.used)
         if self.images:
             g["images"], g["textures"] = self.images, self.textures
         os.makedirs(OUT, exist_ok=True)
-        with open(os.path.join(OUT, name + ".bin"), "wb") as fb:
-            fb.write(self.bin)
+        if bin_name:
+            with open(os.path.join(OUT, bin_name + ".bin"), "rb") as fb:
+                if fb.read() != bytes(self.bin):
+                    sys.exit("make_material_scenes.py: %s.bin is not %s's geometry" % (bin_name, name))
+        else:
+            with open(os.path.join(OUT, name + ".bin"), "wb") as fb:
+                fb.write(self.bin)
         with open(os.path.join(OUT, name + ".gltf"), "w") as fj:
             json.dump(g, fj, indent=1)
             fj.write("\n")
@@ -269,21 +325,28 @@ def prism_spectrum():
 
 
 def liquid_glass():
-    g = Gltf()
-    floor(g)
-    glass = g.material("glass", (1, 1, 1), 0, 0, glass_ext(1.5, {"thicknessFactor": 0.01}))
-    # 2 mm above the floor: a bottom coincident with the floor's top face is
-    # an ill-posed tie that renderers break differently (the Cycles peer)
-    cup = g.mesh(cylinder(0.25, 0.002, 0.6, 64), glass)
-    cavity = g.mesh(cylinder(0.23, 0.03, 0.62, 64, inside=True), glass)
-    liquid = g.material("red liquid", (1, 1, 1), 0, 0,
-                        glass_ext(1.333, {"thicknessFactor": 0.4, "attenuationDistance": 0.15,
-                                          "attenuationColor": [0.9, 0.15, 0.1]}), {"prism:ior": "water"})
+    def scene(name, r_liquid, y_liquid, colour=(0.9, 0.15, 0.1), bin_name=None):
+        g = Gltf()
+        floor(g)
+        glass = g.material("glass", (1, 1, 1), 0, 0, glass_ext(1.5, {"thicknessFactor": 0.01}))
+        # an open cup, 2 mm above the floor: a bottom coincident with the
+        # floor's top face is an ill-posed tie that renderers break
+        # differently (the Cycles peer)
+        g.node(g.mesh(open_cup(0.25, 0.23, 0.002, 0.03, 0.6, 64), glass))
+        liquid = g.material("red liquid" if colour[1] != colour[0] else "grey liquid", (1, 1, 1), 0, 0,
+                            glass_ext(1.333, {"thicknessFactor": 0.4, "attenuationDistance": 0.15,
+                                              "attenuationColor": list(colour)}), {"prism:ior": "water"})
+        g.node(g.mesh(cylinder(r_liquid, y_liquid, 0.42, 64), liquid))
+        g.write(name, (0.0, 0.8, 1.6), (0, 0.3, 0), bin_name=bin_name)
     # 1 mm wider and lower than the cavity: it overlaps the wall (media rule)
-    drink = g.mesh(cylinder(0.231, 0.029, 0.42, 64), liquid)
-    for m in (cup, cavity, drink):
-        g.node(m)
-    g.write("liquid-glass", (0.0, 0.8, 1.6), (0, 0.3, 0))
+    scene("liquid-glass", 0.231, 0.029)
+    # 0.5 mm inside the cavity: glass -> air -> liquid, two separate
+    # interfaces whatever the media rule (the Cycles peer: Cycles has none)
+    scene("liquid-glass-gap", 0.2295, 0.0305)
+    # Both with a grey liquid (0.5: the cube's uplift is flat, so the
+    # spectral Beer-Lambert law and an RGB one agree at every path length)
+    scene("liquid-glass-grey", 0.231, 0.029, (0.5, 0.5, 0.5), "liquid-glass")
+    scene("liquid-glass-gap-grey", 0.2295, 0.0305, (0.5, 0.5, 0.5), "liquid-glass-gap")
     # The same liquid without its glass, 2 cm above the floor (for the
     # Cycles peer: no nested media, no surface coincident with the floor)
     g = Gltf()
