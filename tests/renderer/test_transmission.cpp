@@ -386,6 +386,79 @@ TEST_CASE("nested media: liquid overlapping a glass, the medium entered last win
   }
 }
 
+TEST_CASE("nested media: the glass/liquid interface reflects with the IOR ratio, not as two air interfaces") {
+  // Smooth, non-absorbing slabs along z, seen at normal incidence from above
+  // against an emitter at z = -1 (no environment): liquid (1.333) over
+  // z in [0.28, 0.72] overlapping glass (1.5) over [0, 0.3]. By the media
+  // rule the ray crosses air/liquid, liquid/glass (R = ((1.5 - 1.333) /
+  // 2.833)^2 = 0.35%) and glass/air; treating every surface against air
+  // (as Cycles does) adds a liquid/air and an air/glass interface (2% and
+  // 4% more reflection). The transmittance of the stack, inter-reflections
+  // included (incoherent), is 0.9381 by the rule and 0.8889 against air;
+  // 32768 paths estimate it within 0.2% (1 sigma), the check is 1%.
+  Scene scene;
+  Material glass, liquid, lamp;
+  for (Material* m : {&glass, &liquid}) m->metallic = 0, m->roughness = 0, m->transmission = 1, m->thin_walled = false;
+  glass.ior = 1.5f, liquid.ior = 1.333f;
+  lamp.base_color[0] = lamp.base_color[1] = lamp.base_color[2] = 0, lamp.metallic = 0, lamp.roughness = 1;
+  lamp.emissive[0] = lamp.emissive[1] = lamp.emissive[2] = 1;
+  scene.materials = {glass, liquid, lamp};
+  Mesh m;
+  m.primitives.push_back(primitive(box({-5, -5, 0}, {5, 5, 0.3f}), 0, false));
+  m.primitives.push_back(primitive(box({-4, -4, 0.28f}, {4, 4, 0.72f}), 1, false));
+  m.primitives.push_back(primitive(box({-8, -8, -1.01f}, {8, 8, -1}), 2, false));
+  for (const MeshPrimitive& p : m.primitives)
+    for (const Vec3f& v : p.positions) m.bounds.extend(v);
+  scene.meshes.push_back(m);
+  Instance in;
+  in.mesh = 0;
+  in.set_transform(Mat4{});
+  scene.instances.push_back(in);
+  scene.bounds = m.bounds;
+  test::SmoothUplifter up;
+  const Illuminant il = illuminant("D65");
+  const EmissionSpectrum em(il);
+  const SpectralContext ctx{&up, &em};
+  const RayTracer tracer(scene);
+  const LightSet lights(scene, ctx, false, 1.0f);
+  const PathIntegrator integrator(scene, tracer, lights, ctx, 64);
+  // Incoherent transmittance of lossless interfaces (relative IORs, top to
+  // bottom): each one adds T' = T t / (1 - R r), R = 1 - T the stack's
+  // reflectance (the same from either side when nothing is absorbed).
+  auto stack = [](std::initializer_list<double> etas) {
+    double T = 1;
+    for (double e : etas) {
+      const double r = (e - 1) * (e - 1) / ((e + 1) * (e + 1));
+      T = T * (1 - r) / (1 - (1 - T) * r);
+    }
+    return T;
+  };
+  const double rule = stack({1.333, 1.5 / 1.333, 1.5}), air = stack({1.333, 1.333, 1.5, 1.5});
+  CHECK(rule == doctest::Approx(0.9381).epsilon(0.001));
+  CHECK(air == doctest::Approx(0.8889).epsilon(0.001));
+  Wavelengths wl = Wavelengths::sample(0.3f);
+  for (int j = 0; j < kSpectralSamples; ++j) wl.lambda[j] = 430.0f + 70.0f * float(j);
+  uint64_t rays = 0;
+  Ray direct;  // beside the slabs, straight onto the emitter: its radiance
+  direct.o = {6.5f, 6.5f, 3};
+  direct.d = {0, 0, -1};
+  PixelSampler s0(1, 0, 0);
+  const Spectral Le = integrator.radiance(direct, wl, s0, rays);
+  const int n = 32768;
+  double sum = 0;
+  for (int k = 0; k < n; ++k) {
+    Ray ray;
+    ray.o = {0.2f, 0.1f, 3};
+    ray.d = {0, 0, -1};
+    PixelSampler sampler(7, 0, uint32_t(k));
+    const Spectral L = integrator.radiance(ray, wl, sampler, rays);
+    for (int j = 0; j < kSpectralSamples; ++j) sum += L[j] / Le[j] / kSpectralSamples;
+  }
+  const double T = sum / n;
+  INFO("transmittance " << T << ", by the rule " << rule << ", against air " << air);
+  CHECK(T == doctest::Approx(rule).epsilon(0.01));
+}
+
 TEST_CASE("KHR_materials_unlit: the base colour is emitted under the illuminant, nothing scatters") {
   test::TempDir dir("unlit");
   const std::string path = dir.write("q.gltf", test::gltf_json(test::quad(5), kPlain));
