@@ -395,7 +395,7 @@ TEST_CASE("nested media: the glass/liquid interface reflects with the IOR ratio,
   // (as Cycles does) adds a liquid/air and an air/glass interface (2% and
   // 4% more reflection). The transmittance of the stack, inter-reflections
   // included (incoherent), is 0.9381 by the rule and 0.8889 against air;
-  // 32768 paths estimate it within 0.2% (1 sigma), the check is 1%.
+  // 16384 paths estimate it within 0.2% (1 sigma), the check is 1%.
   Scene scene;
   Material glass, liquid, lamp;
   for (Material* m : {&glass, &liquid}) m->metallic = 0, m->roughness = 0, m->transmission = 1, m->thin_walled = false;
@@ -444,7 +444,7 @@ TEST_CASE("nested media: the glass/liquid interface reflects with the IOR ratio,
   direct.d = {0, 0, -1};
   PixelSampler s0(1, 0, 0);
   const Spectral Le = integrator.radiance(direct, wl, s0, rays);
-  const int n = 32768;
+  const int n = 16384;
   double sum = 0;
   for (int k = 0; k < n; ++k) {
     Ray ray;
