@@ -14,7 +14,11 @@ template <class T>
 class Deferred {
  public:
   Deferred() {}
-  Deferred(const Deferred&) = delete;
+  // A copy holds a copy of the object if there is one (and writes nothing
+  // else): what lets a struct holding one be returned by value.
+  Deferred(const Deferred& o) {
+    if (o) emplace(*o);
+  }
   Deferred& operator=(const Deferred&) = delete;
   ~Deferred() { reset(); }
 

@@ -252,50 +252,50 @@ SurfacePoint surface_point(const Scene& scene, int instance, int primitive, uint
   const MeshPrimitive& p = scene.meshes[size_t(inst.mesh)].primitives[size_t(primitive)];
   const uint32_t i0 = p.indices[3 * tri], i1 = p.indices[3 * tri + 1], i2 = p.indices[3 * tri + 2];
   const float w = 1 - u - v;
-  SurfacePoint sp;
-  sp.material = &scene.material(p.material);
+  const Material* material = &scene.material(p.material);
   const Vec3f p0 = inst.xf.point_fast(p.positions[i0]), p1 = inst.xf.point_fast(p.positions[i1]),
               p2 = inst.xf.point_fast(p.positions[i2]);
-  sp.p = p0 * w + p1 * u + p2 * v;
+  const Vec3f pos = p0 * w + p1 * u + p2 * v;
   const Vec3f c = cross(p1 - p0, p2 - p0);
-  sp.area = 0.5f * length(c);
+  const float area = 0.5f * length(c);
   // The counter-clockwise normal in world space; a mirroring transform
   // reverses the winding, and glTF keeps the object-space front face.
-  sp.ng = normalize(inst.mirrored ? -c : c);
+  const Vec3f ng = normalize(inst.mirrored ? -c : c);
+  float thin_volume_scale = 0;
   if (p.open_volume) {
     // A unit thickness along the object-space normal n spans 1 / |M^-T n| in the world.
     const Vec3f n_obj = normalize(cross(p.positions[i1] - p.positions[i0], p.positions[i2] - p.positions[i0]));
     const float l = length(inst.normal_xf.vector_fast(n_obj));
-    sp.thin_volume_scale = l > 0 && std::isfinite(l) ? 1.0f / l : 1.0f;
+    thin_volume_scale = l > 0 && std::isfinite(l) ? 1.0f / l : 1.0f;
   }
+  Vec2f uv[kUvSets];
   for (int s = 0; s < kUvSets; ++s)
     if (!p.uv[s].empty())
-      sp.uv[s] = {p.uv[s][i0].x * w + p.uv[s][i1].x * u + p.uv[s][i2].x * v,
-                  p.uv[s][i0].y * w + p.uv[s][i1].y * u + p.uv[s][i2].y * v};
-  if (!full) {
-    sp.ns = sp.ng;
-    return sp;
+      uv[s] = {p.uv[s][i0].x * w + p.uv[s][i1].x * u + p.uv[s][i2].x * v,
+               p.uv[s][i0].y * w + p.uv[s][i1].y * u + p.uv[s][i2].y * v};
+  Vec3f ns = ng;
+  Vec4f tangent;
+  Vec4f color{1, 1, 1, 1};
+  if (full) {
+    if (!p.normals.empty()) {
+      const Vec3f n = p.normals[i0] * w + p.normals[i1] * u + p.normals[i2] * v;
+      ns = normalize(inst.normal_xf.vector_fast(n));
+      if (!finite(ns) || dot(ns, ns) < 0.5f) ns = ng;
+    }
+    if (!p.tangents.empty()) {
+      const Vec4f &a = p.tangents[i0], &b = p.tangents[i1], &d = p.tangents[i2];
+      const Vec3f t = inst.xf.vector_fast({a.x * w + b.x * u + d.x * v, a.y * w + b.y * u + d.y * v,
+                                            a.z * w + b.z * u + d.z * v});
+      const Vec3f tn = normalize(t);
+      tangent = {tn.x, tn.y, tn.z, (a.w < 0 ? -1.0f : 1.0f) * (inst.mirrored ? -1.0f : 1.0f)};
+    }
+    if (!p.colors.empty()) {
+      const Vec4f &a = p.colors[i0], &b = p.colors[i1], &d = p.colors[i2];
+      color = {a.x * w + b.x * u + d.x * v, a.y * w + b.y * u + d.y * v, a.z * w + b.z * u + d.z * v,
+               a.w * w + b.w * u + d.w * v};
+    }
   }
-  if (!p.normals.empty()) {
-    const Vec3f n = p.normals[i0] * w + p.normals[i1] * u + p.normals[i2] * v;
-    sp.ns = normalize(inst.normal_xf.vector_fast(n));
-    if (!finite(sp.ns) || dot(sp.ns, sp.ns) < 0.5f) sp.ns = sp.ng;
-  } else {
-    sp.ns = sp.ng;
-  }
-  if (!p.tangents.empty()) {
-    const Vec4f &a = p.tangents[i0], &b = p.tangents[i1], &d = p.tangents[i2];
-    const Vec3f t = inst.xf.vector_fast({a.x * w + b.x * u + d.x * v, a.y * w + b.y * u + d.y * v,
-                                          a.z * w + b.z * u + d.z * v});
-    const Vec3f tn = normalize(t);
-    sp.tangent = {tn.x, tn.y, tn.z, (a.w < 0 ? -1.0f : 1.0f) * (inst.mirrored ? -1.0f : 1.0f)};
-  }
-  if (!p.colors.empty()) {
-    const Vec4f &a = p.colors[i0], &b = p.colors[i1], &d = p.colors[i2];
-    sp.color = {a.x * w + b.x * u + d.x * v, a.y * w + b.y * u + d.y * v, a.z * w + b.z * u + d.z * v,
-                a.w * w + b.w * u + d.w * v};
-  }
-  return sp;
+  return SurfacePoint(pos, ng, ns, tangent, uv, color, area, material, thin_volume_scale);
 }
 
 }  // namespace prism::render

@@ -175,7 +175,7 @@ void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sa
     // textures and frame and only uplift the RGB their own way.
     bsdf[0] = &sh.bsdf;
     for (int c = 1; c < C; ++c) {
-      if (sh.inputs.extended) own[c].emplace(make_bsdf(sh.inputs, &channels_[size_t(c)].ctx, sh.material, wl));
+      if (sh.inputs) own[c].emplace(make_bsdf(*sh.inputs, &channels_[size_t(c)].ctx, sh.material, wl));
       else
         own[c].emplace(base_reflectance(channels_[size_t(c)].ctx, sh.material, sh.rgb, wl), sh.metallic, sh.roughness,
                        sh.specular);
@@ -187,7 +187,7 @@ void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sa
     // one channel, else the channel-independent proxy.
     Deferred<MetalRoughBsdf> proxy;
     if (proxy_) {
-      if (sh.inputs.extended) proxy.emplace(make_bsdf(sh.inputs, nullptr, sh.material, wl));
+      if (sh.inputs) proxy.emplace(make_bsdf(*sh.inputs, nullptr, sh.material, wl));
       else {
         const float y = std::clamp(rgb_luminance(sh.rgb), 0.0f, 1.0f);
         proxy.emplace(Spectral(y), sh.metallic, sh.roughness, sh.specular);

@@ -98,19 +98,24 @@ ShadingPoint shade(const Scene& scene, const SpectralContext& ctx, const Surface
 
   const bool listed = sp.material >= scene.materials.data() && sp.material < scene.materials.data() + scene.materials.size();
   const int index = listed ? int(sp.material - scene.materials.data()) : -1;
-  ShadingInputs in;
-  for (int c = 0; c < 3; ++c) in.rgb[c] = rgb[c];
-  in.metallic = metallic;
-  in.roughness = roughness;
-  in.specular = m.specular;
   const bool extended = !m.unlit && material_extended(m);
-  if (extended) read_extensions(scene, m, sp, side, wl, eta, tex, frame, in);
-  const Spectral black(0);
-  ShadingPoint out(frame, ng,
-                   m.unlit      ? MetalRoughBsdf(black, 0, 1, 0)
-                   : extended ? make_bsdf(in, &ctx, index, wl)
-                              : MetalRoughBsdf(base_reflectance(ctx, index, rgb, wl), metallic, roughness, m.specular),
-                   in);
+  Deferred<ShadingInputs> in;
+  if (extended) {
+    ShadingInputs& e = in.emplace();
+    for (int c = 0; c < 3; ++c) e.rgb[c] = rgb[c];
+    e.metallic = metallic;
+    e.roughness = roughness;
+    e.specular = m.specular;
+    read_extensions(scene, m, sp, side, wl, eta, tex, frame, e);
+  }
+  ShadingPoint out(
+      frame, ng,
+      [&] {
+        return m.unlit      ? MetalRoughBsdf(Spectral(0), 0, 1, 0)
+               : extended ? make_bsdf(*in, &ctx, index, wl)
+                          : MetalRoughBsdf(base_reflectance(ctx, index, rgb, wl), metallic, roughness, m.specular);
+      },
+      in);
   for (int c = 0; c < 3; ++c) out.rgb[c] = rgb[c];
   out.metallic = metallic;
   out.roughness = roughness;
@@ -121,8 +126,6 @@ ShadingPoint shade(const Scene& scene, const SpectralContext& ctx, const Surface
     // illuminant, like an emissive colour); nothing scatters.
     for (int c = 0; c < 3; ++c) out.emissive[c] = rgb[c];
     out.emitted = emitted_spectrum(ctx, rgb, 1.0f, wl, E);
-    out.inputs.rgb[0] = out.inputs.rgb[1] = out.inputs.rgb[2] = 0;
-    out.inputs.specular = 0;
     out.rgb[0] = out.rgb[1] = out.rgb[2] = 0;
     out.specular = 0;
     return out;

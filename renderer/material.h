@@ -6,6 +6,7 @@
 //   L_e(λ) = E(λ) · max(rgb) · uplift(rgb / max(rgb))(λ)
 // where E is the illuminant's SPD normalised to unit luminance.
 #include "renderer/bsdf.h"
+#include "renderer/deferred.h"
 #include "renderer/embree_scene.h"
 #include "renderer/scene.h"
 #include "renderer/spectral.h"
@@ -94,12 +95,18 @@ bool medium_absorption(const Material& m, const SpectralContext& ctx, const Wave
 struct ShadingPoint {
   // A constructor, not aggregate initialisation: GCC zeroed the whole
   // ~440-byte aggregate before filling it (a rep stos at every vertex).
-  ShadingPoint(const Frame& f, const Vec3f& n, const MetalRoughBsdf& b, const ShadingInputs& in)
-      : frame(f), ng(n), bsdf(b), inputs(in), emitted(0) {}
+  // make_bsdf() returns the BSDF by value, so it is built in place (no
+  // temporary to copy); the inputs are copied only for an extended material.
+  template <class MakeBsdf>
+  ShadingPoint(const Frame& f, const Vec3f& n, MakeBsdf&& make_bsdf, const Deferred<ShadingInputs>& in)
+      : frame(f), ng(n), bsdf(make_bsdf()), inputs(in), emitted(0) {}
   Frame frame;  // shading frame (normal-mapped), n on the side of wo
   Vec3f ng;     // geometric normal on the side of wo
   MetalRoughBsdf bsdf;
-  ShadingInputs inputs;
+  // The inputs of an extended material (material_extended()), for the
+  // other channels' make_bsdf(); empty for the core model, whose channels
+  // need only rgb, metallic, roughness and specular below.
+  Deferred<ShadingInputs> inputs;
   Spectral emitted;  // radiance leaving towards wo (0 for back faces of single-sided emitters)
   // The RGB inputs, for channels that uplift them differently
   // (MultiPathIntegrator): base colour (factor × texture × vertex colour),

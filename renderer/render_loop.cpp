@@ -93,6 +93,12 @@ std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Cam
             std::fill(bins.begin(), bins.end(), 0.0);
             std::fill(pixel_sum.begin(), pixel_sum.end(), SampleSum(0));
             const uint64_t pixel = uint64_t(y) * uint64_t(s.width) + uint64_t(x);
+            SampleSum* acc = &sum[size_t(pixel) * size_t(n) * 3];
+            // The pixel's running sums are read and written once per pass:
+            // ask for their cache line now, the samples take far longer.
+            __builtin_prefetch(acc, 1);
+            // Film 0 (the only one of `prism render`) in locals; the others in pixel_sum.
+            SampleSum s0[3] = {0, 0, 0};
             for (int k = k0; k < k1; ++k) {
               PixelSampler sampler(s.seed, pixel, uint32_t(k));
               sampler.start_dimension(kCameraDims);
@@ -100,15 +106,17 @@ std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Cam
               const Wavelengths wl = Wavelengths::sample(ul);
               const Ray ray = camera.generate(float(x) + jx, float(y) + jy);
               integrator.radiance(ray, wl, sampler, local_rays, L.data());
-              for (int i = 0; i < n; ++i) {
+              const Vec3 xyz0 = xyz_of_sample(L[0], wl, cmf);
+              for (int c = 0; c < 3; ++c) s0[c] += to_fixed(xyz0[size_t(c)]);
+              for (int i = 1; i < n; ++i) {
                 const Vec3 xyz = xyz_of_sample(L[size_t(i)], wl, cmf);
                 for (int c = 0; c < 3; ++c) pixel_sum[size_t(i * 3 + c)] += to_fixed(xyz[size_t(c)]);
               }
               if (nb)
                 for (int i = 0; i < n; ++i) (*control.spectral)[size_t(i)].add(&bins[size_t(i) * nb], wl, L[size_t(i)]);
             }
-            SampleSum* acc = &sum[size_t(pixel) * size_t(n) * 3];
-            for (size_t j = 0; j < pixel_sum.size(); ++j) acc[j] += pixel_sum[j];
+            for (int c = 0; c < 3; ++c) acc[c] += s0[c];
+            for (size_t j = 3; j < pixel_sum.size(); ++j) acc[j] += pixel_sum[j];
             if (nb)
               for (int i = 0; i < n; ++i) (*control.spectral)[size_t(i)].accumulate(x, y, &bins[size_t(i) * nb]);
           }

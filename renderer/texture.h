@@ -122,6 +122,7 @@ inline void prefetch_footprint(const Image& im, const TexelFootprint& f) {
 // sample_texture() exactly.
 class TextureLookup {
  public:
+  TextureLookup() {}
   Vec4f sample(const Image& image, const TextureSlot& slot, Vec2f uv) {
     update(image, slot, uv);
     return sample_footprint(image, fp_);
@@ -150,11 +151,20 @@ class TextureLookup {
       if (a.transform.m[i] != b.transform.m[i]) return false;
     return true;
   }
+  // Only the flag is initialised: the rest is written before it is read
+  // (valid_ guards it), and zero-initialising the ~88-byte memo compiled to
+  // a `rep stos` at every shading point.
   bool valid_ = false;
-  int w_ = 0, h_ = 0;
-  Vec2f uv_;
-  TextureSlot slot_;
-  TexelFootprint fp_;
+  int w_, h_;
+  union {
+    Vec2f uv_;
+  };
+  union {
+    TextureSlot slot_;
+  };
+  union {
+    TexelFootprint fp_;
+  };
 };
 
 }  // namespace prism::render
