@@ -6,23 +6,34 @@ namespace prism::render {
 
 namespace {
 // E_{h ~ VNDF(wo)}[(1 - wo·h)^5] on a (cos θo, α) grid: the Schlick weight
-// averaged over the visible normals. Built once (a few ms) by quadrature
-// over the VNDF sampling domain.
+// averaged over the visible normals. Built once per process by quadrature
+// over the VNDF sampling domain: kU² disk points, whose √u and sin/cos
+// are the same for every cell (taken once, not 1024 times: the build was
+// 20-40 ms of every render), and the view frame once per cell; the values
+// are those of sample_visible_normal(wo, u1, u2) (the same operations).
 class SchlickAverageTable {
  public:
   static constexpr int kCos = 32, kAlpha = 32;
   SchlickAverageTable() {
     constexpr int kU = 24;
+    float r[kU], c_phi[kU], s_phi[kU];
+    for (int i = 0; i < kU; ++i) {
+      r[i] = std::sqrt((float(i) + 0.5f) / kU);
+      const float phi = 2.0f * kPi * ((float(i) + 0.5f) / kU);
+      c_phi[i] = std::cos(phi), s_phi[i] = std::sin(phi);
+    }
     for (int a = 0; a < kAlpha; ++a)
       for (int c = 0; c < kCos; ++c) {
         const float alpha = std::max(1e-3f, float(a) / float(kAlpha - 1));
         const float cos_o = std::max(1e-3f, float(c) / float(kCos - 1));
         const MetalRoughBsdf probe(Spectral(1), 0, std::sqrt(alpha));
+        const GgxDistribution& ggx = probe.distribution();
         const Vec3f wo{std::sqrt(1 - cos_o * cos_o), 0, cos_o};
+        const GgxDistribution::VisibleFrame frame = ggx.visible_frame(wo);
         double sum = 0;
         for (int i = 0; i < kU; ++i)
           for (int j = 0; j < kU; ++j) {
-            const Vec3f h = probe.sample_visible_normal(wo, (float(i) + 0.5f) / kU, (float(j) + 0.5f) / kU);
+            const Vec3f h = ggx.sample_visible_normal(frame, r[i] * c_phi[j], r[i] * s_phi[j]);
             sum += schlick_weight(std::max(0.0f, dot(wo, h)));
           }
         table_[a][c] = float(sum / (kU * kU));

@@ -125,6 +125,7 @@ class Bsdf {
   float lambda(Vec3f w) const { return ggx_.lambda(w); }
   float G1(Vec3f w) const { return ggx_.G1(w); }
   Vec3f sample_visible_normal(Vec3f wo, float u1, float u2) const { return ggx_.sample_visible_normal(wo, u1, u2); }
+  const GgxDistribution& distribution() const { return ggx_; }
 
  private:
   // The wo-dependent terms, computed once per direction: a path vertex

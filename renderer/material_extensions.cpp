@@ -21,13 +21,6 @@ bool is_white(const float c[3]) { return c[0] == 1 && c[1] == 1 && c[2] == 1; }
 
 }  // namespace
 
-bool material_extended(const Material& m) {
-  return m.transmission > 0 || m.diffuse_transmission > 0 || m.clearcoat > 0 || m.iridescence > 0 ||
-         m.anisotropy_strength > 0 || m.sheen_color[0] > 0 || m.sheen_color[1] > 0 || m.sheen_color[2] > 0 ||
-         m.specular_texture.valid() || m.specular_color_texture.valid() || !is_white(m.specular_color) ||
-         m.conductor >= 0 || m.dielectric >= 0 || m.ior != 1.5f || m.dispersion > 0;
-}
-
 Spectral material_ior(const Material& m, const Wavelengths& wl, bool* dispersive) {
   Spectral n(m.ior);
   bool d = false;

@@ -54,16 +54,26 @@ class GgxDistribution {
   }
   // Heitz 2018, "Sampling the GGX distribution of visible normals".
   Vec3f sample_visible_normal(Vec3f wo, float u1, float u2) const {
+    const float r = std::sqrt(u1), phi = 2.0f * kPi * u2;
+    return sample_visible_normal(visible_frame(wo), r * std::cos(phi), r * std::sin(phi));
+  }
+  // The same in two parts, for loops over many (u1, u2) at one wo (the
+  // Schlick-average table): the frame of the hemisphere-configuration
+  // view direction, and the sample at the unit-disk point (p1, p2) =
+  // √u1 (cos 2πu2, sin 2πu2).
+  struct VisibleFrame {
+    Vec3f vh, t1, t2;
+  };
+  VisibleFrame visible_frame(Vec3f wo) const {
     const Vec3f vh = normalize({ax_ * wo.x, ay_ * wo.y, wo.z});
     const float lensq = vh.x * vh.x + vh.y * vh.y;
     const Vec3f t1 = lensq > 0 ? Vec3f{-vh.y, vh.x, 0} / std::sqrt(lensq) : Vec3f{1, 0, 0};
-    const Vec3f t2 = cross(vh, t1);
-    const float r = std::sqrt(u1), phi = 2.0f * kPi * u2;
-    const float p1 = r * std::cos(phi);
-    float p2 = r * std::sin(phi);
-    const float s = 0.5f * (1.0f + vh.z);
+    return {vh, t1, cross(vh, t1)};
+  }
+  Vec3f sample_visible_normal(const VisibleFrame& f, float p1, float p2) const {
+    const float s = 0.5f * (1.0f + f.vh.z);
     p2 = (1.0f - s) * std::sqrt(std::max(0.0f, 1.0f - p1 * p1)) + s * p2;
-    const Vec3f nh = t1 * p1 + t2 * p2 + vh * std::sqrt(std::max(0.0f, 1.0f - p1 * p1 - p2 * p2));
+    const Vec3f nh = f.t1 * p1 + f.t2 * p2 + f.vh * std::sqrt(std::max(0.0f, 1.0f - p1 * p1 - p2 * p2));
     return normalize({ax_ * nh.x, ay_ * nh.y, std::max(1e-7f, nh.z)});
   }
 
