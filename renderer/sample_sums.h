@@ -30,7 +30,7 @@ inline SampleSum to_fixed(double v) {
   // |v| < 2^22 (every ordinary sample): |v · 2^40| < 2^62 fits in int64,
   // one test for what the two below decide (the same integer).
 #if defined(__x86_64__)
-  if (std::abs(v) < 4194304.0) return SampleSum(_mm_cvtsd_si64(_mm_set_sd(v * kSumScale)));
+  if (__builtin_expect(std::abs(v) < 4194304.0, 1)) return SampleSum(_mm_cvtsd_si64(_mm_set_sd(v * kSumScale)));
 #endif
   if (!(std::abs(v) < kSumLimit)) v = std::isnan(v) ? 0.0 : std::copysign(kSumLimit, v);
   const double x = v * kSumScale;  // exact: a power of two
