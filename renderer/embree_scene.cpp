@@ -268,11 +268,6 @@ SurfacePoint surface_point(const Scene& scene, int instance, int primitive, uint
     const float l = length(inst.normal_xf.vector_fast(n_obj));
     thin_volume_scale = l > 0 && std::isfinite(l) ? 1.0f / l : 1.0f;
   }
-  Vec2f uv[kUvSets];
-  for (int s = 0; s < kUvSets; ++s)
-    if (!p.uv[s].empty())
-      uv[s] = {p.uv[s][i0].x * w + p.uv[s][i1].x * u + p.uv[s][i2].x * v,
-               p.uv[s][i0].y * w + p.uv[s][i1].y * u + p.uv[s][i2].y * v};
   Vec3f ns = ng;
   Vec4f tangent;
   Vec4f color{1, 1, 1, 1};
@@ -295,7 +290,12 @@ SurfacePoint surface_point(const Scene& scene, int instance, int primitive, uint
                a.w * w + b.w * u + d.w * v};
     }
   }
-  return SurfacePoint(pos, ng, ns, tangent, uv, color, area, material, thin_volume_scale);
+  SurfacePoint sp(pos, ng, ns, tangent, color, area, material, thin_volume_scale);
+  for (int s = 0; s < kUvSets; ++s)
+    if (!p.uv[s].empty())
+      sp.uv[s] = {p.uv[s][i0].x * w + p.uv[s][i1].x * u + p.uv[s][i2].x * v,
+                  p.uv[s][i0].y * w + p.uv[s][i1].y * u + p.uv[s][i2].y * v};
+  return sp;
 }
 
 }  // namespace prism::render

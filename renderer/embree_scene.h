@@ -46,12 +46,11 @@ struct SurfacePoint {
   // Every member from its final value: surface_point() builds its result
   // with this, because the default construction (zeroes, then the values)
   // compiled to a `rep stos` over the whole object at every hit.
-  SurfacePoint(const Vec3f& p_, const Vec3f& ng_, const Vec3f& ns_, const Vec4f& tangent_, const Vec2f (&uv_)[kUvSets],
-               const Vec4f& color_, float area_, const Material* material_, float thin_volume_scale_)
-      : p(p_), ng(ng_), ns(ns_), tangent(tangent_), uv{uv_[0], uv_[1], uv_[2], uv_[3]}, color(color_), area(area_),
-        material(material_), thin_volume_scale(thin_volume_scale_) {
-    static_assert(kUvSets == 4, "the initialiser of uv lists kUvSets sets");
-  }
+  // (uv is zero here, for the caller to fill in place.)
+  SurfacePoint(const Vec3f& p_, const Vec3f& ng_, const Vec3f& ns_, const Vec4f& tangent_, const Vec4f& color_,
+               float area_, const Material* material_, float thin_volume_scale_)
+      : p(p_), ng(ng_), ns(ns_), tangent(tangent_), color(color_), area(area_), material(material_),
+        thin_volume_scale(thin_volume_scale_) {}
   Vec3f p;
   Vec3f ng;       // geometric normal of the front face (glTF winding rule)
   Vec3f ns;       // interpolated shading normal (= ng when flat), same side as ng
