@@ -60,16 +60,23 @@ class Welder {
   std::unordered_map<Cell, std::vector<uint32_t>, CellHash> cells_;
 };
 
-}  // namespace
-
-bool closed_surface(const std::vector<const MeshPrimitive*>& parts) {
-  Bounds3f b;
+// The parts' bounds and the weld / flatness tolerance, 1e-5 of their
+// largest extent; false when that is 0 or not finite.
+bool tolerance(const std::vector<const MeshPrimitive*>& parts, Bounds3f& b, float& eps) {
   for (const MeshPrimitive* p : parts)
     for (const Vec3f& v : p->positions) b.extend(v);
   const Vec3f ext = b.hi - b.lo;
   const float size = std::max({ext.x, ext.y, ext.z});
-  const float eps = 1e-5f * size;
-  if (!(eps > 0) || !std::isfinite(size)) return false;
+  eps = 1e-5f * size;
+  return eps > 0 && std::isfinite(size);
+}
+
+}  // namespace
+
+bool closed_surface(const std::vector<const MeshPrimitive*>& parts) {
+  Bounds3f b;
+  float eps = 0;
+  if (!tolerance(parts, b, eps)) return false;
   Welder welder(b.lo, eps);
   std::unordered_map<uint64_t, uint32_t> edges;
   for (const MeshPrimitive* p : parts) {
@@ -90,12 +97,8 @@ bool closed_surface(const std::vector<const MeshPrimitive*>& parts) {
 
 SelfShadow self_shadow(const std::vector<const MeshPrimitive*>& parts) {
   Bounds3f b;
-  for (const MeshPrimitive* p : parts)
-    for (const Vec3f& v : p->positions) b.extend(v);
-  const Vec3f ext = b.hi - b.lo;
-  const float size = std::max({ext.x, ext.y, ext.z});
-  const float eps = 1e-5f * size;
-  if (!(eps > 0) || !std::isfinite(size)) return SelfShadow::Possible;
+  float eps = 0;
+  if (!tolerance(parts, b, eps)) return SelfShadow::Possible;
   // The parts' vertices in one numbering, and their triangles.
   std::vector<Vec3f> point;
   std::vector<std::array<uint32_t, 3>> tri;

@@ -334,6 +334,24 @@ MeshPrimitive primitive(const test::TestMesh& t, int material, bool inside_out) 
   p.material = material;
   return p;
 }
+
+// The nested-media tests' mesh: a glass slab (material 0) z in [0, 0.3]
+// and a liquid slab (material 1) z in [0.28, 0.72] overlapping it, plus
+// with `lamp` a thin emitter slab (material 2) at z = -1; one instance.
+void add_slabs(Scene& scene, bool lamp) {
+  Mesh m;
+  m.primitives.push_back(primitive(box({-5, -5, 0}, {5, 5, 0.3f}), 0, false));
+  m.primitives.push_back(primitive(box({-4, -4, 0.28f}, {4, 4, 0.72f}), 1, false));
+  if (lamp) m.primitives.push_back(primitive(box({-8, -8, -1.01f}, {8, 8, -1}), 2, false));
+  for (const MeshPrimitive& p : m.primitives)
+    for (const Vec3f& v : p.positions) m.bounds.extend(v);
+  scene.meshes.push_back(m);
+  Instance in;
+  in.mesh = 0;
+  in.set_transform(Mat4{});
+  scene.instances.push_back(in);
+  scene.bounds = m.bounds;
+}
 }  // namespace
 
 TEST_CASE("nested media: liquid overlapping a glass, the medium entered last wins") {
@@ -350,17 +368,7 @@ TEST_CASE("nested media: liquid overlapping a glass, the medium entered last win
   glass.attenuation_distance = 1, glass.attenuation_color[0] = 0.9f, glass.attenuation_color[1] = 0.8f, glass.attenuation_color[2] = 0.7f;
   liquid.attenuation_distance = 0.5f, liquid.attenuation_color[0] = 0.8f, liquid.attenuation_color[1] = 0.3f, liquid.attenuation_color[2] = 0.1f;
   scene.materials = {glass, liquid};
-  Mesh m;
-  m.primitives.push_back(primitive(box({-5, -5, 0}, {5, 5, 0.3f}), 0, false));
-  m.primitives.push_back(primitive(box({-4, -4, 0.28f}, {4, 4, 0.72f}), 1, false));
-  for (const MeshPrimitive& p : m.primitives)
-    for (const Vec3f& v : p.positions) m.bounds.extend(v);
-  scene.meshes.push_back(m);
-  Instance in;
-  in.mesh = 0;
-  in.set_transform(Mat4{});
-  scene.instances.push_back(in);
-  scene.bounds = m.bounds;
+  add_slabs(scene, false);
   test::SmoothUplifter up;
   const Illuminant il = illuminant("D65");
   const EmissionSpectrum em(il);
@@ -403,18 +411,7 @@ TEST_CASE("nested media: the glass/liquid interface reflects with the IOR ratio,
   lamp.base_color[0] = lamp.base_color[1] = lamp.base_color[2] = 0, lamp.metallic = 0, lamp.roughness = 1;
   lamp.emissive[0] = lamp.emissive[1] = lamp.emissive[2] = 1;
   scene.materials = {glass, liquid, lamp};
-  Mesh m;
-  m.primitives.push_back(primitive(box({-5, -5, 0}, {5, 5, 0.3f}), 0, false));
-  m.primitives.push_back(primitive(box({-4, -4, 0.28f}, {4, 4, 0.72f}), 1, false));
-  m.primitives.push_back(primitive(box({-8, -8, -1.01f}, {8, 8, -1}), 2, false));
-  for (const MeshPrimitive& p : m.primitives)
-    for (const Vec3f& v : p.positions) m.bounds.extend(v);
-  scene.meshes.push_back(m);
-  Instance in;
-  in.mesh = 0;
-  in.set_transform(Mat4{});
-  scene.instances.push_back(in);
-  scene.bounds = m.bounds;
+  add_slabs(scene, true);
   test::SmoothUplifter up;
   const Illuminant il = illuminant("D65");
   const EmissionSpectrum em(il);
