@@ -183,14 +183,6 @@ void LightBvh::build_alias(const BuildNode& leaf) {
     LightRef& r = ref_[size_t(order_[first + k])];
     r.share = n == 1 ? 1.0f : float(double(r.share) / total);
   }
-  for (size_t k = 0; k < n; ++k) {
-    Alias& a = alias_[first + k];
-    for (int c = 0; c < 2; ++c) {
-      const int light = order_[c == 0 ? first + k : size_t(a.other)];
-      a.light[c] = light;
-      a.share[c] = ref_[size_t(light)].share;
-    }
-  }
 }
 
 int LightBvh::build(std::vector<BuildNode>& nodes, std::vector<Item>& items, size_t begin, size_t end, int depth) {
@@ -433,10 +425,11 @@ int LightBvh::choose(const Descent& d, float& pmf, int* slot) const {
   const float x = d.u * float(d.count);
   const int k = std::min(int(x), d.count - 1);
   const Alias& a = alias_[size_t(d.first + k)];
-  const int c = x - float(k) < a.q ? 0 : 1;
-  pmf = d.prob * a.share[c];
-  if (slot) *slot = c == 0 ? d.first + k : a.other;
-  return a.light[c];
+  const int s = x - float(k) < a.q ? d.first + k : a.other;
+  const int light = order_[size_t(s)];
+  pmf = d.prob * ref_[size_t(light)].share;
+  if (slot) *slot = s;
+  return light;
 }
 
 float LightBvh::pmf(const Vec3f& p, const Vec3f& n, int light) const {

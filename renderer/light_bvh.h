@@ -102,7 +102,7 @@ class LightBvh {
   };
   AliasEntry alias(int slot) const {
     const Alias& a = alias_[size_t(slot)];
-    return {a.q, a.other, a.share[0]};
+    return {a.q, a.other, ref_[size_t(order_[size_t(slot)])].share};
   }
   float pmf(const Vec3f& p, const Vec3f& n, int light) const;
   // Nodes of the 4-wide tree the descent walks.
@@ -136,13 +136,12 @@ class LightBvh {
     int light, group;
     LightBounds lb;
   };
-  // Per slot of order_: Walker's alias table of its leaf, with what a
-  // sample returns of both candidates (one cache line for the choice).
-  struct alignas(32) Alias {
+  // Per slot of order_: Walker's alias table of its leaf (the light and
+  // its share are order_ and ref_'s; LightSet keeps its own copy of the
+  // table beside its records, so this one serves sample() and alias()).
+  struct Alias {
     float q = 1;        // keep this slot when the fraction of u·count is below q
     int32_t other = 0;  // else this slot (absolute)
-    float share[2] = {1, 1};  // phi / leaf phi of this slot's light and of other's
-    int32_t light[2] = {0, 0};
   };
   // Per light: its path, leaf and share, for pmf().
   struct LightRef {

@@ -27,25 +27,19 @@ constexpr double kSumScale = 1099511627776.0;  // 2^40
 constexpr double kSumLimit = 70368744177664.0;  // 2^46
 
 inline SampleSum to_fixed(double v) {
-  // |v| < 2^22 (every ordinary sample): |v · 2^40| < 2^62 fits in int64,
-  // one test for what the two below decide (the same integer).
+  // |v| < 2^22 (every ordinary sample, NaN excluded): |v · 2^40| < 2^62
+  // fits in int64, so one round-to-nearest-even conversion gives the
+  // integer nearbyint gives, without the libm call (it saves and restores
+  // the FP environment) and libgcc's double -> 128-bit conversion.
+  if (__builtin_expect(std::abs(v) < 4194304.0, 1)) {
 #if defined(__x86_64__)
-  if (__builtin_expect(std::abs(v) < 4194304.0, 1)) return SampleSum(_mm_cvtsd_si64(_mm_set_sd(v * kSumScale)));
-#endif
-  if (!(std::abs(v) < kSumLimit)) v = std::isnan(v) ? 0.0 : std::copysign(kSumLimit, v);
-  const double x = v * kSumScale;  // exact: a power of two
-  // While it fits in int64 (|v| < 2^22, every ordinary sample): one
-  // round-to-nearest-even conversion, the integer nearbyint gives, without
-  // the libm call (it saves and restores the FP environment) and libgcc's
-  // double -> 128-bit conversion.
-  if (std::abs(x) < 9.2e18) {
-#if defined(__x86_64__)
-    return SampleSum(_mm_cvtsd_si64(_mm_set_sd(x)));
+    return SampleSum(_mm_cvtsd_si64(_mm_set_sd(v * kSumScale)));
 #else
-    return SampleSum(int64_t(std::nearbyint(x)));
+    return SampleSum(int64_t(std::nearbyint(v * kSumScale)));
 #endif
   }
-  return SampleSum(std::nearbyint(x));
+  if (!(std::abs(v) < kSumLimit)) v = std::isnan(v) ? 0.0 : std::copysign(kSumLimit, v);
+  return SampleSum(std::nearbyint(v * kSumScale));  // exact product: a power of two
 }
 inline double from_fixed(SampleSum s) { return double(s) / kSumScale; }
 

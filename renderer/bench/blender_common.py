@@ -1,5 +1,5 @@
-# What the Blender Cycles peers (blender_envmap.py, blender_materials.py)
-# share: the numpy fix for Blender 3.4's glTF importer on Debian 12, the
+# What the Blender Cycles peers (blender_envmap.py, blender_materials.py, blender_helmet.py)
+# share: the numpy fix for Blender 3.4's glTF importer on Debian 12, a white world, the
 # glTF-to-Blender axis conversion, a look-at camera, and Cycles set to
 # prism's estimator (box pixel filter of 1 px, no denoising, no adaptive
 # sampling, no sample clamping, no light threshold, no glossy filter,
@@ -39,6 +39,16 @@ def add_look_at_camera(scene, eye_text, at_text, yfov):
     cam.rotation_euler = (at - eye).to_track_quat("-Z", "Y").to_euler()
     scene.collection.objects.link(cam)
     scene.camera = cam
+
+
+def set_white_world(scene):
+    """A uniform white world of strength 1 (radiance 1: prism's default environment)."""
+    world = bpy.data.worlds.new("white")
+    world.use_nodes = True
+    bg = world.node_tree.nodes["Background"]
+    bg.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
+    bg.inputs["Strength"].default_value = 1.0
+    scene.world = world
 
 
 def set_cycles_like_prism(scene, res, spp, depth, threads, out):

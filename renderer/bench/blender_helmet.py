@@ -10,20 +10,16 @@
 # bpy.ops.render.render call (scene sync, BVH build and path tracing), the
 # render step the issue compares against the whole prism process.
 import math
+import os
 import sys
 import time
 
 import bpy
 
-# Debian 12's numpy (1.24) dropped the np.bool alias that Blender 3.4's glTF
-# importer still uses; restore it before importing.
-try:
-    import numpy
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from blender_common import fix_numpy, set_white_world  # noqa: E402
 
-    if not hasattr(numpy, "bool") or "bool" in getattr(numpy, "__former_attrs__", {}):
-        numpy.bool = bool
-except ImportError:
-    sys.exit("blender_helmet.py: Blender's glTF importer needs numpy (apt-get install python3-numpy)")
+fix_numpy("blender_helmet.py")
 
 argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 model = argv[0] if len(argv) > 0 else "tests/data/models/DamagedHelmet/DamagedHelmet.gltf"
@@ -52,12 +48,7 @@ cam.rotation_euler = (math.pi / 2, 0.0, 0.0)
 scene.collection.objects.link(cam)
 scene.camera = cam
 
-world = bpy.data.worlds.new("white")
-world.use_nodes = True
-bg = world.node_tree.nodes["Background"]
-bg.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
-bg.inputs["Strength"].default_value = 1.0
-scene.world = world
+set_white_world(scene)
 
 scene.render.engine = "CYCLES"
 scene.render.resolution_x = 640

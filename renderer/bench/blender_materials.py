@@ -52,7 +52,7 @@ import time
 import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from blender_common import add_look_at_camera, fix_numpy, set_cycles_like_prism  # noqa: E402
+from blender_common import add_look_at_camera, fix_numpy, set_cycles_like_prism, set_white_world  # noqa: E402
 
 fix_numpy("blender_materials.py")
 
@@ -236,12 +236,7 @@ for mat in bpy.data.materials:
 scene = bpy.context.scene
 add_look_at_camera(scene, opt["from"], opt["at"], opt["yfov"])
 
-world = bpy.data.worlds.new("white")
-world.use_nodes = True
-bg = world.node_tree.nodes["Background"]
-bg.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
-bg.inputs["Strength"].default_value = 1.0
-scene.world = world
+set_white_world(scene)
 
 cy = set_cycles_like_prism(scene, opt["res"], opt["spp"], opt["depth"], opt["threads"], out)
 cy.caustics_reflective = True
