@@ -1,5 +1,7 @@
 #include "renderer/bsdf.h"
 
+#include <memory>
+
 #include "renderer/bsdf/thin_film.h"
 
 namespace prism::render {
@@ -82,6 +84,7 @@ void normalise(float* w, int n) {
 float mean_schlick_weight(float cos_o, float alpha) { return schlick_average().lookup(cos_o, alpha); }
 
 struct Bsdf::Extensions {
+  int refs = 1;  // BSDFs holding this (one thread's copies)
   BsdfParams p;
   bool glass_on = false;
   DielectricLobe glass;
@@ -90,6 +93,11 @@ struct Bsdf::Extensions {
   GgxDistribution coat_ggx;
   Frame coat_frame;
 };
+
+void Bsdf::retain(Extensions* e) { ++e->refs; }
+void Bsdf::release(Extensions* e) {
+  if (--e->refs == 0) delete e;
+}
 
 float Bsdf::mean_dielectric_fresnel(Vec3f wo) const {
   // The table is a smooth function; add a tiny margin for its interpolation error.
@@ -130,7 +138,7 @@ void Bsdf::fresnel_special(float voh, float fw, Spectral& fd, Spectral& fm) cons
 }
 
 Bsdf::Bsdf(const BsdfParams& p) : Bsdf(p.base, p.metallic, p.roughness, p.specular) {
-  auto e = std::make_shared<Extensions>();
+  std::unique_ptr<Extensions> e(new Extensions);
   e->p = p;
   f0_ = p.ior == 1.5f ? 0.04f : f0_from_ior(std::max(1.0f, p.ior));
   const float t = std::clamp(p.transmission, 0.0f, 1.0f);
@@ -176,7 +184,7 @@ Bsdf::Bsdf(const BsdfParams& p) : Bsdf(p.base, p.metallic, p.roughness, p.specul
     e->coat_frame = Frame::from_normal(finite(n) && n.z > 0 ? n : Vec3f{0, 0, 1});
   }
   extensions_ = e->glass_on || dt_ > 0 || e->sheen_on || e->coat_on;
-  if (extensions_ || special_fresnel_) ext_ = std::move(e);
+  if (extensions_ || special_fresnel_) ext_ = e.release();
   cache_ = OutgoingTerms{};
 }
 

@@ -1,5 +1,6 @@
 #include "renderer/integrator.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "renderer/deferred.h"
@@ -34,7 +35,10 @@ MultiPathIntegrator::MultiPathIntegrator(const Scene& scene, const RayTracer& tr
                                          std::vector<const EmissionSpectrum*> illuminants, int max_depth,
                                          bool proxy_sampling)
     : scene_(scene), tracer_(tracer), channels_(std::move(channels)), illuminants_(std::move(illuminants)),
-      max_depth_(max_depth), proxy_(proxy_sampling || channels_.size() > 1) {
+      max_depth_(max_depth), proxy_(proxy_sampling || channels_.size() > 1),
+      transmissive_(std::any_of(scene.materials.begin(), scene.materials.end(), [](const Material& m) {
+        return m.transmission > 0 || m.diffuse_transmission > 0;
+      })) {
   if (channels_.empty() || int(channels_.size()) > kMaxChannels || illuminants_.empty() ||
       int(illuminants_.size()) > kMaxIlluminants)
     throw std::invalid_argument("MultiPathIntegrator: 1..8 channels and 1..8 illuminants");
@@ -44,8 +48,14 @@ void MultiPathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler&
                                    Spectral* L) const {
   // One channel under one illuminant (prism render) gets its own
   // instantiation: arrays of one, loops the compiler removes.
-  if (channels_.size() == 1 && illuminants_.size() == 1) trace<1, 1>(ray, wl, sampler, rays, L);
-  else trace<kMaxChannels, kMaxIlluminants>(ray, wl, sampler, rays, L);
+  const bool one = channels_.size() == 1 && illuminants_.size() == 1;
+  if (transmissive_) {
+    if (one) trace<1, 1, true>(ray, wl, sampler, rays, L);
+    else trace<kMaxChannels, kMaxIlluminants, true>(ray, wl, sampler, rays, L);
+  } else {
+    if (one) trace<1, 1, false>(ray, wl, sampler, rays, L);
+    else trace<kMaxChannels, kMaxIlluminants, false>(ray, wl, sampler, rays, L);
+  }
 }
 
 namespace {
@@ -73,7 +83,7 @@ constexpr int kMaxNullCrossings = 32;
 
 }  // namespace
 
-template <int MC, int MK>
+template <int MC, int MK, bool Transmissive>
 void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays,
                                 Spectral* L) const {
   const int C = MC == 1 ? 1 : channels(), K = MK == 1 ? 1 : illuminants();
@@ -105,9 +115,11 @@ void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sa
     Hit hit;
     ++rays;
     const bool found = tracer_.intersect(ray, hit);
-    if (const Medium* md = media.top(); md && md->absorbing) {
-      const float t = found ? hit.t : INFINITY;
-      for (int c = 0; c < C; ++c) beta[c] *= transmittance(md->sigma_a[c], t);
+    if constexpr (Transmissive) {
+      if (const Medium* md = media.top(); md && md->absorbing) {
+        const float t = found ? hit.t : INFINITY;
+        for (int c = 0; c < C; ++c) beta[c] *= transmittance(md->sigma_a[c], t);
+      }
     }
     if (!found) {
       if (from_camera ? lights0.environment_visible() : lights0.has_environment()) {
@@ -147,12 +159,12 @@ void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sa
     // The interface (medium.h): the IOR on each side, or a false interface
     // the ray passes through.
     const Material& mat = *sp.material;
-    const bool volume = bounds_volume(sp);
+    const bool volume = Transmissive && bounds_volume(sp);
     const int mid = int(sp.material - scene_.materials.data());
     const bool front = dot(sp.ng, wo) >= 0;
     Spectral eta_rel;
     const Spectral* eta = nullptr;
-    if (mat.transmission > 0 || mat.diffuse_transmission > 0) {
+    if (Transmissive && (mat.transmission > 0 || mat.diffuse_transmission > 0)) {
       if (volume && !front && media.find(mid) >= 0 && media.top()->material != mid) {
         media.stack->remove(mid);
         if (++nulls > kMaxNullCrossings) break;
@@ -194,7 +206,7 @@ void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sa
       }
     }
     const MetalRoughBsdf& leader = proxy_ ? *proxy : *bsdf[0];
-    const bool transmits = leader.has_transmission();
+    const bool transmits = Transmissive && leader.has_transmission();
     // The medium on the far side of the surface (for a direction that crosses it).
     auto far_medium = [&]() -> const Medium* { return !volume ? media.top() : front ? nullptr : media.outside(mid); };
 
@@ -211,14 +223,14 @@ void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sa
       if (lights0.sample_direction(sp.p, sh.ng, wl, E[0], u0, u1, u2, ls) &&
           (dot(ls.wi, sh.ng) > 0 || nee_below)) {
         const Vec3f wi_local = sh.frame.to_local(ls.wi);
-        const bool below = dot(ls.wi, sh.ng) < 0;
+        const bool below = Transmissive && dot(ls.wi, sh.ng) < 0;
         // A medium on the shadow ray's side: the current one above; below,
         // a volume being entered holds the material's own medium (not yet
         // on the stack), so its absorption is taken from the material.
-        const Medium* md = below ? far_medium() : media.top();
+        const Medium* md = !Transmissive ? nullptr : below ? far_medium() : media.top();
         Spectral entering_sigma[MC];
         bool entering_absorbs = false;
-        if (below && volume && front)
+        if (Transmissive && below && volume && front)
           for (int c = 0; c < C; ++c)
             entering_absorbs |= medium_absorption(mat, channels_[size_t(c)].ctx, wl, entering_sigma[c]);
         Spectral f[MC];
@@ -229,7 +241,7 @@ void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sa
             f[c] = c == 0 && !proxy_ ? bsdf[0]->eval_pdf(wo_local, wi_local, leader_pdf) : bsdf[c]->eval(wo_local, wi_local);
             any |= !f[c].is_black();
           }
-        const bool absorbing = (md && md->absorbing) || entering_absorbs;
+        const bool absorbing = Transmissive && ((md && md->absorbing) || entering_absorbs);
         if (any && !(absorbing && std::isinf(ls.distance))) {
           Ray shadow;
           shadow.o = offset_origin(sp.p, sh.ng, ls.wi);
@@ -245,8 +257,8 @@ void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sa
             for (int c = 0; c < C; ++c) {
               if (f[c].is_black()) continue;
               Spectral tr(1);
-              if (absorbing)
-                tr = transmittance(entering_absorbs ? entering_sigma[c] : md->sigma_a[c], ls.distance);
+              if constexpr (Transmissive)
+                if (absorbing) tr = transmittance(entering_absorbs ? entering_sigma[c] : md->sigma_a[c], ls.distance);
               for (int k = 0; k < K; ++k) {
                 LightSample lk = ls;
                 // The same sample under channel c / illuminant k: same
@@ -271,18 +283,20 @@ void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sa
     if (crosses != (bs->wi.z < 0) || (crosses && !transmits)) break;
     bool alive = false;
     float largest = 0;
-    const bool terminate = bs->dispersive && !hero_only;
+    const bool terminate = Transmissive && bs->dispersive && !hero_only;
     for (int c = 0; c < C; ++c) {
       Spectral f = proxy_ ? bsdf[c]->value_of(wo_local, *bs) : bs->f;
-      if (terminate) f = Spectral(4.0f * f[0], 0, 0, 0);  // balance heuristic over the 4 lanes: 1, 0, 0, 0 (×4)
-      else if (hero_only) f = Spectral(f[0], 0, 0, 0);
+      if constexpr (Transmissive) {
+        if (terminate) f = Spectral(4.0f * f[0], 0, 0, 0);  // balance heuristic over the 4 lanes: 1, 0, 0, 0 (×4)
+        else if (hero_only) f = Spectral(f[0], 0, 0, 0);
+      }
       beta[c] *= f * (std::abs(bs->wi.z) / bs->pdf);
       alive |= !beta[c].is_black();
       largest = std::max(largest, beta[c].max());
     }
     hero_only |= terminate;
     if (!alive) break;
-    if (crosses && volume) {
+    if (Transmissive && crosses && volume) {
       // Entering or leaving this material's medium.
       if (front) {
         Medium m;
@@ -300,12 +314,12 @@ void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sa
       }
     }
     if (depth >= 3) {
-      const float q = std::min(0.95f, largest * eta_scale);
+      const float q = std::min(0.95f, Transmissive ? largest * eta_scale : largest);
       if (sampler.next() >= q) break;
       for (int c = 0; c < C; ++c) beta[c] *= 1.0f / q;
     }
     prev_pdf = bs->pdf;
-    prev_no_mis = bs->delta || (crosses && leader.dispersive_transmission());
+    prev_no_mis = bs->delta || (Transmissive && crosses && leader.dispersive_transmission());
     prev_p = sp.p;
     prev_n = sh.ng;
     from_camera = false;

@@ -72,8 +72,12 @@ class MultiPathIntegrator {
   void radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L) const;
 
  private:
-  // radiance() for at most MC channels and MK illuminants.
-  template <int MC, int MK>
+  // radiance() for at most MC channels and MK illuminants. Transmissive:
+  // the scene has a material that scatters below its surface; without one
+  // the media, interface and dispersion bookkeeping is compiled out (the
+  // same image: it never acts there), which keeps the opaque path's code
+  // small enough for the instruction cache (renderer/README.md, "Speed").
+  template <int MC, int MK, bool Transmissive>
   void trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L) const;
   const Scene& scene_;
   const RayTracer& tracer_;
@@ -81,6 +85,7 @@ class MultiPathIntegrator {
   std::vector<const EmissionSpectrum*> illuminants_;
   int max_depth_;
   bool proxy_;
+  bool transmissive_;  // some material transmits (KHR_materials_transmission, _diffuse_transmission)
 };
 
 // One channel, one illuminant (ctx.emission).

@@ -241,4 +241,21 @@ Vec4f sample_texture(const Image& im, const TextureSlot& slot, Vec2f uv) {
   return sample_footprint(im, texel_footprint(im.width, im.height, slot, uv));
 }
 
+void TextureLookup::update(const Image& image, const TextureSlot& slot, Vec2f uv) {
+  if (!valid_ || image.width != w_ || image.height != h_ || uv.x != uv_.x || uv.y != uv_.y ||
+      !same_settings(slot, slot_)) {
+    fp_ = texel_footprint(image.width, image.height, slot, uv);
+    w_ = image.width, h_ = image.height, uv_ = uv, slot_ = slot, valid_ = true;
+  }
+}
+
+bool TextureLookup::same_settings(const TextureSlot& a, const TextureSlot& b) {
+  if (a.wrap_s != b.wrap_s || a.wrap_t != b.wrap_t || a.nearest != b.nearest) return false;
+  if (a.transform.identity && b.transform.identity) return true;
+  if (a.transform.identity != b.transform.identity) return false;
+  for (int i = 0; i < 6; ++i)
+    if (a.transform.m[i] != b.transform.m[i]) return false;
+  return true;
+}
+
 }  // namespace prism::render

@@ -136,21 +136,10 @@ class TextureLookup {
   }
 
  private:
-  void update(const Image& image, const TextureSlot& slot, Vec2f uv) {
-    if (!valid_ || image.width != w_ || image.height != h_ || uv.x != uv_.x || uv.y != uv_.y ||
-        !same_settings(slot, slot_)) {
-      fp_ = texel_footprint(image.width, image.height, slot, uv);
-      w_ = image.width, h_ = image.height, uv_ = uv, slot_ = slot, valid_ = true;
-    }
-  }
-  static bool same_settings(const TextureSlot& a, const TextureSlot& b) {
-    if (a.wrap_s != b.wrap_s || a.wrap_t != b.wrap_t || a.nearest != b.nearest) return false;
-    if (a.transform.identity && b.transform.identity) return true;
-    if (a.transform.identity != b.transform.identity) return false;
-    for (int i = 0; i < 6; ++i)
-      if (a.transform.m[i] != b.transform.m[i]) return false;
-    return true;
-  }
+  // Out of line: shade() looks up to four textures of a point, and an
+  // inlined memo test with its slot copy at each was ~1 KB of hot code.
+  [[gnu::noinline]] void update(const Image& image, const TextureSlot& slot, Vec2f uv);
+  static bool same_settings(const TextureSlot& a, const TextureSlot& b);
   // Only the flag is initialised: the rest is written before it is read
   // (valid_ guards it), and zero-initialising the ~88-byte memo compiled to
   // a `rep stos` at every shading point.
