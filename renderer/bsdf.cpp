@@ -269,6 +269,42 @@ Spectral Bsdf::eval_pdf_extensions(const OutgoingTerms& o, Vec3f wo, Vec3f wi, f
   return f;
 }
 
+// eval() and pdf() out of line: the path loop calls them only for a proxy or
+// a second uplift channel, and inlined there they were hot-path bloat.
+Spectral Bsdf::eval(Vec3f wo, Vec3f wi) const {
+  if (wo.z <= 0) return Spectral(0);
+  if (extensions_) return eval_pdf_extensions(outgoing(wo), wo, wi, nullptr);
+  if (wi.z <= 0) return Spectral(0);
+  Vec3f h = wo + wi;
+  const float hl = length(h);
+  if (!(hl > 0)) return Spectral(0);
+  h = h / hl;
+  return eval_terms(outgoing(wo), wo, wi, h, D(h));
+}
+
+float Bsdf::pdf(Vec3f wo, Vec3f wi) const {
+  if (wo.z <= 0) return 0;
+  const OutgoingTerms& o = outgoing(wo);
+  if (extensions_) {
+    float p = 0;
+    eval_pdf_extensions(o, wo, wi, &p);
+    return p;
+  }
+  if (wi.z <= 0) return 0;
+  const float ps = o.ps;
+  float p = (1.0f - ps) * wi.z * kInvPi;
+  if (ps > 0) {
+    Vec3f h = wo + wi;
+    const float hl = length(h);
+    if (hl > 0) {
+      h = h / hl;
+      // VNDF: D_wo(h) = G1(wo) max(0, wo·h) D(h) / wo.z; Jacobian 1/(4 wo·h).
+      p += ps * o.g1 * D(h) / (4.0f * wo.z);
+    }
+  }
+  return p;
+}
+
 std::optional<BsdfSample> Bsdf::sample_extensions(Vec3f wo, float u0, float u1, float u2) const {
   const OutgoingTerms& o = outgoing(wo);
   BsdfSample s;

@@ -280,17 +280,6 @@ inline Spectral Bsdf::eval_pdf_base(const OutgoingTerms& o, Vec3f wo, Vec3f wi, 
   return eval_terms(o, wo, wi, h, d);
 }
 
-inline Spectral Bsdf::eval(Vec3f wo, Vec3f wi) const {
-  if (wo.z <= 0) return Spectral(0);
-  if (extensions_) return eval_pdf_extensions(outgoing(wo), wo, wi, nullptr);
-  if (wi.z <= 0) return Spectral(0);
-  Vec3f h = wo + wi;
-  const float hl = length(h);
-  if (!(hl > 0)) return Spectral(0);
-  h = h / hl;
-  return eval_terms(outgoing(wo), wo, wi, h, D(h));
-}
-
 inline Spectral Bsdf::eval_pdf(Vec3f wo, Vec3f wi, float& pdf) const {
   pdf = 0;
   if (wo.z <= 0) return Spectral(0);
@@ -312,29 +301,6 @@ inline float Bsdf::specular_probability(Vec3f wo) const {
   if (spec <= 0) return 0;
   if (diff <= 0) return 1;
   return std::clamp(spec / (spec + diff), 0.05f, 0.95f);
-}
-
-inline float Bsdf::pdf(Vec3f wo, Vec3f wi) const {
-  if (wo.z <= 0) return 0;
-  const OutgoingTerms& o = outgoing(wo);
-  if (extensions_) {
-    float p = 0;
-    eval_pdf_extensions(o, wo, wi, &p);
-    return p;
-  }
-  if (wi.z <= 0) return 0;
-  const float ps = o.ps;
-  float p = (1.0f - ps) * wi.z * kInvPi;
-  if (ps > 0) {
-    Vec3f h = wo + wi;
-    const float hl = length(h);
-    if (hl > 0) {
-      h = h / hl;
-      // VNDF: D_wo(h) = G1(wo) max(0, wo·h) D(h) / wo.z; Jacobian 1/(4 wo·h).
-      p += ps * o.g1 * D(h) / (4.0f * wo.z);
-    }
-  }
-  return p;
 }
 
 }  // namespace prism::render

@@ -78,6 +78,18 @@ inline Spectral transmittance(const Spectral& sigma, float t) {
   return T;
 }
 
+// The channel-independent proxy BSDF of a shading point (integrator.h):
+// its base colour the RGB's luminance. Out of line: not on the path of a
+// one-channel render.
+[[gnu::noinline]] void make_proxy(const ShadingPoint& sh, const Wavelengths& wl, Deferred<MetalRoughBsdf>& proxy) {
+  if (sh.inputs) {
+    proxy.emplace(make_bsdf(*sh.inputs, nullptr, sh.material, wl));
+  } else {
+    const float y = std::clamp(rgb_luminance(sh.rgb), 0.0f, 1.0f);
+    proxy.emplace(Spectral(y), sh.metallic, sh.roughness, sh.specular);
+  }
+}
+
 // At most this many false interfaces (medium.h) in a row, against loops.
 constexpr int kMaxNullCrossings = 32;
 
@@ -198,13 +210,8 @@ void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sa
     // The BSDF that takes the sampling decisions: the channel's own with
     // one channel, else the channel-independent proxy.
     Deferred<MetalRoughBsdf> proxy;
-    if (proxy_) {
-      if (sh.inputs) proxy.emplace(make_bsdf(*sh.inputs, nullptr, sh.material, wl));
-      else {
-        const float y = std::clamp(rgb_luminance(sh.rgb), 0.0f, 1.0f);
-        proxy.emplace(Spectral(y), sh.metallic, sh.roughness, sh.specular);
-      }
-    }
+    if (proxy_) [[unlikely]]
+      make_proxy(sh, wl, proxy);
     const MetalRoughBsdf& leader = proxy_ ? *proxy : *bsdf[0];
     const bool transmits = Transmissive && leader.has_transmission();
     // The medium on the far side of the surface (for a direction that crosses it).
