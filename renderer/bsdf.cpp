@@ -343,16 +343,21 @@ std::optional<BsdfSample> Bsdf::sample_extensions(Vec3f wo, float u0, float u1, 
 std::optional<BsdfSample> Bsdf::sample(Vec3f wo, float u0, float u1, float u2) const {
   if (wo.z <= 0) return std::nullopt;
   if (extensions_) return sample_extensions(wo, u0, u1, u2);
-  const float ps = outgoing(wo).ps;
+  const OutgoingTerms& o = outgoing(wo);
   BsdfSample s;
-  if (u0 < ps) {
-    const Vec3f h = sample_visible_normal(wo, u1, u2);
+  // Both lobes map (u1, u2) to the same disk point √u1 (cos 2πu2, sin 2πu2)
+  // (sample_cosine_hemisphere, GgxDistribution::sample_visible_normal):
+  // computed once, the same floats.
+  const float r = std::sqrt(u1), phi = 2.0f * kPi * u2;
+  const float p1 = r * std::cos(phi), p2 = r * std::sin(phi);
+  if (u0 < o.ps) {
+    const Vec3f h = ggx_.sample_visible_normal(ggx_.visible_frame(wo), p1, p2);
     s.wi = h * (2.0f * dot(wo, h)) - wo;
   } else {
-    s.wi = sample_cosine_hemisphere(u1, u2);
+    s.wi = {p1, p2, std::sqrt(std::max(0.0f, 1.0f - u1))};
   }
   if (s.wi.z <= 0) return std::nullopt;
-  s.f = eval_pdf(wo, s.wi, s.pdf);
+  s.f = eval_pdf_base(o, wo, s.wi, &s.pdf);  // = eval_pdf(): wo.z, wi.z > 0, no extensions
   if (!(s.pdf > 0)) return std::nullopt;
   return s;
 }

@@ -250,6 +250,19 @@ bool RayTracer::occluded(const Ray& ray) const {
   return r.tfar < 0;  // Embree sets tfar = -inf on a hit
 }
 
+namespace {
+
+// A unit thickness along the object-space normal n spans 1 / |M^-T n| in
+// the world (thicknessFactor on an open volume mesh). Out of line: rare.
+[[gnu::noinline]] float thin_volume_scale_of(const Instance& inst, const MeshPrimitive& p, uint32_t i0, uint32_t i1,
+                                             uint32_t i2) {
+  const Vec3f n_obj = normalize(cross(p.positions[i1] - p.positions[i0], p.positions[i2] - p.positions[i0]));
+  const float l = length(inst.normal_xf.vector_fast(n_obj));
+  return l > 0 && std::isfinite(l) ? 1.0f / l : 1.0f;
+}
+
+}  // namespace
+
 SurfacePoint surface_point(const Scene& scene, int instance, int primitive, uint32_t tri, float u, float v,
                            bool full) {
   const Instance& inst = scene.instances[size_t(instance)];
@@ -265,13 +278,7 @@ SurfacePoint surface_point(const Scene& scene, int instance, int primitive, uint
   // The counter-clockwise normal in world space; a mirroring transform
   // reverses the winding, and glTF keeps the object-space front face.
   const Vec3f ng = normalize(inst.mirrored ? -c : c);
-  float thin_volume_scale = 0;
-  if (p.open_volume) {
-    // A unit thickness along the object-space normal n spans 1 / |M^-T n| in the world.
-    const Vec3f n_obj = normalize(cross(p.positions[i1] - p.positions[i0], p.positions[i2] - p.positions[i0]));
-    const float l = length(inst.normal_xf.vector_fast(n_obj));
-    thin_volume_scale = l > 0 && std::isfinite(l) ? 1.0f / l : 1.0f;
-  }
+  const float thin_volume_scale = p.open_volume ? thin_volume_scale_of(inst, p, i0, i1, i2) : 0.0f;
   Vec3f ns = ng;
   Vec4f tangent;
   Vec4f color{1, 1, 1, 1};
@@ -295,6 +302,9 @@ SurfacePoint surface_point(const Scene& scene, int instance, int primitive, uint
     }
   }
   SurfacePoint sp(pos, ng, ns, tangent, color, area, material, thin_volume_scale);
+  // Not unrolled: most meshes have one UV set, and four inlined copies of
+  // the interpolation were hot-path code for nothing.
+#pragma GCC unroll 1
   for (int s = 0; s < kUvSets; ++s)
     if (!p.uv[s].empty())
       sp.uv[s] = {p.uv[s][i0].x * w + p.uv[s][i1].x * u + p.uv[s][i2].x * v,
