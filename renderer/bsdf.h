@@ -170,7 +170,7 @@ class Bsdf {
   // Counted without atomics (copies of a BSDF stay on its thread) and
   // released out of line, so that a core material's BSDF costs a null test
   // where it is copied or destroyed: std::shared_ptr's inlined release took
-  // ~1 KB of the path loop's hot code (renderer/README.md, "Speed").
+  // ~1 KB of the path loop's hot code (renderer/README.md, "Scenes lit as before").
   struct Extensions;
   Extensions* ext_ = nullptr;
   static void release(Extensions* e);

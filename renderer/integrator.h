@@ -76,7 +76,7 @@ class MultiPathIntegrator {
   // the scene has a material that scatters below its surface; without one
   // the media, interface and dispersion bookkeeping is compiled out (the
   // same image: it never acts there), which keeps the opaque path's code
-  // small enough for the instruction cache (renderer/README.md, "Speed").
+  // small enough for the instruction cache (renderer/README.md, "Scenes lit as before").
   template <int MC, int MK, bool Transmissive>
   void trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L) const;
   const Scene& scene_;

@@ -18,7 +18,10 @@ prism_test_executable(test_uplift test_main.cpp ${PRISM_UPLIFT_TESTS})
 target_link_libraries(test_uplift PRIVATE prism_builtin_cubes)
 # The adaptive-cube seeding case is a third of the suite's time (six times
 # that under ASan): its own ctest entry, so `ctest -j2` runs it beside the rest.
-set(PRISM_UPLIFT_HEAVY "adaptive: every distinct-RGB constraint inside the cube is seeded and comes back exactly")
+# The round-trip case joins it: it uses the same two fitted atlas cubes (a
+# process-wide fixture), which the main entry under the sanitizers would
+# otherwise fit a second time for it alone (36 s of the ASan stage).
+set(PRISM_UPLIFT_HEAVY "adaptive: every distinct-RGB constraint inside the cube is seeded and comes back exactly,adaptive: unconstrained colours round-trip under D65")
 # Under the sanitizers, the cases that only repeat lookups the other cases
 # already make (continuity over every voxel face; the same bytes from 1 and
 # 2 threads, a race that ASan cannot see anyway) cost minutes and find
