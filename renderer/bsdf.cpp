@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "renderer/bsdf/thin_film.h"
+#include "uplift/hot_text.h"
 
 namespace prism::render {
 
@@ -99,7 +100,7 @@ void Bsdf::release(Extensions* e) {
   if (--e->refs == 0) delete e;
 }
 
-float Bsdf::mean_dielectric_fresnel(Vec3f wo) const {
+PRISM_HOT float Bsdf::mean_dielectric_fresnel(Vec3f wo) const {
   // The table is a smooth function; add a tiny margin for its interpolation error.
   const float w = schlick_average().lookup(wo.z, ggx_.alpha());
   if (!special_fresnel_) return std::min(1.0f, specular_ * (f0_ + (1.0f - f0_) * w) * 1.002f);
@@ -340,7 +341,7 @@ std::optional<BsdfSample> Bsdf::sample_extensions(Vec3f wo, float u0, float u1, 
   return s;
 }
 
-std::optional<BsdfSample> Bsdf::sample(Vec3f wo, float u0, float u1, float u2) const {
+PRISM_HOT std::optional<BsdfSample> Bsdf::sample(Vec3f wo, float u0, float u1, float u2) const {
   if (wo.z <= 0) return std::nullopt;
   if (extensions_) return sample_extensions(wo, u0, u1, u2);
   const OutgoingTerms& o = outgoing(wo);

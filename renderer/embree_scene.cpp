@@ -8,6 +8,7 @@
 
 #include "renderer/sampler.h"
 #include "uplift/error.h"
+#include "uplift/hot_text.h"
 
 namespace prism::render {
 
@@ -213,7 +214,7 @@ RayTracer::~RayTracer() = default;
 size_t RayTracer::embree_instances() const { return impl_->instanced; }
 void* RayTracer::embree_scene() const { return impl_->top; }
 
-bool RayTracer::intersect(const Ray& ray, Hit& hit) const {
+PRISM_HOT bool RayTracer::intersect(const Ray& ray, Hit& hit) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh;
@@ -238,7 +239,7 @@ bool RayTracer::intersect(const Ray& ray, Hit& hit) const {
   return true;
 }
 
-bool RayTracer::occluded(const Ray& ray) const {
+PRISM_HOT bool RayTracer::occluded(const Ray& ray) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRay r;
@@ -263,7 +264,7 @@ namespace {
 
 }  // namespace
 
-SurfacePoint surface_point(const Scene& scene, int instance, int primitive, uint32_t tri, float u, float v,
+PRISM_HOT SurfacePoint surface_point(const Scene& scene, int instance, int primitive, uint32_t tri, float u, float v,
                            bool full) {
   const Instance& inst = scene.instances[size_t(instance)];
   const MeshPrimitive& p = scene.meshes[size_t(inst.mesh)].primitives[size_t(primitive)];

@@ -7,6 +7,7 @@
 #include "renderer/material.h"
 #include "renderer/material_extensions.h"
 #include "renderer/medium.h"
+#include "uplift/hot_text.h"
 #include "uplift/uplifter.h"
 
 namespace prism::render {
@@ -42,20 +43,6 @@ MultiPathIntegrator::MultiPathIntegrator(const Scene& scene, const RayTracer& tr
   if (channels_.empty() || int(channels_.size()) > kMaxChannels || illuminants_.empty() ||
       int(illuminants_.size()) > kMaxIlluminants)
     throw std::invalid_argument("MultiPathIntegrator: 1..8 channels and 1..8 illuminants");
-}
-
-void MultiPathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays,
-                                   Spectral* L) const {
-  // One channel under one illuminant (prism render) gets its own
-  // instantiation: arrays of one, loops the compiler removes.
-  const bool one = channels_.size() == 1 && illuminants_.size() == 1;
-  if (transmissive_) {
-    if (one) trace<1, 1, true>(ray, wl, sampler, rays, L);
-    else trace<kMaxChannels, kMaxIlluminants, true>(ray, wl, sampler, rays, L);
-  } else {
-    if (one) trace<1, 1, false>(ray, wl, sampler, rays, L);
-    else trace<kMaxChannels, kMaxIlluminants, false>(ray, wl, sampler, rays, L);
-  }
 }
 
 namespace {
@@ -96,7 +83,7 @@ constexpr int kMaxNullCrossings = 32;
 }  // namespace
 
 template <int MC, int MK, bool Transmissive>
-void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays,
+[[gnu::always_inline]] inline void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays,
                                 Spectral* L) const {
   const int C = MC == 1 ? 1 : channels(), K = MK == 1 ? 1 : illuminants();
   Spectral beta[MC], E[MK];
@@ -339,6 +326,28 @@ void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sa
   for (int i = 0; i < C * K; ++i)
     for (int j = 0; j < kSpectralSamples; ++j)
       if (!std::isfinite(L[i][j])) L[i][j] = 0;
+}
+
+template <int MC, int MK, bool Transmissive>
+[[gnu::noinline]] void MultiPathIntegrator::trace_out_of_line(Ray ray, const Wavelengths& wl, PixelSampler& sampler,
+                                                              uint64_t& rays, Spectral* L) const {
+  trace<MC, MK, Transmissive>(ray, wl, sampler, rays, L);
+}
+
+PRISM_HOT void MultiPathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays,
+                                             Spectral* L) const {
+  // One channel under one illuminant (prism render) gets its own
+  // instantiation: arrays of one, loops the compiler removes. The opaque
+  // one is inlined here, in the hot text; the others are calls.
+  const bool one = channels_.size() == 1 && illuminants_.size() == 1;
+  if (!transmissive_ && one) [[likely]]
+    trace<1, 1, false>(ray, wl, sampler, rays, L);
+  else if (!transmissive_)
+    trace_out_of_line<kMaxChannels, kMaxIlluminants, false>(ray, wl, sampler, rays, L);
+  else if (one)
+    trace_out_of_line<1, 1, true>(ray, wl, sampler, rays, L);
+  else
+    trace_out_of_line<kMaxChannels, kMaxIlluminants, true>(ray, wl, sampler, rays, L);
 }
 
 }  // namespace prism::render

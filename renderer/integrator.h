@@ -79,6 +79,10 @@ class MultiPathIntegrator {
   // small enough for the instruction cache (renderer/README.md, "Scenes lit as before").
   template <int MC, int MK, bool Transmissive>
   void trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L) const;
+  // trace() as a function of its own: the instantiations other than the
+  // one-channel opaque one, which radiance() inlines into the hot text.
+  template <int MC, int MK, bool Transmissive>
+  void trace_out_of_line(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L) const;
   const Scene& scene_;
   const RayTracer& tracer_;
   std::vector<Channel> channels_;

@@ -1,4 +1,5 @@
 #include "renderer/light_bvh.h"
+#include "uplift/hot_text.h"
 
 #include <emmintrin.h>
 
@@ -382,7 +383,7 @@ inline __m128 sin_sub4(__m128 sin_a, __m128 cos_a, __m128 sin_b, __m128 cos_b) {
   return false;
 }
 
-bool LightBvh::descend(const Vec3f& p, const Vec3f& n, float u, Descent& d) const {
+PRISM_HOT bool LightBvh::descend(const Vec3f& p, const Vec3f& n, float u, Descent& d) const {
   if (wide_.empty()) {
     // A root leaf (one light, or one cluster: a single area light) is
     // chosen without its importance (pmf() agrees): a light it bounds to 0

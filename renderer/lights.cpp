@@ -5,6 +5,7 @@
 #include "renderer/environment_map.h"
 #include "uplift/error.h"
 #include "uplift/uplifter.h"
+#include "uplift/hot_text.h"
 
 namespace prism::render {
 
@@ -172,7 +173,7 @@ float LightSet::bvh_light_pmf(const Vec3f& p, const Vec3f& n, int i) const {
   return selection_ == LightSelection::Bvh ? bvh_.pmf(p, n, i) : bvh_power_[size_t(i)];
 }
 
-bool LightSet::sample_bvh(const Vec3f& p, const Vec3f& n, float u, BvhChoice& c) const {
+PRISM_HOT bool LightSet::sample_bvh(const Vec3f& p, const Vec3f& n, float u, BvhChoice& c) const {
   if (bvh_power_.empty()) return false;
   if (selection_ == LightSelection::Bvh) {
     LightBvh::Descent d;
@@ -204,7 +205,7 @@ bool LightSet::sample_bvh(const Vec3f& p, const Vec3f& n, float u, BvhChoice& c)
   return c.pmf > 0;
 }
 
-float LightSet::pdf_triangle(int instance, int primitive, uint32_t tri, const Vec3f& p_ref, const Vec3f& n_ref,
+PRISM_HOT float LightSet::pdf_triangle(int instance, int primitive, uint32_t tri, const Vec3f& p_ref, const Vec3f& n_ref,
                              const SurfacePoint& sl) const {
   if (triangles_ == 0) return 0;
   const int base = tri_base_[size_t(instance)][size_t(primitive)];
@@ -259,7 +260,7 @@ bool LightSet::sample_punctual(const PunctualLight& L, const Vec3f& p, float pmf
   return true;
 }
 
-bool LightSet::sample_triangle(size_t k, const Vec3f& p, float pmf, float u1, float u2, LightSample& out) const {
+PRISM_HOT bool LightSet::sample_triangle(size_t k, const Vec3f& p, float pmf, float u1, float u2, LightSample& out) const {
   const TriLight& t = tris_[k];
   const Emitter& em = emitters_[size_t(t.emitter)];
   const float su = std::sqrt(u1);
@@ -302,7 +303,7 @@ bool LightSet::sample_triangle(size_t k, const Vec3f& p, float pmf, float u1, fl
   return true;
 }
 
-bool LightSet::sample_direction(const Vec3f& p, const Vec3f& n, const Wavelengths&, const Spectral& E, float u0,
+PRISM_HOT bool LightSet::sample_direction(const Vec3f& p, const Vec3f& n, const Wavelengths&, const Spectral& E, float u0,
                                 float u1, float u2, LightSample& out) const {
   out.pending = false;
   out.shadow_mask = ~0u;

@@ -3,16 +3,17 @@
 #include "renderer/material_extensions.h"
 #include "renderer/measured_materials.h"
 #include "uplift/uplifter.h"
+#include "uplift/hot_text.h"
 
 namespace prism::render {
 
-Spectral uplift_reflectance(const Uplifter& up, const float rgb[3], const Wavelengths& wl) {
+PRISM_HOT Spectral uplift_reflectance(const Uplifter& up, const float rgb[3], const Wavelengths& wl) {
   Spectral out;
   up.reflectance(rgb, wl.lambda, out.v.data());
   return out;
 }
 
-Spectral base_reflectance(const SpectralContext& ctx, int material, const float rgb[3], const Wavelengths& wl) {
+PRISM_HOT Spectral base_reflectance(const SpectralContext& ctx, int material, const float rgb[3], const Wavelengths& wl) {
   Spectral base(0);
   if (ctx.measured && ctx.measured->reflectance(material, wl, base)) return base;
   return uplift_reflectance(*ctx.uplifter, rgb, wl);
@@ -24,7 +25,7 @@ Spectral unit_emission(const SpectralContext& ctx, const Wavelengths& wl) {
   return E;
 }
 
-Spectral emitted_spectrum(const SpectralContext& ctx, const float rgb[3], float scale, const Wavelengths& wl,
+PRISM_HOT Spectral emitted_spectrum(const SpectralContext& ctx, const float rgb[3], float scale, const Wavelengths& wl,
                           const Spectral& E) {
   const float m = std::max(std::max(rgb[0], rgb[1]), rgb[2]);
   if (!(m > 0) || !(scale > 0)) return Spectral(0);
@@ -37,7 +38,7 @@ Spectral emitted_spectrum(const SpectralContext& ctx, const float rgb[3], float 
   return t * E * (m * scale);
 }
 
-void emissive_rgb(const Scene& scene, const SurfacePoint& sp, float out[3], TextureLookup* lookup) {
+PRISM_HOT void emissive_rgb(const Scene& scene, const SurfacePoint& sp, float out[3], TextureLookup* lookup) {
   const Material& m = *sp.material;
   for (int c = 0; c < 3; ++c) out[c] = m.emissive[c];
   if (m.emissive_texture.valid()) {
@@ -48,7 +49,7 @@ void emissive_rgb(const Scene& scene, const SurfacePoint& sp, float out[3], Text
   }
 }
 
-ShadingPoint shade(const Scene& scene, const SpectralContext& ctx, const SurfacePoint& sp, Vec3f wo,
+PRISM_HOT ShadingPoint shade(const Scene& scene, const SpectralContext& ctx, const SurfacePoint& sp, Vec3f wo,
                    const Wavelengths& wl, const Spectral& E, const Spectral* eta) {
   const Material& m = *sp.material;
   const bool front = dot(sp.ng, wo) >= 0;
@@ -134,7 +135,7 @@ ShadingPoint shade(const Scene& scene, const SpectralContext& ctx, const Surface
   return out;
 }
 
-void surface_emission(const Scene& scene, const SpectralContext& ctx, const SurfacePoint& sp, Vec3f wo,
+PRISM_HOT void surface_emission(const Scene& scene, const SpectralContext& ctx, const SurfacePoint& sp, Vec3f wo,
                       const Wavelengths& wl, const Spectral& E, float emissive[3], Spectral& emitted,
                       TextureLookup* lookup) {
   const Material& m = *sp.material;

@@ -12,6 +12,7 @@
 
 #include "uplift/error.h"
 #include "uplift/rgb_space.h"
+#include "uplift/hot_text.h"
 
 namespace prism::render {
 
@@ -210,7 +211,7 @@ inline Vec4f lerp4(const Vec4f& a, const Vec4f& b, float t) {
 
 }  // namespace
 
-TexelFootprint texel_footprint(int width, int height, const TextureSlot& slot, Vec2f uv0) {
+PRISM_HOT TexelFootprint texel_footprint(int width, int height, const TextureSlot& slot, Vec2f uv0) {
   const Vec2f uv = slot.transform.apply(uv0);
   // Texel centres sit at (i + 0.5) / n; guard huge or NaN coordinates.
   float fx = uv.x * float(width) - 0.5f, fy = uv.y * float(height) - 0.5f;
@@ -231,7 +232,7 @@ TexelFootprint texel_footprint(int width, int height, const TextureSlot& slot, V
   return f;
 }
 
-Vec4f sample_footprint(const Image& im, const TexelFootprint& f) {
+PRISM_HOT Vec4f sample_footprint(const Image& im, const TexelFootprint& f) {
   if (f.nearest) return texel(im, f.xa, f.ya);
   return lerp4(lerp4(texel(im, f.xa, f.ya), texel(im, f.xb, f.ya), f.tx),
                lerp4(texel(im, f.xa, f.yb), texel(im, f.xb, f.yb), f.tx), f.ty);
@@ -241,7 +242,7 @@ Vec4f sample_texture(const Image& im, const TextureSlot& slot, Vec2f uv) {
   return sample_footprint(im, texel_footprint(im.width, im.height, slot, uv));
 }
 
-void TextureLookup::update(const Image& image, const TextureSlot& slot, Vec2f uv) {
+PRISM_HOT void TextureLookup::update(const Image& image, const TextureSlot& slot, Vec2f uv) {
   if (!valid_ || image.width != w_ || image.height != h_ || uv.x != uv_.x || uv.y != uv_.y ||
       !same_settings(slot, slot_)) {
     fp_ = texel_footprint(image.width, image.height, slot, uv);

@@ -8,6 +8,7 @@
 #include "uplift/illuminant.h"
 #include "uplift/lattice.h"
 #include "uplift/moments.h"
+#include "uplift/hot_text.h"
 
 namespace prism {
 
@@ -129,7 +130,7 @@ using TableLerp = RowLerp<kRowStep, kRowCount>;
 
 // Trilinear blend of 8 corner values: 3-moment records evaluated directly,
 // tabulated ones from their rows.
-void MomentCube::corner_blend(const DensePoint* const d[8], const float w[8], const float lambda[4],
+PRISM_HOT void MomentCube::corner_blend(const DensePoint* const d[8], const float w[8], const float lambda[4],
                               float v[4]) const {
   const TableLerp g(lambda);
   float cosp[4];
@@ -167,7 +168,7 @@ void MomentCube::cell_reflectance(const Cell& cell, const float w[8], const floa
     v[i] = beta * (family[i] + fine.at(seed_row(sd.residual), i)) + (1 - beta) * average[i];
 }
 
-void MomentCube::reflectance(const float rgb[3], const float lambda[4], float out[4]) const {
+PRISM_HOT void MomentCube::reflectance(const float rgb[3], const float lambda[4], float out[4]) const {
   using fast::f4;
   const int res = header_.res;
   const VoxelPosition p = locate(res, rgb);
