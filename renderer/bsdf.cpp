@@ -185,7 +185,7 @@ Bsdf::Bsdf(const BsdfParams& p) : Bsdf(p.base, p.metallic, p.roughness, p.specul
     e->coat_frame = Frame::from_normal(finite(n) && n.z > 0 ? n : Vec3f{0, 0, 1});
   }
   extensions_ = e->glass_on || dt_ > 0 || e->sheen_on || e->coat_on;
-  if (extensions_ || special_fresnel_) ext_ = e.release();
+  if (extensions_ || special_fresnel_) ext_ = SharedExtensions(e.release());
   cache_ = OutgoingTerms{};
 }
 

@@ -35,7 +35,7 @@
 // exactly as before. Directions are in the shading frame (z = normal, on
 // the side of wo); wi.z < 0 is transmission.
 #include <cmath>
-#include <new>
+#include <utility>
 #include <optional>
 
 #include "renderer/bsdf/dielectric.h"
@@ -169,52 +169,40 @@ class Bsdf {
   // extensions stays small: it is built and copied at every path vertex).
   // Counted without atomics (copies of a BSDF stay on its thread) and
   // released out of line, so that a core material's BSDF costs a null test
-  // where it is copied or destroyed: std::shared_ptr's inlined release took
-  // ~1 KB of the path loop's hot code (renderer/README.md, "Scenes lit as before").
+  // where it is copied or destroyed: std::shared_ptr's inlined release sat
+  // at nine places in the path loop (renderer/README.md, "Scenes lit as
+  // before").
   struct Extensions;
-  Extensions* ext_ = nullptr;
-  static void release(Extensions* e);
   static void retain(Extensions* e);
-  mutable OutgoingTerms cache_;
+  static void release(Extensions* e);
+  class SharedExtensions {
+   public:
+    SharedExtensions() = default;
+    explicit SharedExtensions(Extensions* e) : p_(e) {}
+    SharedExtensions(const SharedExtensions& o) noexcept : p_(o.p_) {
+      if (p_) [[unlikely]]
+        retain(p_);
+    }
+    SharedExtensions(SharedExtensions&& o) noexcept : p_(o.p_) { o.p_ = nullptr; }
+    SharedExtensions& operator=(SharedExtensions o) noexcept {
+      std::swap(p_, o.p_);
+      return *this;
+    }
+    ~SharedExtensions() {
+      if (p_) [[unlikely]]
+        release(p_);
+    }
+    const Extensions* operator->() const { return p_; }
+    explicit operator bool() const { return p_ != nullptr; }
 
- public:
-  Bsdf(const Bsdf& o);
-  Bsdf(Bsdf&& o) noexcept;
-  Bsdf& operator=(const Bsdf& o);
-  Bsdf& operator=(Bsdf&& o) noexcept;
-  ~Bsdf() {
-    if (ext_) [[unlikely]]
-      release(ext_);
-  }
+   private:
+    Extensions* p_ = nullptr;
+  };
+  SharedExtensions ext_;
+  mutable OutgoingTerms cache_;
 };
 
 using MetalRoughBsdf = Bsdf;
-
-// The members one by one, the extensions' count adjusted.
-#define PRISM_BSDF_MEMBERS(o)                                                                                 \
-  base_(o.base_), diffuse_(o.diffuse_), metallic_(o.metallic_), alpha_(o.alpha_), specular_(o.specular_),    \
-      f0_(o.f0_), dw_(o.dw_), ggx_(o.ggx_), extensions_(o.extensions_), special_fresnel_(o.special_fresnel_), \
-      transmits_(o.transmits_), dispersive_(o.dispersive_), dt_(o.dt_), ext_(o.ext_), cache_(o.cache_)
-inline Bsdf::Bsdf(const Bsdf& o) : PRISM_BSDF_MEMBERS(o) {
-  if (ext_) [[unlikely]]
-    retain(ext_);
-}
-inline Bsdf::Bsdf(Bsdf&& o) noexcept : PRISM_BSDF_MEMBERS(o) { o.ext_ = nullptr; }
-#undef PRISM_BSDF_MEMBERS
-inline Bsdf& Bsdf::operator=(const Bsdf& o) {
-  if (this != &o) {
-    this->~Bsdf();
-    ::new (static_cast<void*>(this)) Bsdf(o);
-  }
-  return *this;
-}
-inline Bsdf& Bsdf::operator=(Bsdf&& o) noexcept {
-  if (this != &o) {
-    this->~Bsdf();
-    ::new (static_cast<void*>(this)) Bsdf(std::move(o));
-  }
-  return *this;
-}
 
 // Inline: per-sample path (called from the integrator for every vertex).
 inline Bsdf::Bsdf(const Spectral& base_color, float metallic, float roughness, float specular)

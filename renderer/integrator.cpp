@@ -83,8 +83,8 @@ constexpr int kMaxNullCrossings = 32;
 }  // namespace
 
 template <int MC, int MK, bool Transmissive>
-[[gnu::always_inline]] inline void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays,
-                                Spectral* L) const {
+[[gnu::always_inline]] inline void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler,
+                                                              uint64_t& rays, Spectral* L) const {
   const int C = MC == 1 ? 1 : channels(), K = MK == 1 ? 1 : illuminants();
   Spectral beta[MC], E[MK];
   for (int c = 0; c < C; ++c) beta[c] = Spectral(1);
@@ -197,8 +197,7 @@ template <int MC, int MK, bool Transmissive>
     // The BSDF that takes the sampling decisions: the channel's own with
     // one channel, else the channel-independent proxy.
     Deferred<MetalRoughBsdf> proxy;
-    if (proxy_) [[unlikely]]
-      make_proxy(sh, wl, proxy);
+    if (proxy_) make_proxy(sh, wl, proxy);
     const MetalRoughBsdf& leader = proxy_ ? *proxy : *bsdf[0];
     const bool transmits = Transmissive && leader.has_transmission();
     // The medium on the far side of the surface (for a direction that crosses it).

@@ -62,6 +62,9 @@ class MultiPathIntegrator {
   // proxy_sampling: sample with the channel-independent proxy even for one
   // channel, so that separate passes (e.g. a truth scene rendered on its
   // own) take the same decisions as a multi-channel pass.
+  // The scene's materials must not change afterwards: whether any of them
+  // transmits is decided here, and an opaque scene's paths are traced by
+  // code without transmission (trace<..., false>).
   MultiPathIntegrator(const Scene& scene, const RayTracer& tracer, std::vector<Channel> channels,
                       std::vector<const EmissionSpectrum*> illuminants, int max_depth, bool proxy_sampling = false);
 
@@ -78,7 +81,7 @@ class MultiPathIntegrator {
   // same image: it never acts there), which keeps the opaque path's code
   // small enough for the instruction cache (renderer/README.md, "Scenes lit as before").
   template <int MC, int MK, bool Transmissive>
-  void trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L) const;
+  inline void trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L) const;
   // trace() as a function of its own: the instantiations other than the
   // one-channel opaque one, which radiance() inlines into the hot text.
   template <int MC, int MK, bool Transmissive>

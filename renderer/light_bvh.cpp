@@ -1,10 +1,11 @@
 #include "renderer/light_bvh.h"
-#include "uplift/hot_text.h"
 
 #include <emmintrin.h>
 
 #include <algorithm>
 #include <stdexcept>
+
+#include "uplift/hot_text.h"
 
 namespace prism::render {
 

@@ -4,8 +4,8 @@
 
 #include "renderer/environment_map.h"
 #include "uplift/error.h"
-#include "uplift/uplifter.h"
 #include "uplift/hot_text.h"
+#include "uplift/uplifter.h"
 
 namespace prism::render {
 

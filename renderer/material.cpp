@@ -2,8 +2,8 @@
 
 #include "renderer/material_extensions.h"
 #include "renderer/measured_materials.h"
-#include "uplift/uplifter.h"
 #include "uplift/hot_text.h"
+#include "uplift/uplifter.h"
 
 namespace prism::render {
 

@@ -11,8 +11,8 @@
 #include <cstring>
 
 #include "uplift/error.h"
-#include "uplift/rgb_space.h"
 #include "uplift/hot_text.h"
+#include "uplift/rgb_space.h"
 
 namespace prism::render {
 

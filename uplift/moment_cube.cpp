@@ -5,10 +5,10 @@
 #include <cstring>
 
 #include "uplift/error.h"
+#include "uplift/hot_text.h"
 #include "uplift/illuminant.h"
 #include "uplift/lattice.h"
 #include "uplift/moments.h"
-#include "uplift/hot_text.h"
 
 namespace prism {
 

@@ -255,3 +255,39 @@ TEST_CASE("reflection lobes are reciprocal: f(wo, wi) = f(wi, wo)") {
     CHECK(sheen.albedo(mu) == doctest::Approx(sum / n).epsilon(0.02).scale(0));
   }
 }
+
+TEST_CASE("a BSDF with extensions copies, moves and assigns: every copy evaluates the same, the shared lobes live as long as one holder") {
+  // The extension block is shared between copies with a count of its own
+  // (bsdf.h); the sanitizer stage sees a count that frees too early or never.
+  BsdfParams p;
+  p.metallic = 0, p.roughness = 0.6f, p.base = Spectral(0.7f, 0.5f, 0.3f, 0.2f), p.clearcoat = 1, p.clearcoat_roughness = 0.3f;
+  p.sheen = Spectral(0.5f), p.sheen_max = 0.5f, p.sheen_roughness = 0.4f;
+  const Vec3f wo = wo_of(0.7f), wi = normalize(Vec3f{-0.3f, 0.2f, 0.8f});
+  const Spectral f0 = Bsdf(p).eval(wo, wi);
+  REQUIRE(f0.max() > 0);
+  auto same = [&](const Bsdf& b) {
+    const Spectral f = b.eval(wo, wi);
+    for (int j = 0; j < kSpectralSamples; ++j) CHECK(f[j] == f0[j]);
+  };
+  std::vector<Bsdf> many;
+  {
+    const Bsdf original(p);
+    Bsdf copy(original);
+    same(copy);
+    for (int i = 0; i < 20; ++i) many.push_back(copy);  // copies and moves on regrowth
+    Bsdf moved(std::move(copy));
+    same(moved);
+    Bsdf assigned(Spectral(0.2f), 0, 1);
+    assigned = moved;
+    same(assigned);
+    assigned = assigned;  // self-assignment keeps it
+    same(assigned);
+    Bsdf core(Spectral(0.2f), 0, 1);
+    core = std::move(assigned);
+    same(core);
+  }
+  // The holders above are gone; the vector's copies still hold the lobes.
+  for (const Bsdf& b : many) same(b);
+  many.erase(many.begin(), many.begin() + 10);
+  for (const Bsdf& b : many) same(b);
+}

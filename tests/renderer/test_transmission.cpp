@@ -474,3 +474,52 @@ TEST_CASE("KHR_materials_unlit: the base colour is emitted under the illuminant,
     }
   }
 }
+
+TEST_CASE("an opaque scene renders bitwise the same through the path code for transmissive scenes") {
+  // MultiPathIntegrator traces a scene with no transmitting material by an
+  // instantiation without the media and interface bookkeeping (integrator.h).
+  // An unused glass material switches the full one on: the same image.
+  test::TempDir dir("opaque_paths");
+  // Emissive, so that the inside of the closed room is lit.
+  const std::string grey =
+      R"({"pbrMetallicRoughness":{"baseColorFactor":[0.7,0.5,0.3,1],"metallicFactor":0.3,"roughnessFactor":0.4},)"
+      R"("emissiveFactor":[0.2,0.2,0.2]})";
+  // A sphere in a closed room whose walls face inwards (the camera outside
+  // sees through the near walls' culled backs): paths bounce between them,
+  // past the depth where Russian roulette starts.
+  test::TestMesh m = test::uv_sphere(1, 32, 16);
+  test::TestMesh room = box({-3, -3, -3}, {3, 3, 3});
+  for (size_t t = 0; t < room.indices.size(); t += 3) std::swap(room.indices[t + 1], room.indices[t + 2]);
+  for (float& n : room.normals) n = -n;
+  const uint32_t base = uint32_t(m.positions.size() / 3);
+  m.positions.insert(m.positions.end(), room.positions.begin(), room.positions.end());
+  m.normals.insert(m.normals.end(), room.normals.begin(), room.normals.end());
+  for (uint32_t i : room.indices) m.indices.push_back(base + i);
+  const std::string path = dir.write("room.gltf", test::gltf_json(m, grey));
+  auto render = [&](bool with_glass) {
+    Scene scene = load_gltf(path);
+    if (with_glass) {
+      Material glass;
+      glass.transmission = 1;
+      scene.materials.push_back(glass);
+    }
+    test::SmoothUplifter up;
+    const Illuminant il = illuminant("D65");
+    const EmissionSpectrum emission{il};
+    const SpectralContext ctx{&up, &emission};
+    const RayTracer tracer(scene);
+    const LightSet lights(scene, ctx, true, 1.0f);
+    const PathIntegrator integrator(scene, tracer, lights, ctx, 5);
+    RenderSettings s;
+    s.width = 24, s.height = 16, s.spp = 8;
+    const Camera cam(frame_bounds(scene.bounds, 1.0f), s.width, s.height);
+    RenderStats stats;
+    return render_image(integrator, cam, s, stats);
+  };
+  const Film opaque = render(false), full = render(true);
+  REQUIRE(opaque.xyz.size() == full.xyz.size());
+  double sum = 0;
+  for (float v : opaque.xyz) sum += v;
+  CHECK(sum > 0);
+  CHECK(std::memcmp(opaque.xyz.data(), full.xyz.data(), opaque.xyz.size() * sizeof(float)) == 0);
+}
