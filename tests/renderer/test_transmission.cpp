@@ -38,8 +38,15 @@ struct Rig {
     scene = load_gltf(path);
     for (Material& m : scene.materials) set(m);
     mark_open_volumes(scene);  // the loader's rule for the materials as set here
+    build(true, depth);
+  }
+  // A scene built in the test; environment: the uniform one of luminance 1.
+  Rig(Scene s, bool environment, int depth) : scene(std::move(s)) { build(environment, depth); }
+
+ private:
+  void build(bool environment, int depth) {
     tracer = std::make_unique<RayTracer>(scene);
-    lights = std::make_unique<LightSet>(scene, ctx, true, 1.0f);
+    lights = std::make_unique<LightSet>(scene, ctx, environment, 1.0f);
     integrator = std::make_unique<PathIntegrator>(scene, *tracer, *lights, ctx, depth);
   }
 };
@@ -369,26 +376,20 @@ TEST_CASE("nested media: liquid overlapping a glass, the medium entered last win
   liquid.attenuation_distance = 0.5f, liquid.attenuation_color[0] = 0.8f, liquid.attenuation_color[1] = 0.3f, liquid.attenuation_color[2] = 0.1f;
   scene.materials = {glass, liquid};
   add_slabs(scene, false);
-  test::SmoothUplifter up;
-  const Illuminant il = illuminant("D65");
-  const EmissionSpectrum em(il);
-  const SpectralContext ctx{&up, &em};
-  const RayTracer tracer(scene);
-  const LightSet lights(scene, ctx, true, 1.0f);
-  const PathIntegrator integrator(scene, tracer, lights, ctx, 16);
+  Rig rig(std::move(scene), true, 16);
   Wavelengths wl = Wavelengths::sample(0.3f);
   for (int j = 0; j < kSpectralSamples; ++j) wl.lambda[j] = 430.0f + 70.0f * float(j);
   Spectral Tg, Tl;
-  up.reflectance(glass.attenuation_color, wl.lambda, Tg.v.data());
-  up.reflectance(liquid.attenuation_color, wl.lambda, Tl.v.data());
+  rig.up.reflectance(glass.attenuation_color, wl.lambda, Tg.v.data());
+  rig.up.reflectance(liquid.attenuation_color, wl.lambda, Tl.v.data());
   Ray ray;
   ray.o = {0.2f, 0.1f, 3};
   ray.d = {0, 0, -1};
   PixelSampler sampler(1, 0, 0);
   uint64_t rays = 0;
-  const Spectral L = integrator.radiance(ray, wl, sampler, rays);
+  const Spectral L = rig.integrator->radiance(ray, wl, sampler, rays);
   for (int j = 0; j < kSpectralSamples; ++j) {
-    const double expected = em.at(wl.lambda[j]) * std::exp(std::log(Tg[j]) / 1.0 * 0.30 + std::log(Tl[j]) / 0.5 * 0.42);
+    const double expected = rig.emission.at(wl.lambda[j]) * std::exp(std::log(Tg[j]) / 1.0 * 0.30 + std::log(Tl[j]) / 0.5 * 0.42);
     INFO("lambda " << wl.lambda[j]);
     CHECK(L[j] == doctest::Approx(expected).epsilon(0.005).scale(0));
   }
@@ -412,13 +413,7 @@ TEST_CASE("nested media: the glass/liquid interface reflects with the IOR ratio,
   lamp.emissive[0] = lamp.emissive[1] = lamp.emissive[2] = 1;
   scene.materials = {glass, liquid, lamp};
   add_slabs(scene, true);
-  test::SmoothUplifter up;
-  const Illuminant il = illuminant("D65");
-  const EmissionSpectrum em(il);
-  const SpectralContext ctx{&up, &em};
-  const RayTracer tracer(scene);
-  const LightSet lights(scene, ctx, false, 1.0f);
-  const PathIntegrator integrator(scene, tracer, lights, ctx, 64);
+  Rig rig(std::move(scene), false, 64);
   // Incoherent transmittance of lossless interfaces (relative IORs, top to
   // bottom): each one adds T' = T t / (1 - R r), R = 1 - T the stack's
   // reflectance (the same from either side when nothing is absorbed).
@@ -440,7 +435,7 @@ TEST_CASE("nested media: the glass/liquid interface reflects with the IOR ratio,
   direct.o = {6.5f, 6.5f, 3};
   direct.d = {0, 0, -1};
   PixelSampler s0(1, 0, 0);
-  const Spectral Le = integrator.radiance(direct, wl, s0, rays);
+  const Spectral Le = rig.integrator->radiance(direct, wl, s0, rays);
   const int n = 16384;
   double sum = 0;
   for (int k = 0; k < n; ++k) {
@@ -448,7 +443,7 @@ TEST_CASE("nested media: the glass/liquid interface reflects with the IOR ratio,
     ray.o = {0.2f, 0.1f, 3};
     ray.d = {0, 0, -1};
     PixelSampler sampler(7, 0, uint32_t(k));
-    const Spectral L = integrator.radiance(ray, wl, sampler, rays);
+    const Spectral L = rig.integrator->radiance(ray, wl, sampler, rays);
     for (int j = 0; j < kSpectralSamples; ++j) sum += L[j] / Le[j] / kSpectralSamples;
   }
   const double T = sum / n;
@@ -503,18 +498,12 @@ TEST_CASE("an opaque scene renders bitwise the same through the path code for tr
       glass.transmission = 1;
       scene.materials.push_back(glass);
     }
-    test::SmoothUplifter up;
-    const Illuminant il = illuminant("D65");
-    const EmissionSpectrum emission{il};
-    const SpectralContext ctx{&up, &emission};
-    const RayTracer tracer(scene);
-    const LightSet lights(scene, ctx, true, 1.0f);
-    const PathIntegrator integrator(scene, tracer, lights, ctx, 5);
+    Rig rig(std::move(scene), true, 5);
     RenderSettings s;
     s.width = 24, s.height = 16, s.spp = 8;
-    const Camera cam(frame_bounds(scene.bounds, 1.0f), s.width, s.height);
+    const Camera cam(frame_bounds(rig.scene.bounds, 1.0f), s.width, s.height);
     RenderStats stats;
-    return render_image(integrator, cam, s, stats);
+    return render_image(*rig.integrator, cam, s, stats);
   };
   const Film opaque = render(false), full = render(true);
   REQUIRE(opaque.xyz.size() == full.xyz.size());
