@@ -288,6 +288,7 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
     h.options_hash = hex64(hash_bytes(h.options.data(), h.options.size()));
     write_partial_exr(job.output, h, sums[0]);
     out.spp = report.spp;
+    out.last_pass_seconds = report.last_pass_seconds;
     char line[512];
     std::snprintf(line, sizeof line, "rendered samples %d:%d of %d at %dx%d in %.2f s (load %.2f s, BVH %.2f s) -> %s",
                   job.sample_begin, job.sample_end, s.spp, s.width, s.height, out.stats.seconds, out.load_seconds,
@@ -297,6 +298,7 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
   }
   out.film = std::move(render_passes(integrator.multi(), camera, s, control, out.stats, report)[0]);
   out.spp = report.spp;
+  out.last_pass_seconds = report.last_pass_seconds;
   if (spectral) out.spectral = std::move(spectral_films[0]);
   signals.reset();
   if (L.aovs.any()) {

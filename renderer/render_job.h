@@ -94,6 +94,7 @@ struct RenderOutcome {
   size_t texture_bytes = 0, geometry_bytes = 0;  // decoded texel codes; vertex + index data
   Film film;
   int spp = 0;              // samples per pixel rendered (less than asked after a time limit or a signal)
+  double last_pass_seconds = 0;  // of the last pass of samples (render_loop.h)
   SpectralFilm spectral;  // empty unless job.spectral
   AovImages aov;          // empty unless job.aov
   double aov_seconds = 0;

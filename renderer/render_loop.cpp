@@ -79,6 +79,7 @@ std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Cam
       }
     }
     const int k0 = first + pass * kPassSamples, k1 = std::min(s.spp, k0 + kPassSamples);
+    const auto pass_start = clock::now();
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
       std::vector<Spectral> L(static_cast<size_t>(n));
       // The pixel's sums of this pass, added to `sum` once per pixel (the
@@ -125,6 +126,7 @@ std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Cam
       }
     });
     spp_done = k1;
+    report.last_pass_seconds = since(pass_start);
   }
   progress.finish();
   const int rendered = spp_done - first;

@@ -44,6 +44,9 @@ struct PassReport {
   bool stopped = false;         // by `stop`
   bool out_of_time = false;     // by `time_limit` before settings.spp
   double mean_pass_seconds = 0;
+  // The last pass alone: a pass starts only when the mean pass fits the
+  // budget, so the render ends at most this long after it.
+  double last_pass_seconds = 0;
 };
 
 // settings.spp is the number of samples (the upper bound with a time

@@ -56,9 +56,16 @@ TEST_CASE("--time-limit renders whole passes within one pass of the budget; same
   REQUIRE(out.spp >= 2 * kPassSamples);
   CHECK(out.spp % kPassSamples == 0);
   const double pass = out.stats.seconds / ((out.spp + kPassSamples - 1) / kPassSamples);
-  INFO("seconds " << out.stats.seconds << " spp " << out.spp << " pass " << pass);
-  CHECK(out.stats.seconds <= job.time_limit + pass + 0.05);
-  CHECK(out.stats.seconds >= job.time_limit - 2 * pass - 0.05);
+  INFO("seconds " << out.stats.seconds << " spp " << out.spp << " mean pass " << pass << " last pass "
+                  << out.last_pass_seconds);
+  // The last pass started while the mean pass fitted the budget: the
+  // render ends within that pass's own duration of the budget (a host
+  // stall during it lengthens it, not the overshoot the loop allowed).
+  REQUIRE(out.last_pass_seconds > 0);
+  CHECK(out.stats.seconds <= job.time_limit + out.last_pass_seconds + 0.01);
+  // It stopped because the next mean pass would not fit (elapsed + mean >
+  // budget), not earlier.
+  CHECK(out.stats.seconds >= job.time_limit - pass - 0.01);
   CHECK(exr_spp(job.output) == out.spp);
   CHECK(out.summary.find("(time limit)") != std::string::npos);
   // The same number of samples without a budget (and 1 thread): bitwise the same.
