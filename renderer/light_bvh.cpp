@@ -424,10 +424,7 @@ PRISM_HOT bool LightBvh::descend(const Vec3f& p, const Vec3f& n, float u, Descen
 
 int LightBvh::choose(const Descent& d, float& pmf, int* slot) const {
   // Inside the leaf by power: the alias table (the same share as pmf()).
-  const float x = d.u * float(d.count);
-  const int k = std::min(int(x), d.count - 1);
-  const Alias& a = alias_[size_t(d.first + k)];
-  const int s = x - float(k) < a.q ? d.first + k : a.other;
+  const int s = alias_slot(d, [&](int i) { return std::pair(alias_[size_t(i)].q, alias_[size_t(i)].other); });
   const int light = order_[size_t(s)];
   pmf = d.prob * ref_[size_t(light)].share;
   if (slot) *slot = s;

@@ -21,6 +21,7 @@
 // above it); n = 0 drops the receiver term (for points that also transmit).
 #include <algorithm>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "renderer/math.h"
@@ -90,6 +91,18 @@ class LightBvh {
   };
   bool descend(const Vec3f& p, const Vec3f& n, float u, Descent& d) const;
   int choose(const Descent& d, float& pmf, int* slot = nullptr) const;
+  // Walker's choice inside the leaf of d: slot first + ⌊u·count⌋, kept when
+  // the fraction of u·count is below its q, else its alias. q_other(slot)
+  // gives a slot's (q, other) from wherever the caller keeps the table
+  // (choose(): this tree's; LightSet: its own records).
+  template <typename QOther>
+  static int alias_slot(const Descent& d, QOther&& q_other) {
+    const float x = d.u * float(d.count);
+    const int k = std::min(int(x), d.count - 1);
+    const int s = d.first + k;
+    const std::pair<float, int32_t> e = q_other(s);
+    return x - float(k) < e.first ? s : e.second;
+  }
   // Slot s's entry of its leaf's alias table: keep s when the fraction of
   // u·count is below q, else take slot `other`; share: the probability of
   // s's light inside its leaf. For callers that keep their own per-slot

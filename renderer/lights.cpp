@@ -180,10 +180,8 @@ PRISM_HOT bool LightSet::sample_bvh(const Vec3f& p, const Vec3f& n, float u, Bvh
     if (!bvh_.descend(p, n, u, d)) return false;
     // The leaf's alias table, read from the slots' own records
     // (LightBvh::choose's choice and share, one cache line).
-    const float x = d.u * float(d.count);
-    const int k = std::min(int(x), d.count - 1);
-    int slot = d.first + k;
-    if (!(x - float(k) < tris_[size_t(slot)].q)) slot = tris_[size_t(slot)].other;
+    const int slot =
+        LightBvh::alias_slot(d, [&](int i) { return std::pair(tris_[size_t(i)].q, tris_[size_t(i)].other); });
     const TriLight& r = tris_[size_t(slot)];
     c.pmf = d.prob * r.share;
     if (r.emitter < 0)
