@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "renderer/progress.h"
+#include "uplift/hot_text.h"
 
 namespace prism::render {
 
@@ -28,6 +29,76 @@ std::vector<Film> films_of(const std::vector<SampleSum>& sum, int n, int width, 
         films[size_t(i)].xyz[p * 3 + size_t(c)] =
             spp > 0 ? float(from_fixed(sum[(p * size_t(n) + size_t(i)) * 3 + size_t(c)]) / double(spp)) : 0.0f;
   return films;
+}
+
+// One pixel's samples [k0, k1) of a pass.
+struct PixelJob {
+  const MultiPathIntegrator& integrator;
+  const Camera& camera;
+  const CmfTable& cmf;
+  uint64_t seed;
+  int x, y;
+  uint64_t pixel;
+  int k0, k1;
+};
+
+// A sample's camera ray and wavelengths (sampler dimension block 0).
+inline Ray camera_sample(const PixelJob& j, PixelSampler& sampler, Wavelengths& wl) {
+  sampler.start_dimension(kCameraDims);
+  const float jx = sampler.next(), jy = sampler.next(), ul = sampler.next();
+  wl = Wavelengths::sample(ul);
+  return j.camera.generate(float(j.x) + jx, float(j.y) + jy);
+}
+
+// One film, no spectral bins (`prism render`): the per-sample loop of
+// most renders, apart from the general one below (together they made the
+// pass loop 8.4 KB of code beside the path vertex's; this one is 3.1 KB,
+// in the hot text).
+[[gnu::noinline]] PRISM_HOT void one_film_samples(const PixelJob& j, uint64_t& rays, SampleSum* acc) {
+  SampleSum s0[3] = {0, 0, 0};
+  for (int k = j.k0; k < j.k1; ++k) {
+    PixelSampler sampler(j.seed, j.pixel, uint32_t(k));
+    Wavelengths wl;
+    const Ray ray = camera_sample(j, sampler, wl);
+    Spectral L;
+    j.integrator.radiance(ray, wl, sampler, rays, &L);
+    const Vec3 xyz = xyz_of_sample(L, wl, j.cmf);
+    for (int c = 0; c < 3; ++c) s0[c] += to_fixed(xyz[size_t(c)]);
+  }
+  for (int c = 0; c < 3; ++c) acc[c] += s0[c];
+}
+
+// A thread's buffers for all_film_samples.
+struct PixelScratch {
+  std::vector<Spectral> L;
+  std::vector<SampleSum> pixel_sum;  // the pixel's sums of this pass
+  std::vector<double> bins;          // the pixel's spectral sums of this pass
+  PixelScratch(int n, size_t nb) : L(size_t(n)), pixel_sum(size_t(n) * 3), bins(size_t(n) * nb) {}
+};
+
+// Every film (channel × illuminant) and the optional spectral films. The
+// pixel's sums of the pass are added to `acc` once (the same integers:
+// integer addition is associative).
+[[gnu::noinline]] void all_film_samples(const PixelJob& j, int n, std::vector<SpectralFilm>* spectral,
+                                        PixelScratch& sc, uint64_t& rays, SampleSum* acc) {
+  const size_t nb = sc.bins.size() / size_t(n);
+  std::fill(sc.bins.begin(), sc.bins.end(), 0.0);
+  std::fill(sc.pixel_sum.begin(), sc.pixel_sum.end(), SampleSum(0));
+  for (int k = j.k0; k < j.k1; ++k) {
+    PixelSampler sampler(j.seed, j.pixel, uint32_t(k));
+    Wavelengths wl;
+    const Ray ray = camera_sample(j, sampler, wl);
+    j.integrator.radiance(ray, wl, sampler, rays, sc.L.data());
+    for (int i = 0; i < n; ++i) {
+      const Vec3 xyz = xyz_of_sample(sc.L[size_t(i)], wl, j.cmf);
+      for (int c = 0; c < 3; ++c) sc.pixel_sum[size_t(i * 3 + c)] += to_fixed(xyz[size_t(c)]);
+    }
+    if (nb)
+      for (int i = 0; i < n; ++i) (*spectral)[size_t(i)].add(&sc.bins[size_t(i) * nb], wl, sc.L[size_t(i)]);
+  }
+  for (size_t i = 0; i < sc.pixel_sum.size(); ++i) acc[i] += sc.pixel_sum[i];
+  if (nb)
+    for (int i = 0; i < n; ++i) (*spectral)[size_t(i)].accumulate(j.x, j.y, &sc.bins[size_t(i) * nb]);
 }
 
 }  // namespace
@@ -81,45 +152,22 @@ std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Cam
     const int k0 = first + pass * kPassSamples, k1 = std::min(s.spp, k0 + kPassSamples);
     const auto pass_start = clock::now();
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
-      std::vector<Spectral> L(static_cast<size_t>(n));
-      // The pixel's sums of this pass, added to `sum` once per pixel (the
-      // same integers: integer addition is associative).
-      std::vector<SampleSum> pixel_sum(size_t(n) * 3);
-      std::vector<double> bins(size_t(n) * nb);  // the pixel's spectral sums of this pass
+      PixelScratch scratch(n, nb);
       for (int t = r.begin(); t != r.end(); ++t) {
         uint64_t local_rays = 0;
         const int x0 = (t % tiles_x) * kTile, y0 = (t / tiles_x) * kTile;
         for (int y = y0; y < std::min(y0 + kTile, s.height); ++y)
           for (int x = x0; x < std::min(x0 + kTile, s.width); ++x) {
-            std::fill(bins.begin(), bins.end(), 0.0);
-            std::fill(pixel_sum.begin(), pixel_sum.end(), SampleSum(0));
             const uint64_t pixel = uint64_t(y) * uint64_t(s.width) + uint64_t(x);
             SampleSum* acc = &sum[size_t(pixel) * size_t(n) * 3];
             // The pixel's running sums are read and written once per pass:
             // ask for their cache line now, the samples take far longer.
             __builtin_prefetch(acc, 1);
-            // Film 0 (the only one of `prism render`) in locals; the others in pixel_sum.
-            SampleSum s0[3] = {0, 0, 0};
-            for (int k = k0; k < k1; ++k) {
-              PixelSampler sampler(s.seed, pixel, uint32_t(k));
-              sampler.start_dimension(kCameraDims);
-              const float jx = sampler.next(), jy = sampler.next(), ul = sampler.next();
-              const Wavelengths wl = Wavelengths::sample(ul);
-              const Ray ray = camera.generate(float(x) + jx, float(y) + jy);
-              integrator.radiance(ray, wl, sampler, local_rays, L.data());
-              const Vec3 xyz0 = xyz_of_sample(L[0], wl, cmf);
-              for (int c = 0; c < 3; ++c) s0[c] += to_fixed(xyz0[size_t(c)]);
-              for (int i = 1; i < n; ++i) {
-                const Vec3 xyz = xyz_of_sample(L[size_t(i)], wl, cmf);
-                for (int c = 0; c < 3; ++c) pixel_sum[size_t(i * 3 + c)] += to_fixed(xyz[size_t(c)]);
-              }
-              if (nb)
-                for (int i = 0; i < n; ++i) (*control.spectral)[size_t(i)].add(&bins[size_t(i) * nb], wl, L[size_t(i)]);
-            }
-            for (int c = 0; c < 3; ++c) acc[c] += s0[c];
-            for (size_t j = 3; j < pixel_sum.size(); ++j) acc[j] += pixel_sum[j];
-            if (nb)
-              for (int i = 0; i < n; ++i) (*control.spectral)[size_t(i)].accumulate(x, y, &bins[size_t(i) * nb]);
+            const PixelJob job{integrator, camera, cmf, s.seed, x, y, pixel, k0, k1};
+            if (n == 1 && !nb)
+              one_film_samples(job, local_rays, acc);
+            else
+              all_film_samples(job, n, control.spectral, scratch, local_rays, acc);
           }
         rays += local_rays;
         progress.advance(++done);
