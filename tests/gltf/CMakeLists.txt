@@ -8,4 +8,6 @@ set_tests_properties(gltf.variants_equivalence PROPERTIES LABELS reference TIMEO
 # classes, brighter-than, same-as; e.g. the sparse-displaced vertex moves).
 add_test(NAME gltf.conformance_corpus
          COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/data/gltf-conformance/check_render.py $<TARGET_FILE:prism>)
-set_tests_properties(gltf.conformance_corpus PROPERTIES LABELS reference TIMEOUT 300)
+# COST: one of the longest entries; started early, it does not run alone
+# at the end of a parallel ctest.
+set_tests_properties(gltf.conformance_corpus PROPERTIES LABELS reference TIMEOUT 300 COST 500)
