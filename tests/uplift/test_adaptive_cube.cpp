@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <vector>
 
 #include "uplift/builtin_data.h"
 #include "uplift/colorimetry.h"
@@ -74,6 +75,21 @@ const MomentCube& cc_cube() {
   return c;
 }
 
+// The CES-99 cube, the largest fit of this file, is left out under
+// AddressSanitizer (tools/setup.sh's second stage, where it was about half
+// of this entry's time); the atlas and ColorChecker cubes there run the
+// same code (seeds, refined voxels, octree descents), and the release
+// stage checks all three.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+std::vector<const MomentCube*> with_ces(std::vector<const MomentCube*> cubes) {
+  if (!kSanitized) cubes.insert(cubes.begin(), &ces_cube());
+  return cubes;
+}
+
 // Worst difference between the lookup at each seeded constraint's RGB and its
 // stored representation, on the 1 nm grid; counts the seeded ones.
 double worst_seed_error(const MomentCube& cube, size_t& seeded) {
@@ -99,7 +115,7 @@ double worst_seed_error(const MomentCube& cube, size_t& seeded) {
 }  // namespace
 
 TEST_CASE("adaptive: every distinct-RGB constraint inside the cube is seeded and comes back exactly") {
-  for (const MomentCube* cube : {&cc_cube(), &ces_cube(), &atlas_cube()}) {
+  for (const MomentCube* cube : with_ces({&cc_cube(), &atlas_cube()})) {
     size_t seeded = 0, outside = 0, other = 0;
     for (ConstraintStatus s : cube->constraint_status()) {
       outside += s == ConstraintStatus::OutsideCube;
@@ -195,7 +211,7 @@ TEST_CASE("adaptive: unconstrained colours round-trip under D65") {
   const Vec3& white = to_rgb.colorimeter().white();
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (const MomentCube* cube : {&ces_cube(), &atlas_cube()}) {
+  for (const MomentCube* cube : with_ces({&atlas_cube()})) {
     double sum = 0, worst = 0;
     const int n = 3000;
     for (int i = 0; i < n; ++i) {
