@@ -265,7 +265,7 @@ namespace {
 }  // namespace
 
 PRISM_HOT SurfacePoint surface_point(const Scene& scene, int instance, int primitive, uint32_t tri, float u, float v,
-                           bool full) {
+                                     bool full) {
   const Instance& inst = scene.instances[size_t(instance)];
   const MeshPrimitive& p = scene.meshes[size_t(inst.mesh)].primitives[size_t(primitive)];
   const uint32_t i0 = p.indices[3 * tri], i1 = p.indices[3 * tri + 1], i2 = p.indices[3 * tri + 2];

@@ -203,8 +203,8 @@ PRISM_HOT bool LightSet::sample_bvh(const Vec3f& p, const Vec3f& n, float u, Bvh
   return c.pmf > 0;
 }
 
-PRISM_HOT float LightSet::pdf_triangle(int instance, int primitive, uint32_t tri, const Vec3f& p_ref, const Vec3f& n_ref,
-                             const SurfacePoint& sl) const {
+PRISM_HOT float LightSet::pdf_triangle(int instance, int primitive, uint32_t tri, const Vec3f& p_ref,
+                                       const Vec3f& n_ref, const SurfacePoint& sl) const {
   if (triangles_ == 0) return 0;
   const int base = tri_base_[size_t(instance)][size_t(primitive)];
   if (base < 0) return 0;
@@ -301,8 +301,8 @@ PRISM_HOT bool LightSet::sample_triangle(size_t k, const Vec3f& p, float pmf, fl
   return true;
 }
 
-PRISM_HOT bool LightSet::sample_direction(const Vec3f& p, const Vec3f& n, const Wavelengths&, const Spectral& E, float u0,
-                                float u1, float u2, LightSample& out) const {
+PRISM_HOT bool LightSet::sample_direction(const Vec3f& p, const Vec3f& n, const Wavelengths&, const Spectral& E,
+                                          float u0, float u1, float u2, LightSample& out) const {
   out.pending = false;
   out.shadow_mask = ~0u;
   // Pick a share with u0, then reuse the remainder of u0 inside it.

@@ -13,7 +13,8 @@ PRISM_HOT Spectral uplift_reflectance(const Uplifter& up, const float rgb[3], co
   return out;
 }
 
-PRISM_HOT Spectral base_reflectance(const SpectralContext& ctx, int material, const float rgb[3], const Wavelengths& wl) {
+PRISM_HOT Spectral base_reflectance(const SpectralContext& ctx, int material, const float rgb[3],
+                                    const Wavelengths& wl) {
   Spectral base(0);
   if (ctx.measured && ctx.measured->reflectance(material, wl, base)) return base;
   return uplift_reflectance(*ctx.uplifter, rgb, wl);
@@ -26,7 +27,7 @@ Spectral unit_emission(const SpectralContext& ctx, const Wavelengths& wl) {
 }
 
 PRISM_HOT Spectral emitted_spectrum(const SpectralContext& ctx, const float rgb[3], float scale, const Wavelengths& wl,
-                          const Spectral& E) {
+                                    const Spectral& E) {
   const float m = std::max(std::max(rgb[0], rgb[1]), rgb[2]);
   if (!(m > 0) || !(scale > 0)) return Spectral(0);
   const float tint[3] = {std::max(0.0f, rgb[0] / m), std::max(0.0f, rgb[1] / m), std::max(0.0f, rgb[2] / m)};
@@ -50,7 +51,7 @@ PRISM_HOT void emissive_rgb(const Scene& scene, const SurfacePoint& sp, float ou
 }
 
 PRISM_HOT ShadingPoint shade(const Scene& scene, const SpectralContext& ctx, const SurfacePoint& sp, Vec3f wo,
-                   const Wavelengths& wl, const Spectral& E, const Spectral* eta) {
+                             const Wavelengths& wl, const Spectral& E, const Spectral* eta) {
   const Material& m = *sp.material;
   const bool front = dot(sp.ng, wo) >= 0;
   // Double-sided materials (and back faces that get here at all, e.g.
@@ -136,8 +137,8 @@ PRISM_HOT ShadingPoint shade(const Scene& scene, const SpectralContext& ctx, con
 }
 
 PRISM_HOT void surface_emission(const Scene& scene, const SpectralContext& ctx, const SurfacePoint& sp, Vec3f wo,
-                      const Wavelengths& wl, const Spectral& E, float emissive[3], Spectral& emitted,
-                      TextureLookup* lookup) {
+                                const Wavelengths& wl, const Spectral& E, float emissive[3], Spectral& emitted,
+                                TextureLookup* lookup) {
   const Material& m = *sp.material;
   const bool front = dot(sp.ng, wo) >= 0;
   if (m.unlit) {

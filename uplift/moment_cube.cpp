@@ -131,7 +131,7 @@ using TableLerp = RowLerp<kRowStep, kRowCount>;
 // Trilinear blend of 8 corner values: 3-moment records evaluated directly,
 // tabulated ones from their rows.
 PRISM_HOT void MomentCube::corner_blend(const DensePoint* const d[8], const float w[8], const float lambda[4],
-                              float v[4]) const {
+                                        float v[4]) const {
   const TableLerp g(lambda);
   float cosp[4];
   cos_phase4(lambda, cosp);
