@@ -110,10 +110,9 @@ std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Cam
   constexpr int kTile = 16;
   const int tiles_x = (s.width + kTile - 1) / kTile, tiles_y = (s.height + kTile - 1) / kTile;
   const int tiles = tiles_x * tiles_y;
-  // Samples [first, spp) in passes of kPassSamples. The sums are exact
-  // integers, so neither the pass size nor where a range starts changes them.
+  // Samples [first, spp) in passes sized by PassSchedule. The sums are exact
+  // integers, so neither the pass sizes nor where a range starts changes them.
   const int first = std::clamp(s.first_sample, 0, s.spp);
-  const int passes = (s.spp - first + kPassSamples - 1) / kPassSamples;
   if (control.spectral && int(control.spectral->size()) != n)
     throw std::invalid_argument("render_passes: one spectral film per film");
   const size_t nb = control.spectral ? size_t((*control.spectral)[0].bins().count) : 0;
@@ -121,35 +120,43 @@ std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Cam
   std::vector<SampleSum> sum(size_t(s.width) * size_t(s.height) * size_t(n) * 3, 0);
   const CmfTable& cmf = CmfTable::get();
   std::atomic<uint64_t> rays{0};
-  std::atomic<int> done{0};
   std::unique_ptr<tbb::global_control> limit;
   if (s.threads > 0)
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(s.threads));
   const auto start = clock::now();
   auto since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
   const bool timed = control.time_limit > 0;
-  ProgressBar progress(s.progress && !timed, int(std::min<int64_t>(int64_t(passes) * tiles, 1 << 30)), "rendering");
+  const bool checkpointing = control.checkpoint && control.checkpoint_interval > 0;
+  // Progress in tile-samples (a tile's pass of n samples advances it by
+  // n), drawn on a bar of at most 2^30 steps.
+  const int64_t progress_units = int64_t(tiles) * int64_t(s.spp - first);
+  const int progress_steps = int(std::min<int64_t>(progress_units, 1 << 30));
+  ProgressBar progress(s.progress && !timed, progress_steps, "rendering");
+  std::atomic<int64_t> progress_done{0};
   report = PassReport{};
   auto last_checkpoint = start;
-  int spp_done = first;
-  for (int pass = 0; pass < passes; ++pass) {
-    if (pass > 0) {
+  int spp_done = first, passes = 0;
+  PassSchedule::State schedule;
+  schedule.remaining = s.spp - first;
+  for (;;) {
+    if (passes > 0) {
       if (control.stop && control.stop->load()) {
         report.stopped = true;
         break;
       }
-      const double elapsed = since(start), mean = elapsed / pass;
-      if (timed && elapsed + mean > control.time_limit) {
-        report.out_of_time = true;
-        break;
-      }
-      if (control.checkpoint && control.checkpoint_interval > 0 &&
-          since(last_checkpoint) >= control.checkpoint_interval) {
+      if (checkpointing && since(last_checkpoint) >= control.checkpoint_interval) {
         control.checkpoint(films_of(sum, n, s.width, s.height, spp_done - first), spp_done - first);
         last_checkpoint = clock::now();
       }
     }
-    const int k0 = first + pass * kPassSamples, k1 = std::min(s.spp, k0 + kPassSamples);
+    schedule.budget_left = timed ? control.time_limit - since(start) : INFINITY;
+    schedule.to_checkpoint = checkpointing ? control.checkpoint_interval - since(last_checkpoint) : INFINITY;
+    const int samples = PassSchedule::next(schedule);
+    if (samples == 0) {
+      report.out_of_time = schedule.remaining > 0;
+      break;
+    }
+    const int k0 = spp_done, k1 = k0 + samples;
     const auto pass_start = clock::now();
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
       PixelScratch scratch(n, nb);
@@ -170,11 +177,17 @@ std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Cam
               all_film_samples(job, n, control.spectral, scratch, local_rays, acc);
           }
         rays += local_rays;
-        progress.advance(++done);
+        const int64_t done = progress_done += samples;
+        progress.advance(int(double(done) * double(progress_steps) / double(progress_units)));
       }
     });
+    const double pass_seconds = since(pass_start);
     spp_done = k1;
-    report.last_pass_seconds = since(pass_start);
+    ++passes;
+    schedule.last = samples;
+    schedule.seconds_per_sample = pass_seconds / samples;
+    schedule.remaining -= samples;
+    report.last_pass_seconds = pass_seconds;
   }
   progress.finish();
   const int rendered = spp_done - first;
@@ -184,7 +197,8 @@ std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Cam
   stats.rays = rays;
   stats.samples = uint64_t(s.width) * uint64_t(s.height) * uint64_t(rendered);
   report.spp = rendered;
-  report.mean_pass_seconds = rendered ? stats.seconds / double((rendered + kPassSamples - 1) / kPassSamples) : 0;
+  report.passes = passes;
+  report.mean_pass_seconds = passes ? stats.seconds / passes : 0;
   std::vector<Film> films = films_of(sum, n, s.width, s.height, rendered);
   if (control.sums) {
     control.sums->clear();

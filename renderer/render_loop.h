@@ -1,31 +1,27 @@
 #pragma once
-// The image loop: passes of kPassSamples samples per pixel over the whole
-// image (tiles of 16×16 in parallel, TBB), every sample's XYZ added to its
-// pixel's exact 128-bit fixed-point sum (sample_sums.h). Sample k of a pixel
-// always uses PixelSampler(seed, pixel, k) and integer sums do not depend on
-// the order of addition, so a render is bitwise the same for any thread
-// count, pass size or split of its sample range across machines. Between passes the loop checks a
-// time budget, a stop request (signals) and the checkpoint interval.
+// The image loop: passes of samples per pixel over the whole image (tiles
+// of 16×16 in parallel, TBB; pass sizes from pass_schedule.h), every
+// sample's XYZ added to its pixel's exact 128-bit fixed-point sum
+// (sample_sums.h). Sample k of a pixel always uses PixelSampler(seed,
+// pixel, k) and integer sums do not depend on the order of addition, so a
+// render is bitwise the same for any thread count, pass sizes or split of
+// its sample range across machines. Between passes the loop checks a time
+// budget, a stop request (signals) and the checkpoint interval.
 #include <atomic>
 #include <functional>
 #include <vector>
 
 #include "renderer/integrator.h"
+#include "renderer/pass_schedule.h"
 #include "renderer/sample_sums.h"
 #include "renderer/spectral_film.h"
 
 namespace prism::render {
 
-// Samples per pixel per pass. One sample per pass (the finest time-limit
-// and checkpoint granularity) rendered the DamagedHelmet job ~15-20%
-// slower than pixel-major order (consecutive samples of one pixel share
-// their first hit's BVH nodes and texels in cache); 8 measured as before.
-// The same value for every render, so passes merge bitwise.
-constexpr int kPassSamples = 8;
-
 struct PassControl {
-  // Seconds; 0: none. A pass starts only while the time spent plus the
-  // mean pass time fits the budget (at least one pass is rendered).
+  // Seconds; 0: none. After the first pass, a pass renders only as many
+  // samples as the previous pass's time per sample says fit the time
+  // left, and none when not one fits.
   double time_limit = 0;
   // Seconds between calls of `checkpoint` (0: none), with the films so far
   // and their spp.
@@ -43,9 +39,10 @@ struct PassReport {
   int spp = 0;                  // samples per pixel rendered
   bool stopped = false;         // by `stop`
   bool out_of_time = false;     // by `time_limit` before settings.spp
+  int passes = 0;
   double mean_pass_seconds = 0;
-  // The last pass alone: a pass starts only when the mean pass fits the
-  // budget, so the render ends at most this long after it.
+  // The last pass alone: it was sized to fit the budget, so the render
+  // ends at most about this long after it.
   double last_pass_seconds = 0;
 };
 

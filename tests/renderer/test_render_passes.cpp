@@ -46,29 +46,29 @@ int exr_spp(const std::string& path) {
 
 }  // namespace
 
-TEST_CASE("--time-limit renders whole passes within one pass of the budget; same passes, same image") {
+TEST_CASE("--time-limit renders whole passes within one pass of the budget; same samples, same image") {
   test::TempDir dir("timelimit");
   test::SmoothUplifter up;
   RenderJob job = small_job(dir, up);
   job.settings.spp = 1 << 20;
   job.time_limit = 0.5;
   const RenderOutcome out = run_render_job(job);
-  REQUIRE(out.spp >= 2 * kPassSamples);
-  CHECK(out.spp % kPassSamples == 0);
-  const double pass = out.stats.seconds / ((out.spp + kPassSamples - 1) / kPassSamples);
-  INFO("seconds " << out.stats.seconds << " spp " << out.spp << " mean pass " << pass << " last pass "
-                  << out.last_pass_seconds);
-  // The last pass started while the mean pass fitted the budget: the
-  // render ends within that pass's own duration of the budget (a host
+  REQUIRE(out.spp >= 2 * PassSchedule::kMinSamples);
+  INFO("seconds " << out.stats.seconds << " spp " << out.spp << " last pass " << out.last_pass_seconds);
+  // The last pass was sized to fit the budget at the previous pass's rate:
+  // the render ends within that pass's own duration of the budget (a host
   // stall during it lengthens it, not the overshoot the loop allowed).
   REQUIRE(out.last_pass_seconds > 0);
   CHECK(out.stats.seconds <= job.time_limit + out.last_pass_seconds + 0.01);
-  // It stopped because the next mean pass would not fit (elapsed + mean >
-  // budget), not earlier.
-  CHECK(out.stats.seconds >= job.time_limit - pass - 0.01);
+  // It stopped because not one more sample fitted, not earlier: the budget
+  // left was under one sample's time (the mean time per sample, with room
+  // for the rate moving between passes).
+  const double per_sample = out.stats.seconds / out.spp;
+  CHECK(out.stats.seconds >= job.time_limit - 4 * per_sample - 0.01);
   CHECK(exr_spp(job.output) == out.spp);
   CHECK(out.summary.find("(time limit)") != std::string::npos);
-  // The same number of samples without a budget (and 1 thread): bitwise the same.
+  // The same number of samples without a budget (other passes, 1 thread):
+  // bitwise the same.
   RenderJob again = small_job(dir, up);
   again.settings.spp = out.spp;
   again.settings.threads = 1;
@@ -76,6 +76,52 @@ TEST_CASE("--time-limit renders whole passes within one pass of the budget; same
   const RenderOutcome b = run_render_job(again);
   REQUIRE(b.film.xyz.size() == out.film.xyz.size());
   CHECK(std::memcmp(b.film.xyz.data(), out.film.xyz.data(), b.film.xyz.size() * sizeof(float)) == 0);
+}
+
+TEST_CASE("pass schedule: the first pass is small, passes double to the cap, and fit the latency, checkpoint and budget") {
+  using S = PassSchedule;
+  S::State st;
+  st.remaining = 1000;
+  CHECK(S::next(st) == S::kMinSamples);  // the first pass: no rate known, no budget applied
+  st.budget_left = 0;
+  CHECK(S::next(st) == S::kMinSamples);
+  st.budget_left = INFINITY;
+  st.remaining = 3;
+  CHECK(S::next(st) == 3);
+  st.remaining = 1000;
+  // Doubling to the cap when passes are fast.
+  st.seconds_per_sample = 1e-4;
+  st.last = 8;
+  CHECK(S::next(st) == 16);
+  st.last = 48;
+  CHECK(S::next(st) == S::kMaxSamples);
+  st.last = S::kMaxSamples;
+  CHECK(S::next(st) == S::kMaxSamples);
+  // Slow samples: at most kMaxSeconds per pass, but never below the first pass's size.
+  st.seconds_per_sample = S::kMaxSeconds / 16;
+  CHECK(S::next(st) == 16);
+  st.seconds_per_sample = S::kMaxSeconds;
+  CHECK(S::next(st) == S::kMinSamples);
+  // The next checkpoint: a pass ends about when it is due.
+  st.seconds_per_sample = 0.01;
+  st.to_checkpoint = 0.125;
+  CHECK(S::next(st) == 12);
+  st.to_checkpoint = -1;  // overdue (written before this pass): the smallest pass
+  CHECK(S::next(st) == S::kMinSamples);
+  st.to_checkpoint = INFINITY;
+  // The budget: as many samples as fit, down to one; none when not one fits.
+  st.budget_left = 0.055;
+  CHECK(S::next(st) == 5);
+  st.budget_left = 0.009;
+  CHECK(S::next(st) == 0);
+  st.budget_left = -1;
+  CHECK(S::next(st) == 0);
+  // Never past the samples asked for.
+  st.budget_left = INFINITY;
+  st.remaining = 7;
+  CHECK(S::next(st) == 7);
+  st.remaining = 0;
+  CHECK(S::next(st) == 0);
 }
 
 TEST_CASE("checkpoints rewrite a readable EXR while rendering; a stop request writes what is done") {
