@@ -12,7 +12,8 @@
 //    passes, so a long pass makes all three coarse.
 // As pbrt-v4's image-tile integrator does with its waves, passes start
 // small and double, here from kMinSamples (the first pass, which measures
-// the time per sample) up to kMaxSamples, and never last longer than
+// the time per sample) up to kMaxSamples, a remainder of no more than one
+// such pass joins the pass before it, and no pass lasts longer than
 // predicted to fit: kMaxSeconds (how long a stop request may wait), the
 // time left of a budget, the time to the next checkpoint.
 #include <algorithm>
@@ -39,9 +40,12 @@ struct PassSchedule {
   // a render always has at least one pass.
   static int next(const State& s) {
     if (s.remaining <= 0) return 0;
-    if (s.last <= 0) return std::min(s.remaining, kMinSamples);
-    int n = std::min(2 * s.last, kMaxSamples);
-    if (s.seconds_per_sample > 0) {
+    int n = s.last <= 0 ? kMinSamples : std::min(2 * s.last, kMaxSamples);
+    // A remainder of at most one more such pass joins this one: a short
+    // last pass would pay a whole visit of every pixel for few samples
+    // (16 spp: one pass of 16, not 8 + 8).
+    if (s.remaining <= 2 * n) n = s.remaining;
+    if (s.last > 0 && s.seconds_per_sample > 0) {
       const auto fits = [&](double seconds) { return int(std::min(seconds / s.seconds_per_sample, 1e9)); };
       // Latency and checkpoints: shorter passes, but never below the
       // first pass's size (below it, a pass loses more to the cold cache

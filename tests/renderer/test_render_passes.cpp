@@ -78,7 +78,7 @@ TEST_CASE("--time-limit renders whole passes within one pass of the budget; same
   CHECK(std::memcmp(b.film.xyz.data(), out.film.xyz.data(), b.film.xyz.size() * sizeof(float)) == 0);
 }
 
-TEST_CASE("pass schedule: the first pass is small, passes double to the cap, and fit the latency, checkpoint and budget") {
+TEST_CASE("pass schedule: the first pass is small, passes double to the cap, no short last pass, and fit the latency, checkpoint and budget") {
   using S = PassSchedule;
   S::State st;
   st.remaining = 1000;
@@ -88,11 +88,19 @@ TEST_CASE("pass schedule: the first pass is small, passes double to the cap, and
   st.budget_left = INFINITY;
   st.remaining = 3;
   CHECK(S::next(st) == 3);
+  // A remainder of at most one more pass joins this one.
+  st.remaining = 2 * S::kMinSamples;
+  CHECK(S::next(st) == 2 * S::kMinSamples);
+  st.remaining = 2 * S::kMinSamples + 1;
+  CHECK(S::next(st) == S::kMinSamples);
   st.remaining = 1000;
   // Doubling to the cap when passes are fast.
   st.seconds_per_sample = 1e-4;
   st.last = 8;
   CHECK(S::next(st) == 16);
+  st.remaining = 30;
+  CHECK(S::next(st) == 30);
+  st.remaining = 1000;
   st.last = 48;
   CHECK(S::next(st) == S::kMaxSamples);
   st.last = S::kMaxSamples;
