@@ -150,7 +150,6 @@ std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Cam
       }
     }
     schedule.budget_left = timed ? control.time_limit - since(start) : INFINITY;
-    schedule.to_checkpoint = checkpointing ? control.checkpoint_interval - since(last_checkpoint) : INFINITY;
     const int samples = PassSchedule::next(schedule);
     if (samples == 0) {
       report.out_of_time = schedule.remaining > 0;

@@ -53,7 +53,7 @@ TEST_CASE("--time-limit renders whole passes within one pass of the budget; same
   job.settings.spp = 1 << 20;
   job.time_limit = 0.5;
   const RenderOutcome out = run_render_job(job);
-  REQUIRE(out.spp >= 2 * PassSchedule::kMinSamples);
+  REQUIRE(out.spp >= 2 * PassSchedule::kPassSamples);
   INFO("seconds " << out.stats.seconds << " spp " << out.spp << " last pass " << out.last_pass_seconds);
   // The last pass was sized to fit the budget at the previous pass's rate:
   // the render ends within that pass's own duration of the budget (a host
@@ -78,48 +78,25 @@ TEST_CASE("--time-limit renders whole passes within one pass of the budget; same
   CHECK(std::memcmp(b.film.xyz.data(), out.film.xyz.data(), b.film.xyz.size() * sizeof(float)) == 0);
 }
 
-TEST_CASE("pass schedule: the first pass is small, passes double to the cap, no short last pass, and fit the latency, checkpoint and budget") {
+TEST_CASE("pass schedule: passes of kPassSamples; a time budget filled to the sample") {
   using S = PassSchedule;
   S::State st;
   st.remaining = 1000;
-  CHECK(S::next(st) == S::kMinSamples);  // the first pass: no rate known, no budget applied
+  CHECK(S::next(st) == S::kPassSamples);  // the first pass: no rate known, no budget applied
   st.budget_left = 0;
-  CHECK(S::next(st) == S::kMinSamples);
+  CHECK(S::next(st) == S::kPassSamples);
   st.budget_left = INFINITY;
   st.remaining = 3;
   CHECK(S::next(st) == 3);
-  // A remainder of at most one more pass joins this one.
-  st.remaining = 2 * S::kMinSamples;
-  CHECK(S::next(st) == 2 * S::kMinSamples);
-  st.remaining = 2 * S::kMinSamples + 1;
-  CHECK(S::next(st) == S::kMinSamples);
   st.remaining = 1000;
-  // Doubling to the cap when passes are fast.
-  st.seconds_per_sample = 1e-4;
-  st.last = 8;
-  CHECK(S::next(st) == 16);
-  st.remaining = 30;
-  CHECK(S::next(st) == 30);
-  st.remaining = 1000;
-  st.last = 48;
-  CHECK(S::next(st) == S::kMaxSamples);
-  st.last = S::kMaxSamples;
-  CHECK(S::next(st) == S::kMaxSamples);
-  // Slow samples: at most kMaxSeconds per pass, but never below the first pass's size.
-  st.seconds_per_sample = S::kMaxSeconds / 16;
-  CHECK(S::next(st) == 16);
-  st.seconds_per_sample = S::kMaxSeconds;
-  CHECK(S::next(st) == S::kMinSamples);
-  // The next checkpoint: a pass ends about when it is due.
+  st.last = S::kPassSamples;
   st.seconds_per_sample = 0.01;
-  st.to_checkpoint = 0.125;
-  CHECK(S::next(st) == 12);
-  st.to_checkpoint = -1;  // overdue (written before this pass): the smallest pass
-  CHECK(S::next(st) == S::kMinSamples);
-  st.to_checkpoint = INFINITY;
+  CHECK(S::next(st) == S::kPassSamples);
   // The budget: as many samples as fit, down to one; none when not one fits.
   st.budget_left = 0.055;
   CHECK(S::next(st) == 5);
+  st.budget_left = 1.0;
+  CHECK(S::next(st) == S::kPassSamples);
   st.budget_left = 0.009;
   CHECK(S::next(st) == 0);
   st.budget_left = -1;
