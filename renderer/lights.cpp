@@ -109,17 +109,24 @@ LightSet::LightSet(const Scene& scene, const SpectralContext& ctx, bool environm
     }
   }
   double total = 0;
-  bvh_power_cdf_.reserve(bounds.size());
+  std::vector<double> cdf;
+  cdf.reserve(bounds.size());
   for (const LightBounds& b : bounds) {
     total += b.phi > 0 && std::isfinite(b.phi) ? double(b.phi) : 0.0;
-    bvh_power_cdf_.push_back(total);
+    cdf.push_back(total);
   }
   if (total > 0) {
     bvh_power_.resize(bounds.size());
     double prev = 0;
     for (size_t i = 0; i < bounds.size(); ++i) {
-      bvh_power_[i] = float((bvh_power_cdf_[i] - prev) / total);
-      prev = bvh_power_cdf_[i];
+      bvh_power_[i] = float((cdf[i] - prev) / total);
+      // The power CDF keeps only lights with power: an emissive texture
+      // black over most of its mesh (DamagedHelmet: 374 of 46k triangles
+      // emit) would otherwise make every choice a binary search of the
+      // whole mesh. upper_bound never lands on a zero-power entry of the
+      // full CDF, so the choice is the same.
+      if (cdf[i] > prev) power_cdf_.push_back(cdf[i]), power_light_.push_back(int32_t(i));
+      prev = cdf[i];
     }
     if (selection_ == LightSelection::Bvh) {
       bvh_ = LightBvh(bounds, group);
@@ -139,7 +146,6 @@ LightSet::LightSet(const Scene& scene, const SpectralContext& ctx, bool environm
       triangles_ = tris_.size();
     }
   } else {
-    bvh_power_cdf_.clear();
     tris_.clear();
     punctual_.clear();
     for (auto& v : tri_base_) std::fill(v.begin(), v.end(), -1);
@@ -190,10 +196,10 @@ PRISM_HOT bool LightSet::sample_bvh(const Vec3f& p, const Vec3f& n, float u, Bvh
       c.tri = slot;
     return true;
   }
-  const double target = double(u) * bvh_power_cdf_.back();
-  size_t k = size_t(std::upper_bound(bvh_power_cdf_.begin(), bvh_power_cdf_.end(), target) - bvh_power_cdf_.begin());
-  k = std::min(k, bvh_power_.size() - 1);
-  while (k > 0 && bvh_power_[k] == 0) --k;  // guard rounding onto a zero-power entry
+  const double target = double(u) * power_cdf_.back();
+  size_t j = size_t(std::upper_bound(power_cdf_.begin(), power_cdf_.end(), target) - power_cdf_.begin());
+  j = std::min(j, power_cdf_.size() - 1);  // rounding past the end: the last light with power
+  const size_t k = size_t(power_light_[j]);
   c.pmf = bvh_power_[k];
   // Power selection keeps tris_ in light order, after the punctual lights.
   if (k < punctual_.size())

@@ -148,8 +148,11 @@ class LightSet {
   std::vector<TriLight> tris_;
   size_t triangles_ = 0;
   LightBvh bvh_;
-  std::vector<double> bvh_power_cdf_;  // inclusive prefix sums of power (LightSelection::Power)
-  std::vector<float> bvh_power_;       // power pmf
+  std::vector<float> bvh_power_;       // power pmf, per light
+  // LightSelection::Power: inclusive prefix sums of power over the lights
+  // with power > 0, and those lights' indices.
+  std::vector<double> power_cdf_;
+  std::vector<int32_t> power_light_;
   // (instance, primitive) -> first index into tris_, or -1
   std::vector<std::vector<int>> tri_base_;
 };
