@@ -26,8 +26,7 @@ struct PassSchedule {
 
   // What is known before a pass.
   struct State {
-    int last = 0;                   // samples of the previous pass (0: this is the first)
-    double seconds_per_sample = 0;  // the previous pass's seconds / its samples
+    double seconds_per_sample = 0;  // the previous pass's seconds / its samples (0: no pass yet)
     int remaining = 0;              // samples still to render
     double budget_left = INFINITY;  // seconds left of a time limit
   };
@@ -38,7 +37,7 @@ struct PassSchedule {
   static int next(const State& s) {
     if (s.remaining <= 0) return 0;
     int n = std::min(s.remaining, kPassSamples);
-    if (s.last > 0 && s.seconds_per_sample > 0 && std::isfinite(s.budget_left))
+    if (s.seconds_per_sample > 0 && std::isfinite(s.budget_left))
       n = std::min(n, int(std::min(std::max(0.0, s.budget_left) / s.seconds_per_sample, 1e9)));
     return n;
   }

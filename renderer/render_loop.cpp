@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <memory>
 
+#include "renderer/pass_schedule.h"
 #include "renderer/progress.h"
 #include "uplift/hot_text.h"
 
@@ -127,19 +128,18 @@ std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Cam
   auto since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
   const bool timed = control.time_limit > 0;
   const bool checkpointing = control.checkpoint && control.checkpoint_interval > 0;
-  // Progress in tile-samples (a tile's pass of n samples advances it by
-  // n), drawn on a bar of at most 2^30 steps.
-  const int64_t progress_units = int64_t(tiles) * int64_t(s.spp - first);
-  const int progress_steps = int(std::min<int64_t>(progress_units, 1 << 30));
-  ProgressBar progress(s.progress && !timed, progress_steps, "rendering");
-  std::atomic<int64_t> progress_done{0};
+  // Untimed, every pass has kPassSamples samples but the last (the bar
+  // counts tiles of passes); a timed render draws no bar.
+  const int64_t passes = (s.spp - first + PassSchedule::kPassSamples - 1) / PassSchedule::kPassSamples;
+  ProgressBar progress(s.progress && !timed, int(std::min<int64_t>(passes * tiles, 1 << 30)), "rendering");
+  std::atomic<int> done{0};
   report = PassReport{};
   auto last_checkpoint = start;
-  int spp_done = first, passes = 0;
+  int spp_done = first;
   PassSchedule::State schedule;
   schedule.remaining = s.spp - first;
   for (;;) {
-    if (passes > 0) {
+    if (spp_done > first) {  // between passes
       if (control.stop && control.stop->load()) {
         report.stopped = true;
         break;
@@ -176,14 +176,11 @@ std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Cam
               all_film_samples(job, n, control.spectral, scratch, local_rays, acc);
           }
         rays += local_rays;
-        const int64_t done = progress_done += samples;
-        progress.advance(int(double(done) * double(progress_steps) / double(progress_units)));
+        progress.advance(++done);
       }
     });
     const double pass_seconds = since(pass_start);
     spp_done = k1;
-    ++passes;
-    schedule.last = samples;
     schedule.seconds_per_sample = pass_seconds / samples;
     schedule.remaining -= samples;
     report.last_pass_seconds = pass_seconds;
@@ -196,8 +193,6 @@ std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Cam
   stats.rays = rays;
   stats.samples = uint64_t(s.width) * uint64_t(s.height) * uint64_t(rendered);
   report.spp = rendered;
-  report.passes = passes;
-  report.mean_pass_seconds = passes ? stats.seconds / passes : 0;
   std::vector<Film> films = films_of(sum, n, s.width, s.height, rendered);
   if (control.sums) {
     control.sums->clear();

@@ -12,7 +12,6 @@
 #include <vector>
 
 #include "renderer/integrator.h"
-#include "renderer/pass_schedule.h"
 #include "renderer/sample_sums.h"
 #include "renderer/spectral_film.h"
 
@@ -39,8 +38,6 @@ struct PassReport {
   int spp = 0;                  // samples per pixel rendered
   bool stopped = false;         // by `stop`
   bool out_of_time = false;     // by `time_limit` before settings.spp
-  int passes = 0;
-  double mean_pass_seconds = 0;
   // The last pass alone: it was sized to fit the budget, so the render
   // ends at most about this long after it.
   double last_pass_seconds = 0;

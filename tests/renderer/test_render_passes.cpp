@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "renderer/interrupt.h"
+#include "renderer/pass_schedule.h"
 #include "renderer/render_job.h"
 #include "renderer/render_loop.h"
 #include "renderer/tonemap.h"
@@ -89,7 +90,6 @@ TEST_CASE("pass schedule: passes of kPassSamples; a time budget filled to the sa
   st.remaining = 3;
   CHECK(S::next(st) == 3);
   st.remaining = 1000;
-  st.last = S::kPassSamples;
   st.seconds_per_sample = 0.01;
   CHECK(S::next(st) == S::kPassSamples);
   // The budget: as many samples as fit, down to one; none when not one fits.
