@@ -57,3 +57,9 @@ if(PRISM_BUILD_BENCHMARKS)
   add_executable(bench_cubes bench_cubes.cpp)
   target_link_libraries(bench_cubes PRIVATE prism_builtin_cubes prism_uplift)
 endif()
+
+# The tool's sources each compile CLI11's header-only code at -O3 (~8 s a
+# file); as unity units of 8 they compile it twice, which cut a clean
+# release build by ~2 min of CPU on 2 cores. Their code is the command
+# line's glue: the render's hot path is in prism_renderer.
+set_target_properties(prism PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)

@@ -10,7 +10,8 @@ cd "$(dirname "$0")/.."
 
 PACKAGES="cmake g++ make pkg-config libembree-dev nlohmann-json3-dev libstb-dev
 libopenexr-dev libimath-dev libceres-dev libeigen3-dev libtbb-dev doctest-dev libcli11-dev
-libbenchmark-dev libxxhash-dev libdraco-dev libmeshoptimizer-dev libwebp-dev zlib1g-dev python3 slurm-wlm munge"
+libbenchmark-dev libxxhash-dev libdraco-dev libmeshoptimizer-dev libwebp-dev zlib1g-dev python3 slurm-wlm munge
+ninja-build"
 
 missing=""
 for p in $PACKAGES; do
@@ -25,7 +26,14 @@ if [ -n "$missing" ]; then
 fi
 
 JOBS=$(nproc)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+# Ninja for new build trees: it compiles a target's sources while the
+# libraries it links are still building, and builds several targets at once
+# (the Makefile generator serialises both), which cut a clean build of both
+# trees from ~11 to ~8.5 min on 2 cores. A tree configured earlier keeps its
+# generator (CMake refuses to switch it).
+generator() { [ -f "$1/CMakeCache.txt" ] || echo "-GNinja"; }
+# shellcheck disable=SC2046
+cmake $(generator build) -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$JOBS"
 
 case "${1:-demo}" in
@@ -39,7 +47,8 @@ case "${1:-demo}" in
     # and templates are compiled once per unit, not once per file; the test
     # files stay separate) keep this build within the CI budget. The asan
     # preset builds with -g, file by file, for debugging.
-    cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -Wno-subobject-linkage" -DCMAKE_C_FLAGS=-O1 \
+    # shellcheck disable=SC2046
+    cmake $(generator build-asan) -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -Wno-subobject-linkage" -DCMAKE_C_FLAGS=-O1 \
       -DPRISM_SANITIZE=ON -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=12 \
       -DPRISM_BUILD_BENCHMARKS=OFF -DPRISM_PREBUILT_CUBES="$PWD/build/cubes" >/dev/null
     cmake --build build-asan -j "$JOBS" --target test_uplift test_renderer prism
