@@ -19,6 +19,37 @@ option(PRISM_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 option(PRISM_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; ctest label fuzz)" OFF)
 
 add_compile_options(-Wall -Wextra)
+
+# Instruction set. "auto" compiles for x86-64-v3 (AVX2, FMA, BMI2: Intel
+# Haswell, AMD Zen and later) when the building machine runs it: the
+# renderer's shading, uplift and light-BVH arithmetic then contracts to FMA
+# and vectorises 8 wide, ~8% less time per sample on DamagedHelmet
+# (renderer/README.md, "Instruction set"). Otherwise, and with
+# -DPRISM_ARCH=x86-64, the generic target of Debian's compiler. `prism`
+# refuses to start on a CPU that lacks what it was compiled for
+# (tools/cpu_guard.cpp), e.g. an older render node of a farm.
+set(PRISM_ARCH "auto" CACHE STRING "-march for the build: auto (x86-64-v3 if this machine runs it), or a GCC -march value")
+set(PRISM_MARCH "")
+if(PRISM_ARCH STREQUAL "auto")
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
+    include(CheckCXXSourceRuns)
+    set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v3")
+    check_cxx_source_runs("int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"x86-64-v3\") ? 0 : 1; }"
+                          PRISM_HOST_RUNS_X86_64_V3)
+    unset(CMAKE_REQUIRED_FLAGS)
+    if(PRISM_HOST_RUNS_X86_64_V3)
+      set(PRISM_MARCH "x86-64-v3")
+    endif()
+  endif()
+elseif(PRISM_ARCH)
+  set(PRISM_MARCH "${PRISM_ARCH}")
+endif()
+if(PRISM_MARCH)
+  add_compile_options(-march=${PRISM_MARCH})
+  message(STATUS "prism: compiling for -march=${PRISM_MARCH}")
+else()
+  message(STATUS "prism: compiling for the compiler's default instruction set")
+endif()
 if(PRISM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

@@ -13,6 +13,8 @@ target_include_directories(prism_renderer PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(prism_renderer PUBLIC prism_uplift
   PRIVATE embree nlohmann_json::nlohmann_json PkgConfig::STB PkgConfig::WEBP PkgConfig::XXHASH draco::draco meshoptimizer::meshoptimizer
           OpenEXR::OpenEXR Imath::Imath TBB::tbb ZLIB::ZLIB)
+# Recorded in partial renders (partial_exr.h, build_arch()).
+target_compile_definitions(prism_renderer PRIVATE PRISM_BUILD_ARCH="${PRISM_MARCH}")
 
 if(PRISM_BUILD_BENCHMARKS)
   # Not a test: prints rays/s of prism vs plain Embree on DamagedHelmet.

@@ -45,7 +45,20 @@ std::string get(const Imf::Header& h, const char* key, const std::string& path) 
   return a->value();
 }
 
+std::string get_optional(const Imf::Header& h, const char* key) {
+  const auto* a = h.findTypedAttribute<Imf::StringAttribute>(key);
+  return a ? a->value() : std::string();
+}
+
 }  // namespace
+
+const char* build_arch() {
+#ifdef PRISM_BUILD_ARCH
+  return sizeof(PRISM_BUILD_ARCH) > 1 ? PRISM_BUILD_ARCH : "generic";
+#else
+  return "generic";
+#endif
+}
 
 std::string hex64(uint64_t v) {
   char buf[17];
@@ -80,6 +93,7 @@ void write_partial_exr(const std::string& path, const PartialHeader& hd, const S
   set(header, "prism:scene_hash", hd.scene_hash);
   set(header, "prism:options", hd.options);
   set(header, "prism:options_hash", hd.options_hash);
+  if (!hd.build.empty()) set(header, "prism:build_arch", hd.build);
   int words[3] = {1, 1, 1};
   for (size_t i = 0; i < n; ++i)
     for (int c = 0; c < 3; ++c) words[c] = std::max(words[c], sum_words(sums.xyz[3 * i + size_t(c)]));
@@ -137,6 +151,7 @@ PartialHeader parse_header(const Imf::Header& h, const std::string& path) {
   hd.scene_hash = get(h, "prism:scene_hash", path);
   hd.options = get(h, "prism:options", path);
   hd.options_hash = get(h, "prism:options_hash", path);
+  hd.build = get_optional(h, "prism:build_arch");
   const Imath::Box2i dw = h.dataWindow();
   const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, ht = int64_t(dw.max.y) - dw.min.y + 1;
   if (dw.min.x != 0 || dw.min.y != 0 || w <= 0 || ht <= 0 || w > 32768 || ht > 32768)

@@ -26,7 +26,16 @@ struct PartialHeader {
   std::string scene_hash;    // hex XXH64 of the scene's files
   std::string options;       // canonical "key=value;..." of every image-changing option
   std::string options_hash;  // hex XXH64 of `options`
+  // The instruction set of the prism that rendered it (build_arch());
+  // empty when the file does not say (written before it was recorded).
+  std::string build;
 };
+
+// What this prism was compiled for ("x86-64-v3", or "generic" for the
+// compiler's default): builds for different sets round differently (FMA),
+// so their partials merge to a correct image but not bitwise the one
+// either build renders alone.
+const char* build_arch();
 
 struct Partial {
   PartialHeader header;

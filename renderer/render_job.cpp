@@ -286,6 +286,7 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
     h.scene_hash = scene_hash(scene);
     h.options = image_options(job);
     h.options_hash = hex64(hash_bytes(h.options.data(), h.options.size()));
+    h.build = build_arch();
     write_partial_exr(job.output, h, sums[0]);
     out.spp = report.spp;
     out.last_pass_seconds = report.last_pass_seconds;

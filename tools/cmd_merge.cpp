@@ -64,6 +64,11 @@ void add_merge_command(CLI::App& app) {
         throw Error(pair + " were rendered with different options: " + first_difference(h.options, h0.options));
       if (h.width != h0.width || h.height != h0.height || h.spp != h0.spp)
         throw Error(pair + " differ in resolution or spp");
+      if (!h.build.empty() && !h0.build.empty() && h.build != h0.build)
+        std::fprintf(stderr,
+                     "prism merge: warning: %s come from prism builds for different instruction sets (%s, %s): the "
+                     "merged image is a correct render, but not bitwise the one a single build renders\n",
+                     pair.c_str(), h.build.c_str(), h0.build.c_str());
     }
     std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return headers[a].first < headers[b].first; });
     int next = 0;

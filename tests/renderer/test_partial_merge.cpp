@@ -66,7 +66,9 @@ TEST_CASE("a partial EXR stores every sum exactly, in as many 32-bit words as th
     s.xyz[3 * i + 2] = x[i] >> 60;             // Z two (-2^56 ... 2^40)
   }
   const std::string path = (dir.path / "p.exr").string();
-  write_partial_exr(path, header_for(s, 0, 4, 4), s);
+  PartialHeader hd = header_for(s, 0, 4, 4);
+  hd.build = build_arch();
+  write_partial_exr(path, hd, s);
   CHECK(words_of(path, 'X') == 4);
   CHECK(words_of(path, 'Y') == 1);
   CHECK(words_of(path, 'Z') == 2);
@@ -74,6 +76,8 @@ TEST_CASE("a partial EXR stores every sum exactly, in as many 32-bit words as th
   CHECK(back.header.first == 0);
   CHECK(back.header.end == 4);
   CHECK(back.header.options == "a=1;");
+  CHECK(back.header.build == build_arch());
+  CHECK(!back.header.build.empty());
   REQUIRE(back.sums.xyz.size() == s.xyz.size());
   for (size_t i = 0; i < s.xyz.size(); ++i) CHECK((back.sums.xyz[i] == s.xyz[i]));
 
@@ -103,6 +107,9 @@ TEST_CASE("merging parts adds their sums in integers and divides once by the spp
       wrong += film.xyz[i] != float(from_fixed(a.xyz[i] + b.xyz[i]) / 5.0);
     CHECK(wrong == 0);
   }
+  // A part written without the build attribute (before it was recorded)
+  // reads as unknown.
+  CHECK(read_partial_header(pa).build.empty());
   SampleSums other(10, 7);
   const std::string po = (dir.path / "o.exr").string();
   write_partial_exr(po, header_for(other, 2, 5, 5), other);
