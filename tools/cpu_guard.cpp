@@ -13,7 +13,7 @@ namespace {
   __builtin_cpu_init();
   if (!__builtin_cpu_supports(PRISM_CPU_LEVEL)) {
     std::fputs("prism: this build is compiled for " PRISM_CPU_LEVEL
-               " (AVX2, FMA), which this CPU does not run; rebuild with cmake -DPRISM_ARCH=x86-64\n",
+               ", whose instructions this CPU lacks; rebuild with cmake -DPRISM_ARCH=x86-64\n",
                stderr);
     std::exit(1);
   }
