@@ -181,6 +181,11 @@ template <int MC, int MK, bool Transmissive>
       eta = &eta_rel;
     }
     nulls = 0;
+    // Next-event estimation's light is chosen before shading (which draws
+    // no samples), so that the chosen light's record, when it misses the
+    // cache, arrives while the point is shaded. The normal is shade()'s ng.
+    const float nee_u0 = sampler.next(), nee_u1 = sampler.next(), nee_u2 = sampler.next();
+    const LightSet::Choice light = lights0.choose(sp.p, front ? sp.ng : -sp.ng, nee_u0);
     const ShadingPoint sh = shade(scene_, channels_[0].ctx, sp, wo, wl, E[0], eta);
     // Channel 0 shades with the full material; the others re-use its
     // textures and frame and only uplift the RGB their own way.
@@ -210,10 +215,9 @@ template <int MC, int MK, bool Transmissive>
     // Directions below the surface only where the BSDF transmits and the
     // refraction does not depend on λ (those are left to BSDF sampling).
     {
-      const float u0 = sampler.next(), u1 = sampler.next(), u2 = sampler.next();
       LightSample ls;
       const bool nee_below = transmits && !leader.dispersive_transmission();
-      if (lights0.sample_direction(sp.p, sh.ng, wl, E[0], u0, u1, u2, ls) &&
+      if (lights0.sample_direction(light, sp.p, sh.ng, wl, E[0], nee_u1, nee_u2, ls) &&
           (dot(ls.wi, sh.ng) > 0 || nee_below)) {
         const Vec3f wi_local = sh.frame.to_local(ls.wi);
         const bool below = Transmissive && dot(ls.wi, sh.ng) < 0;
@@ -256,7 +260,7 @@ template <int MC, int MK, bool Transmissive>
                 LightSample lk = ls;
                 // The same sample under channel c / illuminant k: same
                 // direction and pdf (the u's are the same), its own Li.
-                if ((c != 0 || k != 0) && !channels_[size_t(c)].lights->sample(sp.p, sh.ng, wl, E[k], u0, u1, u2, lk))
+                if ((c != 0 || k != 0) && !channels_[size_t(c)].lights->sample(sp.p, sh.ng, wl, E[k], nee_u0, nee_u1, nee_u2, lk))
                   continue;
                 L[c * K + k] += beta[c] * f[c] * lk.Li * tr * scale;
               }

@@ -179,34 +179,47 @@ float LightSet::bvh_light_pmf(const Vec3f& p, const Vec3f& n, int i) const {
   return selection_ == LightSelection::Bvh ? bvh_.pmf(p, n, i) : bvh_power_[size_t(i)];
 }
 
-PRISM_HOT bool LightSet::sample_bvh(const Vec3f& p, const Vec3f& n, float u, BvhChoice& c) const {
+PRISM_HOT bool LightSet::start_bvh(const Vec3f& p, const Vec3f& n, float u, Choice& c) const {
   if (bvh_power_.empty()) return false;
   if (selection_ == LightSelection::Bvh) {
-    LightBvh::Descent d;
-    if (!bvh_.descend(p, n, u, d)) return false;
-    // The leaf's alias table, read from the slots' own records
-    // (LightBvh::choose's choice and share, one cache line).
-    const int slot =
-        LightBvh::alias_slot(d, [&](int i) { return std::pair(tris_[size_t(i)].q, tris_[size_t(i)].other); });
-    const TriLight& r = tris_[size_t(slot)];
-    c.pmf = d.prob * r.share;
-    if (r.emitter < 0)
-      c.punctual = -1 - r.emitter;
-    else
-      c.tri = slot;
+    if (!bvh_.descend(p, n, u, c.leaf)) return false;
+    c.descended = true;
+    // The slot the alias table starts from (alias_slot): its record holds
+    // the table's entry and, mostly, the light.
+    const int k = std::min(int(c.leaf.u * float(c.leaf.count)), c.leaf.count - 1);
+    __builtin_prefetch(&tris_[size_t(c.leaf.first + k)]);
     return true;
   }
+  c.descended = false;
+  BvhChoice& l = c.light;
   const double target = double(u) * power_cdf_.back();
   size_t j = size_t(std::upper_bound(power_cdf_.begin(), power_cdf_.end(), target) - power_cdf_.begin());
   j = std::min(j, power_cdf_.size() - 1);  // rounding past the end: the last light with power
   const size_t k = size_t(power_light_[j]);
-  c.pmf = bvh_power_[k];
+  l.pmf = bvh_power_[k];
   // Power selection keeps tris_ in light order, after the punctual lights.
   if (k < punctual_.size())
-    c.punctual = int(k);
+    l.punctual = int(k);
   else
-    c.tri = int(k - punctual_.size());
-  return c.pmf > 0;
+    l.tri = int(k - punctual_.size());
+  return l.pmf > 0;
+}
+
+PRISM_HOT void LightSet::finish_bvh(const Choice& c, BvhChoice& out) const {
+  if (!c.descended) {
+    out = c.light;
+    return;
+  }
+  // The leaf's alias table, read from the slots' own records
+  // (LightBvh::choose's choice and share, one cache line).
+  const int slot =
+      LightBvh::alias_slot(c.leaf, [&](int i) { return std::pair(tris_[size_t(i)].q, tris_[size_t(i)].other); });
+  const TriLight& r = tris_[size_t(slot)];
+  out.pmf = c.leaf.prob * r.share;
+  if (r.emitter < 0)
+    out.punctual = -1 - r.emitter;
+  else
+    out.tri = slot;
 }
 
 PRISM_HOT float LightSet::pdf_triangle(int instance, int primitive, uint32_t tri, const Vec3f& p_ref,
@@ -307,12 +320,31 @@ PRISM_HOT bool LightSet::sample_triangle(size_t k, const Vec3f& p, float pmf, fl
   return true;
 }
 
-PRISM_HOT bool LightSet::sample_direction(const Vec3f& p, const Vec3f& n, const Wavelengths&, const Spectral& E,
-                                          float u0, float u1, float u2, LightSample& out) const {
-  out.pending = false;
-  out.shadow_mask = ~0u;
+PRISM_HOT LightSet::Choice LightSet::choose(const Vec3f& p, const Vec3f& n, float u0) const {
+  Choice c;
   // Pick a share with u0, then reuse the remainder of u0 inside it.
   if (u0 < p_env_) {
+    c.kind = Choice::kEnvironment;
+    return c;
+  }
+  u0 -= p_env_;
+  const float p_dir_all = p_directional_ * float(directional_.size());
+  if (u0 < p_dir_all) {
+    c.kind = Choice::kDirectional;
+    c.directional = int(std::min(directional_.size() - 1, size_t(u0 / p_directional_)));
+    return c;
+  }
+  if (!(p_bvh_ > 0)) return c;
+  const float u = std::min((u0 - p_dir_all) / p_bvh_, 0x1.fffffep-1f);
+  if (start_bvh(p, n, u, c)) c.kind = Choice::kBvh;
+  return c;
+}
+
+PRISM_HOT bool LightSet::sample_direction(const Choice& choice, const Vec3f& p, const Vec3f& n, const Wavelengths&,
+                                          const Spectral& E, float u1, float u2, LightSample& out) const {
+  out.pending = false;
+  out.shadow_mask = ~0u;
+  if (choice.kind == Choice::kEnvironment) {
     out.distance = INFINITY;
     out.delta = false;
     if (env_map_) {
@@ -334,16 +366,11 @@ PRISM_HOT bool LightSet::sample_direction(const Vec3f& p, const Vec3f& n, const 
     out.Li = E * env_strength_;
     return out.pdf > 0;
   }
-  u0 -= p_env_;
-  const float p_dir_all = p_directional_ * float(directional_.size());
-  if (u0 < p_dir_all) {
-    const size_t k = std::min(directional_.size() - 1, size_t(u0 / p_directional_));
-    return sample_punctual(scene_.lights[size_t(directional_[k])], p, p_directional_, out);
-  }
-  if (!(p_bvh_ > 0)) return false;
-  const float u = std::min((u0 - p_dir_all) / p_bvh_, 0x1.fffffep-1f);
+  if (choice.kind == Choice::kDirectional)
+    return sample_punctual(scene_.lights[size_t(directional_[size_t(choice.directional)])], p, p_directional_, out);
+  if (choice.kind != Choice::kBvh) return false;
   BvhChoice c;
-  if (!sample_bvh(p, n, u, c)) return false;
+  finish_bvh(choice, c);
   if (c.punctual >= 0) return sample_punctual(scene_.lights[size_t(punctual_[size_t(c.punctual)])], p, p_bvh_ * c.pmf, out);
   return sample_triangle(size_t(c.tri), p, c.pmf, u1, u2, out);
 }

@@ -76,8 +76,21 @@ class LightSet {
   // whose spectrum at the 4 wavelengths is black, which resolve() (Li,
   // false when black) catches. Both together give sample()'s values exactly.
   bool sample_direction(const Vec3f& p, const Vec3f& n, const Wavelengths& wl, const Spectral& E, float u0,
-                        float u1, float u2, LightSample& out) const;
+                        float u1, float u2, LightSample& out) const {
+    return sample_direction(choose(p, n, u0), p, n, wl, E, u1, u2, out);
+  }
   bool resolve(LightSample& s, const Wavelengths& wl, const Spectral& E) const;
+
+  // sample_direction() in two steps. choose() takes the light's share and
+  // its BVH descent (u0) and asks for the chosen record's cache line, so
+  // that a caller can shade the point while it arrives: a dense emissive
+  // mesh's triangles are drawn at random from megabytes of records, one
+  // cache miss per sample. sample_direction(choice, ...) with the same p and
+  // n completes it, with sample_direction()'s values exactly.
+  struct Choice;
+  Choice choose(const Vec3f& p, const Vec3f& n, float u0) const;
+  bool sample_direction(const Choice& c, const Vec3f& p, const Vec3f& n, const Wavelengths& wl, const Spectral& E,
+                        float u1, float u2, LightSample& out) const;
 
   // MIS pdfs of directions the BSDF found from a point p_ref with normal
   // n_ref (the p and n given to sample()).
@@ -104,7 +117,21 @@ class LightSet {
     int punctual = -1, tri = -1;
     float pmf = 0;
   };
-  bool sample_bvh(const Vec3f& p, const Vec3f& n, float u, BvhChoice& c) const;
+
+ public:
+  struct Choice {
+    enum Kind : uint8_t { kNone, kEnvironment, kDirectional, kBvh } kind = kNone;
+    int directional = 0;       // kDirectional: directional_[directional]
+    bool descended = false;    // kBvh: the leaf is in `leaf` (BVH selection), else `light` is chosen (power)
+    LightBvh::Descent leaf;
+    BvhChoice light;
+  };
+
+ private:
+  // A BVH light for (p, n) in two steps: the descent (or power's search),
+  // then the leaf's alias table.
+  bool start_bvh(const Vec3f& p, const Vec3f& n, float u, Choice& c) const;
+  void finish_bvh(const Choice& c, BvhChoice& out) const;
   bool sample_triangle(size_t k, const Vec3f& p, float pmf, float u1, float u2, LightSample& out) const;
   bool sample_punctual(const PunctualLight& L, const Vec3f& p, float pmf, LightSample& out) const;
   const Scene& scene_;
