@@ -97,12 +97,12 @@ class LightBvh {
   // (choose(): this tree's; LightSet: its own records).
   template <typename QOther>
   static int alias_slot(const Descent& d, QOther&& q_other) {
-    const float x = d.u * float(d.count);
-    const int k = std::min(int(x), d.count - 1);
-    const int s = d.first + k;
+    const int s = alias_start(d);
     const std::pair<float, int32_t> e = q_other(s);
-    return x - float(k) < e.first ? s : e.second;
+    return d.u * float(d.count) - float(s - d.first) < e.first ? s : e.second;
   }
+  // The slot alias_slot() reads first (to prefetch its record).
+  static int alias_start(const Descent& d) { return d.first + std::min(int(d.u * float(d.count)), d.count - 1); }
   // Slot s's entry of its leaf's alias table: keep s when the fraction of
   // u·count is below q, else take slot `other`; share: the probability of
   // s's light inside its leaf. For callers that keep their own per-slot

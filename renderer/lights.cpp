@@ -186,8 +186,7 @@ PRISM_HOT bool LightSet::start_bvh(const Vec3f& p, const Vec3f& n, float u, Choi
     c.descended = true;
     // The slot the alias table starts from (alias_slot): its record holds
     // the table's entry and, mostly, the light.
-    const int k = std::min(int(c.leaf.u * float(c.leaf.count)), c.leaf.count - 1);
-    __builtin_prefetch(&tris_[size_t(c.leaf.first + k)]);
+    __builtin_prefetch(&tris_[size_t(LightBvh::alias_start(c.leaf))]);
     return true;
   }
   c.descended = false;
