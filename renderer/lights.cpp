@@ -183,13 +183,11 @@ PRISM_HOT bool LightSet::start_bvh(const Vec3f& p, const Vec3f& n, float u, Choi
   if (bvh_power_.empty()) return false;
   if (selection_ == LightSelection::Bvh) {
     if (!bvh_.descend(p, n, u, c.leaf)) return false;
-    c.descended = true;
     // The slot the alias table starts from (alias_slot): its record holds
     // the table's entry and, mostly, the light.
     __builtin_prefetch(&tris_[size_t(LightBvh::alias_start(c.leaf))]);
     return true;
   }
-  c.descended = false;
   BvhChoice& l = c.light;
   const double target = double(u) * power_cdf_.back();
   size_t j = size_t(std::upper_bound(power_cdf_.begin(), power_cdf_.end(), target) - power_cdf_.begin());
@@ -205,7 +203,7 @@ PRISM_HOT bool LightSet::start_bvh(const Vec3f& p, const Vec3f& n, float u, Choi
 }
 
 PRISM_HOT void LightSet::finish_bvh(const Choice& c, BvhChoice& out) const {
-  if (!c.descended) {
+  if (selection_ != LightSelection::Bvh) {
     out = c.light;
     return;
   }

@@ -87,7 +87,18 @@ class LightSet {
   // mesh's triangles are drawn at random from megabytes of records, one
   // cache miss per sample. sample_direction(choice, ...) with the same p and
   // n completes it, with sample_direction()'s values exactly.
-  struct Choice;
+  // A BVH light chosen for (p, n): punctual_[punctual], or the triangle
+  // of record tris_[tri]; with its selection pmf.
+  struct BvhChoice {
+    int punctual = -1, tri = -1;
+    float pmf = 0;
+  };
+  struct Choice {
+    enum Kind : uint8_t { kNone, kEnvironment, kDirectional, kBvh } kind = kNone;
+    int directional = 0;     // kDirectional: directional_[directional]
+    LightBvh::Descent leaf;  // kBvh, BVH selection: the leaf, its alias table still to draw
+    BvhChoice light;         // kBvh, power selection: the light
+  };
   Choice choose(const Vec3f& p, const Vec3f& n, float u0) const;
   bool sample_direction(const Choice& c, const Vec3f& p, const Vec3f& n, const Wavelengths& wl, const Spectral& E,
                         float u1, float u2, LightSample& out) const;
@@ -109,23 +120,6 @@ class LightSet {
   size_t bvh_light_count() const { return bvh_power_.size(); }
   float bvh_light_pmf(const Vec3f& p, const Vec3f& n, int i) const;
   float bvh_share() const { return p_bvh_; }
-
- private:
-  // A BVH light chosen for (p, n): punctual_[punctual], or the triangle
-  // of record tris_[tri]; with its selection pmf.
-  struct BvhChoice {
-    int punctual = -1, tri = -1;
-    float pmf = 0;
-  };
-
- public:
-  struct Choice {
-    enum Kind : uint8_t { kNone, kEnvironment, kDirectional, kBvh } kind = kNone;
-    int directional = 0;       // kDirectional: directional_[directional]
-    bool descended = false;    // kBvh: the leaf is in `leaf` (BVH selection), else `light` is chosen (power)
-    LightBvh::Descent leaf;
-    BvhChoice light;
-  };
 
  private:
   // A BVH light for (p, n) in two steps: the descent (or power's search),

@@ -46,11 +46,10 @@ add_executable(prism prism.cpp spectrum_plot.cpp compare_sheet.cpp compare_html.
 # The guard tests the CPU for a -march level that __builtin_cpu_supports
 # knows (x86-64-v2 ... v4); it is compiled without that level itself and
 # never merged into a unity unit with code that is.
+set_source_files_properties(cpu_guard.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 if(PRISM_MARCH MATCHES "^x86-64-v[234]$")
   set_source_files_properties(cpu_guard.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64"
-                              COMPILE_DEFINITIONS "PRISM_CPU_LEVEL=\"${PRISM_MARCH}\"" SKIP_UNITY_BUILD_INCLUSION ON)
-else()
-  set_source_files_properties(cpu_guard.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+                              COMPILE_DEFINITIONS "PRISM_CPU_LEVEL=\"${PRISM_MARCH}\"")
 endif()
 target_link_libraries(prism PRIVATE prism_builtin_cubes prism_uplift prism_renderer CLI11::CLI11 PkgConfig::STB)
 
