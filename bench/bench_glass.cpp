@@ -24,9 +24,10 @@
 #include <string>
 #include <vector>
 
-#include "renderer/integrator.h"
-#include "renderer/optics_catalogue.h"
-#include "uplift/error.h"
+#include "renderer/integrator/path_integrator.h"
+#include "renderer/integrator/render_loop.h"
+#include "renderer/scene/optics_catalogue.h"
+#include "common/error.h"
 #include "uplift/illuminant.h"
 #include "uplift/uplifter.h"
 

@@ -32,11 +32,11 @@
 #include <string>
 #include <vector>
 
-#include "renderer/gltf_loader.h"
-#include "renderer/integrator.h"
-#include "renderer/render_job.h"
-#include "renderer/sampler.h"
-#include "uplift/error.h"
+#include "renderer/gltf/loader.h"
+#include "renderer/integrator/path_integrator.h"
+#include "renderer/job/render_job.h"
+#include "renderer/base/sampler.h"
+#include "common/error.h"
 #include "uplift/illuminant.h"
 #include "uplift/rgb_space.h"
 #include "uplift/uplifter.h"

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "renderer/environment_map.h"
+#include "renderer/lights/environment_map.h"
 #include "uplift/colorimetry.h"
 
 namespace {

@@ -53,18 +53,6 @@ if(PRISM_MARCH MATCHES "^x86-64-v[234]$")
 endif()
 target_link_libraries(prism PRIVATE prism_builtin_cubes prism_uplift prism_renderer CLI11::CLI11 PkgConfig::STB)
 
-if(PRISM_BUILD_BENCHMARKS)
-  add_executable(bench_moments bench_moments.cpp)
-  target_link_libraries(bench_moments PRIVATE prism_uplift)
-endif()
-if(PRISM_BUILD_BENCHMARKS)
-  add_executable(bench_moment_fit bench_moment_fit.cpp)
-  target_link_libraries(bench_moment_fit PRIVATE prism_uplift)
-  add_executable(bench_constraint_moments bench_constraint_moments.cpp)
-  target_link_libraries(bench_constraint_moments PRIVATE prism_uplift)
-  add_executable(bench_cubes bench_cubes.cpp)
-  target_link_libraries(bench_cubes PRIVATE prism_builtin_cubes prism_uplift)
-endif()
 
 # The tool's sources each compile CLI11's header-only code at -O3 (~8 s a
 # file); as unity units of 8 they compile it twice, which cut a clean

@@ -7,18 +7,18 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "renderer/gltf_loader.h"
-#include "renderer/image_io.h"
-#include "renderer/measured_materials.h"
-#include "renderer/multi_render.h"
-#include "renderer/spectral_exr.h"
+#include "renderer/gltf/loader.h"
+#include "renderer/film/image_io.h"
+#include "renderer/scene/measured_materials.h"
+#include "renderer/job/compare_job.h"
+#include "renderer/film/spectral_exr.h"
 #include "tools/commands.h"
 #include "tools/compare_html.h"
 #include "tools/compare_sheet.h"
 #include "tools/spectrum_plot.h"
 #include "uplift/evaluation.h"
 #include "uplift/uplifter.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/illuminant.h"
 #include "uplift/rgb_space.h"
 #include "uplift/spectra_csv.h"
@@ -179,7 +179,7 @@ void add_compare_command(CLI::App& app) {
     std::filesystem::create_directories(opt->output, ec);
     if (ec) throw Error(opt->output + ": cannot create the folder (" + ec.message() + ")");
 
-    render::MultiRenderJob job;
+    render::CompareJob job;
     job.base.scene_path = opt->scene;
     job.base.camera = opt->camera;
     job.base.allow_outside_uris = opt->allow_outside;
@@ -209,7 +209,7 @@ void add_compare_command(CLI::App& app) {
     std::vector<render::SpectralFilm> spectra(opt->spectral.empty() ? 0 : films.size());
     std::vector<Vec3> whites;
     double seconds = 0;
-    auto place = [&](const render::MultiRenderResult& r, const std::vector<render::ChannelSpec>& subset) {
+    auto place = [&](const render::CompareResult& r, const std::vector<render::ChannelSpec>& subset) {
       for (size_t s = 0; s < subset.size(); ++s) {
         size_t c = 0;
         while (channels[c].name != subset[s].name) ++c;
@@ -223,12 +223,12 @@ void add_compare_command(CLI::App& app) {
     };
     if (!main_channels.empty()) {
       job.channels = main_channels;
-      place(render::run_multi_render(job), main_channels);
+      place(render::run_compare_job(job), main_channels);
     }
     if (!truth_channels.empty()) {
       job.base.scene_path = opt->truth_scene;
       job.channels = truth_channels;
-      const render::MultiRenderResult r = render::run_multi_render(job);
+      const render::CompareResult r = render::run_compare_job(job);
       if (r.width != w || r.height != h) throw Error(opt->truth_scene + ": renders at a different size");
       place(r, truth_channels);
     }

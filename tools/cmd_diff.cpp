@@ -9,10 +9,10 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "renderer/image_read.h"
+#include "renderer/film/image_read.h"
 #include "tools/commands.h"
 #include "uplift/colorimetry.h"
-#include "uplift/error.h"
+#include "common/error.h"
 
 namespace prism::cli {
 

@@ -12,7 +12,7 @@
 #include "uplift/moments.h"
 #include "uplift/rgb_space.h"
 #include "uplift/cube_file.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/evaluation.h"
 #include "uplift/moment_cube.h"
 #include "uplift/builtin_cubes.h"

@@ -4,8 +4,8 @@
 #include <cstdio>
 
 #include "tools/commands.h"
-#include "tools/progress.h"
-#include "uplift/error.h"
+#include "common/progress.h"
+#include "common/error.h"
 #include "uplift/moment_fit.h"
 #include "uplift/sigmoid_fit.h"
 #include "uplift/spectra_csv.h"

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <string>
 
-#include "renderer/gltf_loader.h"
-#include "renderer/mesh_topology.h"
+#include "renderer/gltf/loader.h"
+#include "renderer/scene/mesh_topology.h"
 #include "tools/commands.h"
 
 namespace prism::cli {

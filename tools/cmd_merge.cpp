@@ -11,10 +11,11 @@
 #include <cstdio>
 #include <thread>
 
-#include "renderer/partial_exr.h"
-#include "renderer/render_job.h"
+#include "renderer/film/partial_exr.h"
+#include "renderer/job/render_job.h"
+#include "renderer/job/render_options.h"
 #include "tools/commands.h"
-#include "uplift/error.h"
+#include "common/error.h"
 
 namespace prism::cli {
 namespace {

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "tools/commands.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/spectra_csv.h"
 #include "uplift/uplifter.h"
 #include "uplift/wavelengths.h"

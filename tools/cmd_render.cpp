@@ -7,10 +7,10 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "renderer/progress.h"
-#include "renderer/render_job.h"
+#include "common/progress.h"
+#include "renderer/job/render_job.h"
 #include "tools/commands.h"
-#include "uplift/error.h"
+#include "common/error.h"
 
 namespace prism::cli {
 
@@ -116,7 +116,7 @@ void add_render_command(CLI::App& app) {
     job->environment = !*no_env;
     job->force_environment = env_opt->count() > 0;
     job->png = !*no_png;
-    job->settings.progress = render::ProgressBar::stderr_is_terminal();
+    job->settings.progress = ProgressBar::stderr_is_terminal();
     // A time limit without --spp: as many samples as the budget allows.
     if (job->time_limit > 0 && spp_given->count() == 0) job->settings.spp = 1 << 20;
     job->handle_signals = true;

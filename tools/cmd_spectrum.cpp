@@ -6,7 +6,7 @@
 
 #include "tools/commands.h"
 #include "uplift/colorimetry.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/rgb_space.h"
 #include "uplift/spectra_csv.h"
 

@@ -8,9 +8,9 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "renderer/spectral_exr.h"
+#include "renderer/film/spectral_exr.h"
 #include "tools/commands.h"
-#include "uplift/error.h"
+#include "common/error.h"
 
 namespace prism::cli {
 

@@ -9,7 +9,7 @@
 #include <stb/stb_image_write.h>
 
 #include "uplift/colorimetry.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/rgb_space.h"
 #include "uplift/spectra_csv.h"
 

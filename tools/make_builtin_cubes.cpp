@@ -6,7 +6,7 @@
 #include <string>
 
 #include "uplift/builtin_data.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/moment_fit.h"
 #include "uplift/sigmoid_fit.h"
 #include "uplift/spectra_csv.h"

@@ -5,7 +5,7 @@
 #include <exception>
 
 #include "tools/commands.h"
-#include "uplift/error.h"
+#include "common/error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"prism: spectral rendering of RGB glTF scenes under real illuminants"};

@@ -1,5 +1,5 @@
 # uplift: colour science, spectra, sigmoid and moment models, cubes, fitting.
-# Never depends on renderer/.
+# Never depends on renderer/; uses common/ (the error type, the hot-section macro, the progress bar).
 file(GLOB_RECURSE PRISM_DATA_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/*.csv)
 set(PRISM_EMBEDDED_CPP ${CMAKE_CURRENT_BINARY_DIR}/builtin_data_files.cpp)
 set(PRISM_EMBEDDED_LIST ${CMAKE_CURRENT_BINARY_DIR}/builtin_data_files.txt)
@@ -15,4 +15,4 @@ add_custom_command(
 file(GLOB PRISM_UPLIFT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(prism_uplift STATIC ${PRISM_UPLIFT_SOURCES} ${PRISM_EMBEDDED_CPP})
 target_include_directories(prism_uplift PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(prism_uplift PUBLIC TBB::tbb PRIVATE Ceres::ceres Eigen3::Eigen PkgConfig::XXHASH)
+target_link_libraries(prism_uplift PUBLIC prism_common TBB::tbb PRIVATE Ceres::ceres Eigen3::Eigen PkgConfig::XXHASH)

@@ -3,7 +3,7 @@
 // of extra channels, the proxy BSDF, the medium stack of a path). Unlike
 // std::optional, which GCC 12 value-initialises whole (a `rep stos` over
 // the payload: 176 bytes per BSDF and 1.2 KB for the medium stack, at
-// every path and vertex in MultiPathIntegrator::trace), declaring one
+// every path and vertex in MultiChannelPathIntegrator::trace), declaring one
 // writes only its flag; the bytes are written by emplace().
 #include <new>
 #include <utility>

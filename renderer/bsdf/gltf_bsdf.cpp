@@ -1,9 +1,9 @@
-#include "renderer/bsdf.h"
+#include "renderer/bsdf/gltf_bsdf.h"
 
 #include <memory>
 
 #include "renderer/bsdf/thin_film.h"
-#include "uplift/hot_text.h"
+#include "common/hot_text.h"
 
 namespace prism::render {
 
@@ -29,7 +29,7 @@ class SchlickAverageTable {
       for (int c = 0; c < kCos; ++c) {
         const float alpha = std::max(1e-3f, float(a) / float(kAlpha - 1));
         const float cos_o = std::max(1e-3f, float(c) / float(kCos - 1));
-        const MetalRoughBsdf probe(Spectral(1), 0, std::sqrt(alpha));
+        const GltfBsdf probe(Spectral(1), 0, std::sqrt(alpha));
         const GgxDistribution& ggx = probe.distribution();
         const Vec3f wo{std::sqrt(1 - cos_o * cos_o), 0, cos_o};
         const GgxDistribution::VisibleFrame frame = ggx.visible_frame(wo);
@@ -84,7 +84,7 @@ void normalise(float* w, int n) {
 
 float mean_schlick_weight(float cos_o, float alpha) { return schlick_average().lookup(cos_o, alpha); }
 
-struct Bsdf::Extensions {
+struct GltfBsdf::Extensions {
   int refs = 1;  // BSDFs holding this (one thread's copies)
   BsdfParams p;
   bool glass_on = false;
@@ -95,12 +95,12 @@ struct Bsdf::Extensions {
   Frame coat_frame;
 };
 
-void Bsdf::retain(Extensions* e) { ++e->refs; }
-void Bsdf::release(Extensions* e) {
+void GltfBsdf::retain(Extensions* e) { ++e->refs; }
+void GltfBsdf::release(Extensions* e) {
   if (--e->refs == 0) delete e;
 }
 
-PRISM_HOT float Bsdf::mean_dielectric_fresnel(Vec3f wo) const {
+PRISM_HOT float GltfBsdf::mean_dielectric_fresnel(Vec3f wo) const {
   // The table is a smooth function; add a tiny margin for its interpolation error.
   const float w = schlick_average().lookup(wo.z, ggx_.alpha());
   if (!special_fresnel_) return std::min(1.0f, specular_ * (f0_ + (1.0f - f0_) * w) * 1.002f);
@@ -117,7 +117,7 @@ PRISM_HOT float Bsdf::mean_dielectric_fresnel(Vec3f wo) const {
   return std::min(1.0f, specular_ * f * 1.002f);
 }
 
-void Bsdf::fresnel_special(float voh, float fw, Spectral& fd, Spectral& fm) const {
+void GltfBsdf::fresnel_special(float voh, float fw, Spectral& fd, Spectral& fm) const {
   for (int j = 0; j < kSpectralSamples; ++j) {
     const float f0 = ext_->p.tinted ? std::min(1.0f, f0_ * ext_->p.specular_color[j]) : f0_;
     fd[j] = specular_ * (f0 + (1.0f - f0) * fw);
@@ -138,7 +138,7 @@ void Bsdf::fresnel_special(float voh, float fw, Spectral& fd, Spectral& fm) cons
   }
 }
 
-Bsdf::Bsdf(const BsdfParams& p) : Bsdf(p.base, p.metallic, p.roughness, p.specular) {
+GltfBsdf::GltfBsdf(const BsdfParams& p) : GltfBsdf(p.base, p.metallic, p.roughness, p.specular) {
   std::unique_ptr<Extensions> e(new Extensions);
   e->p = p;
   f0_ = p.ior == 1.5f ? 0.04f : f0_from_ior(std::max(1.0f, p.ior));
@@ -189,7 +189,7 @@ Bsdf::Bsdf(const BsdfParams& p) : Bsdf(p.base, p.metallic, p.roughness, p.specul
   cache_ = OutgoingTerms{};
 }
 
-void Bsdf::outgoing_extensions(OutgoingTerms& o, Vec3f wo) const {
+void GltfBsdf::outgoing_extensions(OutgoingTerms& o, Vec3f wo) const {
   float scale = 1, coat_f = 0;
   o.sheen_e = 0;
   if (ext_->sheen_on) {
@@ -220,7 +220,7 @@ void Bsdf::outgoing_extensions(OutgoingTerms& o, Vec3f wo) const {
   o.c_sheen = o.c_dt + w[3];
 }
 
-Spectral Bsdf::coat_eval(Vec3f wo, Vec3f wi, float* pdf) const {
+Spectral GltfBsdf::coat_eval(Vec3f wo, Vec3f wi, float* pdf) const {
   const Vec3f co = ext_->coat_frame.to_local(wo), ci = ext_->coat_frame.to_local(wi);
   if (pdf) *pdf = 0;
   if (co.z <= 0 || ci.z <= 0) return Spectral(0);
@@ -232,7 +232,7 @@ Spectral Bsdf::coat_eval(Vec3f wo, Vec3f wi, float* pdf) const {
   return Spectral(ext_->p.clearcoat * f * d / (1.0f + lo + ext_->coat_ggx.lambda(ci)) / (4.0f * co.z * ci.z));
 }
 
-Spectral Bsdf::eval_pdf_extensions(const OutgoingTerms& o, Vec3f wo, Vec3f wi, float* pdf) const {
+Spectral GltfBsdf::eval_pdf_extensions(const OutgoingTerms& o, Vec3f wo, Vec3f wi, float* pdf) const {
   Spectral f(0);
   float p = 0;
   // The layer scale for light leaving below the surface: wo's only.
@@ -272,7 +272,7 @@ Spectral Bsdf::eval_pdf_extensions(const OutgoingTerms& o, Vec3f wo, Vec3f wi, f
 
 // eval() and pdf() out of line: the path loop calls them only for a proxy or
 // a second uplift channel, and inlined there they were hot-path bloat.
-Spectral Bsdf::eval(Vec3f wo, Vec3f wi) const {
+Spectral GltfBsdf::eval(Vec3f wo, Vec3f wi) const {
   if (wo.z <= 0) return Spectral(0);
   if (extensions_) return eval_pdf_extensions(outgoing(wo), wo, wi, nullptr);
   if (wi.z <= 0) return Spectral(0);
@@ -283,7 +283,7 @@ Spectral Bsdf::eval(Vec3f wo, Vec3f wi) const {
   return eval_terms(outgoing(wo), wo, wi, h, D(h));
 }
 
-float Bsdf::pdf(Vec3f wo, Vec3f wi) const {
+float GltfBsdf::pdf(Vec3f wo, Vec3f wi) const {
   if (wo.z <= 0) return 0;
   const OutgoingTerms& o = outgoing(wo);
   if (extensions_) {
@@ -306,7 +306,7 @@ float Bsdf::pdf(Vec3f wo, Vec3f wi) const {
   return p;
 }
 
-std::optional<BsdfSample> Bsdf::sample_extensions(Vec3f wo, float u0, float u1, float u2) const {
+std::optional<BsdfSample> GltfBsdf::sample_extensions(Vec3f wo, float u0, float u1, float u2) const {
   const OutgoingTerms& o = outgoing(wo);
   BsdfSample s;
   if (u0 < o.p_base) {
@@ -341,7 +341,7 @@ std::optional<BsdfSample> Bsdf::sample_extensions(Vec3f wo, float u0, float u1, 
   return s;
 }
 
-PRISM_HOT std::optional<BsdfSample> Bsdf::sample(Vec3f wo, float u0, float u1, float u2) const {
+PRISM_HOT std::optional<BsdfSample> GltfBsdf::sample(Vec3f wo, float u0, float u1, float u2) const {
   if (wo.z <= 0) return std::nullopt;
   if (extensions_) return sample_extensions(wo, u0, u1, u2);
   const OutgoingTerms& o = outgoing(wo);
@@ -363,7 +363,7 @@ PRISM_HOT std::optional<BsdfSample> Bsdf::sample(Vec3f wo, float u0, float u1, f
   return s;
 }
 
-Spectral Bsdf::value_of(Vec3f wo, const BsdfSample& s) const {
+Spectral GltfBsdf::value_of(Vec3f wo, const BsdfSample& s) const {
   if (!s.delta) return eval(wo, s.wi);
   if (!ext_ || !ext_->glass_on || wo.z <= 0) return Spectral(0);
   const OutgoingTerms& o = outgoing(wo);

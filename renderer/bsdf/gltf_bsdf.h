@@ -43,8 +43,8 @@
 #include "renderer/bsdf/microfacet.h"
 #include "renderer/bsdf/sample.h"
 #include "renderer/bsdf/sheen.h"
-#include "renderer/math.h"
-#include "renderer/spectral.h"
+#include "renderer/base/math.h"
+#include "renderer/base/spectral.h"
 
 namespace prism::render {
 
@@ -96,11 +96,11 @@ struct BsdfParams {
   Vec3f clearcoat_normal{0, 0, 1};
 };
 
-class Bsdf {
+class GltfBsdf {
  public:
-  explicit Bsdf(const BsdfParams& p);
+  explicit GltfBsdf(const BsdfParams& p);
   // The core metallic-roughness material (no extensions).
-  Bsdf(const Spectral& base_color, float metallic, float roughness, float specular = 1.0f);
+  GltfBsdf(const Spectral& base_color, float metallic, float roughness, float specular = 1.0f);
 
   Spectral eval(Vec3f wo, Vec3f wi) const;
   float pdf(Vec3f wo, Vec3f wi) const;
@@ -202,10 +202,9 @@ class Bsdf {
   mutable OutgoingTerms cache_;
 };
 
-using MetalRoughBsdf = Bsdf;
 
 // Inline: per-sample path (called from the integrator for every vertex).
-inline Bsdf::Bsdf(const Spectral& base_color, float metallic, float roughness, float specular)
+inline GltfBsdf::GltfBsdf(const Spectral& base_color, float metallic, float roughness, float specular)
     : base_(base_color),
       metallic_(std::clamp(metallic, 0.0f, 1.0f)),
       // α below ~1e-3 makes D a near-delta that float precision cannot
@@ -218,7 +217,7 @@ inline Bsdf::Bsdf(const Spectral& base_color, float metallic, float roughness, f
   diffuse_ = base_;
 }
 
-inline const Bsdf::OutgoingTerms& Bsdf::outgoing(Vec3f wo) const {
+inline const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(Vec3f wo) const {
   if (wo.x != cache_.wo.x || wo.y != cache_.wo.y || wo.z != cache_.wo.z) {
     cache_.wo = wo;
     cache_.fd_mean = specular_ > 0 ? mean_dielectric_fresnel(wo) : 0.0f;
@@ -231,7 +230,7 @@ inline const Bsdf::OutgoingTerms& Bsdf::outgoing(Vec3f wo) const {
 }
 
 // f for unit h = normalize(wo + wi) and d = D(h) (wo.z, wi.z > 0).
-inline Spectral Bsdf::eval_terms(const OutgoingTerms& o, Vec3f wo, Vec3f wi, Vec3f h, float d) const {
+inline Spectral GltfBsdf::eval_terms(const OutgoingTerms& o, Vec3f wo, Vec3f wi, Vec3f h, float d) const {
   const float voh = std::max(0.0f, dot(wo, h));
   const float fw = schlick_weight(voh);
   const float fd_mean = o.fd_mean;
@@ -253,7 +252,7 @@ inline Spectral Bsdf::eval_terms(const OutgoingTerms& o, Vec3f wo, Vec3f wi, Vec
   return f;
 }
 
-inline Spectral Bsdf::eval_pdf_base(const OutgoingTerms& o, Vec3f wo, Vec3f wi, float* pdf) const {
+inline Spectral GltfBsdf::eval_pdf_base(const OutgoingTerms& o, Vec3f wo, Vec3f wi, float* pdf) const {
   float p = (1.0f - o.ps) * wi.z * kInvPi;
   Vec3f h = wo + wi;
   const float hl = length(h);
@@ -268,7 +267,7 @@ inline Spectral Bsdf::eval_pdf_base(const OutgoingTerms& o, Vec3f wo, Vec3f wi, 
   return eval_terms(o, wo, wi, h, d);
 }
 
-inline Spectral Bsdf::eval_pdf(Vec3f wo, Vec3f wi, float& pdf) const {
+inline Spectral GltfBsdf::eval_pdf(Vec3f wo, Vec3f wi, float& pdf) const {
   pdf = 0;
   if (wo.z <= 0) return Spectral(0);
   const OutgoingTerms& o = outgoing(wo);
@@ -280,7 +279,7 @@ inline Spectral Bsdf::eval_pdf(Vec3f wo, Vec3f wi, float& pdf) const {
 // Lobe selection from the Fresnel-weighted albedos at normal-ish incidence;
 // the same for all 4 wavelengths (it uses their average), so the path pdf
 // does not depend on λ and the hero weights stay equal.
-inline float Bsdf::specular_probability(Vec3f wo) const {
+inline float GltfBsdf::specular_probability(Vec3f wo) const {
   const float fw = schlick_weight(wo.z);
   const float c = base_.average();
   const float fd = cache_.fd_mean;  // set by outgoing() just before

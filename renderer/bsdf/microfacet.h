@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "renderer/math.h"
+#include "renderer/base/math.h"
 
 namespace prism::render {
 

@@ -1,7 +1,7 @@
 #pragma once
 // What a BSDF's sample() returns, shared by every lobe.
-#include "renderer/math.h"
-#include "renderer/spectral.h"
+#include "renderer/base/math.h"
+#include "renderer/base/spectral.h"
 
 namespace prism::render {
 

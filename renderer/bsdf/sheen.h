@@ -8,7 +8,7 @@
 // weighted. E(μ) is its directional albedo (colour 1), tabulated once
 // by quadrature, for the spec's albedo scaling of the layers beneath:
 //   base · (1 − max(sheenColor) · E) — see bsdf.h.
-#include "renderer/math.h"
+#include "renderer/base/math.h"
 
 namespace prism::render {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <complex>
 
-#include "renderer/math.h"
+#include "renderer/base/math.h"
 
 namespace prism::render {
 

@@ -1,4 +1,4 @@
-#include "renderer/film.h"
+#include "renderer/film/film.h"
 
 #include "uplift/colorimetry.h"
 #include "uplift/rgb_space.h"

@@ -6,7 +6,7 @@
 // once at the end (optionally white-balanced with Bradford).
 #include <vector>
 
-#include "renderer/spectral.h"
+#include "renderer/base/spectral.h"
 #include "uplift/vec3.h"
 
 namespace prism {

@@ -1,4 +1,4 @@
-#include "renderer/image_io.h"
+#include "renderer/film/image_io.h"
 
 #include <Imath/half.h>
 #include <ImfChannelList.h>
@@ -16,7 +16,7 @@
 #include <mutex>
 #include <thread>
 
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/spectra_csv.h"
 
 namespace prism::render {

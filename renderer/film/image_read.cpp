@@ -1,4 +1,4 @@
-#include "renderer/image_read.h"
+#include "renderer/film/image_read.h"
 
 #include <ImfChromaticities.h>
 #include <ImfRgbaFile.h>
@@ -8,7 +8,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "uplift/error.h"
+#include "common/error.h"
 
 namespace prism::render {
 namespace {

@@ -1,4 +1,4 @@
-#include "renderer/partial_exr.h"
+#include "renderer/film/partial_exr.h"
 
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
@@ -18,7 +18,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "uplift/error.h"
+#include "common/error.h"
 
 namespace prism::render {
 namespace {

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "renderer/film.h"
-#include "renderer/sample_sums.h"
+#include "renderer/film/film.h"
+#include "renderer/film/sample_sums.h"
 
 namespace prism::render {
 

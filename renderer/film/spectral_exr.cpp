@@ -1,4 +1,4 @@
-#include "renderer/spectral_exr.h"
+#include "renderer/film/spectral_exr.h"
 
 #include <Imath/half.h>
 #include <ImfChannelList.h>
@@ -18,9 +18,9 @@
 #include <map>
 #include <regex>
 
-#include "renderer/image_io.h"
-#include "renderer/spectral_film.h"
-#include "uplift/error.h"
+#include "renderer/film/image_io.h"
+#include "renderer/film/spectral_film.h"
+#include "common/error.h"
 
 namespace prism::render {
 

@@ -18,7 +18,7 @@
 #include <utility>
 #include <vector>
 
-#include "renderer/image_io.h"
+#include "renderer/film/image_io.h"
 
 namespace prism::render {
 

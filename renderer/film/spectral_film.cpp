@@ -1,9 +1,9 @@
-#include "renderer/spectral_film.h"
+#include "renderer/film/spectral_film.h"
 
 #include <cmath>
 #include <cstdio>
 
-#include "uplift/error.h"
+#include "common/error.h"
 
 namespace prism::render {
 

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "renderer/spectral.h"
+#include "renderer/base/spectral.h"
 
 namespace prism::render {
 

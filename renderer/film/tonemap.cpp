@@ -1,9 +1,9 @@
-#include "renderer/tonemap.h"
+#include "renderer/film/tonemap.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "uplift/error.h"
+#include "common/error.h"
 
 namespace prism::render {
 

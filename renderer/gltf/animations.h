@@ -2,7 +2,7 @@
 // glTF animations: TRS channels with their samplers into Scene::animations,
 // and which instances they move (those are then never baked).
 #include "renderer/gltf/document.h"
-#include "renderer/scene.h"
+#include "renderer/scene/scene.h"
 
 namespace prism::render::gltf {
 

@@ -7,7 +7,7 @@
 
 #include "renderer/gltf/json_access.h"
 #include "renderer/gltf/meshopt.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/spectra_csv.h"
 
 namespace fs = std::filesystem;

@@ -7,8 +7,8 @@
 #include "renderer/gltf/json_access.h"
 #include "renderer/gltf/materials.h"
 #include "renderer/gltf/nodes.h"
-#include "renderer/gltf_loader.h"
-#include "renderer/mesh_topology.h"
+#include "renderer/gltf/loader.h"
+#include "renderer/scene/mesh_topology.h"
 
 namespace prism::render {
 namespace {

@@ -8,7 +8,7 @@
 // renderer/README.md).
 #include <string>
 
-#include "renderer/scene.h"
+#include "renderer/scene/scene.h"
 
 namespace prism {
 struct RgbSpace;

@@ -1,8 +1,8 @@
 #include "renderer/gltf/materials.h"
 
 #include "renderer/gltf/json_access.h"
-#include "renderer/gltf/material_extension.h"
-#include "renderer/optics_catalogue.h"
+#include "renderer/gltf/material_extensions/registry.h"
+#include "renderer/scene/optics_catalogue.h"
 
 namespace prism::render::gltf {
 namespace {

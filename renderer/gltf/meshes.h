@@ -5,7 +5,7 @@
 #include <map>
 
 #include "renderer/gltf/document.h"
-#include "renderer/scene.h"
+#include "renderer/scene/scene.h"
 
 namespace prism::render::gltf {
 

@@ -6,7 +6,7 @@
 #include <cstring>
 
 #include "renderer/gltf/json_access.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/rgb_space.h"
 
 namespace prism::render::gltf {

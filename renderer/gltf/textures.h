@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "renderer/gltf/document.h"
-#include "renderer/scene.h"
+#include "renderer/scene/scene.h"
 
 namespace prism {
 struct RgbSpace;

@@ -2,7 +2,7 @@
 
 #include <cctype>
 
-#include "uplift/error.h"
+#include "common/error.h"
 
 namespace fs = std::filesystem;
 

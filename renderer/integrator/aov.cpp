@@ -1,4 +1,4 @@
-#include "renderer/aov.h"
+#include "renderer/integrator/aov.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
@@ -8,13 +8,13 @@
 #include <memory>
 #include <utility>
 
-#include "renderer/camera.h"
-#include "renderer/embree_scene.h"
-#include "renderer/integrator.h"
-#include "renderer/material.h"
-#include "renderer/sampler.h"
-#include "renderer/spectral_exr.h"
-#include "uplift/error.h"
+#include "renderer/scene/camera.h"
+#include "renderer/scene/ray_tracer.h"
+#include "renderer/integrator/render_loop.h"
+#include "renderer/shading/material.h"
+#include "renderer/base/sampler.h"
+#include "renderer/film/spectral_exr.h"
+#include "common/error.h"
 
 namespace prism::render {
 

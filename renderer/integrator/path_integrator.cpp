@@ -1,13 +1,13 @@
-#include "renderer/integrator.h"
+#include "renderer/integrator/path_integrator.h"
 
 #include <algorithm>
 #include <stdexcept>
 
-#include "renderer/deferred.h"
-#include "renderer/material.h"
-#include "renderer/material_extensions.h"
-#include "renderer/medium.h"
-#include "uplift/hot_text.h"
+#include "renderer/base/deferred.h"
+#include "renderer/shading/material.h"
+#include "renderer/shading/shading_inputs.h"
+#include "renderer/shading/medium.h"
+#include "common/hot_text.h"
 #include "uplift/uplifter.h"
 
 namespace prism::render {
@@ -32,17 +32,17 @@ inline Vec3f offset_origin(const Vec3f& p, const Vec3f& ng, const Vec3f& dir) {
 
 }  // namespace
 
-MultiPathIntegrator::MultiPathIntegrator(const Scene& scene, const RayTracer& tracer, std::vector<Channel> channels,
+MultiChannelPathIntegrator::MultiChannelPathIntegrator(const Scene& scene, const RayTracer& tracer, std::vector<Channel> channels,
                                          std::vector<const EmissionSpectrum*> illuminants, int max_depth,
                                          bool proxy_sampling)
     : scene_(scene), tracer_(tracer), channels_(std::move(channels)), illuminants_(std::move(illuminants)),
       max_depth_(max_depth), proxy_(proxy_sampling || channels_.size() > 1),
       transmissive_(std::any_of(scene.materials.begin(), scene.materials.end(), [](const Material& m) {
-        return m.transmission > 0 || m.diffuse_transmission > 0;
+        return m.transmits();
       })) {
   if (channels_.empty() || int(channels_.size()) > kMaxChannels || illuminants_.empty() ||
       int(illuminants_.size()) > kMaxIlluminants)
-    throw std::invalid_argument("MultiPathIntegrator: 1..8 channels and 1..8 illuminants");
+    throw std::invalid_argument("MultiChannelPathIntegrator: 1..8 channels and 1..8 illuminants");
 }
 
 namespace {
@@ -68,7 +68,7 @@ inline Spectral transmittance(const Spectral& sigma, float t) {
 // The channel-independent proxy BSDF of a shading point (integrator.h):
 // its base colour the RGB's luminance. Out of line: not on the path of a
 // one-channel render.
-[[gnu::noinline]] void make_proxy(const ShadingPoint& sh, const Wavelengths& wl, Deferred<MetalRoughBsdf>& proxy) {
+[[gnu::noinline]] void make_proxy(const ShadingPoint& sh, const Wavelengths& wl, Deferred<GltfBsdf>& proxy) {
   if (sh.inputs) {
     proxy.emplace(make_bsdf(*sh.inputs, nullptr, sh.material, wl));
   } else {
@@ -83,7 +83,7 @@ constexpr int kMaxNullCrossings = 32;
 }  // namespace
 
 template <int MC, int MK, bool Transmissive>
-[[gnu::always_inline]] inline void MultiPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler,
+[[gnu::always_inline]] inline void MultiChannelPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler,
                                                               uint64_t& rays, Spectral* L) const {
   const int C = MC == 1 ? 1 : channels(), K = MK == 1 ? 1 : illuminants();
   Spectral beta[MC], E[MK];
@@ -107,8 +107,8 @@ template <int MC, int MK, bool Transmissive>
   Vec3f prev_p, prev_n;
   // Channel c's BSDF at the current vertex: channel 0's is the shading
   // point's own (no copy); the others are built into `own`.
-  const MetalRoughBsdf* bsdf[MC];
-  Deferred<MetalRoughBsdf> own[MC];
+  const GltfBsdf* bsdf[MC];
+  Deferred<GltfBsdf> own[MC];
   for (int depth = 0;; ++depth) {
     sampler.start_dimension(1 + uint32_t(depth));
     Hit hit;
@@ -163,7 +163,7 @@ template <int MC, int MK, bool Transmissive>
     const bool front = dot(sp.ng, wo) >= 0;
     Spectral eta_rel;
     const Spectral* eta = nullptr;
-    if (Transmissive && (mat.transmission > 0 || mat.diffuse_transmission > 0)) {
+    if (Transmissive && mat.transmits()) {
       if (volume && !front && media.find(mid) >= 0 && media.top()->material != mid) {
         media.stack->remove(mid);
         if (++nulls > kMaxNullCrossings) break;
@@ -201,9 +201,9 @@ template <int MC, int MK, bool Transmissive>
 
     // The BSDF that takes the sampling decisions: the channel's own with
     // one channel, else the channel-independent proxy.
-    Deferred<MetalRoughBsdf> proxy;
+    Deferred<GltfBsdf> proxy;
     if (proxy_) make_proxy(sh, wl, proxy);
-    const MetalRoughBsdf& leader = proxy_ ? *proxy : *bsdf[0];
+    const GltfBsdf& leader = proxy_ ? *proxy : *bsdf[0];
     const bool transmits = Transmissive && leader.has_transmission();
     // The medium on the far side of the surface (for a direction that crosses it).
     auto far_medium = [&]() -> const Medium* { return !volume ? media.top() : front ? nullptr : media.outside(mid); };
@@ -332,12 +332,12 @@ template <int MC, int MK, bool Transmissive>
 }
 
 template <int MC, int MK, bool Transmissive>
-[[gnu::noinline]] void MultiPathIntegrator::trace_out_of_line(Ray ray, const Wavelengths& wl, PixelSampler& sampler,
+[[gnu::noinline]] void MultiChannelPathIntegrator::trace_out_of_line(Ray ray, const Wavelengths& wl, PixelSampler& sampler,
                                                               uint64_t& rays, Spectral* L) const {
   trace<MC, MK, Transmissive>(ray, wl, sampler, rays, L);
 }
 
-PRISM_HOT void MultiPathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays,
+PRISM_HOT void MultiChannelPathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays,
                                              Spectral* L) const {
   // One channel under one illuminant (prism render) gets its own
   // instantiation: arrays of one, loops the compiler removes. The opaque

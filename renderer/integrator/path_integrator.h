@@ -15,32 +15,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "renderer/camera.h"
-#include "renderer/embree_scene.h"
-#include "renderer/film.h"
-#include "renderer/lights.h"
-#include "renderer/sampler.h"
-#include "renderer/spectral_film.h"
+#include "renderer/scene/ray_tracer.h"
+#include "renderer/lights/light_set.h"
+#include "renderer/base/sampler.h"
 
 namespace prism::render {
-
-struct RenderSettings {
-  int width = 640, height = 360;
-  int spp = 16;
-  // Render only samples [first_sample, spp) of every pixel (a part of a
-  // split render, renderer/README.md "Sample ranges"); 0: all.
-  int first_sample = 0;
-  int max_depth = 5;
-  uint64_t seed = 0;
-  int threads = 0;        // 0: all cores
-  bool progress = false;  // progress bar on stderr
-};
-
-struct RenderStats {
-  double seconds = 0;
-  uint64_t samples = 0;
-  uint64_t rays = 0;  // camera + bounce + shadow rays
-};
 
 // Several uplift channels and illuminants on one set of paths (issue 7).
 // All channels follow the same paths with the same random numbers: lobe
@@ -52,7 +31,7 @@ struct RenderStats {
 // Emission is linear in the illuminant: illuminant k only changes E_k(λ).
 // With one channel the channel's own BSDF samples (the best importance
 // sampling for it), which is `PathIntegrator`.
-class MultiPathIntegrator {
+class MultiChannelPathIntegrator {
  public:
   static constexpr int kMaxChannels = 8, kMaxIlluminants = 8;
   struct Channel {
@@ -65,7 +44,7 @@ class MultiPathIntegrator {
   // The scene's materials must not change afterwards: whether any of them
   // transmits is decided here, and an opaque scene's paths are traced by
   // code without transmission (trace<..., false>).
-  MultiPathIntegrator(const Scene& scene, const RayTracer& tracer, std::vector<Channel> channels,
+  MultiChannelPathIntegrator(const Scene& scene, const RayTracer& tracer, std::vector<Channel> channels,
                       std::vector<const EmissionSpectrum*> illuminants, int max_depth, bool proxy_sampling = false);
 
   int channels() const { return int(channels_.size()); }
@@ -108,21 +87,10 @@ class PathIntegrator {
     multi_.radiance(ray, wl, sampler, rays, &L);
     return L;
   }
-  const MultiPathIntegrator& multi() const { return multi_; }
+  const MultiChannelPathIntegrator& multi() const { return multi_; }
 
  private:
-  MultiPathIntegrator multi_;
+  MultiChannelPathIntegrator multi_;
 };
-
-// Renders the whole image into a Film (XYZ): render_passes() of
-// renderer/render_loop.h without a time limit or checkpoints.
-Film render_image(const PathIntegrator& integrator, const Camera& camera, const RenderSettings& settings,
-                  RenderStats& stats, SpectralFilm* spectral = nullptr);
-// One Film per channel x illuminant (index c * illuminants + k), one pass.
-// spectral: optional film sinks, one per output film (same index), fed with
-// every sample's (pixel, wavelengths, L) and finished at the end.
-std::vector<Film> render_images(const MultiPathIntegrator& integrator, const Camera& camera,
-                                const RenderSettings& settings, RenderStats& stats,
-                                std::vector<SpectralFilm>* spectral = nullptr);
 
 }  // namespace prism::render

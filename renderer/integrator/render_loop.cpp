@@ -1,4 +1,4 @@
-#include "renderer/render_loop.h"
+#include "renderer/integrator/render_loop.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
@@ -9,9 +9,9 @@
 #include <stdexcept>
 #include <memory>
 
-#include "renderer/pass_schedule.h"
-#include "renderer/progress.h"
-#include "uplift/hot_text.h"
+#include "renderer/integrator/pass_schedule.h"
+#include "common/progress.h"
+#include "common/hot_text.h"
 
 namespace prism::render {
 
@@ -34,7 +34,7 @@ std::vector<Film> films_of(const std::vector<SampleSum>& sum, int n, int width, 
 
 // One pixel's samples [k0, k1) of a pass.
 struct PixelJob {
-  const MultiPathIntegrator& integrator;
+  const MultiChannelPathIntegrator& integrator;
   const Camera& camera;
   const CmfTable& cmf;
   uint64_t seed;
@@ -104,7 +104,7 @@ struct PixelScratch {
 
 }  // namespace
 
-std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Camera& camera, const RenderSettings& s,
+std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, const Camera& camera, const RenderSettings& s,
                                 const PassControl& control, RenderStats& stats, PassReport& report) {
   using clock = std::chrono::steady_clock;
   const int n = integrator.channels() * integrator.illuminants();
@@ -212,7 +212,7 @@ std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Cam
   return films;
 }
 
-std::vector<Film> render_images(const MultiPathIntegrator& integrator, const Camera& camera, const RenderSettings& s,
+std::vector<Film> render_images(const MultiChannelPathIntegrator& integrator, const Camera& camera, const RenderSettings& s,
                                 RenderStats& stats, std::vector<SpectralFilm>* spectral) {
   PassReport report;
   PassControl control;

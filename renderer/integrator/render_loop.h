@@ -11,11 +11,31 @@
 #include <functional>
 #include <vector>
 
-#include "renderer/integrator.h"
-#include "renderer/sample_sums.h"
-#include "renderer/spectral_film.h"
+#include "renderer/film/film.h"
+#include "renderer/integrator/path_integrator.h"
+#include "renderer/scene/camera.h"
+#include "renderer/film/sample_sums.h"
+#include "renderer/film/spectral_film.h"
 
 namespace prism::render {
+
+struct RenderSettings {
+  int width = 640, height = 360;
+  int spp = 16;
+  // Render only samples [first_sample, spp) of every pixel (a part of a
+  // split render, docs/split-renders.md); 0: all.
+  int first_sample = 0;
+  int max_depth = 5;
+  uint64_t seed = 0;
+  int threads = 0;        // 0: all cores
+  bool progress = false;  // progress bar on stderr
+};
+
+struct RenderStats {
+  double seconds = 0;
+  uint64_t samples = 0;
+  uint64_t rays = 0;  // camera + bounce + shadow rays
+};
 
 struct PassControl {
   // Seconds; 0: none. After the first pass, a pass renders only as many
@@ -45,8 +65,18 @@ struct PassReport {
 
 // settings.spp is the number of samples (the upper bound with a time
 // limit). One Film per channel × illuminant (index c * illuminants + k).
-std::vector<Film> render_passes(const MultiPathIntegrator& integrator, const Camera& camera,
+std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, const Camera& camera,
                                 const RenderSettings& settings, const PassControl& control, RenderStats& stats,
                                 PassReport& report);
+
+// Renders the whole image into a Film (XYZ): render_passes() without a time limit or checkpoints.
+Film render_image(const PathIntegrator& integrator, const Camera& camera, const RenderSettings& settings,
+                  RenderStats& stats, SpectralFilm* spectral = nullptr);
+// One Film per channel x illuminant (index c * illuminants + k), one pass.
+// spectral: optional film sinks, one per output film (same index), fed with
+// every sample's (pixel, wavelengths, L) and finished at the end.
+std::vector<Film> render_images(const MultiChannelPathIntegrator& integrator, const Camera& camera,
+                                const RenderSettings& settings, RenderStats& stats,
+                                std::vector<SpectralFilm>* spectral = nullptr);
 
 }  // namespace prism::render

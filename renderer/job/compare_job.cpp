@@ -1,30 +1,30 @@
-#include "renderer/multi_render.h"
+#include "renderer/job/compare_job.h"
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 
-#include "renderer/environment_map.h"
-#include "renderer/measured_materials.h"
+#include "renderer/lights/environment_map.h"
+#include "renderer/scene/measured_materials.h"
 #include "uplift/colorimetry.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/illuminant.h"
 #include "uplift/uplifter.h"
 
 namespace prism::render {
 
 // The scene, its BVH and the camera are built once, then every channel x
-// illuminant is rendered in a single pass (see MultiPathIntegrator).
-MultiRenderResult run_multi_render(const MultiRenderJob& job) {
+// illuminant is rendered in a single pass (see MultiChannelPathIntegrator).
+CompareResult run_compare_job(const CompareJob& job) {
   const RenderJob& b = job.base;
   const RenderSettings& s = b.settings;
   if (job.channels.empty()) throw Error("no channels to render");
   if (job.illuminants.empty()) throw Error("no illuminants to render");
-  if (int(job.channels.size()) > MultiPathIntegrator::kMaxChannels)
-    throw Error("--channels: at most " + std::to_string(MultiPathIntegrator::kMaxChannels) + " channels in one pass");
-  if (int(job.illuminants.size()) > MultiPathIntegrator::kMaxIlluminants)
-    throw Error("--illuminant: at most " + std::to_string(MultiPathIntegrator::kMaxIlluminants) + " illuminants in one pass");
+  if (int(job.channels.size()) > MultiChannelPathIntegrator::kMaxChannels)
+    throw Error("--channels: at most " + std::to_string(MultiChannelPathIntegrator::kMaxChannels) + " channels in one pass");
+  if (int(job.illuminants.size()) > MultiChannelPathIntegrator::kMaxIlluminants)
+    throw Error("--illuminant: at most " + std::to_string(MultiChannelPathIntegrator::kMaxIlluminants) + " illuminants in one pass");
   const RgbSpace& space = rgb_space(b.space);
   // Spectral films (one per channel x illuminant): memory checked first.
   SpectralBins bins;
@@ -57,7 +57,7 @@ MultiRenderResult run_multi_render(const MultiRenderJob& job) {
   }
   std::vector<Illuminant> ils;
   std::vector<std::unique_ptr<EmissionSpectrum>> emissions;
-  MultiRenderResult out;
+  CompareResult out;
   for (const std::string& n : job.illuminants) {
     ils.push_back(illuminant(n));
     emissions.push_back(std::make_unique<EmissionSpectrum>(ils.back()));
@@ -85,9 +85,9 @@ MultiRenderResult run_multi_render(const MultiRenderJob& job) {
   out.width = s.width;
   out.height = s.height;
   // One pass: channels share paths and random numbers, illuminants are
-  // weights on the emission (MultiPathIntegrator).
+  // weights on the emission (MultiChannelPathIntegrator).
   std::vector<std::unique_ptr<LightSet>> lights;
-  std::vector<MultiPathIntegrator::Channel> chans;
+  std::vector<MultiChannelPathIntegrator::Channel> chans;
   for (size_t c = 0; c < job.channels.size(); ++c) {
     const SpectralContext ctx{ups[c].get(), emissions[0].get(), job.channels[c].truth ? &measured : nullptr};
     lights.push_back(
@@ -96,7 +96,7 @@ MultiRenderResult run_multi_render(const MultiRenderJob& job) {
   }
   std::vector<const EmissionSpectrum*> ems;
   for (const auto& e : emissions) ems.push_back(e.get());
-  const MultiPathIntegrator integrator(scene, tracer, chans, ems, s.max_depth, /*proxy_sampling=*/true);
+  const MultiChannelPathIntegrator integrator(scene, tracer, chans, ems, s.max_depth, /*proxy_sampling=*/true);
   if (!b.spectral.empty())
     out.spectral.assign(job.channels.size() * job.illuminants.size(), SpectralFilm(s.width, s.height, bins));
   out.films = render_images(integrator, camera, s, out.stats, b.spectral.empty() ? nullptr : &out.spectral);

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "renderer/film.h"
-#include "renderer/spectral_film.h"
-#include "renderer/render_job.h"
+#include "renderer/film/film.h"
+#include "renderer/film/spectral_film.h"
+#include "renderer/job/render_job.h"
 
 namespace prism::render {
 
@@ -22,13 +22,13 @@ struct ChannelSpec {
   bool truth = false;
 };
 
-struct MultiRenderJob {
+struct CompareJob {
   RenderJob base;  // scene, camera, resolution, spp, seed, depth, environment ...
   std::vector<ChannelSpec> channels;
   std::vector<std::string> illuminants;
 };
 
-struct MultiRenderResult {
+struct CompareResult {
   int width = 0, height = 0;
   std::vector<Film> films;           // films[channel * illuminants.size() + illuminant]
   std::vector<SpectralFilm> spectral;  // parallel to films when base.spectral is set
@@ -39,6 +39,6 @@ struct MultiRenderResult {
 
 // Throws prism::Error for bad input (scene, cube, illuminant, a measured
 // spectrum that cannot be read) before rendering.
-MultiRenderResult run_multi_render(const MultiRenderJob& job);
+CompareResult run_compare_job(const CompareJob& job);
 
 }  // namespace prism::render

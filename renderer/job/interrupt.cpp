@@ -1,4 +1,4 @@
-#include "renderer/interrupt.h"
+#include "renderer/job/interrupt.h"
 
 #include <csignal>
 

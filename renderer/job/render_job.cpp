@@ -1,4 +1,5 @@
-#include "renderer/render_job.h"
+#include "renderer/job/render_job.h"
+#include "renderer/job/render_options.h"
 
 #include <sys/resource.h>
 
@@ -9,15 +10,15 @@
 #include <map>
 #include <thread>
 
-#include "renderer/animation.h"
-#include "renderer/environment_map.h"
-#include "renderer/partial_exr.h"
-#include "renderer/image_io.h"
-#include "renderer/interrupt.h"
-#include "renderer/render_loop.h"
-#include "renderer/spectral_exr.h"
-#include "renderer/tonemap.h"
-#include "uplift/error.h"
+#include "renderer/scene/animation.h"
+#include "renderer/lights/environment_map.h"
+#include "renderer/film/partial_exr.h"
+#include "renderer/film/image_io.h"
+#include "renderer/job/interrupt.h"
+#include "renderer/integrator/render_loop.h"
+#include "renderer/film/spectral_exr.h"
+#include "renderer/film/tonemap.h"
+#include "common/error.h"
 #include "uplift/spectra_csv.h"
 #include "uplift/illuminant.h"
 #include "uplift/rgb_space.h"

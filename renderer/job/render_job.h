@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "renderer/aov.h"
-#include "renderer/gltf_loader.h"
-#include "renderer/integrator.h"
-#include "renderer/spectral_film.h"
+#include "renderer/integrator/aov.h"
+#include "renderer/gltf/loader.h"
+#include "renderer/integrator/render_loop.h"
+#include "renderer/film/spectral_film.h"
 
 namespace prism {
 class Uplifter;
@@ -116,20 +116,11 @@ struct FrameRequest {
 RenderOutcome run_render_sequence(const RenderJob& job, const std::vector<FrameRequest>& frames,
                                   const std::function<void(size_t, const RenderOutcome&)>& done);
 
-// Every option of `job` that changes the image, as a canonical
-// "key=value;..." string (what a partial render records and `prism merge`
-// compares), and the job those options describe (for writing the merge).
-std::string image_options(const RenderJob& job);
-RenderJob job_from_image_options(const std::string& options);
-
 // The EXR (and PNG preview unless job.png is false) of a finished film of
 // `spp` samples, as `prism render` writes them, with the spectral bins and
 // AOV layers when given; returns the paths written.
 std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, const SpectralFilm* spectral = nullptr,
                                const AovImages* aov = nullptr);
-
-// XXH64 (hex) over the bytes of every file the scene was loaded from.
-std::string scene_hash(const Scene& scene);
 
 // The camera a job asks for: --look-from/--look-at, --camera N, the scene's
 // first camera, or automatic framing of the scene's bounds; --yfov applied.

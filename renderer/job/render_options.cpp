@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <map>
 
-#include "renderer/partial_exr.h"
-#include "renderer/render_job.h"
+#include "renderer/film/partial_exr.h"
+#include "renderer/job/render_options.h"
 #include "uplift/spectra_csv.h"
 
 namespace prism::render {

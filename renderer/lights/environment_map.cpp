@@ -1,4 +1,4 @@
-#include "renderer/environment_map.h"
+#include "renderer/lights/environment_map.h"
 
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
@@ -12,7 +12,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/spectra_csv.h"
 
 namespace prism::render {

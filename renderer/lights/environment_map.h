@@ -25,8 +25,8 @@
 #include <string>
 #include <vector>
 
-#include "renderer/math.h"
-#include "renderer/piecewise_constant.h"
+#include "renderer/base/math.h"
+#include "renderer/base/piecewise_constant.h"
 
 namespace prism::render {
 

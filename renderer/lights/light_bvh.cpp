@@ -1,11 +1,11 @@
-#include "renderer/light_bvh.h"
+#include "renderer/lights/light_bvh.h"
 
 #include <emmintrin.h>
 
 #include <algorithm>
 #include <stdexcept>
 
-#include "uplift/hot_text.h"
+#include "common/hot_text.h"
 
 namespace prism::render {
 

@@ -24,7 +24,7 @@
 #include <utility>
 #include <vector>
 
-#include "renderer/math.h"
+#include "renderer/base/math.h"
 
 namespace prism::render {
 

@@ -1,10 +1,10 @@
-#include "renderer/lights.h"
+#include "renderer/lights/light_set.h"
 
 #include <cctype>
 
-#include "renderer/environment_map.h"
-#include "uplift/error.h"
-#include "uplift/hot_text.h"
+#include "renderer/lights/environment_map.h"
+#include "common/error.h"
+#include "common/hot_text.h"
 #include "uplift/uplifter.h"
 
 namespace prism::render {

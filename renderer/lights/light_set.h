@@ -25,9 +25,9 @@
 #include <string>
 #include <vector>
 
-#include "renderer/light_bvh.h"
-#include "renderer/material.h"
-#include "renderer/scene.h"
+#include "renderer/lights/light_bvh.h"
+#include "renderer/shading/material.h"
+#include "renderer/scene/scene.h"
 
 namespace prism::render {
 

@@ -1,9 +1,9 @@
-#include "renderer/animation.h"
+#include "renderer/scene/animation.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "uplift/error.h"
+#include "common/error.h"
 
 namespace prism::render {
 namespace {

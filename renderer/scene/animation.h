@@ -7,7 +7,7 @@
 // instances, cameras and lights re-placed; Scene::bounds follows.
 #include <string>
 
-#include "renderer/scene.h"
+#include "renderer/scene/scene.h"
 
 namespace prism::render {
 

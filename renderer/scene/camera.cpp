@@ -1,8 +1,8 @@
-#include "renderer/camera.h"
+#include "renderer/scene/camera.h"
 
 #include <string>
 
-#include "uplift/error.h"
+#include "common/error.h"
 
 namespace prism::render {
 

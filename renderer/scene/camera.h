@@ -2,7 +2,7 @@
 // Cameras: glTF perspective (vertical field of view, image aspect) and
 // orthographic (ymag half-height, width from the image aspect), looking
 // down -Z with +Y up in their node's frame. Pinhole, no depth of field.
-#include "renderer/scene.h"
+#include "renderer/scene/scene.h"
 
 namespace prism::render {
 

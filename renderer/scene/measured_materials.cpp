@@ -1,11 +1,11 @@
-#include "renderer/measured_materials.h"
+#include "renderer/scene/measured_materials.h"
 
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/spectra_csv.h"
 
 namespace prism::render {

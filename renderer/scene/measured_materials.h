@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "renderer/spectral.h"
+#include "renderer/base/spectral.h"
 #include "uplift/wavelengths.h"
 
 namespace prism::render {

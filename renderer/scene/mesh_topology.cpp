@@ -1,4 +1,4 @@
-#include "renderer/mesh_topology.h"
+#include "renderer/scene/mesh_topology.h"
 
 #include <algorithm>
 #include <array>
@@ -7,7 +7,6 @@
 #include <unordered_map>
 #include <utility>
 
-#include "renderer/material.h"
 
 namespace prism::render {
 
@@ -269,7 +268,7 @@ void mark_open_volumes(Scene& scene) {
     for (MeshPrimitive& p : mesh.primitives) p.open_volume = false;
     for (size_t i = 0; i < mesh.primitives.size(); ++i) {
       const int mat = mesh.primitives[i].material;
-      if (!bounds_volume(scene.material(mat))) continue;
+      if (!scene.material(mat).bounds_volume()) continue;
       bool first = true;  // the first primitive of this material decides for all of them
       for (size_t j = 0; j < i; ++j) first &= mesh.primitives[j].material != mat;
       if (!first) continue;

@@ -8,7 +8,7 @@
 // (mesh units) per crossing (material_extensions.cpp).
 #include <vector>
 
-#include "renderer/scene.h"
+#include "renderer/scene/scene.h"
 
 namespace prism::render {
 

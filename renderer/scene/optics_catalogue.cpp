@@ -1,4 +1,4 @@
-#include "renderer/optics_catalogue.h"
+#include "renderer/scene/optics_catalogue.h"
 
 #include <algorithm>
 #include <cctype>

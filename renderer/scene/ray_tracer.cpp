@@ -1,4 +1,4 @@
-#include "renderer/embree_scene.h"
+#include "renderer/scene/ray_tracer.h"
 
 #include <embree3/rtcore.h>
 
@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "renderer/sampler.h"
-#include "uplift/error.h"
-#include "uplift/hot_text.h"
+#include "renderer/base/sampler.h"
+#include "common/error.h"
+#include "common/hot_text.h"
 
 namespace prism::render {
 
@@ -117,7 +117,7 @@ struct RayTracer::Impl {
     fd->prim = &p;
     fd->material = &m;
     // A transmitting surface is seen from inside too (glass, liquids): never culled.
-    fd->cull_back = !m.double_sided && !(m.transmission > 0 || m.diffuse_transmission > 0);
+    fd->cull_back = !m.double_sided && !m.transmits();
     fd->flip = mirrored;
     fd->alpha = m.alpha_mode != AlphaMode::Opaque;
     if (fd->alpha && m.base_color_texture.valid()) fd->base_image = &scene.images[size_t(m.base_color_texture.image)];

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "renderer/scene.h"
+#include "renderer/scene/scene.h"
 
 namespace prism::render {
 

@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "renderer/math.h"
-#include "renderer/texture.h"
+#include "renderer/base/math.h"
+#include "renderer/scene/texture.h"
 
 namespace prism::render {
 
@@ -18,7 +18,7 @@ enum class AlphaMode : uint8_t { Opaque, Mask, Blend };
 
 // A glTF material: the core metallic-roughness model plus every material
 // extension prism reads, each block filled by one unit of the loader
-// (renderer/gltf/material_*.cpp). RGB values are linear in the scene's RGB
+// (renderer/gltf/material_extensions/). RGB values are linear in the scene's RGB
 // space and uplifted to spectra at every hit; scalar texture channels follow
 // the extension texts (noted per slot). Defaults are the spec's, so a block
 // left untouched means "extension absent".
@@ -105,6 +105,23 @@ struct Material {
   std::vector<std::string> extensions;
 
   bool is_emissive() const { return emissive[0] > 0 || emissive[1] > 0 || emissive[2] > 0; }
+  // Some lobe scatters below the surface (KHR_materials_transmission,
+  // _diffuse_transmission): both faces are traced, media may be entered.
+  bool transmits() const { return transmission > 0 || diffuse_transmission > 0; }
+  // The mesh encloses a medium (transmits, not thin-walled; an open mesh is
+  // still rendered thin-walled, see mesh_topology.h).
+  bool bounds_volume() const { return !thin_walled && transmits(); }
+  // Uses anything beyond the core metallic-roughness model: the core takes
+  // a faster shading path (shading/material.cpp) that renders exactly as
+  // the full composition would. Inline: asked at every path vertex. A new
+  // extension whose defaults leave the core BSDF unchanged adds its test here.
+  bool extended() const {
+    const float* sc = specular_color;
+    return transmits() || clearcoat > 0 || iridescence > 0 || anisotropy_strength > 0 || sheen_color[0] > 0 ||
+           sheen_color[1] > 0 || sheen_color[2] > 0 || specular_texture.valid() || specular_color_texture.valid() ||
+           !(sc[0] == 1 && sc[1] == 1 && sc[2] == 1) || conductor >= 0 || dielectric >= 0 || ior != 1.5f ||
+           dispersion > 0;
+  }
 };
 
 // Every texture slot of a material with its glTF name (for checks and

@@ -1,5 +1,5 @@
 // Image decoding (stb_image) and texture sampling.
-#include "renderer/texture.h"
+#include "renderer/scene/texture.h"
 
 #include <webp/decode.h>
 
@@ -10,8 +10,8 @@
 #include <cmath>
 #include <cstring>
 
-#include "uplift/error.h"
-#include "uplift/hot_text.h"
+#include "common/error.h"
+#include "common/hot_text.h"
 #include "uplift/rgb_space.h"
 
 namespace prism::render {

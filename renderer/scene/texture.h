@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "renderer/math.h"
+#include "renderer/base/math.h"
 
 namespace prism {
 struct RgbSpace;

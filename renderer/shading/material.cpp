@@ -1,24 +1,10 @@
-#include "renderer/material.h"
+#include "renderer/shading/material.h"
 
-#include "renderer/material_extensions.h"
-#include "renderer/measured_materials.h"
-#include "uplift/hot_text.h"
+#include "renderer/shading/shading_inputs.h"
+#include "common/hot_text.h"
 #include "uplift/uplifter.h"
 
 namespace prism::render {
-
-PRISM_HOT Spectral uplift_reflectance(const Uplifter& up, const float rgb[3], const Wavelengths& wl) {
-  Spectral out;
-  up.reflectance(rgb, wl.lambda, out.v.data());
-  return out;
-}
-
-PRISM_HOT Spectral base_reflectance(const SpectralContext& ctx, int material, const float rgb[3],
-                                    const Wavelengths& wl) {
-  Spectral base(0);
-  if (ctx.measured && ctx.measured->reflectance(material, wl, base)) return base;
-  return uplift_reflectance(*ctx.uplifter, rgb, wl);
-}
 
 Spectral unit_emission(const SpectralContext& ctx, const Wavelengths& wl) {
   Spectral E;
@@ -100,7 +86,7 @@ PRISM_HOT ShadingPoint shade(const Scene& scene, const SpectralContext& ctx, con
 
   const bool listed = sp.material >= scene.materials.data() && sp.material < scene.materials.data() + scene.materials.size();
   const int index = listed ? int(sp.material - scene.materials.data()) : -1;
-  const bool extended = !m.unlit && material_extended(m);
+  const bool extended = !m.unlit && m.extended();
   Deferred<ShadingInputs> in;
   if (extended) {
     ShadingInputs& e = in.emplace();
@@ -113,9 +99,9 @@ PRISM_HOT ShadingPoint shade(const Scene& scene, const SpectralContext& ctx, con
   ShadingPoint out(
       frame, ng,
       [&] {
-        return m.unlit      ? MetalRoughBsdf(Spectral(0), 0, 1, 0)
+        return m.unlit      ? GltfBsdf(Spectral(0), 0, 1, 0)
                : extended ? make_bsdf(*in, &ctx, index, wl)
-                          : MetalRoughBsdf(base_reflectance(ctx, index, rgb, wl), metallic, roughness, m.specular);
+                          : GltfBsdf(base_reflectance(ctx, index, rgb, wl), metallic, roughness, m.specular);
       },
       in);
   for (int c = 0; c < 3; ++c) out.rgb[c] = rgb[c];

@@ -22,7 +22,7 @@
 // convention: glass→liquid interfaces then come out right from either
 // side. Exactly coincident surfaces give a glass→air→liquid pair instead
 // (a vanishing air gap; only total internal reflection differs).
-#include "renderer/spectral.h"
+#include "renderer/base/spectral.h"
 
 namespace prism::render {
 

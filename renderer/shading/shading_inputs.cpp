@@ -3,9 +3,9 @@
 // the BSDF composition (bsdf.h), with its textures applied where the
 // extension's text says; and the optics the integrator asks the material
 // for (IOR per wavelength, the enclosed medium's absorption).
-#include "renderer/material_extensions.h"
+#include "renderer/shading/shading_inputs.h"
 
-#include "renderer/optics_catalogue.h"
+#include "renderer/scene/optics_catalogue.h"
 #include "uplift/uplifter.h"
 
 namespace prism::render {
@@ -146,7 +146,7 @@ void read_extensions(const Scene& scene, const Material& m, const SurfacePoint& 
   in.conductor = m.conductor;
 }
 
-Bsdf make_bsdf(const ShadingInputs& in, const SpectralContext* ctx, int material, const Wavelengths& wl) {
+GltfBsdf make_bsdf(const ShadingInputs& in, const SpectralContext* ctx, int material, const Wavelengths& wl) {
   auto uplift = [&](const float rgb[3]) {
     if (is_white(rgb)) return Spectral(1);
     if (!ctx) return Spectral(std::clamp(rgb_luminance(rgb), 0.0f, 1.0f));
@@ -194,7 +194,7 @@ Bsdf make_bsdf(const ShadingInputs& in, const SpectralContext* ctx, int material
   p.clearcoat = in.clearcoat;
   p.clearcoat_roughness = in.clearcoat_roughness;
   p.clearcoat_normal = in.clearcoat_normal;
-  return Bsdf(p);
+  return GltfBsdf(p);
 }
 
 }  // namespace prism::render

@@ -1,19 +1,59 @@
 #pragma once
-// The glTF material extensions at a shading point (material_extensions.cpp).
-#include "renderer/material.h"
+// A material's inputs at a shading point (shading_inputs.cpp): the glTF
+// material extensions' factors and textures read at the point
+// (read_extensions), and those inputs turned into one channel's BSDF
+// (make_bsdf); plus the optics of the interface and the enclosed medium.
+#include "renderer/base/spectral.h"
+#include "renderer/bsdf/gltf_bsdf.h"
+#include "renderer/scene/ray_tracer.h"
+#include "renderer/scene/scene.h"
+#include "renderer/shading/spectral_context.h"
 
 namespace prism::render {
 
-// Whether the material uses anything beyond the core metallic-roughness
-// model (the core takes a faster path that renders exactly as before).
-// Inline: asked at every path vertex.
-inline bool material_extended(const Material& m) {
-  const float* sc = m.specular_color;
-  return m.transmission > 0 || m.diffuse_transmission > 0 || m.clearcoat > 0 || m.iridescence > 0 ||
-         m.anisotropy_strength > 0 || m.sheen_color[0] > 0 || m.sheen_color[1] > 0 || m.sheen_color[2] > 0 ||
-         m.specular_texture.valid() || m.specular_color_texture.valid() || !(sc[0] == 1 && sc[1] == 1 && sc[2] == 1) ||
-         m.conductor >= 0 || m.dielectric >= 0 || m.ior != 1.5f || m.dispersion > 0;
+// A material's inputs at a shading point before any uplift (textures
+// applied): what each uplift channel turns into its own BSDF (make_bsdf).
+// The extension blocks keep the spec's defaults when absent.
+struct ShadingInputs {
+  bool extended = false;  // any extension beyond the core metallic-roughness model
+  float rgb[3] = {0, 0, 0};
+  float metallic = 0, roughness = 1, specular = 1;
+  float ior = 1.5f;
+  bool tinted = false;
+  float specular_color[3] = {1, 1, 1};
+  float anisotropy = 0;
+  int conductor = -1;
+  float iridescence = 0, film_ior = 1.3f, film_thickness = 0;
+  float transmission = 0;
+  bool thin_walled = true, dispersive = false;
+  // The thin-walled approximation of an open volume mesh (mesh_topology.h):
+  // world thickness (thicknessFactor × texture G × scale) and the medium.
+  float thin_thickness = 0, attenuation_distance = INFINITY;
+  float attenuation_color[3] = {1, 1, 1};
+  Spectral eta{1.5f};  // relative IOR across the surface at this hit (below / above), per lane
+  float diffuse_transmission = 0;
+  float diffuse_transmission_color[3] = {1, 1, 1};
+  float sheen[3] = {0, 0, 0};
+  float sheen_roughness = 0;
+  float clearcoat = 0, clearcoat_roughness = 0;
+  Vec3f clearcoat_normal{0, 0, 1};  // in the shading frame
+};
+
+// The BSDF of channel ctx for the inputs (ctx null: the channel-independent
+// proxy, every colour replaced by its luminance as a flat spectrum).
+GltfBsdf make_bsdf(const ShadingInputs& in, const SpectralContext* ctx, int material, const Wavelengths& wl);
+
+// The IOR of a material per lane: a catalogue dielectric's (prism:ior),
+// else KHR_materials_ior with KHR_materials_dispersion's Abbe model.
+Spectral material_ior(const Material& m, const Wavelengths& wl, bool* dispersive = nullptr);
+// Whether the hit's mesh encloses a medium: Material::bounds_volume(), and
+// false on an open mesh (rendered thin walled, mesh_topology.h).
+inline bool bounds_volume(const SurfacePoint& sp) {
+  return sp.material->bounds_volume() && !(sp.thin_volume_scale > 0);
 }
+// σ_a(λ) = −ln c(λ) / attenuationDistance with c the uplifted attenuation
+// colour (KHR_materials_volume); false when the medium does not absorb.
+bool medium_absorption(const Material& m, const SpectralContext& ctx, const Wavelengths& wl, Spectral& sigma_a);
 
 // Fills the extension inputs of `in` from the material and its textures
 // (tex: the point's texture memo); anisotropy turns `frame` so its s axis

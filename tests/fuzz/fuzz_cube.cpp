@@ -8,7 +8,7 @@
 
 #include <xxhash.h>
 
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/moment_cube.h"
 #include "uplift/sigmoid_cube.h"
 

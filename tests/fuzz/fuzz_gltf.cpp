@@ -15,8 +15,8 @@
 #include <fstream>
 #include <string>
 
-#include "renderer/gltf_loader.h"
-#include "uplift/error.h"
+#include "renderer/gltf/loader.h"
+#include "common/error.h"
 
 namespace {
 std::filesystem::path work_dir() {

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/spectra_csv.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

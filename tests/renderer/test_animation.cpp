@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "renderer/animation.h"
-#include "renderer/embree_scene.h"
-#include "renderer/gltf_loader.h"
-#include "uplift/error.h"
+#include "renderer/scene/animation.h"
+#include "renderer/scene/ray_tracer.h"
+#include "renderer/gltf/loader.h"
+#include "common/error.h"
 
 using namespace prism::render;
 

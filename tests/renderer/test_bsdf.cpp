@@ -4,8 +4,8 @@
 
 #include <vector>
 
-#include "renderer/bsdf.h"
-#include "renderer/sampler.h"
+#include "renderer/bsdf/gltf_bsdf.h"
+#include "renderer/base/sampler.h"
 #include "test_support.h"
 
 using namespace prism::render;
@@ -31,7 +31,7 @@ Vec3f wo_of(float cos_o) { return {std::sqrt(1 - cos_o * cos_o), 0, cos_o}; }
 
 TEST_CASE("each BSDF configuration conserves energy (MC albedo <= 1)") {
   for (const Config& c : kConfigs) {
-    const MetalRoughBsdf bsdf(Spectral(c.base), c.metallic, c.roughness, c.specular);
+    const GltfBsdf bsdf(Spectral(c.base), c.metallic, c.roughness, c.specular);
     const Vec3f wo = wo_of(c.cos_o);
     PixelSampler rng(7, 0, 0);
     const int n = 200000;
@@ -59,7 +59,7 @@ const Config kChi2Configs[] = {
 TEST_CASE("BSDF sampling matches its pdf (chi-square)") {
   constexpr int kTheta = 16, kPhi = 32;
   for (const Config& c : kChi2Configs) {
-    const MetalRoughBsdf bsdf(Spectral(c.base), c.metallic, c.roughness, c.specular);
+    const GltfBsdf bsdf(Spectral(c.base), c.metallic, c.roughness, c.specular);
     const Vec3f wo = wo_of(c.cos_o);
     // Observed counts; bin by cos θ (uniform) and φ.
     const int n = 300000;
@@ -108,7 +108,7 @@ TEST_CASE("BSDF sampling matches its pdf (chi-square)") {
 TEST_CASE("eval_pdf gives exactly eval and pdf; sample's value and pdf are theirs") {
   PixelSampler rng(7, 0, 0);
   for (const Config& c : kConfigs) {
-    const MetalRoughBsdf bsdf(Spectral(c.base, 0.5f * c.base, 0.2f, 0.9f), c.metallic, c.roughness, c.specular);
+    const GltfBsdf bsdf(Spectral(c.base, 0.5f * c.base, 0.2f, 0.9f), c.metallic, c.roughness, c.specular);
     const Vec3f wo = wo_of(c.cos_o);
     for (int i = 0; i < 2000; ++i) {
       const float z = 2 * rng.next() - 1, phi = 2 * kPi * rng.next();

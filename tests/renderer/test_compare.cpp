@@ -7,10 +7,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "renderer/measured_materials.h"
-#include "renderer/multi_render.h"
+#include "renderer/scene/measured_materials.h"
+#include "renderer/job/compare_job.h"
 #include "uplift/colorimetry.h"
-#include "uplift/error.h"
+#include "common/error.h"
 
 using namespace prism;
 using namespace prism::render;
@@ -19,8 +19,8 @@ namespace {
 
 const std::string kBooth = std::string(PRISM_SOURCE_DIR) + "/scenes/colorchecker-booth/";
 
-MultiRenderJob booth_job(const std::string& scene, std::vector<ChannelSpec> channels, int spp) {
-  MultiRenderJob job;
+CompareJob booth_job(const std::string& scene, std::vector<ChannelSpec> channels, int spp) {
+  CompareJob job;
   job.base.scene_path = kBooth + scene;
   job.base.settings.width = 150;
   job.base.settings.height = 100;
@@ -70,7 +70,7 @@ Vec3 window_mean(const Film& f, int px, int py) {
 }  // namespace
 
 TEST_CASE("two channels with the same uplifter give bitwise-identical images") {
-  const MultiRenderResult r = run_multi_render(booth_job("texture.gltf", {{"a", "builtin-sigmoid-srgb", false},
+  const CompareResult r = run_compare_job(booth_job("texture.gltf", {{"a", "builtin-sigmoid-srgb", false},
                                                                           {"b", "builtin-sigmoid-srgb", false}}, 2));
   REQUIRE(r.films.size() == 2);
   CHECK(r.films[0].xyz == r.films[1].xyz);
@@ -94,8 +94,8 @@ TEST_CASE("measured-spectrum materials: read from extras, refused outside the fo
 }
 
 TEST_CASE("ColorChecker booth under FL11: moment texture matches measured truth, sigmoid does not") {
-  const MultiRenderResult truth = run_multi_render(booth_job("materials.gltf", {{"truth", "builtin-moment-srgb", true}}, 32));
-  const MultiRenderResult up = run_multi_render(
+  const CompareResult truth = run_compare_job(booth_job("materials.gltf", {{"truth", "builtin-moment-srgb", true}}, 32));
+  const CompareResult up = run_compare_job(
       booth_job("texture.gltf", {{"moment", "builtin-moment-srgb", false}, {"sigmoid", "builtin-sigmoid-srgb", false}}, 32));
   const Vec3 white = truth.illuminant_white[0];
   int moment_ok = 0, sigmoid_bad = 0, chromatic = 0;
@@ -123,7 +123,7 @@ TEST_CASE("a channel of a multi-channel pass agrees with its single-channel rend
   // Different sampling (proxy vs the channel's own BSDF), so the images
   // differ by noise only: a z-test on the mean difference of Y, with the
   // standard error from the per-pixel differences.
-  const MultiRenderResult multi = run_multi_render(
+  const CompareResult multi = run_compare_job(
       booth_job("texture.gltf", {{"moment", "builtin-moment-srgb", false}, {"sigmoid", "builtin-sigmoid-srgb", false}}, 8));
   RenderJob single = booth_job("texture.gltf", {}, 8).base;
   single.illuminant = "FL11";
@@ -150,9 +150,9 @@ TEST_CASE("correlated channels: moment-minus-truth noise is far below that of in
   // Std of the Y difference over a flat patch (neutral 5, patch 21), same
   // seed (the compare set-up) against different seeds.
   auto run = [&](const std::string& scene, ChannelSpec ch, uint64_t seed) {
-    MultiRenderJob j = booth_job(scene, {ch}, 8);
+    CompareJob j = booth_job(scene, {ch}, 8);
     j.base.settings.seed = seed;
-    return run_multi_render(j).films[0];
+    return run_compare_job(j).films[0];
   };
   const Film truth = run("materials.gltf", {"truth", "builtin-moment-srgb", true}, 1);
   const Film same = run("texture.gltf", {"moment", "builtin-moment-srgb", false}, 1);

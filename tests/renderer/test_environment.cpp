@@ -12,15 +12,15 @@
 #include <functional>
 #include <random>
 
-#include "renderer/camera.h"
-#include "renderer/embree_scene.h"
-#include "renderer/environment_map.h"
-#include "renderer/gltf_loader.h"
-#include "renderer/image_io.h"
-#include "renderer/integrator.h"
-#include "renderer/lights.h"
+#include "renderer/scene/camera.h"
+#include "renderer/scene/ray_tracer.h"
+#include "renderer/lights/environment_map.h"
+#include "renderer/gltf/loader.h"
+#include "renderer/film/image_io.h"
+#include "renderer/integrator/path_integrator.h"
+#include "renderer/lights/light_set.h"
 #include "test_support.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/illuminant.h"
 #include "uplift/spectra_csv.h"
 

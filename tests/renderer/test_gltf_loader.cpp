@@ -4,9 +4,9 @@
 
 #include <regex>
 
-#include "renderer/gltf_loader.h"
+#include "renderer/gltf/loader.h"
 #include "test_support.h"
-#include "uplift/error.h"
+#include "common/error.h"
 
 using namespace prism;
 using namespace prism::render;

@@ -6,8 +6,8 @@
 #include <climits>
 #include <string>
 
-#include "renderer/texture.h"
-#include "uplift/error.h"
+#include "renderer/scene/texture.h"
+#include "common/error.h"
 
 using namespace prism;
 using namespace prism::render;

@@ -5,8 +5,8 @@
 
 #include <random>
 
-#include "renderer/light_bvh.h"
-#include "renderer/lights.h"
+#include "renderer/lights/light_bvh.h"
+#include "renderer/lights/light_set.h"
 #include "test_support.h"
 #include "uplift/illuminant.h"
 

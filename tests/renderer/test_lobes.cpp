@@ -6,10 +6,10 @@
 
 #include <vector>
 
-#include "renderer/bsdf.h"
+#include "renderer/bsdf/gltf_bsdf.h"
 #include "renderer/bsdf/thin_film.h"
-#include "renderer/optics_catalogue.h"
-#include "renderer/sampler.h"
+#include "renderer/scene/optics_catalogue.h"
+#include "renderer/base/sampler.h"
 #include "test_support.h"
 
 using namespace prism::render;
@@ -121,7 +121,7 @@ TEST_CASE("thin film: Airy reflectance at normal and 45 degrees, 5 wavelengths, 
         // per lane even where the glass does not disperse).
         p.iridescence = 1, p.film_ior = float(f.n2), p.film_thickness = float(f.d), p.lambda = Spectral(float(lambda));
         p.lambda[1] = 455, p.lambda[2] = 585, p.lambda[3] = 700;
-        const Bsdf b(p);
+        const GltfBsdf b(p);
         const Vec3f wo = wo_of(float(c1));
         const auto s = b.sample(wo, 0.0f, 0.5f, 0.5f);
         REQUIRE(s);
@@ -142,7 +142,7 @@ TEST_CASE("thin film: Airy reflectance at normal and 45 degrees, 5 wavelengths, 
 TEST_CASE("every new lobe's sampling matches its pdf (chi-square over the sphere)") {
   constexpr int kTheta = 32, kPhi = 32;  // cos θ in [-1, 1]
   for (const Named& cfg : configurations()) {
-    const Bsdf bsdf(cfg.p);
+    const GltfBsdf bsdf(cfg.p);
     const Vec3f wo = wo_of(cfg.cos_o);
     const int n = 300000;
     std::vector<double> observed(kTheta * kPhi + 1, 0.0);
@@ -187,7 +187,7 @@ TEST_CASE("every new lobe's sampling matches its pdf (chi-square over the sphere
 
 TEST_CASE("new lobes: MC albedo <= 1, sample() agrees with eval() and pdf()") {
   for (const Named& cfg : configurations()) {
-    const Bsdf bsdf(cfg.p);
+    const GltfBsdf bsdf(cfg.p);
     const Vec3f wo = wo_of(cfg.cos_o);
     PixelSampler rng(7, 0, 0);
     const int n = 200000;
@@ -228,7 +228,7 @@ TEST_CASE("reflection lobes are reciprocal: f(wo, wi) = f(wi, wo)") {
   }
   PixelSampler rng(3, 0, 0);
   for (const Named& c : lobes) {
-    const Bsdf a(c.p), b(c.p);  // two objects: each caches its own wo
+    const GltfBsdf a(c.p), b(c.p);  // two objects: each caches its own wo
     for (int i = 0; i < 500; ++i) {
       const Vec3f wo = sample_cosine_hemisphere(rng.next(), rng.next()), wi = sample_cosine_hemisphere(rng.next(), rng.next());
       const Spectral f1 = a.eval(wo, wi), f2 = b.eval(wi, wo);
@@ -263,31 +263,31 @@ TEST_CASE("a BSDF with extensions copies, moves and assigns: every copy evaluate
   p.metallic = 0, p.roughness = 0.6f, p.base = Spectral(0.7f, 0.5f, 0.3f, 0.2f), p.clearcoat = 1, p.clearcoat_roughness = 0.3f;
   p.sheen = Spectral(0.5f), p.sheen_max = 0.5f, p.sheen_roughness = 0.4f;
   const Vec3f wo = wo_of(0.7f), wi = normalize(Vec3f{-0.3f, 0.2f, 0.8f});
-  const Spectral f0 = Bsdf(p).eval(wo, wi);
+  const Spectral f0 = GltfBsdf(p).eval(wo, wi);
   REQUIRE(f0.max() > 0);
-  auto same = [&](const Bsdf& b) {
+  auto same = [&](const GltfBsdf& b) {
     const Spectral f = b.eval(wo, wi);
     for (int j = 0; j < kSpectralSamples; ++j) CHECK(f[j] == f0[j]);
   };
-  std::vector<Bsdf> many;
+  std::vector<GltfBsdf> many;
   {
-    const Bsdf original(p);
-    Bsdf copy(original);
+    const GltfBsdf original(p);
+    GltfBsdf copy(original);
     same(copy);
     for (int i = 0; i < 20; ++i) many.push_back(copy);  // copies and moves on regrowth
-    Bsdf moved(std::move(copy));
+    GltfBsdf moved(std::move(copy));
     same(moved);
-    Bsdf assigned(Spectral(0.2f), 0, 1);
+    GltfBsdf assigned(Spectral(0.2f), 0, 1);
     assigned = moved;
     same(assigned);
     assigned = assigned;  // self-assignment keeps it
     same(assigned);
-    Bsdf core(Spectral(0.2f), 0, 1);
+    GltfBsdf core(Spectral(0.2f), 0, 1);
     core = std::move(assigned);
     same(core);
   }
   // The holders above are gone; the vector's copies still hold the lobes.
-  for (const Bsdf& b : many) same(b);
+  for (const GltfBsdf& b : many) same(b);
   many.erase(many.begin(), many.begin() + 10);
-  for (const Bsdf& b : many) same(b);
+  for (const GltfBsdf& b : many) same(b);
 }

@@ -3,7 +3,7 @@
 // KHR_materials_dispersion formula its defining properties.
 #include <doctest/doctest.h>
 
-#include "renderer/optics_catalogue.h"
+#include "renderer/scene/optics_catalogue.h"
 
 using namespace prism::render;
 

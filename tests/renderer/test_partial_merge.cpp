@@ -9,10 +9,10 @@
 
 #include <cstring>
 
-#include "renderer/partial_exr.h"
-#include "renderer/render_job.h"
+#include "renderer/film/partial_exr.h"
+#include "renderer/job/render_job.h"
 #include "test_support.h"
-#include "uplift/error.h"
+#include "common/error.h"
 
 using namespace prism;
 using namespace prism::render;

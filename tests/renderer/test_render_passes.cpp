@@ -12,13 +12,13 @@
 #include <csignal>
 #include <thread>
 
-#include "renderer/interrupt.h"
-#include "renderer/pass_schedule.h"
-#include "renderer/render_job.h"
-#include "renderer/render_loop.h"
-#include "renderer/tonemap.h"
+#include "renderer/job/interrupt.h"
+#include "renderer/integrator/pass_schedule.h"
+#include "renderer/job/render_job.h"
+#include "renderer/integrator/render_loop.h"
+#include "renderer/film/tonemap.h"
 #include "test_support.h"
-#include "uplift/error.h"
+#include "common/error.h"
 
 using namespace prism;
 using namespace prism::render;

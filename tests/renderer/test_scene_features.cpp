@@ -10,14 +10,14 @@
 #include <fstream>
 #include <regex>
 
-#include "renderer/camera.h"
-#include "renderer/embree_scene.h"
-#include "renderer/gltf_loader.h"
-#include "renderer/image_io.h"
-#include "renderer/lights.h"
-#include "renderer/render_job.h"
+#include "renderer/scene/camera.h"
+#include "renderer/scene/ray_tracer.h"
+#include "renderer/gltf/loader.h"
+#include "renderer/film/image_io.h"
+#include "renderer/lights/light_set.h"
+#include "renderer/job/render_job.h"
 #include "test_support.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/illuminant.h"
 
 using namespace prism;

@@ -6,9 +6,9 @@
 
 #include <random>
 
-#include "renderer/embree_scene.h"
-#include "renderer/lights.h"
-#include "renderer/mesh_topology.h"
+#include "renderer/scene/ray_tracer.h"
+#include "renderer/lights/light_set.h"
+#include "renderer/scene/mesh_topology.h"
 #include "test_support.h"
 #include "uplift/illuminant.h"
 

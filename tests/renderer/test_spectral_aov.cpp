@@ -4,14 +4,14 @@
 #include <cmath>
 #include <filesystem>
 
-#include "renderer/image_io.h"
-#include "renderer/image_read.h"
-#include "renderer/multi_render.h"
-#include "renderer/render_job.h"
-#include "renderer/spectral_exr.h"
+#include "renderer/film/image_io.h"
+#include "renderer/film/image_read.h"
+#include "renderer/job/compare_job.h"
+#include "renderer/job/render_job.h"
+#include "renderer/film/spectral_exr.h"
 #include "test_support.h"
 #include "uplift/colorimetry.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/illuminant.h"
 #include "uplift/rgb_space.h"
 #include "uplift/uplifter.h"
@@ -161,13 +161,13 @@ TEST_CASE("spectral EXR: integrating the bins with the CIE 1931 CMFs gives the R
 
 TEST_CASE("prism compare's pass: one spectral film per channel x illuminant, each agreeing with its XYZ film") {
   test::TempDir dir("spectral_multi");
-  MultiRenderJob job;
+  CompareJob job;
   job.base.scene_path = dir.write("s.gltf", test::gltf_json(test::uv_sphere(1, 32, 16), kOrange));
   job.base.settings.width = 16, job.base.settings.height = 16, job.base.settings.spp = 8;
   job.base.spectral = "380:780:5";
   job.channels = {{"sigmoid", "builtin-sigmoid-srgb", false}, {"moment", "builtin-moment-srgb", false}};
   job.illuminants = {"D65", "FL11", "A"};
-  const MultiRenderResult r = run_multi_render(job);
+  const CompareResult r = run_compare_job(job);
   REQUIRE(r.spectral.size() == r.films.size());
   REQUIRE(r.films.size() == 6);
   const Observer& o = cie1931();

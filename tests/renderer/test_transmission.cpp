@@ -9,14 +9,15 @@
 
 #include <functional>
 
-#include "renderer/camera.h"
-#include "renderer/embree_scene.h"
-#include "renderer/gltf_loader.h"
-#include "renderer/integrator.h"
-#include "renderer/lights.h"
-#include "renderer/material.h"
-#include "renderer/mesh_topology.h"
-#include "renderer/optics_catalogue.h"
+#include "renderer/scene/camera.h"
+#include "renderer/scene/ray_tracer.h"
+#include "renderer/gltf/loader.h"
+#include "renderer/integrator/path_integrator.h"
+#include "renderer/integrator/render_loop.h"
+#include "renderer/lights/light_set.h"
+#include "renderer/shading/material.h"
+#include "renderer/scene/mesh_topology.h"
+#include "renderer/scene/optics_catalogue.h"
 #include "test_support.h"
 #include "uplift/illuminant.h"
 
@@ -471,7 +472,7 @@ TEST_CASE("KHR_materials_unlit: the base colour is emitted under the illuminant,
 }
 
 TEST_CASE("an opaque scene renders bitwise the same through the path code for transmissive scenes") {
-  // MultiPathIntegrator traces a scene with no transmitting material by an
+  // MultiChannelPathIntegrator traces a scene with no transmitting material by an
   // instantiation without the media and interface bookkeeping (integrator.h).
   // An unused glass material switches the full one on: the same image.
   test::TempDir dir("opaque_paths");

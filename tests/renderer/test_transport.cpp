@@ -2,12 +2,13 @@
 // bitwise determinism across thread counts.
 #include <doctest/doctest.h>
 
-#include "renderer/camera.h"
-#include "renderer/embree_scene.h"
-#include "renderer/gltf_loader.h"
-#include "renderer/integrator.h"
-#include "renderer/lights.h"
-#include "renderer/material.h"
+#include "renderer/scene/camera.h"
+#include "renderer/scene/ray_tracer.h"
+#include "renderer/gltf/loader.h"
+#include "renderer/integrator/path_integrator.h"
+#include "renderer/integrator/render_loop.h"
+#include "renderer/lights/light_set.h"
+#include "renderer/shading/material.h"
 #include <regex>
 
 #include "test_support.h"

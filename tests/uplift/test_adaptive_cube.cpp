@@ -11,7 +11,7 @@
 
 #include "uplift/builtin_data.h"
 #include "uplift/colorimetry.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/evaluation.h"
 #include "uplift/illuminant.h"
 #include "uplift/moment_fit.h"

@@ -5,7 +5,7 @@
 
 #include "uplift/builtin_data.h"
 #include "uplift/colorimetry.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/rgb_space.h"
 #include "uplift/spectra_csv.h"
 

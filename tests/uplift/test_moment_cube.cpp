@@ -7,7 +7,7 @@
 #include "uplift/builtin_cubes.h"
 #include "uplift/builtin_data.h"
 #include "uplift/colorimetry.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/evaluation.h"
 #include "uplift/gamut.h"
 #include "uplift/illuminant.h"

@@ -5,7 +5,7 @@
 #include <random>
 
 #include "uplift/builtin_data.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/moment_fit.h"
 
 using namespace prism;

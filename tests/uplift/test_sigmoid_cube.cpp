@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/gamut.h"
 #include "uplift/lattice.h"
 #include "uplift/sigmoid_fit.h"

@@ -1,6 +1,6 @@
 #include <doctest/doctest.h>
 
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/spectra_csv.h"
 
 using namespace prism;

@@ -1,6 +1,6 @@
 // KHR_materials_anisotropy: anisotropic GGX roughness along a direction
 // rotated from the tangent (strength × texture B, direction texture RG).
-#include "renderer/gltf/material_extension.h"
+#include "renderer/gltf/material_extensions/registry.h"
 
 namespace prism::render::gltf {
 

@@ -1,6 +1,6 @@
 // KHR_materials_clearcoat: a dielectric coat (IOR 1.5) over the material,
 // with its own roughness and normal map.
-#include "renderer/gltf/material_extension.h"
+#include "renderer/gltf/material_extensions/registry.h"
 
 namespace prism::render::gltf {
 

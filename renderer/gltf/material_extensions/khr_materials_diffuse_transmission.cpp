@@ -1,7 +1,7 @@
 // KHR_materials_diffuse_transmission: the share of the diffuse lobe that
 // leaves through the back (factor × texture A), tinted by its colour
 // (factor × colour texture RGB).
-#include "renderer/gltf/material_extension.h"
+#include "renderer/gltf/material_extensions/registry.h"
 
 namespace prism::render::gltf {
 

@@ -1,6 +1,6 @@
 // KHR_materials_dispersion: 20 / V, V the Abbe number; the renderer varies
 // the IOR per wavelength (the extension's formula around n_d at 587.56 nm).
-#include "renderer/gltf/material_extension.h"
+#include "renderer/gltf/material_extensions/registry.h"
 
 namespace prism::render::gltf {
 

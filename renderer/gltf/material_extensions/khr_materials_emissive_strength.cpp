@@ -1,6 +1,6 @@
 // KHR_materials_emissive_strength: a multiplier on the emissive factor
 // (the core material is read first), so emission may exceed 1 nit.
-#include "renderer/gltf/material_extension.h"
+#include "renderer/gltf/material_extensions/registry.h"
 
 namespace prism::render::gltf {
 

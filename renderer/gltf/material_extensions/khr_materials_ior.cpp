@@ -1,7 +1,7 @@
 // KHR_materials_ior: the dielectric's index of refraction (default 1.5).
 // The extension allows [1, ∞) and 0, which it defines as F0 = 1
 // ((0 − 1)/(0 + 1))² = 1); values above 10 are clamped.
-#include "renderer/gltf/material_extension.h"
+#include "renderer/gltf/material_extensions/registry.h"
 
 namespace prism::render::gltf {
 

@@ -1,7 +1,7 @@
 // KHR_materials_iridescence: a thin dielectric film on the base (factor ×
 // texture R), its IOR, and its thickness in nm lerped between minimum and
 // maximum by texture G (maximum alone without a texture).
-#include "renderer/gltf/material_extension.h"
+#include "renderer/gltf/material_extensions/registry.h"
 
 namespace prism::render::gltf {
 

@@ -1,6 +1,6 @@
 // KHR_materials_sheen: a Charlie-distribution sheen layer for cloth
 // (colour factor × colour texture RGB, roughness factor × texture A).
-#include "renderer/gltf/material_extension.h"
+#include "renderer/gltf/material_extensions/registry.h"
 
 namespace prism::render::gltf {
 

@@ -1,6 +1,6 @@
 // KHR_materials_specular: strength (factor × texture A) and colour (factor
 // × texture RGB, a colour texture) of the dielectric Fresnel.
-#include "renderer/gltf/material_extension.h"
+#include "renderer/gltf/material_extensions/registry.h"
 
 namespace prism::render::gltf {
 

@@ -1,6 +1,6 @@
 // KHR_materials_transmission: the share of the dielectric base that
 // refracts instead of scattering diffusely (factor × texture R).
-#include "renderer/gltf/material_extension.h"
+#include "renderer/gltf/material_extensions/registry.h"
 
 namespace prism::render::gltf {
 

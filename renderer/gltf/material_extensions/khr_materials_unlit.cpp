@@ -2,7 +2,7 @@
 // In a spectral renderer "shows" needs a light: prism emits the base colour
 // as radiance under the chosen illuminant, E(λ) · uplift(base colour), and
 // scatters nothing (see renderer/README.md, Materials).
-#include "renderer/gltf/material_extension.h"
+#include "renderer/gltf/material_extensions/registry.h"
 
 namespace prism::render::gltf {
 

@@ -2,7 +2,7 @@
 // thicknessFactor 0 keeps the surface thin walled (the extension's rule);
 // attenuationColor is the transmittance after attenuationDistance, uplifted
 // per wavelength by the renderer (σ_a(λ) = −ln T(λ) / distance).
-#include "renderer/gltf/material_extension.h"
+#include "renderer/gltf/material_extensions/registry.h"
 
 namespace prism::render::gltf {
 

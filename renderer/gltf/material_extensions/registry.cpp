@@ -1,6 +1,6 @@
 // The table of material extensions: adding one is its unit in
 // material_extensions/ and one line here.
-#include "renderer/gltf/material_extension.h"
+#include "renderer/gltf/material_extensions/registry.h"
 
 namespace prism::render::gltf {
 
