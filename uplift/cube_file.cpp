@@ -3,7 +3,7 @@
 #include <cstring>
 #include <xxhash.h>
 
-#include "uplift/error.h"
+#include "common/error.h"
 
 namespace prism {
 namespace {

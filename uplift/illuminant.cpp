@@ -4,7 +4,7 @@
 #include <cctype>
 
 #include "uplift/builtin_data.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/spectra_csv.h"
 
 namespace prism {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstring>
 
-#include "uplift/error.h"
-#include "uplift/hot_text.h"
+#include "common/error.h"
+#include "common/hot_text.h"
 #include "uplift/illuminant.h"
 #include "uplift/lattice.h"
 #include "uplift/moments.h"

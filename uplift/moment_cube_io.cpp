@@ -2,7 +2,7 @@
 // and the octrees of refined voxels); README "Cube files".
 #include <cmath>
 
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/lattice.h"
 #include "uplift/moment_cube.h"
 #include "uplift/moments.h"

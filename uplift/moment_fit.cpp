@@ -11,7 +11,7 @@
 
 #include "uplift/cell_tree.h"
 #include "uplift/constraint_moments.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/gamut.h"
 #include "uplift/lattice.h"
 #include "uplift/moment_point_fit.h"

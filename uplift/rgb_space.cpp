@@ -3,7 +3,7 @@
 #include <cctype>
 #include <cmath>
 
-#include "uplift/error.h"
+#include "common/error.h"
 
 namespace prism {
 namespace {

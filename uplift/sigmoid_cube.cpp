@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/lattice.h"
 
 namespace prism {

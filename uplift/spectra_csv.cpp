@@ -10,7 +10,7 @@
 #include <sstream>
 #include <unistd.h>
 
-#include "uplift/error.h"
+#include "common/error.h"
 
 namespace prism {
 namespace {

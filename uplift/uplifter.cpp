@@ -5,7 +5,7 @@
 
 #include "uplift/builtin_cubes.h"
 #include "uplift/cube_file.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/moment_cube.h"
 #include "uplift/sigmoid_cube.h"
 #include "uplift/spectra_csv.h"
