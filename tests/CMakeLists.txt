@@ -34,6 +34,12 @@ add_test(NAME test_uplift_main COMMAND test_uplift "--test-case-exclude=${PRISM_
 add_test(NAME test_uplift_adaptive_seeding COMMAND test_uplift "--test-case=${PRISM_UPLIFT_HEAVY}")
 set_tests_properties(test_uplift_main test_uplift_adaptive_seeding PROPERTIES LABELS unit)
 
+# The source tree's layering: no folder includes one that depends on it
+# (renderer/README.md, "Folders").
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layering COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layering.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layering PROPERTIES LABELS unit)
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/renderer/CMakeLists.txt)
   add_subdirectory(renderer)
 endif()
