@@ -1,6 +1,5 @@
 #include "uplift/uplifter.h"
 
-#include <map>
 #include <mutex>
 
 #include "uplift/builtin_cubes.h"
@@ -11,24 +10,6 @@
 #include "uplift/spectra_csv.h"
 
 namespace prism {
-namespace {
-
-std::map<std::string, std::string_view>& registry() {
-  static std::map<std::string, std::string_view> r;
-  return r;
-}
-
-}  // namespace
-
-void register_builtin_cube(const char* name, const char* data, size_t size) {
-  registry()[name] = std::string_view(data, size);
-}
-
-const std::string_view* builtin_cube(const std::string& name) {
-  auto it = registry().find(name);
-  return it == registry().end() ? nullptr : &it->second;
-}
-
 std::unique_ptr<Uplifter> load_uplifter(const std::string& name_or_path, Interpolation interpolation) {
   std::string bytes;
   if (const std::string_view* b = builtin_cube(name_or_path)) {
