@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # A/B timing of two prism render commands on a noisy machine:
-#   renderer/bench/bench_ab.sh ROUNDS A-ARGS... ::: B-ARGS...
+#   bench/bench_ab.sh ROUNDS A-ARGS... ::: B-ARGS...
 # e.g.
-#   renderer/bench/bench_ab.sh 4 /tmp/old/prism render scene.gltf --spp 16 \
+#   bench/bench_ab.sh 4 /tmp/old/prism render scene.gltf --spp 16 \
 #       ::: build/bin/prism render scene.gltf --spp 16
 # A and B run at the same time, pinned to one core each (taskset), with
 # --threads 1 and --no-png added; the cores swap every round. Host noise

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Many-light benchmark (issue 14), run from the repository root after a
-# Release build:  renderer/bench/bench_lights.sh [build/bin] [repeats]
+# Release build:  bench/bench_lights.sh [build/bin] [repeats]
 # 1. Time per sample of the floor lit by an emissive sphere of 262144
 #    triangles against the same sphere of 480, light BVH and power
 #    selection, interleaved runs, fastest of N, 320x180, 32 spp, 2 threads.
@@ -15,7 +15,7 @@ set -eu
 bin="${1:-build/bin}"
 reps="${2:-3}"
 scenes=/tmp/prism-light-scenes
-python3 renderer/bench/make_light_scenes.py "$scenes" >/dev/null
+python3 bench/make_light_scenes.py "$scenes" >/dev/null
 cam=(--look-from 0,3,6 --look-at 0,0.5,0 --yfov 0.8 --threads 2 --res 320x180)
 declare -A best cpu32 cpu8
 TIMEFORMAT='%U %S'

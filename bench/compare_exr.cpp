@@ -1,6 +1,6 @@
 // bench_compare_exr A.exr B.exr [--block N]: mean CIEDE2000 between two
 // linear sRGB-primaries OpenEXR images (prism against the Cycles peer of
-// renderer/bench/blender_envmap.py), over N×N-pixel block means (default 4).
+// bench/blender/blender_envmap.py), over N×N-pixel block means (default 4).
 // Lab white: D65 with Y_n = L̄_B / 0.18, L̄_B the log-average luminance of B
 // (the exposure prism's auto-exposed preview would show B at), so ΔE is
 // judged at the image's display brightness. Also prints the ratio of mean

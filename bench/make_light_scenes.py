@@ -14,7 +14,7 @@ written to OUT_DIR (default /tmp/prism-light-scenes):
                          20 x 20 m, brightness varying 100x (selection noise)
 
 The floor is 20 x 20 at y = 0, the sphere has radius 0.5 at (0, 1, 0) and
-emissive strength 4. Pure Python; run: python3 renderer/bench/make_light_scenes.py [OUT_DIR]
+emissive strength 4. Pure Python; run: python3 bench/make_light_scenes.py [OUT_DIR]
 """
 import json
 import math

@@ -9,7 +9,7 @@
 # red paint sphere with a clear coat (Clearcoat 1, Clearcoat Roughness 0.03)
 # over a floor wearing a 64x64 checker image texture. The exporter writes
 # KHR_materials_transmission, KHR_materials_ior and KHR_materials_clearcoat
-# (and no camera or lamp: renderer/bench/blender_materials.sh gives both
+# (and no camera or lamp: bench/blender/blender_materials.sh gives both
 # renderers the same look-at camera and a uniform white world).
 #
 # Two files: blender-glass.gltf is what the exporter writes for these

@@ -25,7 +25,7 @@
 
 Each scene has a floor, a camera and no punctual lights (uniform
 environment unless noted). The extensions are read by the glTF loader into
-`struct Material` (renderer/scene.h). Pure Python.
+`struct Material` (renderer/scene/scene.h). Pure Python.
 Run: python3 scenes/make_material_scenes.py
 """
 import json, math, os, struct, sys, zlib

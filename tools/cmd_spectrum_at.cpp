@@ -3,7 +3,7 @@
 // clipped to the image) of a spectral OpenEXR (Fichet et al. 2021 layout) as
 // a spectra CSV: header `wavelength_nm,<name>`, one row per S0 channel. The
 // file is checked against the layout first (attributes, channel names,
-// distinct wavelengths, finite values; renderer/spectral_exr.h).
+// distinct wavelengths, finite values; renderer/film/spectral_exr.h).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>

@@ -5,7 +5,7 @@
 # ratio. Runs in Blender's Python (it has numpy and reads OpenEXR); used to
 # localise the gaps of the Cycles peer (bench/blender_materials.sh).
 #
-#   blender -b --factory-startup -noaudio -P renderer/bench/blender_diff_map.py -- \
+#   blender -b --factory-startup -noaudio -P bench/blender/blender_diff_map.py -- \
 #       A.exr B.exr MAP.png [block=4] [grid=8x6] [scale=10] [rect=NAME:x0,y0,x1,y1 ...]
 #
 # MAP.png: one pixel per image pixel, black at ΔE 0, through red and yellow

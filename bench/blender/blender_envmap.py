@@ -1,8 +1,8 @@
 # The Blender Cycles peer of `prism render --env-map` (issue 14): a glTF
 # (or no model) under an equirectangular map as the world's Environment
-# Texture, written as a linear OpenEXR for renderer/bench/compare_exr.
+# Texture, written as a linear OpenEXR for bench/compare_exr.cpp (bench_compare_exr).
 #
-#   blender -b --factory-startup -noaudio -P renderer/bench/blender_envmap.py -- \
+#   blender -b --factory-startup -noaudio -P bench/blender/blender_envmap.py -- \
 #       MODEL.gltf|none MAP.exr OUT.exr [key=value ...]
 #
 # keys (glTF coordinates, as prism's options): res=640x360 spp=64 depth=5

@@ -3,7 +3,7 @@
 # down -Z, yfov 0.4, 640x360, 16 spp, 5 bounces, uniform white world of
 # strength 1, 2 CPU threads, no denoising, no adaptive sampling.
 #
-#   blender -b --factory-startup -noaudio -P renderer/bench/blender_helmet.py -- \
+#   blender -b --factory-startup -noaudio -P bench/blender/blender_helmet.py -- \
 #       tests/data/models/DamagedHelmet/DamagedHelmet.gltf /tmp/helmet-cycles.png [threads]
 #
 # Prints "blender-cycles: import S s, render S s" where "render" is the

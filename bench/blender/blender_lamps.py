@@ -2,7 +2,7 @@
 # (6 × 6 m), a 300 W point lamp and a sun of 2 W/m², exports it with
 # Blender's glTF exporter in its "Standard" lighting mode (cd, lux × 683),
 # and renders it in Cycles with MAP as the world (160×90, 128 spp):
-#   blender -b --factory-startup -noaudio -P renderer/bench/blender_lamps.py -- \
+#   blender -b --factory-startup -noaudio -P bench/blender/blender_lamps.py -- \
 #       OUT.gltf CYCLES.exr MAP.exr [envonly]
 # then: prism render OUT.gltf -o P.exr --look-from 0,4,5 --look-at 0,0,0 --yfov 0.9 \
 #       --res 160x90 --spp 128 --env-map MAP.exr --lighting-mode standard

@@ -3,7 +3,7 @@
 # strength 1, a look-at camera given in glTF coordinates, a linear OpenEXR
 # for `prism diff` (and an sRGB PNG preview beside it).
 #
-#   blender -b --factory-startup -noaudio -P renderer/bench/blender_materials.py -- \
+#   blender -b --factory-startup -noaudio -P bench/blender/blender_materials.py -- \
 #       MODEL.gltf OUT.exr [key=value ...]
 #
 # keys (glTF coordinates, as prism's --look-from/--look-at/--yfov):

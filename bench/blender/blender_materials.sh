@@ -3,7 +3,7 @@
 # material scenes of issue 13 and prints one line per scene: mean, p95, max
 # CIEDE2000 over 4x4-pixel block means (`prism diff`). Not a CI test.
 #
-#   renderer/bench/blender_materials.sh [OUT_DIR] [SPP] [RES]
+#   bench/blender/blender_materials.sh [OUT_DIR] [SPP] [RES]
 #   (defaults /tmp/prism-materials-peer, 256, 320x180; PRISM=build/bin/prism,
 #    BLENDER=blender, ONLY="name ..." to run only those rows, THREADS=2 for
 #    each renderer)
@@ -11,7 +11,7 @@
 # Every render writes OUT_DIR/<scene>-cycles.{exr,png} and
 # OUT_DIR/<scene>-prism.{exr,png}; both renderers get the same look-at
 # camera, `depth` bounces of every kind and no clamping
-# (renderer/bench/blender_materials.py). Both run under nice.
+# (bench/blender/blender_materials.py). Both run under nice.
 set -eu
 cd "$(dirname "$0")/../.."
 out=${1:-/tmp/prism-materials-peer}
@@ -63,7 +63,7 @@ echo "$scenes" | while IFS='|' read -r name gltf from at yfov keys; do
   if [ -n "${ONLY:-}" ]; then case " $ONLY " in *" $name "*) ;; *) continue ;; esac; fi
   t0=$(date +%s.%N)
   # shellcheck disable=SC2086
-  nice "$blender" -b --factory-startup -noaudio -P renderer/bench/blender_materials.py -- "$gltf" \
+  nice "$blender" -b --factory-startup -noaudio -P bench/blender/blender_materials.py -- "$gltf" \
     "$out/$name-cycles.exr" res="$res" spp="$spp" depth="$depth" from="$from" at="$at" yfov="$yfov" threads="$threads" \
     $keys > "$out/$name-cycles.log" 2>&1
   t1=$(date +%s.%N)

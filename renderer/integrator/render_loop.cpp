@@ -20,7 +20,7 @@ namespace {
 // Dimension block 0 of the sampler is the camera's.
 constexpr uint32_t kCameraDims = 0;
 
-// Means of the exact sums (renderer/sample_sums.h) over `spp` samples.
+// Means of the exact sums (renderer/film/sample_sums.h) over `spp` samples.
 std::vector<Film> films_of(const std::vector<SampleSum>& sum, int n, int width, int height, int spp) {
   std::vector<Film> films(size_t(n), Film(width, height));
   const size_t pixels = size_t(width) * size_t(height);

@@ -43,7 +43,7 @@ struct RenderJob {
   std::string interp = "spectral";  // coeff | spectral (sigmoid cubes)
   std::string space = "srgb";     // the scene's RGB space (srgb | wrgb)
   bool half = false, xyz = false, white_balance = false, png = true;
-  // PNG preview (renderer/tonemap.h): exposure in stops on top of
+  // PNG preview (renderer/film/tonemap.h): exposure in stops on top of
   // auto-exposure (unless exposure_fixed), tone curve clip | aces.
   float exposure = 0;
   bool exposure_fixed = false;

@@ -1,13 +1,13 @@
 #pragma once
 // The lights next-event estimation can sample: KHR_lights_punctual lights,
 // emissive triangles, and the environment (uniform radiance of the chosen
-// illuminant, or an equirectangular map, renderer/environment_map.h).
+// illuminant, or an equirectangular map, renderer/lights/environment_map.h).
 //
 // Selection (pbrt-v4's BVHLightSampler): the infinite lights (the
 // environment, each directional light) and the light BVH over all other
 // lights (point and spot lights, emissive triangles) share u0 equally:
 // 1 / (infinite lights + 1 if the BVH is not empty) each. Inside the BVH a
-// light is picked by spatial importance (renderer/light_bvh.h) or, with
+// light is picked by spatial importance (renderer/lights/light_bvh.h) or, with
 // LightSelection::Power, by power alone (for comparison). A triangle is
 // then sampled uniformly by area; the environment map by its texel
 // distribution, the uniform environment cosine-weighted about the normal.

@@ -96,7 +96,7 @@ struct Material {
   // dielectric (its IOR per wavelength replaces `ior` and `dispersion`),
   // "prism:conductor" a measured metal (complex IOR per wavelength
   // replaces the base-colour metal Fresnel). Indices into
-  // renderer/optics_catalogue.h; -1: none.
+  // renderer/scene/optics_catalogue.h; -1: none.
   int dielectric = -1;
   int conductor = -1;
 
@@ -252,7 +252,7 @@ struct CameraDesc {
 };
 
 // The glTF node graph, kept so that animations can re-pose the scene
-// (renderer/animation.h). Rest pose: the node's own TRS (or matrix).
+// (renderer/scene/animation.h). Rest pose: the node's own TRS (or matrix).
 struct SceneNode {
   double translation[3] = {0, 0, 0}, rotation[4] = {0, 0, 0, 1}, scale[3] = {1, 1, 1};
   bool has_matrix = false;  // a matrix node (animation cannot target it, the spec's rule)

@@ -1,5 +1,5 @@
 # libFuzzer targets (configure with -DPRISM_FUZZ=ON and clang, e.g.
-# `cmake --preset fuzz`): fuzz_gltf (renderer/gltf_loader.h load_gltf),
+# `cmake --preset fuzz`): fuzz_gltf (renderer/gltf/loader.h load_gltf),
 # fuzz_spectra_csv (parse_spectra_csv), fuzz_cube (SigmoidCube::decode and
 # MomentCube::decode). ctest label `fuzz`: a fixed-time run of each from its
 # committed seed corpus (corpus/<target>/, which also holds every crash ever

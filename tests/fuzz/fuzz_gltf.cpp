@@ -1,5 +1,5 @@
 // libFuzzer target: the glTF loader through its real entry point
-// (renderer/gltf_loader.h load_gltf: file sniffing, GLB chunks, tinygltf
+// (renderer/gltf/loader.h load_gltf: file sniffing, GLB chunks, tinygltf
 // parsing, the URI guard, every accessor/bufferView/node/image check, image
 // decoding). Inputs starting with "glTF" are written as .glb, others as
 // .gltf, into a private folder (buffers and images can only come from data
