@@ -24,10 +24,10 @@ add_compile_options(-Wall -Wextra)
 # Haswell, AMD Zen and later) when the building machine runs it: the
 # renderer's shading, uplift and light-BVH arithmetic then contracts to FMA
 # and vectorises 8 wide, ~8% less time per sample on DamagedHelmet
-# (renderer/README.md, "Session 10: the instruction set"). Otherwise, and with
-# -DPRISM_ARCH=x86-64, the generic target of Debian's compiler. `prism`
-# refuses to start on a CPU that lacks what it was compiled for
-# (tools/cpu_guard.cpp), e.g. an older render node of a farm.
+# (docs/measurements/performance.md, "session 10, the instruction set").
+# Otherwise, and with -DPRISM_ARCH=x86-64, the generic target of Debian's
+# compiler. `prism` refuses to start on a CPU that lacks what it was
+# compiled for (tools/cpu_guard.cpp), e.g. an older render node of a farm.
 set(PRISM_ARCH "auto" CACHE STRING "-march for the build: auto (x86-64-v3 if this machine runs it), or a GCC -march value")
 set(PRISM_MARCH "")
 if(PRISM_ARCH STREQUAL "auto")

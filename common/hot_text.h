@@ -4,8 +4,8 @@
 // `.text.hot.*` sections ahead of the rest of `.text`: the functions of a
 // path vertex (trace, shade, surface_point, the BSDF, light and texture
 // sampling, the cube lookup) then share a few pages and instruction-cache
-// sets instead of lying up to 1.7 MB apart in link order (renderer/README.md,
-// "Scenes lit as before"). The same operations, so the same images; the
+// sets instead of lying up to 1.7 MB apart in link order
+// (docs/measurements/performance.md, "session 6, the instruction cache"). The same operations, so the same images; the
 // machine code differs a little, as GCC does not split a function with a
 // section attribute into hot and cold parts.
 //

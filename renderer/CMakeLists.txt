@@ -1,6 +1,7 @@
-# renderer: one folder per pipeline stage (renderer/README.md). Lower
-# folders never include higher ones: base <- scene <- gltf, shading <- bsdf,
-# lights, integrator, film <- job.
+# renderer: one folder per pipeline stage (renderer/README.md, "Folders").
+# Lower folders never include higher ones: base <- {scene, bsdf, film};
+# scene <- gltf; {scene, bsdf} <- shading <- lights <- integrator (+ film)
+# <- job (checked by tests/layout/check_layering.py).
 set(PRISM_RENDERER_FOLDERS base scene gltf gltf/material_extensions shading bsdf lights integrator film job)
 set(PRISM_RENDERER_SOURCES)
 foreach(folder IN LISTS PRISM_RENDERER_FOLDERS)

@@ -8,7 +8,7 @@
   liquid-glass.gltf    a glass of red liquid: glass cup (transmission, ior 1.5,
                        volume) holding a liquid (ior 1.33, volume with an
                        attenuation colour) whose mesh overlaps the cup's wall
-                       by 1 mm, as renderer/README's media rule asks
+                       by 1 mm, as the media rule asks (docs/materials.md, "Media")
   liquid-glass-gap.gltf  the same with the liquid 0.5 mm inside the cavity
                        (an air gap: glass/air and air/liquid interfaces)
   liquid-glass(-gap)-grey.gltf  both with a grey liquid (attenuation colour

@@ -1,5 +1,5 @@
 #pragma once
-// CIE 1931 2° colorimetry on the 1 nm grid (DESIGN.md §4):
+// CIE 1931 2° colorimetry on the 1 nm grid (docs/DESIGN.md, "Colorimetry"):
 //   X = Σ R S x̄ / Σ S ȳ   (a perfect white has Y = 1),
 // CIELAB relative to the perfect white under the same illuminant, CIEDE2000
 // after Sharma, Wu & Dalal (2005).

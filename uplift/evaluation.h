@@ -1,5 +1,6 @@
 #pragma once
-// Round-trip evaluation of a cube against measured spectra (DESIGN.md §4):
+// Round-trip evaluation of a cube against measured spectra (docs/DESIGN.md,
+// "Colorimetry"):
 // a constraint's RGB under the cube's fitting illuminant is uplifted, and
 // CIEDE2000 between the measured and the uplifted spectrum is taken under
 // each evaluation illuminant (the paper's Table 1).

@@ -1,5 +1,6 @@
 #pragma once
-// Fitting the constrained moment cube (paper Sec. 3.3-3.6; DESIGN.md §7):
+// Fitting the constrained moment cube (paper Sec. 3.3-3.6; docs/DESIGN.md,
+// "The constrained moment cube"):
 // seeding with measured constraints, filling outwards with 3-coefficient
 // representations, gamut mapping for wide gamut. See uplift/MOMENT_CUBE.md.
 #include <functional>

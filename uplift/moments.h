@@ -1,6 +1,7 @@
 #pragma once
 // Moment-based reflectance spectra: bounded MESE of Peters et al. 2019, as
-// used by the paper (Sec. 3.1-3.2) and summarised in DESIGN.md §6.
+// used by the paper (Sec. 3.1-3.2) and summarised in docs/DESIGN.md,
+// "Moment spectra".
 //
 // Phase: λ in [kLambdaMin, kLambdaMax] maps linearly to φ in [-π, 0], the
 // signal is mirrored (g(-φ) = g(φ)) so every trigonometric moment is real:

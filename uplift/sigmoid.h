@@ -1,5 +1,6 @@
 #pragma once
-// The sigmoid spectral model of Jakob & Hanika 2019 (DESIGN.md §5):
+// The sigmoid spectral model of Jakob & Hanika 2019 (docs/DESIGN.md,
+// "The sigmoid model"):
 //   s(λ) = σ(c0 t² + c1 t + c2),  σ(x) = 1/2 + x / (2 sqrt(1 + x²)),
 // with t = (λ - kLambdaMin) / kLambdaRange in [0, 1]. The coefficients are
 // stored for normalised t (not nm as rgb2spec does): in nm, c0 λ² + c1 λ

@@ -1,7 +1,7 @@
 #pragma once
 // A spectrum given as samples at increasing wavelengths, linearly
 // interpolated between them. Outside the sampled range a reflectance is held
-// at its end values and an illuminant is zero (DESIGN.md §4).
+// at its end values and an illuminant is zero (docs/DESIGN.md, "Colorimetry").
 #include <array>
 #include <string>
 #include <vector>

@@ -33,7 +33,8 @@ enum class Interpolation { Coefficients, Spectra };
 std::unique_ptr<Uplifter> load_uplifter(const std::string& name_or_path,
                                         Interpolation interpolation = Interpolation::Spectra);
 
-// The spectrum every emitter gets from the chosen illuminant (DESIGN.md §8):
+// The spectrum every emitter gets from the chosen illuminant
+// (docs/DESIGN.md, "Emission"):
 // the SPD normalised to unit luminance (Y = Σ E ȳ = 1). The renderer
 // multiplies it by the light's intensity, its max RGB component m, and the
 // uplifted tint rgb / m, so white lights (r = g = b) emit the illuminant.

@@ -33,8 +33,8 @@
 #                       fresnel_mix weight averaged over the diffuse
 #                       directions, w = 1 - E_l[Schlick(v.h)], h the half
 #                       vector of v and l; vndf: 1 - E_h~VNDF(v)[Schlick(v.h)],
-#                       the light the microfacets do not reflect (renderer/
-#                       README's deliberate deviation); both by quadrature here
+#                       the light the microfacets do not reflect (prism's
+#                       deliberate deviation, docs/materials.md); both by quadrature here
 #   coat=principled|spec  spec: a Principled BSDF with Clearcoat c > 0 becomes
 #                       the spec's layering Mix(base, Glossy GGX(coat
 #                       roughness), c x Fresnel(1.5)) = (1 - c F) base + c F

@@ -1,9 +1,9 @@
 #pragma once
-// Hero wavelength sampling (Wilkie et al. 2014, DESIGN.md §8): every camera
-// sample carries 4 wavelengths, a hero and three more at equal offsets
-// (rotated, wrapped). By default the offsets are taken in the domain of a
-// visible-response CDF (importance sampling, which DESIGN.md allows), see
-// Wavelengths::sample; sample_uniform is the plain form.
+// Hero wavelength sampling (Wilkie et al. 2014; docs/DESIGN.md, "Hero
+// wavelengths"): every camera sample carries 4 wavelengths, a hero and three
+// more at equal offsets (rotated, wrapped). By default the offsets are taken
+// in the domain of a visible-response CDF (importance sampling, divided by
+// its pdf), see Wavelengths::sample; sample_uniform is the plain form.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -128,7 +128,8 @@ struct Wavelengths {
     std::memcpy(w.pdf, &pdf, sizeof pdf);
     return w;
   }
-  // Uniform hero sampling (DESIGN.md §8's basic form), for tests.
+  // Uniform hero sampling (the basic form, docs/DESIGN.md, "Hero
+  // wavelengths"), for tests.
   static Wavelengths sample_uniform(float u) {
     Wavelengths w;
     const float range = float(kLambdaRange);

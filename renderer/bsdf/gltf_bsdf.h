@@ -117,7 +117,7 @@ class GltfBsdf {
   // Some lobe scatters below the surface.
   bool has_transmission() const { return transmits_; }
   // The refraction direction depends on λ: next-event estimation leaves
-  // those directions to BSDF sampling (see integrator.cpp).
+  // those directions to BSDF sampling (see renderer/integrator/path_integrator.cpp).
   bool dispersive_transmission() const { return dispersive_; }
 
   // The GGX pieces of the base specular lobe, public for tests.
@@ -170,8 +170,8 @@ class GltfBsdf {
   // Counted without atomics (copies of a BSDF stay on its thread) and
   // released out of line, so that a core material's BSDF costs a null test
   // where it is copied or destroyed: std::shared_ptr's inlined release sat
-  // at nine places in the path loop (renderer/README.md, "Scenes lit as
-  // before").
+  // at nine places in the path loop (docs/measurements/performance.md,
+  // "session 6, the instruction cache").
   struct Extensions;
   static void retain(Extensions* e);
   static void release(Extensions* e);

@@ -15,7 +15,8 @@ struct BsdfSample {
   bool delta = false;
   // A transmission whose direction depends on the wavelength (dispersion):
   // wi is refracted for lane 0 (the hero), the other lanes' values are not
-  // meaningful and the path must drop them (see integrator.cpp).
+  // meaningful and the path must drop them (see
+  // renderer/integrator/path_integrator.cpp).
   bool dispersive = false;
 };
 

@@ -7,7 +7,7 @@
 // times the sheen colour (applied by the composition). Sampled cosine-
 // weighted. E(μ) is its directional albedo (colour 1), tabulated once
 // by quadrature, for the spec's albedo scaling of the layers beneath:
-//   base · (1 − max(sheenColor) · E) — see bsdf.h.
+//   base · (1 − max(sheenColor) · E) — see gltf_bsdf.h.
 #include "renderer/base/math.h"
 
 namespace prism::render {

@@ -4,8 +4,8 @@
 // addition is associative, so the sum over samples [0, N) is the same
 // number however the range is cut into passes, checkpoints or machines,
 // and in whatever order the pieces are added. That is what makes a merge
-// of sample ranges bitwise identical to one render (renderer/README.md,
-// Sample ranges). The rounding (< 1e-12 per sample) is far below what a
+// of sample ranges bitwise identical to one render (docs/split-renders.md,
+// "Why the merge is exact"). The rounding (< 1e-12 per sample) is far below what a
 // float film holds.
 #include <cmath>
 #include <cstdint>

@@ -16,7 +16,7 @@ namespace {
 using gltf::Document;
 using gltf::Json;
 
-// Extensions other than the material units (gltf/material_extensions.cpp).
+// Extensions other than the material units (gltf/material_extensions/registry.cpp).
 const char* const kSupported[] = {
     "KHR_texture_transform",      "KHR_lights_punctual",     "KHR_mesh_quantization", "EXT_meshopt_compression",
     "KHR_draco_mesh_compression", "EXT_texture_webp",        "KHR_materials_variants", "EXT_mesh_gpu_instancing",

@@ -5,7 +5,7 @@
 // "<file>: <what is wrong>". Unsupported-but-harmless content (points,
 // lines, animations, skins) is skipped with a warning in Scene::warnings.
 // The implementation is in renderer/gltf/, one file per concern (see
-// renderer/README.md).
+// renderer/gltf/README.md; the rules: docs/gltf-loader.md).
 #include <string>
 
 #include "renderer/scene/scene.h"

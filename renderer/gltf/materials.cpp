@@ -72,8 +72,8 @@ void read_core(Document& doc, TextureReader& tex, const Json& gm, const std::str
   mat.double_sided = boolean(doc, gm, "doubleSided", false, what);
 }
 
-// Measured optics beyond the spec, in the material's extras (README,
-// "Measured optics"): "prism:ior" names a catalogue dielectric,
+// Measured optics beyond the spec, in the material's extras
+// (docs/gltf-loader.md, "Material extensions"; docs/materials.md, "Catalogue"): "prism:ior" names a catalogue dielectric,
 // "prism:conductor" a measured metal. Other viewers use the factors.
 void read_prism_extras(const Document& doc, const Json& gm, const std::string& what, Material& mat) {
   const Json* extras = member(gm, "extras");

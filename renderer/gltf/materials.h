@@ -1,6 +1,6 @@
 #pragma once
 // glTF materials: the core metallic-roughness model, then each material
-// extension through its unit (material_extension.h).
+// extension through its unit (material_extensions/registry.h).
 #include "renderer/gltf/textures.h"
 
 namespace prism::render::gltf {

@@ -6,8 +6,8 @@
 // pass sizes are chosen for speed and for how often the loop can stop,
 // checkpoint and check its time budget (only between passes).
 //
-// The size, kPassSamples, was measured on DamagedHelmet (renderer/README.md,
-// "Pass schedule"). Every pass visits each pixel again, with its first
+// The size, kPassSamples, was measured on DamagedHelmet
+// (docs/measurements/performance.md, "session 9, longer passes"). Every pass visits each pixel again, with its first
 // hit's texels and BVH nodes cold by then, and while another process loads
 // the machine longer passes win (16 spp in one pass: 0.952 of the time of
 // 8 + 8). On an otherwise idle machine, which is what bench_render and most

@@ -58,7 +58,8 @@ class MultiChannelPathIntegrator {
   // the scene has a material that scatters below its surface; without one
   // the media, interface and dispersion bookkeeping is compiled out (the
   // same image: it never acts there), which keeps the opaque path's code
-  // small enough for the instruction cache (renderer/README.md, "Scenes lit as before").
+  // small enough for the instruction cache (docs/measurements/performance.md,
+  // "session 6, the instruction cache").
   template <int MC, int MK, bool Transmissive>
   inline void trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L) const;
   // trace() as a function of its own: the instantiations other than the

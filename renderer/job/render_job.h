@@ -57,7 +57,7 @@ struct RenderJob {
   bool env_hidden = false;
   std::string light_sampler = "bvh";  // bvh | power (many-light selection)
   // How KHR_lights_punctual intensities relate to emission and the
-  // environment (renderer/README.md, "Light units"): photometric (glTF's
+  // environment (docs/lighting.md, "Light units"): photometric (glTF's
   // units as they are) or the lighting mode of the Blender exporter that
   // wrote the file: standard (cd, lux × 683: lamps ÷ 683), unitless (× 1),
   // raw (Blender watts: point and spot ÷ 4π).
@@ -76,7 +76,7 @@ struct RenderJob {
   double max_film_mb = 2048;
   // AOV layers of OUT.exr: "albedo,normal,depth,position,uv,material,instance".
   std::string aov;
-  // Sample range (renderer/README.md, "Sample ranges"): with sample_end > 0
+  // Sample range (docs/split-renders.md): with sample_end > 0
   // only samples [sample_begin, sample_end) of settings.spp are rendered and
   // OUT.exr is a partial render (exact sums + merge metadata, no PNG).
   int sample_begin = 0, sample_end = 0;

@@ -64,8 +64,9 @@ class LightBvh {
   // clusters of ≤ 4096 instead of a tree 15 levels deep: its nodes stay in
   // cache and a sample costs a descent as short as for a mesh of a few
   // hundred triangles plus one alias lookup. 64 clusters resolve a mesh as
-  // finely as 8-triangle leaves resolve a 480-triangle one (README:
-  // Lighting figures, for the noise measured against 1024-triangle leaves).
+  // finely as 8-triangle leaves resolve a 480-triangle one
+  // (docs/measurements/light-sampling.md, "leaf clusters with alias tables",
+  // for the noise measured against 1024-triangle leaves).
   static constexpr int kLeafLights = 8;
   static constexpr int kLeavesPerGroup = 64;
   static constexpr int kMaxLeafLights = 4096;

@@ -5,7 +5,7 @@
 // surface (a single quad for a window pane, a leaf) cannot be entered and
 // left; prism renders it with the extension's thin-walled approximation
 // instead: thin walled, absorbing along thickness × thicknessTexture.G
-// (mesh units) per crossing (material_extensions.cpp).
+// (mesh units) per crossing (renderer/shading/shading_inputs.cpp).
 #include <vector>
 
 #include "renderer/scene/scene.h"
@@ -36,7 +36,9 @@ SelfShadow self_shadow(const std::vector<const MeshPrimitive*>& parts);
 // triangles first (the classification of a 262144-triangle sphere takes
 // ~0.2 s of loading). (A skippable instance is an Embree instance, whose
 // transform every other ray pays: a 480-triangle sphere renders 8% slower
-// that way, a 262144-triangle one ~15% faster; renderer/README.md.)
+// that way, a 262144-triangle one ~22% faster; docs/measurements/
+// light-sampling.md, "session 5, the 4-wide tree and shadow rays that skip
+// their emitter".)
 constexpr size_t kMinShadowSkipTriangles = 4096;
 void mark_self_shadowing(Scene& scene);
 

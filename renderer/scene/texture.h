@@ -1,8 +1,9 @@
 #pragma once
-// Images and textures. Images are decoded once to linear float RGBA (colour
-// textures through the scene space's transfer function, data textures such as
-// normal or metal-roughness maps as they are), so filtering happens in linear
-// RGB. Textures add a glTF sampler (wrap modes, nearest / bilinear) and the
+// Images and textures. Images are decoded once and kept as the file's own
+// 8- or 16-bit RGBA codes, with a per-image table from code to linear value
+// (colour textures through the scene space's transfer function, data
+// textures such as normal or metal-roughness maps as they are), so a fetch
+// yields linear values and filtering happens in linear RGB. Textures add a glTF sampler (wrap modes, nearest / bilinear) and the
 // KHR_texture_transform of the material slot that uses them.
 #include <climits>
 #include <cstdint>

@@ -3,7 +3,7 @@
 // colour, linear RGB of the scene space) uplifted at the 4 wavelengths,
 // the BSDF built from the material's inputs (shading_inputs.h), and the
 // emission, which follows the project's emitter convention
-// (docs/DESIGN.md, "Emitters"):
+// (docs/DESIGN.md, "Emission"):
 //   L_e(λ) = E(λ) · max(rgb) · uplift(rgb / max(rgb))(λ)
 // where E is the illuminant's SPD normalised to unit luminance.
 #include "renderer/base/deferred.h"

@@ -1,7 +1,7 @@
 // The glTF material extensions at a shading point: each KHR_materials_*
 // block of `Material` (filled by the loader) becomes the matching inputs of
-// the BSDF composition (bsdf.h), with its textures applied where the
-// extension's text says; and the optics the integrator asks the material
+// the BSDF composition (renderer/bsdf/gltf_bsdf.h), with its textures
+// applied where the extension's text says; and the optics the integrator asks the material
 // for (IOR per wavelength, the enclosed medium's absorption).
 #include "renderer/shading/shading_inputs.h"
 

@@ -1,7 +1,8 @@
-# Hostile-input suite (DESIGN.md §9), ctest labels `cli` and `hostile`: every
-# line of hostile/cases.txt runs the real prism executable on a committed
-# malformed file and checks the exit code, the one-line error naming the
-# file, and that no output (stdout or file) is left behind (run_case.sh).
+# Hostile-input suite (docs/DESIGN.md, "Error policy"), ctest labels `cli`
+# and `hostile`: every line of hostile/cases.txt runs the real prism
+# executable on a committed malformed file and checks the exit code, the
+# one-line error naming the file, and that no output (stdout or file) is
+# left behind (run_case.sh).
 set(HOSTILE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/hostile)
 # Cases that currently fail because of a known loader bug (reported; see
 # tests/README.md): registered but disabled until fixed.

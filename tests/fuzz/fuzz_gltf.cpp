@@ -1,6 +1,6 @@
 // libFuzzer target: the glTF loader through its real entry point
-// (renderer/gltf/loader.h load_gltf: file sniffing, GLB chunks, tinygltf
-// parsing, the URI guard, every accessor/bufferView/node/image check, image
+// (renderer/gltf/loader.h load_gltf: file sniffing, GLB chunks, prism's own
+// JSON-based parsing (nlohmann::json, renderer/gltf/), the URI guard, every accessor/bufferView/node/image check, image
 // decoding). Inputs starting with "glTF" are written as .glb, others as
 // .gltf, into a private folder (buffers and images can only come from data
 // URIs: nothing else is there). prism::Error is the expected outcome for

@@ -258,7 +258,7 @@ TEST_CASE("reflection lobes are reciprocal: f(wo, wi) = f(wi, wo)") {
 
 TEST_CASE("a BSDF with extensions copies, moves and assigns: every copy evaluates the same, the shared lobes live as long as one holder") {
   // The extension block is shared between copies with a count of its own
-  // (bsdf.h); the sanitizer stage sees a count that frees too early or never.
+  // (gltf_bsdf.h); the sanitizer stage sees a count that frees too early or never.
   BsdfParams p;
   p.metallic = 0, p.roughness = 0.6f, p.base = Spectral(0.7f, 0.5f, 0.3f, 0.2f), p.clearcoat = 1, p.clearcoat_roughness = 0.3f;
   p.sheen = Spectral(0.5f), p.sheen_max = 0.5f, p.sheen_roughness = 0.4f;

@@ -1,7 +1,7 @@
 #pragma once
 // One glTF material extension = one unit: a function that reads the
-// extension's JSON object into the Material (renderer/scene/scene.h), registered
-// by name in material_extensions.cpp. Units see their object only through
+// extension's JSON object into the Material (renderer/scene/scene.h),
+// registered by name in registry.cpp. Units see their object only through
 // ExtensionObject's checked getters, so they need no JSON library and every
 // bad value is one line naming the material, the extension and the field.
 #include <string>

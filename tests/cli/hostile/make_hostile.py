@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Writes the hostile-input files of tests/cli/hostile/ (DESIGN.md §9).
+"""Writes the hostile-input files of tests/cli/hostile/ (docs/DESIGN.md,
+"Error policy").
 Pure Python, deterministic. The three good_*.cube files are inputs (small
 cubes fitted once with `prism fit --res 2`, see tests/README.md); every
 damaged cube is derived from them, re-checksummed (XXH64, implemented here)
@@ -245,7 +246,7 @@ gltf("gltf/buffer_data_uri_short_large.gltf", g)
 g, data = triangle_gltf()
 g["buffers"][0]["byteLength"] = len(data) - 8
 gltf("gltf/buffer_data_uri_longer.gltf", g)
-# data URIs tinygltf does not decode (it would look for a file of that name)
+# a data URI that is not base64: refused with one line naming the buffer (never read as a file)
 g, data = triangle_gltf()
 g["buffers"][0]["uri"] = "data:application/octet-stream," + "%00" * 2000
 gltf("gltf/buffer_data_uri_not_base64.gltf", g)
