@@ -36,9 +36,9 @@ SelfShadow self_shadow(const std::vector<const MeshPrimitive*>& parts);
 // triangles first (the classification of a 262144-triangle sphere takes
 // ~0.2 s of loading). (A skippable instance is an Embree instance, whose
 // transform every other ray pays: a 480-triangle sphere renders 8% slower
-// that way, a 262144-triangle one ~22% faster; docs/measurements/
-// light-sampling.md, "session 5, the 4-wide tree and shadow rays that skip
-// their emitter".)
+// that way, a 262144-triangle one ~22% faster;
+// docs/measurements/light-sampling.md, "session 5, the 4-wide tree and
+// shadow rays that skip their emitter".)
 constexpr size_t kMinShadowSkipTriangles = 4096;
 void mark_self_shadowing(Scene& scene);
 

@@ -149,8 +149,9 @@ TEST_CASE("spectral EXR: integrating the bins with the CIE 1931 CMFs gives the R
         MESSAGE(std::string(il), " ", std::string(bins), " XYZ[", k, "]: film ", film[k], ", bins (CMF integrated per bin) rel. error ", e_box,
                 ", centre rule ", e_centre);
         // The quadrature error: the light outside 377.5-782.5 nm and the
-        // variation of L x̄ inside a bin (measured, docs/measurements/
-        // spectral-output.md, "agreement of the bins with the XYZ film":
+        // variation of L x̄ inside a bin (measured,
+        // docs/measurements/spectral-output.md, "agreement of the bins with
+        // the XYZ film":
         // <= 0.11% with 5 nm bins, <= 1.05% with 10 nm bins under FL11).
         const double tol = step < 7 ? 0.003 : 0.02;
         CHECK(e_box < tol);
