@@ -10,7 +10,7 @@
 #     parts in the page cache, as after a first read from a shared folder).
 # Defaults: build/bin/prism, 1920x1080, 16 parts. Run it on an idle machine.
 set -euo pipefail
-cd "$(dirname "$0")/../.."
+cd "$(dirname "$0")/.."
 prism=${1:-build/bin/prism}
 res=${2:-1920x1080}
 parts=${3:-16}
