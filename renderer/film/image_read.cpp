@@ -24,7 +24,7 @@ void set_matrix(LinearImage& im, const Imf::Chromaticities& c) {
 
 double srgb_decode(double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); }
 
-LinearImage read_exr(const std::string& path) {
+LinearImage read_linear_exr(const std::string& path) {
   LinearImage im;
   try {
     Imf::RgbaInputFile file(path.c_str());
@@ -79,7 +79,7 @@ LinearImage read_linear_image(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such file");
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".exr" ? read_exr(path) : read_ldr(path);
+  return ext == ".exr" ? read_linear_exr(path) : read_ldr(path);
 }
 
 }  // namespace prism::render

@@ -36,7 +36,7 @@ void check_size(const std::string& path, long long w, long long h) {
 
 // Float R, G, B (or Y alone) through the general interface: the RGBA
 // interface would round to half, which overflows above 65504 (a sun).
-EnvironmentImage read_exr(const std::string& path) {
+EnvironmentImage read_environment_exr(const std::string& path) {
   try {
     Imf::InputFile file(path.c_str());
     const Imath::Box2i dw = file.header().dataWindow();
@@ -148,7 +148,7 @@ EnvironmentImage read_environment_image(const std::string& path, std::vector<std
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such environment map file");
   EnvironmentImage im;
-  if (ext == ".exr") im = read_exr(path);
+  if (ext == ".exr") im = read_environment_exr(path);
   else if (ext == ".hdr") im = read_hdr(path);
   else throw Error(path + ": the environment map must be OpenEXR (.exr) or Radiance (.hdr)");
   size_t bad = 0, clamped = 0;
