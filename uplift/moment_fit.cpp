@@ -349,7 +349,10 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
   std::map<int, std::vector<size_t>> by_level;
   for (size_t p = lattice.size(); p < points; ++p)
     if (!tree.hanging(p) && reps[p].empty()) by_level[tree.level(p)].push_back(p);
-  for (const auto& [level, fine] : by_level) {
+  // A plain loop variable, not a structured binding: clang 14 refuses to
+  // capture structured bindings in lambdas (C++20 allows it, P1091).
+  for (const auto& level_points : by_level) {
+    const std::vector<size_t>& fine = level_points.second;
     tbb::parallel_for(size_t(0), fine.size(), [&](size_t n) {
       const size_t idx = fine[n];
       GridSpectrum prior{};
