@@ -29,6 +29,8 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 }  // namespace
 
+const char* fill_name(FillMethod f) { return f == FillMethod::Learned ? "learned" : "recalc"; }
+
 std::string MomentFitReport::summary() const {
   std::ostringstream o;
   o.setf(std::ios::fixed);
@@ -48,6 +50,9 @@ std::string MomentFitReport::summary() const {
   }
   o << "filled " << filled_points << " points (" << fill_more_moments << " needed 4-8 moments), gamut-mapped "
     << gamut_mapped << ", worst fill ΔE00 " << worst_fill_delta_e << " (" << fill_above_0_1 << " above 0.1)\n";
+  if (learned_points + learned_fallbacks > 0)
+    o << "learned fill: " << learned_points << " points took the learned spectrum, " << learned_fallbacks
+      << " fell back to the recalculation\n";
   o << "time: seeding " << seconds_seeding << " s, fitting " << seconds_fitting << " s, gamut mapping "
     << seconds_gamut << " s, total " << seconds_total << " s\n";
   return o.str();
@@ -57,6 +62,9 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
                            const MomentProgressFn& progress) {
   if (opt.max_coefficients < 4 || opt.max_coefficients > kMaxCoefficients)
     throw Error("--max-coefficients: " + std::to_string(opt.max_coefficients) + " outside 4.." +
+                std::to_string(kMaxCoefficients));
+  if (opt.learned_moments < 3 || opt.learned_moments > kMaxCoefficients)
+    throw Error("--learned-moments: " + std::to_string(opt.learned_moments) + " outside 3.." +
                 std::to_string(kMaxCoefficients));
   const auto t_start = Clock::now();
   MomentFitReport rep;
@@ -252,7 +260,16 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
   // trilinear blend of the 8 aims at the constraint's RGB is the constraint
   // itself: interpolation returns the seed, and the distance residual no
   // longer fights the colour residuals.
-  const std::array<GridSpectrum, 3> offset_basis = least_norm_basis(to_rgb);
+  //
+  // The learned fill's prior: every constraint (also those not seeded: they
+  // are measured spectra of the same family all the same). With it the
+  // offset follows the set's linear model instead (C = P (W P)⁻¹, also
+  // linear and shared by the 8 corners, so the seed is still returned): the
+  // corners of seeded cells then predict their colours as the fill does.
+  const bool learned = opt.fill == FillMethod::Learned;
+  const LearnedPrior learned_prior(to_rgb, learned ? spectra : std::vector<GridSpectrum>{},
+                                   learned ? rgb : std::vector<Vec3>{}, opt.learned);
+  const std::array<GridSpectrum, 3> offset_basis = learned ? learned_prior.correction() : least_norm_basis(to_rgb);
   tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
     const CornerJob& job = jobs[j];
     const size_t c = job.constraint;
@@ -302,6 +319,31 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
     ids[p].push_back(static_cast<int32_t>(jobs[j].constraint));
   }
   const bool unconstrained = jobs.empty();
+  std::atomic<size_t> learned_points{0}, learned_fallbacks{0};
+  // Below this confidence the learned spectrum is left out altogether: the
+  // point is filled exactly as by the recalculation.
+  constexpr double kMinConfidence = 0.05;
+  const double learned_tolerance = std::min(0.01, opt.max_delta_e);
+  auto fill_point = [&](const Vec3& tgt, const GridSpectrum& generic) -> Fitted {
+    if (!learned || learned_prior.empty()) return fill_fit(ctx, sigmoid_fitter, tgt, generic);
+    const LearnedPrior::Prediction pr = learned_prior.predict(tgt);
+    if (pr.confidence < kMinConfidence) return fill_fit(ctx, sigmoid_fitter, tgt, generic);
+    // Blend towards the generic prior by the confidence, back to the
+    // target's RGB along the linear model; its first |c| moments (bounded
+    // MESE: the smoothest spectrum with them, always in [0, 1]) start a
+    // colour-only fit, which moves them only as far as the colour needs.
+    GridSpectrum aim;
+    for (int i = 0; i < kGridCount; ++i) aim[i] = pr.confidence * pr.spectrum[i] + (1 - pr.confidence) * generic[i];
+    learned_prior.correct_to(aim, tgt);
+    Fitted f = fit_point(ctx, tgt, trigonometric_moments(aim, opt.learned_moments), nullptr, 20);
+    if (f.ok && f.delta_e <= learned_tolerance) {
+      ++learned_points;
+      return f;
+    }
+    ++learned_fallbacks;
+    Fitted g = fill_fit(ctx, sigmoid_fitter, tgt, generic);
+    return f.ok && f.delta_e < g.delta_e ? f : g;
+  };
   if (seeds.empty()) seeds = lattice.centre_points();
   std::vector<double> fill_de(points, 0.0);
   auto store_fill = [&](size_t idx, Fitted f) {
@@ -331,7 +373,7 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
           for (int i = 0; i < kGridCount; ++i) prior[i] += s[i] / pri.size();
         }
       }
-      store_fill(idx, fill_fit(ctx, sigmoid_fitter, tgt, prior));
+      store_fill(idx, fill_point(tgt, prior));
     });
   }
   // The fine points of refined voxels, coarse levels first: the prior is
@@ -360,7 +402,7 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
         const GridSpectrum s = spectrum_of(q);
         for (int i = 0; i < kGridCount; ++i) prior[i] += w * s[i];
       }
-      store_fill(idx, fill_fit(ctx, sigmoid_fitter, target[idx], prior));
+      store_fill(idx, fill_point(target[idx], prior));
     });
     rep.filled_fine_points += fine.size();
   }
@@ -372,6 +414,8 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
       rep.fill_more_moments += reps[i][0].moments.size() > 3;
     }
   }
+  rep.learned_points = learned_points;
+  rep.learned_fallbacks = learned_fallbacks;
   rep.seconds_fitting = since(t);
   if (progress) progress(total_work, total_work);
 
@@ -381,12 +425,19 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
   h.res = res;
   h.max_delta_e = opt.max_delta_e;
   h.illuminant = il.name;
+  std::string fill_setting = "3-moments";
+  if (learned) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "learned(k=%d,reach=%g,moments=%d,%s)", opt.learned.neighbours, opt.learned.reach,
+                  opt.learned_moments, learned_prior.uses_linear_model() ? "pca3" : "least-norm");
+    fill_setting = buf;
+  }
   char tol_text[32];
   std::snprintf(tol_text, sizeof tol_text, "%g", tol);
   h.settings = "constraints=" + opt.constraints_source +
                ";max_coefficients=" + std::to_string(opt.max_coefficients) +
                ";max_sample_error=" + std::to_string(opt.max_sample_error) + ";solver=ceres::TinySolver;residual=CIELAB+RMS-distance;"
-               "fill=3-moments;gamut=node-clip-depth-" + std::to_string(depth) +
+               "fill=" + fill_setting + ";gamut=node-clip-depth-" + std::to_string(depth) +
                ";structure=" + (adaptive ? "adaptive" : "uniform") + ";metamer_tolerance=" + tol_text +
                (unconstrained ? ";unconstrained" : "");
   MomentCube::Builder b(h, opt.constraints.names, status, metamer_of,

@@ -5,11 +5,21 @@
 #include <functional>
 #include <string>
 
+#include "uplift/learned_prior.h"
 #include "uplift/moment_cube.h"
 #include "uplift/moments.h"
 #include "uplift/spectra_csv.h"
 
 namespace prism {
+
+// How unconstrained points get their spectra (uplift/MOMENT_CUBE.md, §4 and
+// "The learned fill"). Recalculation: the paper's coefficient recalculation
+// of the neighbours' spectra, 3 moments, i.e. the spectrum is fixed by the
+// colour (generic and smooth). Learned: near the constraints, the spectrum
+// their linear model and kernel regression predict (uplift/learned_prior.h),
+// stored with learned_moments moments; far from them, as Recalculation.
+enum class FillMethod { Recalculation, Learned };
+const char* fill_name(FillMethod f);
 
 struct MomentFitOptions {
   RgbSpaceId space = RgbSpaceId::SRGB;
@@ -32,6 +42,9 @@ struct MomentFitOptions {
   // Of metamers (or, uniform, of constraints sharing a voxel) the one named
   // here is kept; otherwise the first in the file.
   std::vector<std::string> keep;
+  FillMethod fill = FillMethod::Recalculation;
+  LearnedPriorOptions learned;
+  int learned_moments = 8;
   SpectraTable constraints;  // may have no columns: an unconstrained cube
   std::string constraints_source = "constraints";
 };
@@ -48,6 +61,9 @@ struct MomentFitReport {
   // many stay above 0.1, how many needed more than 3 moments.
   double worst_fill_delta_e = 0;
   size_t fill_above_0_1 = 0, fill_more_moments = 0;
+  // Learned fill: points that took the learned spectrum, and how many of
+  // them fell back to the recalculation (colour not reached).
+  size_t learned_points = 0, learned_fallbacks = 0;
   std::string summary() const;
 };
 

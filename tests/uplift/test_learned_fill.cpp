@@ -1,0 +1,228 @@
+// The learned fill (issue 35, uplift/MOMENT_CUBE.md "The learned fill"):
+// on an atlas drawn from a known 3-dimensional spectral basis it recovers
+// held-out spectra that the recalculation cannot; constraints stay exact,
+// lookups continuous across every face, spectra in [0, 1], every filled
+// point's colour within the max ΔE.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "uplift/colorimetry.h"
+#include "uplift/evaluation.h"
+#include "uplift/gamut.h"
+#include "uplift/illuminant.h"
+#include "uplift/lattice.h"
+#include "uplift/moment_fit.h"
+#include "uplift/moments.h"
+#include "uplift/rgb_space.h"
+
+using namespace prism;
+
+namespace {
+
+// Spectra a0 + a1 g(450, 55) + a2 g(610, 65) on 380..780 nm in 5 nm steps
+// (g: Gaussian bump at centre, width): a known 3-dimensional linear model.
+// Coefficients uniform in [0.05, 0.3] x [0, 0.55] x [0, 0.55], so every
+// spectrum lies in [0.05, 0.9].
+SpectraTable basis_atlas(int n, unsigned seed) {
+  SpectraTable t;
+  for (int l = 380; l <= 780; l += 5) t.wavelengths.push_back(l);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < n; ++k) {
+    const double a0 = 0.05 + 0.25 * u(rng), a1 = 0.55 * u(rng), a2 = 0.55 * u(rng);
+    std::vector<double> s;
+    for (double l : t.wavelengths)
+      s.push_back(a0 + a1 * std::exp(-std::pow((l - 450) / 55, 2)) + a2 * std::exp(-std::pow((l - 610) / 65, 2)));
+    t.columns.push_back(std::move(s));
+    t.names.push_back("basis" + std::to_string(k));
+  }
+  return t;
+}
+
+// 11^3: on a 6^3 lattice the cells (~20 ΔE*ab) are too coarse for any fill
+// to matter much (learned RMS 0.020 against 0.056); at 11^3 and 16^3 the
+// learned fill is within 0.003 RMS.
+constexpr int kTrain = 60, kHeldOut = 40, kRes = 11;
+
+MomentCube fit_basis(FillMethod fill) {
+  MomentFitOptions o;
+  o.res = kRes;
+  o.fill = fill;
+  o.constraints = basis_atlas(kTrain, 35);
+  return fit_moment_cube(o);
+}
+const MomentCube& learned_cube() {
+  static const MomentCube c = fit_basis(FillMethod::Learned);
+  return c;
+}
+const MomentCube& recalc_cube() {
+  static const MomentCube c = fit_basis(FillMethod::Recalculation);
+  return c;
+}
+
+struct Recovery {
+  double rms = 0, worst_sample = 0, mean_de = 0;
+};
+// Held-out spectra (same model, other draws) through a cube: RMS and worst
+// sample difference on the 1 nm grid, mean ΔE00 over the 24 Table 1
+// illuminants.
+Recovery recovery(const MomentCube& cube) {
+  const SpectraTable held = basis_atlas(kTrain + kHeldOut, 35);  // the first kTrain are the training set
+  SpectraTable test;
+  test.wavelengths = held.wavelengths;
+  for (int c = kTrain; c < kTrain + kHeldOut; ++c) {
+    test.names.push_back(held.names[size_t(c)]);
+    test.columns.push_back(held.columns[size_t(c)]);
+  }
+  const SpectrumToRgb to_rgb(rgb_space(RgbSpaceId::SRGB), illuminant("D65"));
+  Recovery r;
+  double sq = 0;
+  for (size_t c = 0; c < test.names.size(); ++c) {
+    const GridSpectrum s = test.spectrum(c).on_grid();
+    const GridSpectrum up = uplift_on_grid(cube, to_rgb.rgb(s));
+    for (int i = 0; i < kGridCount; ++i) {
+      sq += (up[i] - s[i]) * (up[i] - s[i]);
+      r.worst_sample = std::max(r.worst_sample, std::abs(up[i] - s[i]));
+    }
+  }
+  r.rms = std::sqrt(sq / (test.names.size() * kGridCount));
+  const std::vector<RoundTrip> rt = round_trips(cube, cube.header(), test, std::vector<bool>(test.names.size(), true),
+                                                split_illuminant_list("table1"));
+  for (const RoundTrip& x : rt) r.mean_de += x.delta_e / rt.size();
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("learned fill: held-out spectra of a 3-dimensional basis atlas are recovered, the recalculation's are not") {
+  const Recovery l = recovery(learned_cube()), c = recovery(recalc_cube());
+  MESSAGE("3-basis atlas, " << kTrain << " constraints, " << kHeldOut << " held out, " << kRes
+                            << "^3: learned fill RMS " << l.rms << ", worst sample " << l.worst_sample
+                            << ", Table 1 mean ΔE00 " << l.mean_de << "; recalculation RMS " << c.rms
+                            << ", worst sample " << c.worst_sample << ", mean ΔE00 " << c.mean_de);
+  CHECK(l.rms < 0.006);
+  CHECK(l.mean_de < 0.08);
+  CHECK(c.rms > 5 * l.rms);
+  CHECK(c.mean_de > 3 * l.mean_de);
+}
+
+TEST_CASE("learned fill: constraints exact, [0, 1], every filled point's colour within the max ΔE") {
+  const MomentCube& cube = learned_cube();
+  const SpectrumToRgb to_rgb(rgb_space(RgbSpaceId::SRGB), illuminant("D65"));
+  const Vec3& white = to_rgb.colorimeter().white();
+  // Constraints: the lookup at each seeded RGB is its stored representation.
+  double worst_seed = 0;
+  size_t seeded = 0;
+  for (size_t c = 0; c < cube.constraint_names().size(); ++c) {
+    const SeedRep* s = cube.seed(c);
+    if (!s) continue;
+    ++seeded;
+    for (int i = 0; i < kGridCount; i += 4) {
+      float lambda[4], cosp[4], got[4], own[4];
+      for (int j = 0; j < 4; ++j) lambda[j] = float(grid_lambda(std::min(i + j, kGridCount - 1)));
+      cube.reflectance(s->rgb, lambda, got);
+      cos_phase4(lambda, cosp);
+      evaluate_lagrange4_cos(cube.seed_lagrange(*s), s->count, cosp, own);
+      for (int j = 0; j < 4; ++j) worst_seed = std::max(worst_seed, double(std::abs(got[j] - std::clamp(own[j], 0.0f, 1.0f))));
+    }
+  }
+  CHECK(seeded == size_t(kTrain));
+  CHECK(worst_seed < 1e-5);
+  // Every top lattice point and every fine point that holds only a fill
+  // representation: its spectrum (the lookup there) within max ΔE of its
+  // RGB, inside [0, 1]. (Gamut-mapped points aim at their mapped colour:
+  // none in sRGB under D65 for these cubes, checked.)
+  const ReflectanceGamut gamut(rgb_space(RgbSpaceId::SRGB), illuminant("D65"));
+  const Lattice lattice{kRes};
+  double worst_de = 0;
+  size_t filled = 0, learned_points = 0;
+  for (size_t p = 0; p < lattice.size(); ++p) {
+    bool fill_only = true;
+    for (const MomentRep* r = cube.reps_begin(p); r != cube.reps_end(p); ++r) {
+      fill_only &= r->id == kNoConstraint;
+      learned_points += r->id == kNoConstraint && r->count > 3;
+    }
+    const Vec3 rgb = lattice.rgb(p);
+    const GridSpectrum s = uplift_on_grid(cube, rgb);
+    for (double v : s) {
+      REQUIRE(v >= 0.0);
+      REQUIRE(v <= 1.0);
+    }
+    if (!fill_only || !gamut.contains(rgb)) continue;
+    ++filled;
+    worst_de = std::max(worst_de, ciede2000(xyz_to_lab(to_rgb.rgb_to_xyz(rgb), white),
+                                            xyz_to_lab(to_rgb.colorimeter().xyz(s), white)));
+  }
+  // Random lookups stay in [0, 1] as well.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int i = 0; i < 2000; ++i) {
+    const float rgb[3] = {u(rng), u(rng), u(rng)}, lambda[4] = {380.5f, 455.f, 590.f, 779.f};
+    float out[4];
+    cube.reflectance(rgb, lambda, out);
+    for (float v : out) {
+      REQUIRE(v >= 0.0f);
+      REQUIRE(v <= 1.0f);
+    }
+  }
+  MESSAGE("learned 3-basis cube: " << seeded << " seeds, worst seed difference " << worst_seed << "; " << filled
+                                   << " filled top points (" << learned_points << " with learned spectra), worst ΔE00 "
+                                   << worst_de << " (max ΔE " << cube.header().max_delta_e << ")");
+  CHECK(learned_points > 0);
+  CHECK(worst_de <= cube.header().max_delta_e);
+}
+
+TEST_CASE("learned fill: lookups are continuous across every face, coarse/fine faces included") {
+  const MomentCube& cube = learned_cube();
+  const float lambda[4] = {433.3f, 512.7f, 587.1f, 655.9f};
+  const int res = cube.header().res;
+  const float kEps = 2.5e-7f;
+  double worst = 0;
+  size_t probes = 0;
+  auto probe = [&](float a[3], int axis, float x) {
+    float b[3];
+    std::memcpy(b, a, sizeof b);
+    a[axis] = x - kEps;
+    b[axis] = x + kEps;
+    float oa[4], ob[4];
+    cube.reflectance(a, lambda, oa);
+    cube.reflectance(b, lambda, ob);
+    ++probes;
+    for (int i = 0; i < 4; ++i) worst = std::max(worst, double(std::abs(oa[i] - ob[i])));
+  };
+  const double top = 1.0 / (res - 1);
+  for (const TreeLeaf& l : cube.tree().leaves()) {
+    const uint32_t vr = uint32_t(res - 1);
+    const uint32_t vc[3] = {l.voxel % vr, (l.voxel / vr) % vr, l.voxel / (vr * vr)};
+    double lo[3];
+    const double size = top * l.size / kKeyUnit;
+    for (int a = 0; a < 3; ++a) lo[a] = top * (vc[a] + double(l.lo[a]) / kKeyUnit);
+    for (int axis = 0; axis < 3; ++axis)
+      for (int side = 0; side < 2; ++side) {
+        const float x = float(lo[axis] + side * size);
+        if (x <= kEps || x >= 1 - kEps) continue;
+        for (int u = 0; u < 4; ++u)
+          for (int v = 0; v < 4; ++v) {
+            float p[3];
+            p[(axis + 1) % 3] = float(lo[(axis + 1) % 3] + size * (u + 0.5) / 4);
+            p[(axis + 2) % 3] = float(lo[(axis + 2) % 3] + size * (v + 0.5) / 4);
+            probe(p, axis, x);
+          }
+      }
+  }
+  for (int face = 1; face < res - 1; ++face)
+    for (float u = 0.013f; u < 1.0f; u += 0.019f)
+      for (float v = 0.021f; v < 1.0f; v += 0.023f)
+        for (int axis = 0; axis < 3; ++axis) {
+          float p[3] = {u, v, 0.5f * (u + v)};
+          probe(p, axis, float(face * top));
+        }
+  MESSAGE("learned 3-basis cube: " << cube.tree().leaves().size() << " octree leaves; worst jump across a face "
+                                   << worst << " over " << probes << " probe pairs");
+  CHECK(cube.tree().leaves().size() > 0);  // the coarse/fine faces are tested too
+  CHECK(worst < 1e-3);
+}

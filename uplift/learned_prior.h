@@ -1,0 +1,72 @@
+#pragma once
+// The spectral prior of the learned fill (issue 35, `prism fit --fill
+// learned`; uplift/MOMENT_CUBE.md, "The learned fill"): at an RGB t, the
+// spectrum predicted from the cube's own constraints instead of a generic
+// smooth one.
+//
+//   ŝ(t) = Σ_j K(d_j) [s_j + C (t − rgb_j)] / Σ_j K(d_j)
+//
+// over the k constraints nearest to t in CIELAB (under the fitting
+// illuminant), d_j their ΔE*ab to t. C = P (W P)⁻¹ moves a spectrum's RGB
+// by an offset along the linear model of the constraint set: P are its
+// first three principal components (Maloney 1986; Maloney & Wandell's
+// linear models), W the spectrum -> RGB weights, so every corrected
+// neighbour has exactly t's RGB and stays in the span the set spans. The
+// neighbours are weighted with a Gaussian kernel of adaptive width (half the
+// distance to the k-th neighbour), i.e. Nadaraya-Watson regression in
+// colour space (the locally weighted reconstruction of Agahian, Amirshahi &
+// Amirshahi 2008, who weight training samples by their colour difference to
+// the target; kernel regression of reflectances: Heikkinen et al. 2008).
+//
+// confidence(t) = exp(−½ (d_1 / reach)²) says how far t is from the nearest
+// constraint; the fill blends ŝ with its generic prior by it, so far from
+// every constraint it is today's fill.
+#include <array>
+#include <vector>
+
+#include "uplift/rgb_space.h"
+#include "uplift/spectrum.h"
+
+namespace prism {
+
+struct LearnedPriorOptions {
+  int neighbours = 8;   // k
+  double reach = 10.0;  // ΔE*ab at which the confidence is exp(−½)
+};
+
+class LearnedPrior {
+ public:
+  // spectra: the constraints on the 1 nm grid (in [0, 1]); rgb: theirs under
+  // to_rgb's illuminant. Fewer than 4 constraints, or a set whose principal
+  // components do not span three colours, use the least-norm offset instead
+  // of the linear model.
+  LearnedPrior(const SpectrumToRgb& to_rgb, std::vector<GridSpectrum> spectra, std::vector<Vec3> rgb,
+               LearnedPriorOptions options = {});
+
+  struct Prediction {
+    GridSpectrum spectrum{};  // in [0, 1]; its RGB is t unless clamping prevented it
+    double confidence = 0;    // 0 without constraints
+  };
+  Prediction predict(const Vec3& rgb) const;
+
+  // Moves s towards the RGB t along the correction basis, clamped to [0, 1]
+  // (three rounds, as clamping moves the colour again).
+  void correct_to(GridSpectrum& s, const Vec3& t) const;
+
+  // C: column k moves a spectrum's RGB by e_k (the least-norm offset when
+  // there is no linear model).
+  const std::array<GridSpectrum, 3>& correction() const { return correction_; }
+  bool empty() const { return spectra_.empty(); }
+  bool uses_linear_model() const { return linear_model_; }
+
+ private:
+  const SpectrumToRgb* to_rgb_;
+  LearnedPriorOptions options_;
+  std::vector<GridSpectrum> spectra_;
+  std::vector<Vec3> rgb_, lab_;
+  std::array<GridSpectrum, 3> correction_{};
+  bool linear_model_ = false;
+  Vec3 lab(const Vec3& rgb) const;
+};
+
+}  // namespace prism
