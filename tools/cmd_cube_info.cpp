@@ -61,10 +61,11 @@ void add_cube_info_command(CLI::App& app) {
     std::printf("representations: %zu\n", c.representation_count());
     size_t seeded = 0, sum_count = 0;
     int min_count = 1 << 30, max_count = 0;
-    std::string others;
+    std::string others, seeded_names;
     for (size_t i = 0; i < c.constraint_names().size(); ++i) {
       if (const SeedRep* sd = c.seed(i)) {
         ++seeded;
+        seeded_names += (seeded_names.empty() ? "" : ", ") + c.constraint_names()[i];
         sum_count += sd->count;
         min_count = std::min<int>(min_count, sd->count);
         max_count = std::max<int>(max_count, sd->count);
@@ -83,6 +84,7 @@ void add_cube_info_command(CLI::App& app) {
                 c.constraint_names().size() - seeded);
     if (seeded) std::printf(" (|c| %d..%d, mean %.1f)", min_count, max_count, double(sum_count) / seeded);
     std::printf("\n");
+    if (!seeded_names.empty()) std::printf("seeded:      %s\n", seeded_names.c_str());
     if (!others.empty()) std::printf("not seeded:  %s\n", others.c_str());
   });
 }

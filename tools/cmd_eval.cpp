@@ -5,6 +5,8 @@
 // (one per --fill method) and any --cube given, scored on the held-out fold
 // (uplift/cross_validation.h).
 #include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -108,7 +110,7 @@ void add_eval_command(CLI::App& app) {
     std::string constraints, illuminants = "table1", interp = "spectral", plot;
     std::vector<std::string> cubes;
     bool csv = false, json = false;
-    int folds = 0;
+    int folds = 0, threads = 0;
     uint64_t seed = 1;
     std::string fills = "recalc,learned", space = "srgb", structure = "adaptive";
     int lattice = 32, learned_neighbours = 8, learned_moments = 8;
@@ -152,7 +154,12 @@ void add_eval_command(CLI::App& app) {
       ->check(CLI::Range(0.1, 1000.0))->capture_default_str();
   sub->add_option("--learned-moments", opt->learned_moments, "cross-validation: as prism fit")
       ->check(CLI::Range(3, 64))->capture_default_str();
+  sub->add_option("--threads", opt->threads, "worker threads (0, the default: all cores); results do not depend on it")
+      ->check(CLI::Range(0, 1024))->capture_default_str();
   sub->callback([opt, sub, cv] {
+    std::unique_ptr<tbb::global_control> threads;
+    if (opt->threads > 0)
+      threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, opt->threads);
     const SpectraTable table = read_spectra_csv(opt->constraints, SpectrumKind::Reflectance);
     const std::vector<std::string> ils = split_illuminant_list(opt->illuminants);
     if (ils.empty()) throw Error("--illuminants: empty list");

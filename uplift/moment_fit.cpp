@@ -325,24 +325,25 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
   constexpr double kMinConfidence = 0.05;
   const double learned_tolerance = std::min(0.01, opt.max_delta_e);
   auto fill_point = [&](const Vec3& tgt, const GridSpectrum& generic) -> Fitted {
-    if (!learned || learned_prior.empty()) return fill_fit(ctx, sigmoid_fitter, tgt, generic);
+    // Greys stay exactly flat (the renderer's white lights rely on it).
+    const bool grey = tgt[0] == tgt[1] && tgt[1] == tgt[2];
+    if (!learned || learned_prior.empty() || grey) return fill_fit(ctx, sigmoid_fitter, tgt, generic);
     const LearnedPrior::Prediction pr = learned_prior.predict(tgt);
     if (pr.confidence < kMinConfidence) return fill_fit(ctx, sigmoid_fitter, tgt, generic);
     // Blend towards the generic prior by the confidence, back to the
-    // target's RGB along the linear model; its first |c| moments (bounded
-    // MESE: the smoothest spectrum with them, always in [0, 1]) start a
-    // colour-only fit, which moves them only as far as the colour needs.
+    // target's RGB along the linear model; stored as its first |c| moments
+    // (bounded MESE: the smoothest spectrum with them, always in [0, 1]),
+    // the colour restored to within the tolerance.
     GridSpectrum aim;
     for (int i = 0; i < kGridCount; ++i) aim[i] = pr.confidence * pr.spectrum[i] + (1 - pr.confidence) * generic[i];
     learned_prior.correct_to(aim, tgt);
-    Fitted f = fit_point(ctx, tgt, trigonometric_moments(aim, opt.learned_moments), nullptr, 20);
-    if (f.ok && f.delta_e <= learned_tolerance) {
+    Fitted f = learned_point_fit(ctx, tgt, aim, opt.learned_moments, learned_prior.correction(), learned_tolerance);
+    if (f.ok) {
       ++learned_points;
       return f;
     }
     ++learned_fallbacks;
-    Fitted g = fill_fit(ctx, sigmoid_fitter, tgt, generic);
-    return f.ok && f.delta_e < g.delta_e ? f : g;
+    return fill_fit(ctx, sigmoid_fitter, tgt, generic);
   };
   if (seeds.empty()) seeds = lattice.centre_points();
   std::vector<double> fill_de(points, 0.0);

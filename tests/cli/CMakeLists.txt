@@ -38,3 +38,4 @@ foreach(cube builtin-moment-srgb builtin-sigmoid-srgb cube/good_moment_srgb.cube
   list(APPEND HOSTILE_TESTS cli.hostile.query_clamps_${id})
 endforeach()
 set_tests_properties(${HOSTILE_TESTS} PROPERTIES LABELS "cli;hostile" TIMEOUT 60)
+add_subdirectory(eval)
