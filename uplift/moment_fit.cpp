@@ -350,7 +350,7 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
   for (size_t p = lattice.size(); p < points; ++p)
     if (!tree.hanging(p) && reps[p].empty()) by_level[tree.level(p)].push_back(p);
   for (const auto& [level, fine] : by_level) {
-    tbb::parallel_for(size_t(0), fine.size(), [&](size_t n) {
+    tbb::parallel_for(size_t(0), fine.size(), [&, &fine = fine](size_t n) {
       const size_t idx = fine[n];
       GridSpectrum prior{};
       for (const auto& [q, w] : tree.parent_stencil(idx)) {

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "renderer/gltf/json_access.h"
+#include "renderer/gltf/json_parse.h"
 #include "renderer/gltf/meshopt.h"
 #include "common/error.h"
 #include "uplift/spectra_csv.h"
@@ -16,7 +17,6 @@ namespace prism::render::gltf {
 namespace {
 
 constexpr uint64_t kMaxFileBytes = uint64_t(2) << 30;  // any single file
-constexpr int kMaxJsonDepth = 256;                     // glTF needs ~10
 
 uint32_t read_u32(const std::string& b, size_t at) {
   uint32_t v;
@@ -45,41 +45,6 @@ std::vector<uint8_t> read_file(const fs::path& path, uint64_t max_bytes, const s
   if (size && !in.read(reinterpret_cast<char*>(out.data()), std::streamsize(size)))
     throw Error(what + ": " + shown + " cannot be read (read error)");
   return out;
-}
-
-// The JSON parser recurses per nesting level: refuse absurd nesting first.
-void check_nesting(const std::string& text, size_t from, size_t to, const std::string& file) {
-  int depth = 0;
-  bool in_string = false;
-  for (size_t i = from; i < to; ++i) {
-    const char c = text[i];
-    if (in_string) {
-      if (c == '\\') ++i;
-      else if (c == '"') in_string = false;
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == '{' || c == '[') {
-      if (++depth > kMaxJsonDepth)
-        throw Error(file + ": JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
-    } else if (c == '}' || c == ']') {
-      --depth;
-    }
-  }
-}
-
-Json parse_json(const std::string& text, size_t from, size_t to, const std::string& file) {
-  if (to - from >= 3 && text.compare(from, 3, "\xEF\xBB\xBF") == 0)
-    throw Error(file + ": the JSON starts with a UTF-8 byte order mark, which glTF forbids (UTF-8 without BOM)");
-  check_nesting(text, from, to, file);
-  try {
-    return Json::parse(text.begin() + std::ptrdiff_t(from), text.begin() + std::ptrdiff_t(to));
-  } catch (const Json::parse_error& e) {
-    // "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
-    std::string msg = e.what();
-    const size_t at = msg.find("parse error");
-    if (at != std::string::npos) msg = msg.substr(at);
-    throw Error(file + ": invalid JSON: " + printable(msg, 200));
-  }
 }
 
 std::vector<std::string> string_list(const Document& d, const char* key) {

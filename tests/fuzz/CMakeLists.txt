@@ -1,14 +1,17 @@
 # libFuzzer targets (configure with -DPRISM_FUZZ=ON and clang, e.g.
-# `cmake --preset fuzz`): fuzz_gltf (renderer/gltf_loader.h load_gltf),
-# fuzz_spectra_csv (parse_spectra_csv), fuzz_cube (SigmoidCube::decode and
-# MomentCube::decode). ctest label `fuzz`: a fixed-time run of each from its
+# `cmake --preset fuzz`, or the sanitizer stage of `tools/setup.sh test`):
+# fuzz_gltf (renderer/gltf/loader.h load_gltf), fuzz_spectra_csv
+# (parse_spectra_csv), fuzz_cube (SigmoidCube::decode and MomentCube::decode),
+# fuzz_partial_exr (read_partial_header/exr, merge_partials, the header's
+# options), fuzz_spectral_exr (read_spectral_exr, `spectrum-at`), fuzz_env_map
+# (read_environment_image for .exr and .hdr, EnvironmentMap). ctest label `fuzz`: a fixed-time run of each from its
 # committed seed corpus (corpus/<target>/, which also holds every crash ever
 # found as a regression input). New inputs go to the build tree, never into
 # the committed corpus; crashes to ${CMAKE_CURRENT_BINARY_DIR}/artifacts/.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "PRISM_FUZZ needs clang (libFuzzer): configure with CMAKE_CXX_COMPILER=clang++-14")
 endif()
-set(PRISM_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs under ctest")
+set(PRISM_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz target runs under ctest")
 
 function(prism_fuzzer name)
   add_executable(${name} ${name}.cpp)
@@ -32,3 +35,6 @@ endfunction()
 prism_fuzzer(fuzz_gltf prism_renderer prism_uplift)
 prism_fuzzer(fuzz_spectra_csv prism_uplift)
 prism_fuzzer(fuzz_cube prism_uplift PkgConfig::XXHASH)
+prism_fuzzer(fuzz_partial_exr prism_renderer prism_uplift)
+prism_fuzzer(fuzz_spectral_exr prism_renderer prism_uplift)
+prism_fuzzer(fuzz_env_map prism_renderer prism_uplift)
