@@ -182,6 +182,20 @@ TEST_CASE("hostile glTF files each give their specific one-line error") {
     const std::string err2 = load_error(path, o);
     CHECK(err2.find("outside the scene's folder") == std::string::npos);
   }
+  SUBCASE("a number beyond double's range names the JSON pointer") {
+    // nlohmann's parser raises out_of_range (not parse_error) for these.
+    std::string j = test::gltf_json(triangle(), R"({"pbrMetallicRoughness":{"baseColorFactor":[0.8,1e309,0.8,1]}})");
+    expect("oor.gltf", j, ": JSON /materials/0/pbrMetallicRoughness/baseColorFactor/1: the number 1e309 is out of range");
+    // RFC 6901 escapes in keys ('~' -> ~0, '/' -> ~1), and an element after
+    // nested arrays and objects counts from 0 in its own array.
+    j = test::gltf_json(triangle(), R"({"extras":{"a/b~c":[[1,2],{"x":[3]},-1e400]}})");
+    expect("oor_key.gltf", j, ": JSON /materials/0/extras/a~1b~0c/2: the number -1e400 is out of range");
+  }
+  SUBCASE("a JSON syntax error is still named as one") {
+    std::string j = test::gltf_json(triangle(), kMat);
+    j.resize(j.size() - 1);
+    expect("cut.gltf", j, ": invalid JSON: parse error at line 1");
+  }
   SUBCASE("material index out of range") {
     std::string j = test::gltf_json(triangle(), kMat);
     j = std::regex_replace(j, std::regex(R"("material":0)"), R"("material":9)");

@@ -500,4 +500,71 @@ variants_gltf([{"material": 1, "variants": [0]}, {"material": 2, "variants": [1]
 # a .gltf starting with a UTF-8 byte order mark (invalid JSON for glTF: the
 # error must say so rather than "not a glTF file")
 write("gltf/bom.gltf", b"\xef\xbb\xbf" + (json.dumps(triangle_gltf()[0], indent=1, sort_keys=True) + "\n").encode())
+# Numbers beyond a double's range (|x| > 1.8e308) in every numeric field
+# class: JSON allows them, nlohmann's parser refuses them with its own
+# exception type; the loader must name the file and the JSON pointer. The
+# sentinel 7.25e+77 is replaced in the text (Python's json writes no 1e309).
+OOR = 7.25e77
+
+
+def oor_gltf(rel, g, value="1e309", binary=None):
+    text = json.dumps(g, indent=1, sort_keys=True)
+    assert text.count("7.25e+77") == 1, rel
+    text = text.replace("7.25e+77", value)
+    if binary is None:
+        write(rel, text + "\n")
+    else:
+        write(rel, gb.glb_bytes(text.encode(), bytes(binary)))
+
+
+def with_camera(cam):
+    g, _ = triangle_gltf(nodes=[{"mesh": 0}, {"camera": 0, "translation": [0, 0, 3]}])
+    g["scenes"][0]["nodes"] = [0, 1]
+    g["cameras"] = [cam]
+    return g
+
+
+g = triangle_gltf(nodes=[{"mesh": 0, "translation": [OOR, 0, 0]}])[0]
+oor_gltf("gltf/oor_translation.gltf", g)
+g = triangle_gltf(nodes=[{"mesh": 0, "rotation": [0, 0, OOR, 1]}])[0]
+oor_gltf("gltf/oor_rotation.gltf", g)
+g = triangle_gltf(nodes=[{"mesh": 0, "scale": [1, OOR, 1]}])[0]
+oor_gltf("gltf/oor_scale_negative.gltf", g, "-1e309")
+g = triangle_gltf(nodes=[{"mesh": 0, "matrix": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, OOR, 0, 1]}])[0]
+oor_gltf("gltf/oor_matrix.gltf", g, "2.5e400")
+oor_gltf("gltf/oor_camera_znear.gltf", with_camera({"type": "perspective", "perspective": {"yfov": 0.7, "znear": OOR}}))
+oor_gltf("gltf/oor_camera_yfov.gltf", with_camera({"type": "perspective", "perspective": {"yfov": OOR, "znear": 0.1}}))
+oor_gltf("gltf/oor_camera_xmag.gltf", with_camera({"type": "orthographic", "orthographic": {"xmag": OOR, "ymag": 1, "znear": 0.1, "zfar": 10}}))
+g = triangle_gltf()[0]
+g["materials"] = [{"pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.5, OOR, 1]}}]
+g["meshes"][0]["primitives"][0]["material"] = 0
+oor_gltf("gltf/oor_base_color_factor.gltf", g)
+g["materials"] = [{"pbrMetallicRoughness": {"metallicFactor": OOR}}]
+oor_gltf("gltf/oor_metallic_factor.gltf", g, "-1e309")
+g["materials"] = [{"emissiveFactor": [OOR, 0, 0]}]
+oor_gltf("gltf/oor_emissive_factor.gltf", g)
+g = triangle_gltf(pos_accessor={"min": [0, 0, 0], "max": [1, OOR, 0]})[0]
+oor_gltf("gltf/oor_accessor_max.gltf", g)
+g = triangle_gltf(pos_accessor={"min": [OOR, 0, 0], "max": [1, 1, 0]})[0]
+oor_gltf("gltf/oor_accessor_min.gltf", g, "-1e309")
+g = triangle_gltf(pos_accessor={"count": OOR})[0]
+oor_gltf("gltf/oor_accessor_count.gltf", g)
+g = triangle_gltf(extra={"extensionsUsed": ["KHR_materials_ior"]})[0]
+g["materials"] = [{"extensions": {"KHR_materials_ior": {"ior": OOR}}}]
+g["meshes"][0]["primitives"][0]["material"] = 0
+oor_gltf("gltf/oor_ext_ior.gltf", g)
+g = triangle_gltf(nodes=[{"mesh": 0}, {"extensions": {"KHR_lights_punctual": {"light": 0}}}],
+                  extra={"extensionsUsed": ["KHR_lights_punctual"],
+                         "extensions": {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": OOR}]}}})[0]
+g["scenes"][0]["nodes"] = [0, 1]
+oor_gltf("gltf/oor_ext_light_intensity.gltf", g)
+g = triangle_gltf(extra={"extensionsUsed": ["KHR_materials_emissive_strength"]})[0]
+g["materials"] = [{"emissiveFactor": [1, 1, 1], "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": OOR}}}]
+g["meshes"][0]["primitives"][0]["material"] = 0
+oor_gltf("gltf/oor_ext_emissive_strength.gltf", g)
+# in a GLB's JSON chunk (the same parser, reached through the container)
+g, data = triangle_gltf(nodes=[{"mesh": 0, "translation": [0, 0, OOR]}])
+del g["buffers"][0]["uri"]
+oor_gltf("gltf/oor_translation.glb", g, "1e309", binary=data)
+
 print("wrote", HERE)
