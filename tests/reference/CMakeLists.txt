@@ -32,5 +32,14 @@ foreach(case spheres_moment_d65 textured_sigmoid_a)
 endforeach()
 add_test(NAME reference.control.illuminant_csv COMMAND ${REF_CMD} spheres_moment_d65 --render-fault csv)
 
+# plane_point against its closed form (tests/README.md, Reference tests):
+# per-pixel luminance and per-channel means within 0.5%; a 1% scale error,
+# a missing cosine and the closed form of a light moved by 1 cm sideways or
+# 3 mm up must each fail it.
+add_test(NAME reference.plane_point_closed_form
+         COMMAND $<TARGET_FILE:prism_reftest> analytic --prism $<TARGET_FILE:prism> --dir ${REF_DIR}
+                 --bite scale:1.01 --bite scale:0.99 --bite nocos:0.3,0.6,-0.2,1
+                 --light 0.31,0.6,-0.2 --light 0.3,0.603,-0.2)
+
 get_property(REF_TESTS DIRECTORY PROPERTY TESTS)
 set_tests_properties(${REF_TESTS} PROPERTIES LABELS reference TIMEOUT 300)

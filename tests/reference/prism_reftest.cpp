@@ -4,6 +4,8 @@
 //   prism_reftest check --prism P --dir D CASE [options]  render N seeds, compare, exit 0 iff as expected
 //   prism_reftest calibrate --prism P --dir D CASE --trials T [--seed-base B]
 //                                                         p-values over T disjoint seed sets
+//   prism_reftest analytic --prism P --dir D [--spp N] [--bite F]... [--light X,Y,Z]
+//                                                         plane_point against its closed form
 //
 // D holds cases.txt (settings, then one line per case: name, scene, prism
 // render options) and scenes/.
@@ -40,6 +42,14 @@
 //                    the plane point it sees (orthographic camera, light at
 //                    X,Y,Z, half-size MAG): a missing cosine in light
 //                    sampling, exact because that scene is direct light only
+// `analytic` (plane_point only; no reference file): one render of
+// @analytic-res at @analytic-spp, every pixel and channel against the
+// closed form of make_scenes.py's scene, L = q · cos θ / (π r²) with q the
+// RGB under D65 of the uplifted grey 0.8 (prism query, then prism
+// spectrum: the colorimetry, not the transport) and the light's 1 cd of
+// unit-luminance D65 (renderer/README.md, "Units and emission"); fail if
+// any |L_pixel / L − 1| > 0.5%. Each --bite (scale:F, nocos:…) must fail it,
+// and so must the closed form for a light moved to --light X,Y,Z.
 // Render-time changes (--render-fault):
 //   swap:A,B         the case's illuminant as a CSV with the values at A nm
 //                    and B nm exchanged (a swapped wavelength)
@@ -494,6 +504,8 @@ struct Args {
   bool expect_fail = false, keep = false;
   unsigned long seed_base = 1;
   int trials = 10;
+  int analytic_spp = 4096, analytic_res = 32;
+  std::vector<std::array<double, 3>> moved_lights;
 };
 
 std::vector<Image> render_seeds(const Args& a, const Settings& s, const Case& c, const std::vector<std::string>& opts,
@@ -612,6 +624,177 @@ int cmd_check(const Args& a, const Settings& s, const Case& c, bool calibrate) {
   return ok ? 0 : 1;
 }
 
+
+// --- plane_point against its closed form -------------------------------------
+// One CSV row of numbers after a header: the values of the columns named.
+std::vector<double> csv_columns(const std::string& path, const std::vector<std::string>& names) {
+  std::ifstream in(path);
+  std::string header, row;
+  if (!std::getline(in, header) || !std::getline(in, row)) die(path + ": no data row");
+  auto split = [](const std::string& l) {
+    std::vector<std::string> v;
+    std::stringstream ss(l);
+    std::string c;
+    while (std::getline(ss, c, ',')) v.push_back(c);
+    return v;
+  };
+  const auto h = split(header), r = split(row);
+  std::vector<double> out;
+  for (const auto& n : names) {
+    const auto it = std::find(h.begin(), h.end(), n);
+    if (it == h.end() || size_t(it - h.begin()) >= r.size()) die(path + ": no column " + n);
+    out.push_back(std::stod(r[size_t(it - h.begin())]));
+  }
+  return out;
+}
+
+// The image against the closed form for the light at l (make_scenes.py:
+// plane y = 0, orthographic camera looking down −y with image up = −z,
+// half-size mag). A pixel's expected value is the mean of L over its
+// footprint (box filter, uniform jitter: render_loop.cpp camera_sample), and
+// ∫ cos θ / r² dA over a patch is the solid angle Ω the patch subtends at the
+// light, so the pixel's value is exactly q Ω / (π A). For the rectangle
+// [x1, x2] × [z1, z2] relative to the light's foot point, at height h,
+// Ω = F(x2, z2) − F(x1, z2) − F(x2, z1) + F(x1, z1),
+// F(x, z) = atan(x z / (h √(x² + z² + h²))).
+// Compared: the largest per-pixel |Y / Y_closed − 1| of the luminance (Rec.
+// 709 weights: the sRGB primaries) and per channel the mean over all pixels
+// of pixel / closed form − 1. Per-pixel colour is left to the means: the
+// hero wavelengths make each channel's per-sample noise ~50% here (0.5% per
+// pixel would need ~10⁵ spp), while the luminance is sampled close to
+// proportionally (the visible-response wavelength pdf).
+struct ClosedFormError {
+  double pixel_y = 0;  // largest per-pixel luminance error
+  int px = 0, py = 0;
+  std::array<double, 3> mean{};  // per-channel mean relative error
+  double worst() const { return std::max({pixel_y, std::abs(mean[0]), std::abs(mean[1]), std::abs(mean[2])}); }
+};
+
+double solid_angle(double x1, double x2, double z1, double z2, double h) {
+  auto F = [h](double x, double z) { return std::atan(x * z / (h * std::sqrt(x * x + z * z + h * h))); };
+  return F(x2, z2) - F(x1, z2) - F(x2, z1) + F(x1, z1);
+}
+
+ClosedFormError closed_form_error(const Image& im, const std::array<double, 3>& q, const std::array<double, 3>& l,
+                                  double mag) {
+  ClosedFormError e;
+  const double wy[3] = {0.2126, 0.7152, 0.0722};
+  const double sx = 2 * mag / im.width, sz = 2 * mag / im.height;
+  for (int py = 0; py < im.height; ++py)
+    for (int px = 0; px < im.width; ++px) {
+      const double x1 = -mag + px * sx - l[0], z1 = -mag + py * sz - l[2];
+      const double g = solid_angle(x1, x1 + sx, z1, z1 + sz, l[1]) / (M_PI * sx * sz);  // mean of cos θ / (π r²)
+      double y = 0, y_want = 0;
+      for (int c = 0; c < 3; ++c) {
+        const double v = im.rgb[(size_t(py) * im.width + px) * 3 + c];
+        y += wy[c] * v, y_want += wy[c] * q[c] * g;
+        e.mean[c] += (v / (q[c] * g) - 1) / (double(im.width) * im.height);
+      }
+      const double ey = std::abs(y / y_want - 1);
+      if (ey > e.pixel_y) e.pixel_y = ey, e.px = px, e.py = py;
+    }
+  return e;
+}
+
+void print_closed_form(const char* label, const ClosedFormError& e, double limit, bool expect_pass) {
+  const bool pass = e.worst() <= limit;
+  std::printf("%s: luminance per pixel %.3f%% (worst at (%d, %d)); channel means %+.3f%% %+.3f%% %+.3f%%: %s\n", label,
+              100 * e.pixel_y, e.px, e.py, 100 * e.mean[0], 100 * e.mean[1], 100 * e.mean[2],
+              pass == expect_pass ? (pass ? "pass" : "fails (as it must)") : (pass ? "PASSES (must fail)" : "FAIL"));
+}
+
+int cmd_analytic(const Args& a) {
+  const fs::path tmp = fs::temp_directory_path() / ("prism_reftest_analytic_" + std::to_string(::getpid()));
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  // q: the grey's uplifted spectrum (builtin moment cube, 1 nm) and its RGB under D65.
+  {
+    std::ofstream((tmp / "grey.csv").string()) << "r,g,b\n0.8,0.8,0.8\n";
+  }
+  const std::string spec = (tmp / "grey_spectrum.csv").string();
+  {
+    // prism query writes r,g,b,<nm>... on stdout: run it through a shell-free redirect.
+    std::vector<std::string> args = {a.prism, "query", "--cube", "builtin-moment-srgb", "--rgb",
+                                     (tmp / "grey.csv").string(), "--wavelengths", "360:830:1"};
+    std::vector<char*> argv;
+    for (auto& s : args) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, spec.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    pid_t pid;
+    if (posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ) != 0) die("cannot run " + a.prism);
+    posix_spawn_file_actions_destroy(&fa);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) die("prism query failed");
+  }
+  // As a spectra CSV (wavelength_nm,grey) for prism spectrum.
+  std::vector<double> values;
+  {
+    std::ifstream in(spec);
+    std::string header, row;
+    std::getline(in, header);
+    std::getline(in, row);
+    std::stringstream hs(header), rs(row);
+    std::string hc, rc;
+    std::ofstream out((tmp / "grey_t.csv").string());
+    out << "wavelength_nm,grey\n";
+    for (int k = 0; std::getline(hs, hc, ',') && std::getline(rs, rc, ','); ++k)
+      if (k >= 3) out << hc << "," << rc << "\n";
+  }
+  const std::string xyz = (tmp / "grey_xyz.csv").string();
+  {
+    std::vector<std::string> args = {a.prism, "spectrum", (tmp / "grey_t.csv").string(), "--illuminant", "D65", "--csv"};
+    std::vector<char*> argv;
+    for (auto& s : args) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, xyz.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    pid_t pid;
+    if (posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ) != 0) die("cannot run " + a.prism);
+    posix_spawn_file_actions_destroy(&fa);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) die("prism spectrum failed");
+  }
+  const std::vector<double> qv = csv_columns(xyz, {"srgb_r", "srgb_g", "srgb_b"});
+  const std::array<double, 3> q = {qv[0], qv[1], qv[2]};
+  const int W = a.analytic_res;
+  const std::string out = (tmp / "analytic.exr").string();
+  if (int rc = run({a.prism, "render", (fs::path(a.dir) / "scenes" / "plane_point.gltf").string(), "-o", out, "--res",
+                    std::to_string(W) + "x" + std::to_string(W), "--spp", std::to_string(a.analytic_spp), "--seed",
+                    std::to_string(a.seed_base), "--no-png", "--uplift", "moment", "-i", "D65"});
+      rc != 0)
+    die("plane_point: prism render exited with " + std::to_string(rc));
+  const Image im = read_exr(out);
+  const std::array<double, 3> light = {0.3, 0.6, -0.2};  // make_scenes.py
+  const double mag = 1, limit = 0.005;
+  std::printf("plane_point %dx%d at %d spp, q = (%.6f, %.6f, %.6f), limit %.1f%%\n", W, W, a.analytic_spp, q[0], q[1],
+              q[2], 100 * limit);
+  const ClosedFormError e = closed_form_error(im, q, light, mag);
+  print_closed_form("  render", e, limit, true);
+  bool ok = e.worst() <= limit;
+  for (const auto& f : a.bites) {
+    std::vector<Image> faulty = {im};
+    apply_post_fault(f, faulty);
+    const ClosedFormError fe = closed_form_error(faulty[0], q, light, mag);
+    print_closed_form(("  + " + f).c_str(), fe, limit, false);
+    ok = ok && fe.worst() > limit;
+  }
+  for (const auto& l : a.moved_lights) {
+    const ClosedFormError fe = closed_form_error(im, q, l, mag);
+    char label[96];
+    std::snprintf(label, sizeof label, "  closed form for the light at (%g, %g, %g)", l[0], l[1], l[2]);
+    print_closed_form(label, fe, limit, false);
+    ok = ok && fe.worst() > limit;
+  }
+  if (!a.keep) fs::remove_all(tmp);
+  std::printf("%s\n", ok ? "OK" : "NOT OK");
+  return ok ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -634,6 +817,13 @@ int main(int argc, char** argv) {
     else if (k == "--keep") a.keep = true;
     else if (k == "--seed-base") a.seed_base = std::stoul(value());
     else if (k == "--trials") a.trials = std::stoi(value());
+    else if (k == "--spp") a.analytic_spp = std::stoi(value());
+    else if (k == "--res") a.analytic_res = std::stoi(value());
+    else if (k == "--light") {
+      std::array<double, 3> l{};
+      if (std::sscanf(value().c_str(), "%lf,%lf,%lf", &l[0], &l[1], &l[2]) != 3) die("--light X,Y,Z");
+      a.moved_lights.push_back(l);
+    }
     else if (!k.empty() && k[0] == '-') die("unknown option " + k);
     else a.cases.push_back(k);
   }
@@ -642,6 +832,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> order;
   read_cases(fs::path(a.dir) / "cases.txt", s, cases, order);
   if (a.command == "make") return cmd_make(a, s, cases, order);
+  if (a.command == "analytic") return cmd_analytic(a);
   if (a.command != "check" && a.command != "calibrate") die("unknown command " + a.command);
   if (a.cases.size() != 1) die(a.command + " takes one case");
   auto it = cases.find(a.cases[0]);
