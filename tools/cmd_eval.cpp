@@ -7,7 +7,7 @@
 #include <map>
 
 #include "tools/commands.h"
-#include "tools/spectrum_plot.h"
+#include "uplift/spectrum_plot.h"
 #include "uplift/constraint_moments.h"
 #include "uplift/moments.h"
 #include "uplift/rgb_space.h"

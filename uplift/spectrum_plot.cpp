@@ -1,9 +1,9 @@
-#include "tools/spectrum_plot.h"
+#include "uplift/spectrum_plot.h"
 
 #include <algorithm>
 #include <cstdio>
 
-namespace prism::cli {
+namespace prism {
 namespace {
 
 std::string escape(const std::string& s) {
@@ -73,4 +73,4 @@ std::string spectrum_sheet_svg(const std::vector<PlotCurve>& legend, const std::
   return svg;
 }
 
-}  // namespace prism::cli
+}  // namespace prism

@@ -7,7 +7,7 @@
 
 #include "uplift/spectrum.h"
 
-namespace prism::cli {
+namespace prism {
 
 struct PlotCurve {
   std::string label, colour;
@@ -21,4 +21,4 @@ struct PlotPanel {
 
 std::string spectrum_sheet_svg(const std::vector<PlotCurve>& legend, const std::vector<PlotPanel>& panels);
 
-}  // namespace prism::cli
+}  // namespace prism

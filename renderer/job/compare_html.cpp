@@ -1,4 +1,4 @@
-#include "tools/compare_html.h"
+#include "renderer/job/compare_html.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include <stb/stb_image_write.h>
 
-namespace prism::cli {
+namespace prism::render {
 namespace {
 
 std::string base64(const std::string& in) {
@@ -312,4 +312,4 @@ std::string compare_html(const HtmlReport& r) {
   return h;
 }
 
-}  // namespace prism::cli
+}  // namespace prism::render

@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-namespace prism::cli {
+namespace prism::render {
 
 struct HtmlReport {
   std::string title, reference;
@@ -42,4 +42,4 @@ struct HtmlReport {
 
 std::string compare_html(const HtmlReport& report);
 
-}  // namespace prism::cli
+}  // namespace prism::render

@@ -1,15 +1,25 @@
 #include "renderer/job/compare_job.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
+#include "renderer/film/image_io.h"
+#include "renderer/film/spectral_exr.h"
+#include "renderer/job/compare_html.h"
+#include "renderer/job/compare_sheet.h"
 #include "renderer/lights/environment_map.h"
 #include "renderer/scene/measured_materials.h"
 #include "uplift/colorimetry.h"
 #include "common/error.h"
+#include "uplift/evaluation.h"
 #include "uplift/illuminant.h"
+#include "uplift/rgb_space.h"
+#include "uplift/spectra_csv.h"
+#include "uplift/spectrum_plot.h"
 #include "uplift/uplifter.h"
 
 namespace prism::render {
@@ -102,6 +112,249 @@ CompareResult run_compare_job(const CompareJob& job) {
   out.films = render_images(integrator, camera, s, out.stats, b.spectral.empty() ? nullptr : &out.spectral);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.stats.seconds = out.seconds;
+  return out;
+}
+
+namespace {
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  for (;;) {
+    const size_t c = s.find(',', start);
+    std::string item = s.substr(start, c == std::string::npos ? std::string::npos : c - start);
+    if (!item.empty()) out.push_back(item);
+    if (c == std::string::npos) break;
+    start = c + 1;
+  }
+  return out;
+}
+
+std::string file_label(const std::string& s) { return std::filesystem::path(s).filename().string(); }
+
+XyzImage image_of(const Film& f) { return {f.width, f.height, f.xyz}; }
+
+// The channels by name: truth (measured spectra where the scene has them,
+// the built-in moment cube for the rest), moment, sigmoid (the built-in
+// cubes of the scene's space), else a cube file or builtin name labelled
+// by its file name.
+std::vector<ChannelSpec> parse_channels(const std::vector<std::string>& names, const std::string& space) {
+  const std::string sigmoid_cube = space == "wrgb" ? "builtin-sigmoid-wrgb" : "builtin-sigmoid-srgb";
+  std::vector<ChannelSpec> channels;
+  for (const std::string& n : names) {
+    ChannelSpec c;
+    c.name = n;
+    if (n == "truth") {
+      c.truth = true;
+      c.cube = "builtin-moment-srgb";  // for RGB materials without a measured spectrum
+    } else if (n == "moment") {
+      if (space == "wrgb") throw Error("--channels: there is no built-in wRGB moment cube; give a cube file");
+      c.cube = "builtin-moment-srgb";
+    } else if (n == "sigmoid") {
+      c.cube = sigmoid_cube;
+    } else {
+      c.cube = n;
+      c.name = file_label(n);
+    }
+    channels.push_back(c);
+  }
+  return channels;
+}
+
+// The spectra panel of the HTML report: per measured material of `scene`
+// (glTF extras "prism:reflectance"), its measured reflectance against each
+// uplift channel's uplift of the material's base colour factor (the data of
+// `prism eval --plot`). Empty when the scene has no measured materials.
+std::string spectra_svg(const std::string& scene_path, bool allow_outside, const std::string& space_name,
+                        const std::vector<ChannelSpec>& channels) {
+  const MeasuredMaterials mm = load_measured_materials(scene_path, allow_outside);
+  if (mm.spectra.empty()) return "";
+  LoadOptions lo;
+  lo.allow_outside_uris = allow_outside;
+  lo.space = &rgb_space(space_name);
+  const Scene scene = load_gltf(scene_path, lo);
+  static const char* colours[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
+  std::vector<PlotCurve> legend = {{"measured", "#000000", false}};
+  std::vector<std::unique_ptr<Uplifter>> ups;
+  for (const auto& c : channels) {
+    if (c.truth) continue;
+    ups.push_back(load_uplifter(c.cube, Interpolation::Spectra));
+    legend.push_back({"uplift: " + c.name, colours[(legend.size() - 1) % 6], false});
+  }
+  std::vector<PlotPanel> panels;
+  for (size_t m = 0; m < mm.spectrum_of_material.size() && m < scene.materials.size(); ++m) {
+    const int k = mm.spectrum_of_material[m];
+    if (k < 0) continue;
+    PlotPanel p;
+    p.title = scene.materials[m].name.empty() ? "material " + std::to_string(m) : scene.materials[m].name;
+    GridSpectrum measured{};
+    for (int i = 0; i < kGridCount; ++i) measured[size_t(i)] = mm.spectra[size_t(k)][size_t(i)];
+    p.curves.push_back(measured);
+    const float* bc = scene.materials[m].base_color;
+    for (const auto& up : ups) p.curves.push_back(uplift_on_grid(*up, Vec3{bc[0], bc[1], bc[2]}));
+    panels.push_back(std::move(p));
+  }
+  return spectrum_sheet_svg(legend, panels);
+}
+
+// One EXR per channel x illuminant: linear sRGB primaries, not white
+// balanced, half float; the binned spectral radiance when rendered.
+void write_channel_exrs(const CompareOptions& o, const std::vector<ChannelSpec>& channels,
+                        const std::vector<std::string>& ils, const std::vector<Film>& films,
+                        const std::vector<SpectralFilm>& spectra) {
+  const int w = o.base.settings.width, h = o.base.settings.height;
+  using prism::operator*;  // Mat3 x Vec3 (uplift/vec3.h), hidden by renderer's Vec3f operators
+  const Mat3 to_srgb = rgb_space(RgbSpaceId::SRGB).xyz_to_rgb;
+  for (size_t c = 0; c < channels.size(); ++c)
+    for (size_t i = 0; i < ils.size(); ++i) {
+      const Film& f = films[c * ils.size() + i];
+      std::vector<float> rgb(f.xyz.size());
+      for (size_t p = 0; p < f.xyz.size(); p += 3) {
+        const Vec3 v = to_srgb * Vec3{f.xyz[p], f.xyz[p + 1], f.xyz[p + 2]};
+        for (int k = 0; k < 3; ++k) rgb[p + k] = static_cast<float>(v[k]);
+      }
+      const std::string exr = o.output + "/" + channels[c].name + "-" + file_label(ils[i]) + ".exr";
+      if (spectra.empty()) {
+        write_exr(exr, w, h, rgb, srgb_chromaticities(), /*half=*/true);
+      } else {
+        ExrOutput out;
+        out.width = w, out.height = h;
+        out.has_chromaticities = true;
+        out.chromaticities = srgb_chromaticities();
+        for (int k = 0; k < 3; ++k) out.channels.push_back({std::string(1, "RGB"[k]), rgb.data() + k, 3, true});
+        add_spectral_layout(out, spectra[c * ils.size() + i]);
+        write_exr_channels(exr, out);
+      }
+    }
+}
+
+}  // namespace
+
+CompareOutcome run_compare(const CompareOptions& o) {
+  const int w = o.base.settings.width, h = o.base.settings.height;
+  const std::vector<std::string> ils = split_illuminant_list(o.illuminants);
+  const std::vector<std::string> names = split(o.channels);
+  if (ils.empty()) throw Error("--illuminant: empty list");
+  if (names.empty()) throw Error("--channels: empty list");
+  for (const std::string& n : ils) illuminant(n);  // fail early on a bad name
+  const std::vector<ChannelSpec> channels = parse_channels(names, o.base.space);
+  std::string reference = o.reference;
+  if (reference.empty()) reference = std::find(names.begin(), names.end(), "truth") != names.end() ? "truth" : channels[0].name;
+  size_t ref = channels.size();
+  for (size_t i = 0; i < channels.size(); ++i)
+    if (channels[i].name == reference) ref = i;
+  if (ref == channels.size()) throw Error("--reference: '" + reference + "' is not one of the channels");
+
+  std::error_code ec;
+  std::filesystem::create_directories(o.output, ec);
+  if (ec) throw Error(o.output + ": cannot create the folder (" + ec.message() + ")");
+
+  CompareJob job;
+  job.base = o.base;
+  if (!o.base.spectral.empty()) SpectralBins::parse(o.base.spectral);  // fail before rendering
+  job.illuminants = ils;
+  // The truth channel may come from its own scene (same geometry and
+  // camera, same seed: the same paths, so differences show uplift).
+  std::vector<ChannelSpec> main_channels, truth_channels;
+  for (const auto& c : channels) (c.truth && !o.truth_scene.empty() ? truth_channels : main_channels).push_back(c);
+  std::vector<Film> films(channels.size() * ils.size());
+  std::vector<SpectralFilm> spectra(o.base.spectral.empty() ? 0 : films.size());
+  std::vector<Vec3> whites;
+  double seconds = 0;
+  auto place = [&](const CompareResult& r, const std::vector<ChannelSpec>& subset) {
+    for (size_t s = 0; s < subset.size(); ++s) {
+      size_t c = 0;
+      while (channels[c].name != subset[s].name) ++c;
+      for (size_t i = 0; i < ils.size(); ++i) {
+        films[c * ils.size() + i] = r.films[s * ils.size() + i];
+        if (!spectra.empty()) spectra[c * ils.size() + i] = r.spectral[s * ils.size() + i];
+      }
+    }
+    whites = r.illuminant_white;
+    seconds += r.seconds;
+  };
+  if (!main_channels.empty()) {
+    job.channels = main_channels;
+    place(run_compare_job(job), main_channels);
+  }
+  if (!truth_channels.empty()) {
+    job.base.scene_path = o.truth_scene;
+    job.channels = truth_channels;
+    const CompareResult r = run_compare_job(job);
+    if (r.width != w || r.height != h) throw Error(o.truth_scene + ": renders at a different size");
+    place(r, truth_channels);
+  }
+
+  // Outputs: the EXRs, the table, the sheet, the page.
+  write_channel_exrs(o, channels, ils, films, spectra);
+  const std::string title = file_label(o.base.scene_path) + (o.white_balance ? " (white balanced per illuminant)" : "");
+  HtmlReport report;
+  report.title = title;
+  report.reference = reference;
+  report.width = w, report.height = h, report.max_de = o.max_de;
+  for (const auto& c : channels) report.channels.push_back(c.name);
+  for (const auto& n : ils) report.illuminants.push_back(file_label(n));
+  report.srgb.resize(channels.size() * ils.size());
+  report.de.resize(channels.size() * ils.size());
+  std::vector<std::vector<SheetCell>> rows;
+  std::vector<std::string> row_labels;
+  std::string csv = "channel,illuminant,mean_de00,p95_de00,max_de00\n";
+  std::string json = "{\"reference\": \"" + reference + "\", \"max_de\": " + std::to_string(o.max_de) + ", \"rows\": [\n";
+  bool first = true;
+  CompareOutcome out;
+  char line[4200];  // a name is at most a path (PATH_MAX)
+  std::snprintf(line, sizeof line, "%-24s %-12s %10s %10s %10s   (ΔE00 against %s)\n", "channel", "illuminant", "mean",
+                "p95", "max", reference.c_str());
+  out.table = line;
+  const double scale = std::pow(2.0, o.exposure);
+  for (size_t i = 0; i < ils.size(); ++i) {
+    const Vec3& white = whites[i];
+    std::vector<SheetCell> row;
+    for (size_t c = 0; c < channels.size(); ++c) {
+      row.push_back({display_srgb(image_of(films[c * ils.size() + i]), white, o.white_balance, scale), channels[c].name});
+      if (o.html) report.srgb[i * channels.size() + c] = row.back().rgb;
+    }
+    for (size_t c = 0; c < channels.size(); ++c) {
+      if (c == ref) continue;
+      const std::vector<float> de = delta_e_map(image_of(films[ref * ils.size() + i]), image_of(films[c * ils.size() + i]), white);
+      const DeltaEStats s = delta_e_stats(de);
+      if (o.html) {
+        report.de[i * channels.size() + c] = de;
+        report.rows.push_back({channels[c].name, file_label(ils[i]), s.mean, s.p95, s.max});
+      }
+      row.push_back({colour_map(de, o.max_de), "dE " + channels[c].name});
+      std::snprintf(line, sizeof line, "%s,%s,%.6f,%.6f,%.6f\n", channels[c].name.c_str(), ils[i].c_str(), s.mean, s.p95,
+                    s.max);
+      csv += line;
+      std::snprintf(line, sizeof line,
+                    "%s  {\"channel\": \"%s\", \"illuminant\": \"%s\", \"mean_de00\": %.6f, \"p95_de00\": %.6f, "
+                    "\"max_de00\": %.6f}",
+                    first ? "" : ",\n", channels[c].name.c_str(), ils[i].c_str(), s.mean, s.p95, s.max);
+      json += line;
+      first = false;
+      std::snprintf(line, sizeof line, "%-24s %-12s %10.4f %10.4f %10.4f\n", channels[c].name.c_str(), ils[i].c_str(),
+                    s.mean, s.p95, s.max);
+      out.table += line;
+    }
+    rows.push_back(std::move(row));
+    row_labels.push_back(file_label(ils[i]));
+  }
+  json += "\n]}\n";
+  write_file_atomically(o.output + "/table.csv", csv);
+  write_file_atomically(o.output + "/table.json", json);
+  write_sheet_png(o.output + "/sheet.png", w, h, rows, row_labels, title, o.max_de);
+  if (o.html) {
+    report.spectra_svg = spectra_svg(o.truth_scene.empty() ? o.base.scene_path : o.truth_scene,
+                                     o.base.allow_outside_uris, o.base.space, channels);
+    const std::string page = compare_html(report);
+    write_file_atomically(o.output + "/index.html", page);
+    std::snprintf(line, sizeof line, "wrote %s/index.html (%.2f MB)\n", o.output.c_str(), double(page.size()) / 1048576.0);
+    out.summary += line;
+  }
+  std::snprintf(line, sizeof line, "rendered %zu channels x %zu illuminants in %.2f s -> %s/sheet.png, table.csv, table.json\n",
+                channels.size(), ils.size(), seconds, o.output.c_str());
+  out.summary += line;
+  out.seconds = seconds;
   return out;
 }
 

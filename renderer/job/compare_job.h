@@ -41,4 +41,33 @@ struct CompareResult {
 // spectrum that cannot be read) before rendering.
 CompareResult run_compare_job(const CompareJob& job);
 
+// `prism compare` as a whole (README, Command line): the channels and
+// illuminants by name, the reference, the optional truth scene (a second
+// pass with the same seed and sampling: the same paths), and the folder it
+// writes: one half-float EXR per channel x illuminant (linear sRGB, not
+// white balanced), sheet.png, table.csv, table.json and, with `html`,
+// index.html.
+struct CompareOptions {
+  RenderJob base;  // scene, camera, resolution, spp, seed, depth, space, environment, spectral ...
+  std::string channels = "truth,moment,sigmoid";  // truth | moment | sigmoid | cube file / builtin name, comma-separated
+  std::string illuminants = "D65,FL11,HP2";       // comma-separated (split_illuminant_list)
+  std::string truth_scene;  // "" : the truth channel renders from base.scene_path
+  std::string reference;    // "" : truth if a channel, else the first
+  std::string output;       // the folder
+  double max_de = 3.0;      // ΔE00 at the top of the colour scale
+  double exposure = 0;      // stops, the sheet's and page's images
+  bool white_balance = true;  // the sheet's images Bradford-adapted to D65 per illuminant
+  bool html = false;
+};
+
+struct CompareOutcome {
+  std::string table;    // the ΔE table as printed (one line per channel x illuminant, with a header)
+  std::string summary;  // the closing lines ("wrote ...", "rendered ...")
+  double seconds = 0;
+};
+
+// Checks the options before any work, renders, writes the folder. Throws
+// prism::Error for bad input.
+CompareOutcome run_compare(const CompareOptions& options);
+
 }  // namespace prism::render

@@ -1,4 +1,4 @@
-#include "tools/compare_sheet.h"
+#include "renderer/job/compare_sheet.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +13,7 @@
 #include "uplift/rgb_space.h"
 #include "uplift/spectra_csv.h"
 
-namespace prism::cli {
+namespace prism::render {
 
 std::vector<float> delta_e_map(const XyzImage& a, const XyzImage& b, const Vec3& white) {
   const size_t n = size_t(a.width) * a.height;
@@ -142,4 +142,4 @@ void write_sheet_png(const std::string& path, int w, int h, const std::vector<st
   }
 }
 
-}  // namespace prism::cli
+}  // namespace prism::render

@@ -8,7 +8,7 @@
 
 #include "uplift/vec3.h"
 
-namespace prism::cli {
+namespace prism::render {
 
 struct XyzImage {
   int width = 0, height = 0;
@@ -40,4 +40,4 @@ struct SheetCell {
 void write_sheet_png(const std::string& path, int w, int h, const std::vector<std::vector<SheetCell>>& rows,
                      const std::vector<std::string>& row_labels, const std::string& title, double max_de);
 
-}  // namespace prism::cli
+}  // namespace prism::render
