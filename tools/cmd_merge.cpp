@@ -93,7 +93,7 @@ void add_merge_command(CLI::App& app) {
     render::RenderJob job = render::job_from_image_options(h0.options);
     job.output = opt->output;
     if (opt->no_png) job.png = false;
-    const std::string written = render::write_film_outputs(job, film, h0.spp);
+    const std::string written = render::write_film_outputs(job, film, h0.spp, nullptr, nullptr, h0.key_mask);
     std::fprintf(stderr, "prism: merged %zu parts (%d spp, %dx%d) in %.2f s (reading and adding %.2f s) -> %s\n",
                  headers.size(), h0.spp, film.width, film.height,
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), read_seconds,

@@ -94,6 +94,16 @@ void write_partial_exr(const std::string& path, const PartialHeader& hd, const S
   set(header, "prism:options", hd.options);
   set(header, "prism:options_hash", hd.options_hash);
   if (!hd.build.empty()) set(header, "prism:build_arch", hd.build);
+  if (!hd.key_mask.empty()) {
+    std::string runs;
+    unsigned char value = 0;
+    size_t run = 0;
+    for (unsigned char m : hd.key_mask) {
+      if ((m != 0) != (value != 0)) runs += std::to_string(run) + ",", run = 0, value = !value;
+      ++run;
+    }
+    set(header, "prism:key_mask", runs + std::to_string(run));
+  }
   int words[3] = {1, 1, 1};
   for (size_t i = 0; i < n; ++i)
     for (int c = 0; c < 3; ++c) words[c] = std::max(words[c], sum_words(sums.xyz[3 * i + size_t(c)]));
@@ -157,6 +167,22 @@ PartialHeader parse_header(const Imf::Header& h, const std::string& path) {
   if (dw.min.x != 0 || dw.min.y != 0 || w <= 0 || ht <= 0 || w > 32768 || ht > 32768)
     throw Error(path + ": unexpected data window");
   hd.width = int(w), hd.height = int(ht);
+  const std::string runs = get_optional(h, "prism:key_mask");
+  if (!runs.empty()) {
+    const size_t pixels = size_t(hd.width) * size_t(hd.height);
+    unsigned char value = 0;
+    for (size_t i = 0; i < runs.size();) {
+      char* end = nullptr;
+      const unsigned long long n = std::strtoull(runs.c_str() + i, &end, 10);
+      const size_t used = size_t(end - (runs.c_str() + i));
+      if (used == 0 || n > pixels - hd.key_mask.size()) throw Error(path + ": bad prism:key_mask attribute");
+      hd.key_mask.insert(hd.key_mask.end(), size_t(n), value);
+      value = !value;
+      i += used;
+      if (i < runs.size() && runs[i++] != ',') throw Error(path + ": bad prism:key_mask attribute");
+    }
+    if (hd.key_mask.size() != pixels) throw Error(path + ": bad prism:key_mask attribute");
+  }
   return hd;
 }
 

@@ -29,6 +29,11 @@ struct PartialHeader {
   // The instruction set of the prism that rendered it (build_arch());
   // empty when the file does not say (written before it was recorded).
   std::string build;
+  // The PNG preview's exposure-key mask (integrator/coverage.h), so the
+  // merge's preview is the one `render --spp` writes: attribute
+  // prism:key_mask, the lengths of alternating runs of 0 and 1 from the
+  // first pixel ("3,5,2": 3 zeros, 5 ones, 2 zeros). Empty: none recorded.
+  std::vector<unsigned char> key_mask;
 };
 
 // What this prism was compiled for ("x86-64-v3", or "generic" for the

@@ -13,22 +13,27 @@ ToneCurve parse_tone_curve(const std::string& name) {
   throw Error("--tonemap: '" + name + "' is not one of clip, aces");
 }
 
-double log_average_luminance(const std::vector<float>& rgb) {
+double log_average_luminance(const std::vector<float>& rgb, const std::vector<unsigned char>& mask) {
   constexpr double kDelta = 1e-4;
+  const bool masked = !mask.empty() && mask.size() * 3 == rgb.size();
   double sum = 0;
   size_t n = 0;
   for (size_t i = 0; i + 2 < rgb.size(); i += 3) {
+    if (masked && !mask[i / 3]) continue;
     const double y = 0.2126 * rgb[i] + 0.7152 * rgb[i + 1] + 0.0722 * rgb[i + 2];
-    if (!std::isfinite(y)) continue;
-    sum += std::log(kDelta + std::max(0.0, y));
+    if (!std::isfinite(y) || !(y > 0)) continue;
+    sum += std::log(kDelta + y);
     ++n;
   }
+  // Nothing of the subject lit (or nothing hit: an environment alone):
+  // the key of the whole image.
+  if (masked && n == 0) return log_average_luminance(rgb);
   return n ? std::exp(sum / double(n)) : 1.0;
 }
 
 float preview_scale(const std::vector<float>& rgb, const PreviewSettings& s) {
   double scale = std::exp2(double(s.exposure));
-  if (s.auto_exposure) scale *= kAutoExposureKey / log_average_luminance(rgb);
+  if (s.auto_exposure) scale *= kAutoExposureKey / log_average_luminance(rgb, s.key_mask);
   return std::isfinite(scale) ? float(scale) : 1.0f;
 }
 

@@ -15,6 +15,7 @@
 #include "renderer/film/partial_exr.h"
 #include "renderer/film/image_io.h"
 #include "renderer/job/interrupt.h"
+#include "renderer/integrator/coverage.h"
 #include "renderer/integrator/render_loop.h"
 #include "renderer/film/spectral_exr.h"
 #include "renderer/film/tonemap.h"
@@ -76,7 +77,7 @@ CameraDesc choose_camera(const RenderJob& job, const Scene& scene) {
 }
 
 std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, const SpectralFilm* spectral,
-                               const AovImages* aov) {
+                               const AovImages* aov, const std::vector<unsigned char>& key_mask) {
   if (job.output.empty()) return "";
   const RenderSettings& s = job.settings;
   const RgbSpace& space = rgb_space(job.space);
@@ -85,6 +86,7 @@ std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, 
   preview.curve = parse_tone_curve(lower(job.tonemap));
   preview.auto_exposure = !job.exposure_fixed;
   preview.exposure = job.exposure;
+  if (preview.auto_exposure && job.png) preview.key_mask = key_mask;
   const RgbSpace* target = job.xyz ? nullptr : &space;
   const std::vector<float> pixels = transform_pixels(film, output_matrix(target, job.white_balance, white));
   const Chromaticities chroma =
@@ -242,6 +244,10 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
 
   const Camera camera(choose_camera(job, scene), s.width, s.height);
   auto t0 = Clock::now();
+  // The pixels of the scene's geometry, the preview's exposure key.
+  const std::vector<unsigned char> key_mask =
+      job.png && !job.exposure_fixed ? camera_coverage(*L.tracer, camera, s.width, s.height)
+                                                 : std::vector<unsigned char>{};
   const bool env = job.environment && (job.force_environment || L.env_map || scene.lights.empty());
   const LightSet lights(scene, L.ctx, env, job.env_strength, L.env_map, job.env_hidden, parse_light_selection(job.light_sampler));
   const PathIntegrator integrator(scene, *L.tracer, lights, L.ctx, s.max_depth);
@@ -254,7 +260,7 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
   // hold the beauty pass only).
   auto write_outputs = [&](const Film& film, int spp, bool with_layers) {
     written = write_film_outputs(job, film, spp, with_layers && spectral ? &out.spectral : nullptr,
-                                 with_layers && L.aovs.any() ? &out.aov : nullptr);
+                                 with_layers && L.aovs.any() ? &out.aov : nullptr, key_mask);
   };
 
   PassControl control;
@@ -288,6 +294,7 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
     h.options = image_options(job);
     h.options_hash = hex64(hash_bytes(h.options.data(), h.options.size()));
     h.build = build_arch();
+    h.key_mask = key_mask;  // the merge's preview keys on the same pixels
     write_partial_exr(job.output, h, sums[0]);
     out.spp = report.spp;
     out.last_pass_seconds = report.last_pass_seconds;

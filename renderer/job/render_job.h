@@ -118,9 +118,10 @@ RenderOutcome run_render_sequence(const RenderJob& job, const std::vector<FrameR
 
 // The EXR (and PNG preview unless job.png is false) of a finished film of
 // `spp` samples, as `prism render` writes them, with the spectral bins and
-// AOV layers when given; returns the paths written.
+// AOV layers when given; returns the paths written. key_mask: the pixels
+// the preview's auto-exposure keys on (integrator/coverage.h; empty: all).
 std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, const SpectralFilm* spectral = nullptr,
-                               const AovImages* aov = nullptr);
+                               const AovImages* aov = nullptr, const std::vector<unsigned char>& key_mask = {});
 
 // The camera a job asks for: --look-from/--look-at, --camera N, the scene's
 // first camera, or automatic framing of the scene's bounds; --yfov applied.
