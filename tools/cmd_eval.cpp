@@ -13,8 +13,8 @@
 #include <map>
 
 #include "tools/commands.h"
-#include "tools/spectrum_plot.h"
 #include "uplift/builtin_cubes.h"
+#include "uplift/spectrum_plot.h"
 #include "uplift/constraint_moments.h"
 #include "uplift/cross_validation.h"
 #include "uplift/cube_file.h"
