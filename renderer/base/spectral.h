@@ -1,9 +1,10 @@
 #pragma once
 // Hero wavelength sampling (Wilkie et al. 2014, DESIGN.md §8): every camera
 // sample carries 4 wavelengths, a hero and three more at equal offsets
-// (rotated, wrapped). By default the offsets are taken in the domain of a
-// visible-response CDF (importance sampling, which DESIGN.md allows), see
-// Wavelengths::sample; sample_uniform is the plain form.
+// (rotated, wrapped) in the domain of a CDF (importance sampling, which
+// DESIGN.md allows). Renders draw them from the illuminants
+// (wavelength_distribution.h, whose floor is Wavelengths::sample's fixed
+// visible-response distribution); sample_uniform is the plain form.
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -36,7 +36,7 @@ MultiChannelPathIntegrator::MultiChannelPathIntegrator(const Scene& scene, const
                                          std::vector<const EmissionSpectrum*> illuminants, int max_depth,
                                          bool proxy_sampling)
     : scene_(scene), tracer_(tracer), channels_(std::move(channels)), illuminants_(std::move(illuminants)),
-      max_depth_(max_depth), proxy_(proxy_sampling || channels_.size() > 1),
+      wavelengths_(illuminants_), max_depth_(max_depth), proxy_(proxy_sampling || channels_.size() > 1),
       transmissive_(std::any_of(scene.materials.begin(), scene.materials.end(), [](const Material& m) {
         return m.transmits();
       })) {

@@ -18,6 +18,7 @@
 #include "renderer/scene/ray_tracer.h"
 #include "renderer/lights/light_set.h"
 #include "renderer/base/sampler.h"
+#include "renderer/base/wavelength_distribution.h"
 
 namespace prism::render {
 
@@ -49,6 +50,9 @@ class MultiChannelPathIntegrator {
 
   int channels() const { return int(channels_.size()); }
   int illuminants() const { return int(illuminants_.size()); }
+  // Where camera samples draw their wavelengths: the illuminants' mixture
+  // (base/wavelength_distribution.h), the same for every channel.
+  const WavelengthDistribution& wavelengths() const { return wavelengths_; }
   // L[c * illuminants() + k]: radiance along `ray` of channel c under
   // illuminant k at the 4 wavelengths.
   void radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L) const;
@@ -69,6 +73,7 @@ class MultiChannelPathIntegrator {
   const RayTracer& tracer_;
   std::vector<Channel> channels_;
   std::vector<const EmissionSpectrum*> illuminants_;
+  WavelengthDistribution wavelengths_;
   int max_depth_;
   bool proxy_;
   bool transmissive_;  // some material transmits (KHR_materials_transmission, _diffuse_transmission)

@@ -47,7 +47,7 @@ struct PixelJob {
 inline Ray camera_sample(const PixelJob& j, PixelSampler& sampler, Wavelengths& wl) {
   sampler.start_dimension(kCameraDims);
   const float jx = sampler.next(), jy = sampler.next(), ul = sampler.next();
-  wl = Wavelengths::sample(ul);
+  wl = j.integrator.wavelengths().sample(ul);
   return j.camera.generate(float(j.x) + jx, float(j.y) + jy);
 }
 

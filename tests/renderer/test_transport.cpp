@@ -1,5 +1,7 @@
-// Light transport: white furnace, an analytic Lambertian plane, and
-// bitwise determinism across thread counts.
+// Light transport: white furnace, an analytic Lambertian plane (both under
+// a smooth, a spiky and a narrow-band illuminant: the wavelengths are drawn
+// from the illuminant, base/wavelength_distribution.h), and bitwise
+// determinism across thread counts.
 #include <doctest/doctest.h>
 
 #include "renderer/scene/camera.h"
@@ -12,6 +14,7 @@
 #include <regex>
 
 #include "test_support.h"
+#include "uplift/colorimetry.h"
 #include "uplift/illuminant.h"
 
 using namespace prism;
@@ -22,12 +25,13 @@ namespace {
 struct Rig {
   Scene scene;
   test::SmoothUplifter up;
-  Illuminant il = illuminant("D65");
-  EmissionSpectrum emission{il};
+  Illuminant il;
+  EmissionSpectrum emission;
   std::unique_ptr<RayTracer> tracer;
   std::unique_ptr<LightSet> lights;
   std::unique_ptr<PathIntegrator> integrator;
-  Rig(const std::string& path, bool env, int depth) {
+  Rig(const std::string& path, bool env, int depth, const std::string& illuminant_name = "D65")
+      : il(illuminant(illuminant_name)), emission(il) {
     scene = load_gltf(path);
     tracer = std::make_unique<RayTracer>(scene);
     const SpectralContext ctx{&up, &emission};
@@ -40,12 +44,18 @@ const std::string kWhiteLambert =
     R"({"pbrMetallicRoughness":{"baseColorFactor":[1,1,1,1],"metallicFactor":0,"roughnessFactor":1},)"
     R"("extensions":{"KHR_materials_specular":{"specularFactor":0}}})";
 
+// The illuminants the transport cases run under: daylight, incandescent
+// (smooth, red-heavy), a tri-band fluorescent (spikes) and a blue-pumped LED.
+const char* const kIlluminants[] = {"D65", "A", "FL11", "LED-B1"};
+
 }  // namespace
 
 TEST_CASE("white furnace: a white diffuse sphere vanishes in a uniform environment") {
   test::TempDir dir("furnace");
   const std::string path = dir.write("furnace.gltf", test::gltf_json(test::uv_sphere(1, 256, 128), kWhiteLambert));
-  Rig rig(path, true, 5);
+  for (const char* il : kIlluminants) {
+  INFO("illuminant " << il);
+  Rig rig(path, true, 5, il);
   RenderSettings s;
   s.width = s.height = 24;
   s.spp = 64;
@@ -57,7 +67,7 @@ TEST_CASE("white furnace: a white diffuse sphere vanishes in a uniform environme
       for (int k = 0; k < 4; ++k) {
         PixelSampler sampler(1, uint64_t(y * s.width + x), uint32_t(k));
         const float ul = sampler.next();
-        const Wavelengths wl = Wavelengths::sample(ul);
+        const Wavelengths wl = rig.integrator->multi().wavelengths().sample(ul);
         const Ray ray = cam.generate(float(x) + 0.5f, float(y) + 0.5f);
         Hit h;
         hits += rig.tracer->intersect(ray, h);
@@ -78,7 +88,7 @@ TEST_CASE("white furnace: a white diffuse sphere vanishes in a uniform environme
         PixelSampler sampler(s.seed, uint64_t(y) * uint64_t(s.width) + uint64_t(x), uint32_t(k));
         sampler.start_dimension(0);
         sampler.next(), sampler.next();
-        const Wavelengths wl = Wavelengths::sample(sampler.next());
+        const Wavelengths wl = rig.integrator->multi().wavelengths().sample(sampler.next());
         Spectral E;
         for (int j = 0; j < kSpectralSamples; ++j) E[j] = rig.emission.at(wl.lambda[j]);
         const Vec3 xyz = xyz_of_sample(E, wl);
@@ -87,6 +97,17 @@ TEST_CASE("white furnace: a white diffuse sphere vanishes in a uniform environme
       INFO("pixel " << x << "," << y);
       for (int c = 0; c < 3; ++c) REQUIRE(film.pixel(x, y)[c] == doctest::Approx(ref[c]).epsilon(0.01));
     }
+  // The image's mean is the illuminant's white: the wavelength estimator
+  // (light-driven pdf) is unbiased under this illuminant.
+  Vec3 white{0, 0, 0}, mean{0, 0, 0};
+  const Observer& o = cie1931();
+  for (int i = 0; i < kGridCount; ++i) {
+    const double e = rig.emission.at(float(grid_lambda(i)));
+    white[0] += e * o.x[size_t(i)], white[1] += e * o.y[size_t(i)], white[2] += e * o.z[size_t(i)];
+  }
+  for (size_t i = 0; i < film.xyz.size(); ++i) mean[i % 3] += film.xyz[i] / double(s.width * s.height);
+  for (int c = 0; c < 3; ++c) CHECK(mean[c] == doctest::Approx(white[c]).epsilon(0.01));
+  }
 }
 
 TEST_CASE("a Lambertian plane under a directional light has the analytic radiance") {
@@ -112,7 +133,9 @@ TEST_CASE("a Lambertian plane under a directional light has the analytic radianc
       nodes);
   json = std::regex_replace(json, std::regex(R"("scenes":\[\{"nodes":\[0\]\}\])"), R"("scenes":[{"nodes":[0,1]}])");
   const std::string path = dir.write("plane.gltf", json);
-  Rig rig(path, false, 5);
+  for (const char* il : kIlluminants) {
+  INFO("illuminant " << il);
+  Rig rig(path, false, 5, il);
   REQUIRE(rig.scene.lights.size() == 1);
   CHECK(rig.scene.lights[0].direction.y == doctest::Approx(-std::cos(theta)).epsilon(1e-4));
   CameraDesc cd;
@@ -122,7 +145,7 @@ TEST_CASE("a Lambertian plane under a directional light has the analytic radianc
   const Camera cam(cd, 8, 8);
   for (int k = 0; k < 64; ++k) {
     PixelSampler sampler(3, uint64_t(k), 0);
-    const Wavelengths wl = Wavelengths::sample(sampler.next());
+    const Wavelengths wl = rig.integrator->multi().wavelengths().sample(sampler.next());
     const Ray ray = cam.generate(0.5f + float(k % 8), 0.5f + float(k / 8));
     uint64_t rays = 0;
     const Spectral L = rig.integrator->radiance(ray, wl, sampler, rays);
@@ -130,6 +153,7 @@ TEST_CASE("a Lambertian plane under a directional light has the analytic radianc
       const float expected = albedo / kPi * lux * std::cos(theta) * rig.emission.at(wl.lambda[j]);
       REQUIRE(L[j] == doctest::Approx(expected).epsilon(0.01));
     }
+  }
   }
 }
 
