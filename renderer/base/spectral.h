@@ -1,9 +1,11 @@
 #pragma once
 // Hero wavelength sampling (Wilkie et al. 2014; docs/DESIGN.md, "Hero
 // wavelengths"): every camera sample carries 4 wavelengths, a hero and three
-// more at equal offsets (rotated, wrapped). By default the offsets are taken
-// in the domain of a visible-response CDF (importance sampling, divided by
-// its pdf), see Wavelengths::sample; sample_uniform is the plain form.
+// more at equal offsets (rotated, wrapped) in the domain of a CDF
+// (importance sampling, divided by its pdf). Renders draw them from the
+// illuminants (wavelength_distribution.h, whose floor is
+// Wavelengths::sample's fixed visible-response distribution);
+// sample_uniform is the plain form.
 #include <algorithm>
 #include <array>
 #include <cmath>
