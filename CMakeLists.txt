@@ -17,6 +17,7 @@ option(PRISM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(PRISM_BUILD_TESTS "Build the doctest suite" ON)
 option(PRISM_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 option(PRISM_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; ctest label fuzz)" OFF)
+option(PRISM_BUILD_PYTHON "Build the Python module (python/, pybind11; not in sanitizer or fuzz trees)" ON)
 
 add_compile_options(-Wall -Wextra)
 
@@ -81,6 +82,9 @@ add_subdirectory(common)
 add_subdirectory(uplift)
 add_subdirectory(renderer)
 add_subdirectory(tools)
+if(PRISM_BUILD_PYTHON AND NOT PRISM_SANITIZE AND NOT PRISM_FUZZ)
+  add_subdirectory(python)
+endif()
 if(PRISM_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -41,8 +41,16 @@ set_source_files_properties(${PRISM_CUBES_ASM} PROPERTIES OBJECT_DEPENDS "${PRIS
 add_library(prism_builtin_cubes OBJECT builtin_cubes_embed.cpp ${PRISM_CUBES_ASM})
 target_link_libraries(prism_builtin_cubes PUBLIC prism_uplift)
 
+# What the command line shares with the Python module (python/): the
+# options of `prism render` and `prism fit` with their conversion to jobs,
+# and the ΔE maps of `prism compare`, so that both accept the same options
+# and give the same messages and numbers.
+add_library(prism_cli STATIC render_cli.cpp fit_cli.cpp wavelength_range.cpp compare_sheet.cpp)
+target_include_directories(prism_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(prism_cli PUBLIC prism_uplift prism_renderer CLI11::CLI11 PkgConfig::STB)
+
 file(GLOB PRISM_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(prism prism.cpp spectrum_plot.cpp compare_sheet.cpp compare_html.cpp cpu_guard.cpp ${PRISM_TOOL_SOURCES})
+add_executable(prism prism.cpp spectrum_plot.cpp compare_html.cpp cpu_guard.cpp ${PRISM_TOOL_SOURCES})
 # The guard tests the CPU for a -march level that __builtin_cpu_supports
 # knows (x86-64-v2 ... v4); it is compiled without that level itself and
 # never merged into a unity unit with code that is.
@@ -51,7 +59,7 @@ if(PRISM_MARCH MATCHES "^x86-64-v[234]$")
   set_source_files_properties(cpu_guard.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64"
                               COMPILE_DEFINITIONS "PRISM_CPU_LEVEL=\"${PRISM_MARCH}\"")
 endif()
-target_link_libraries(prism PRIVATE prism_builtin_cubes prism_uplift prism_renderer CLI11::CLI11 PkgConfig::STB)
+target_link_libraries(prism PRIVATE prism_cli prism_builtin_cubes prism_uplift prism_renderer CLI11::CLI11 PkgConfig::STB)
 
 
 # The tool's sources each compile CLI11's header-only code at -O3 (~8 s a

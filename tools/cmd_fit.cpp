@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "tools/commands.h"
+#include "tools/fit_cli.h"
 #include "common/progress.h"
 #include "common/error.h"
 #include "uplift/moment_fit.h"
@@ -13,61 +14,16 @@
 namespace prism::cli {
 
 void add_fit_command(CLI::App& app) {
-  struct Options {
-    std::string model = "sigmoid", space = "srgb", illuminant, output, constraints, structure = "adaptive";
-    std::vector<std::string> keep;
-    double metamer_tolerance = 1e-5;
-    int res = 0;
-    double max_de = 0.1;
-    int threads = 0;
-    int max_coefficients = 64;
-    double max_sample_error = 0.01;
-  };
-  auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("fit", "Fit an uplift cube (sigmoid, or constrained moment) and write it");
-  sub->add_option("--model", opt->model, "sigmoid or moment")->check(CLI::IsMember({"sigmoid", "moment"}))
-      ->capture_default_str();
-  sub->add_option("--space", opt->space, "RGB space of the cube: srgb or wrgb")
-      ->check(CLI::IsMember({"srgb", "wrgb"}))->capture_default_str();
-  sub->add_option("--res", opt->res, "lattice points per axis, 2..256 (default 64 sigmoid, 32 moment)")
-      ->check(CLI::Range(2, 256));
-  sub->add_option("--illuminant", opt->illuminant, "fitting illuminant (default: the space's white)");
-  sub->add_option("--constraints", opt->constraints, "moment model: spectra CSV of the measured constraints");
-  sub->add_option("--max-de", opt->max_de, "moment model: max FL11 ΔE00 of moment storage")
-      ->check(CLI::Range(1e-6, 100.0))->capture_default_str();
-  sub->add_option("--max-coefficients", opt->max_coefficients,
-                  "moment model: largest |c| the coefficient-count rule may use (the paper: 21)")
-      ->check(CLI::Range(4, 64))->capture_default_str();
-  sub->add_option("--max-sample-error", opt->max_sample_error,
-                  "moment model: largest deviation of a constraint's stored spectrum from the measured one at "
-                  "any 5 nm sample (the rule's second criterion; 1 turns it off)")
-      ->check(CLI::Range(1e-4, 1.0))->capture_default_str();
-  sub->add_option("--structure", opt->structure,
-                  "moment model: adaptive (refine voxels holding several constraints until each owns a cell) "
-                  "or uniform (the paper's lattice; constraints sharing a voxel are dropped)")
-      ->check(CLI::IsMember({"adaptive", "uniform"}))->capture_default_str();
-  sub->add_option("--metamer-tolerance", opt->metamer_tolerance,
-                  "moment model: constraints whose RGBs differ by at most this in every component are metamers; "
-                  "only one is seeded")
-      ->check(CLI::Range(1e-7, 0.1))->capture_default_str();
-  sub->add_option("--keep", opt->keep,
-                  "moment model: of metamers (uniform: of constraints sharing a voxel) keep this one "
-                  "(repeatable; default: the first in the file)");
-  sub->add_option("--threads", opt->threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
-  sub->add_option("-o,--output", opt->output, "cube file to write")->required();
+  // The options and their conversion to fitter options: tools/fit_cli.cpp.
+  auto opt = add_fit_options(sub);
   sub->callback([opt] {
     std::unique_ptr<tbb::global_control> threads;
     if (opt->threads > 0)
       threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                       opt->threads);
-    const RgbSpaceId space = rgb_space(opt->space).id;
     if (opt->model == "sigmoid") {
-      if (!opt->constraints.empty()) throw Error("--constraints: only the moment model takes constraints");
-      if (!opt->keep.empty()) throw Error("--keep: only the moment model takes constraints");
-      SigmoidFitOptions o;
-      o.space = space;
-      o.res = opt->res ? opt->res : 64;
-      o.illuminant = opt->illuminant;
+      const SigmoidFitOptions o = sigmoid_fit_options(*opt);
       SigmoidFitStats st;
       ProgressBar bar("fitting sigmoid cube");
       const SigmoidCube cube = fit_sigmoid_cube(o, &st, [&](size_t d, size_t t) { bar.update(d, t); });
@@ -81,19 +37,7 @@ void add_fit_command(CLI::App& app) {
                   opt->output.c_str());
       return;
     }
-    if (opt->constraints.empty()) throw Error("--constraints: the moment model needs a constraint CSV");
-    MomentFitOptions o;
-    o.space = space;
-    o.res = opt->res ? opt->res : 32;
-    o.illuminant = opt->illuminant;
-    o.max_delta_e = opt->max_de;
-    o.max_coefficients = opt->max_coefficients;
-    o.max_sample_error = opt->max_sample_error;
-    o.constraints = read_spectra_csv(opt->constraints, SpectrumKind::Reflectance);
-    o.constraints_source = opt->constraints;
-    o.structure = opt->structure == "uniform" ? CubeStructure::Uniform : CubeStructure::Adaptive;
-    o.metamer_tolerance = opt->metamer_tolerance;
-    o.keep = opt->keep;
+    const MomentFitOptions o = moment_fit_options(*opt);
     MomentFitReport rep;
     ProgressBar bar("fitting moment cube");
     const MomentCube cube = fit_moment_cube(o, &rep, [&](size_t d, size_t t) { bar.update(d, t); });

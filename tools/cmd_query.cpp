@@ -6,35 +6,14 @@
 #include <sstream>
 
 #include "tools/commands.h"
+#include "tools/wavelength_range.h"
+#include "uplift/evaluation.h"
 #include "common/error.h"
 #include "uplift/spectra_csv.h"
 #include "uplift/uplifter.h"
 #include "uplift/wavelengths.h"
 
 namespace prism::cli {
-namespace {
-
-std::vector<float> parse_wavelengths(const std::string& spec) {
-  double a, b, s;
-  char c1, c2;
-  std::istringstream in(spec);
-  if (!(in >> a >> c1 >> b >> c2 >> s) || c1 != ':' || c2 != ':' || !in.eof() ||
-      !std::isfinite(a) || !std::isfinite(b) || !std::isfinite(s))
-    throw Error("--wavelengths: '" + spec + "' is not start:end:step");
-  if (s <= 0 || b < a) throw Error("--wavelengths: need step > 0 and end >= start");
-  if (a < kLambdaMin || b > kLambdaMax)
-    throw Error("--wavelengths: range must lie inside 360..830 nm");
-  if ((b - a) / s > 100000) throw Error("--wavelengths: more than 100000 wavelengths");
-  std::vector<float> out;
-  for (int i = 0;; ++i) {
-    const double l = a + i * s;
-    if (l > b + 1e-9) break;
-    out.push_back(static_cast<float>(l));
-  }
-  return out;
-}
-
-}  // namespace
 
 void add_query_command(CLI::App& app) {
   struct Options {
@@ -49,7 +28,7 @@ void add_query_command(CLI::App& app) {
   sub->add_option("--interp", opt->interp, "sigmoid cubes: coeff or spectral")
       ->check(CLI::IsMember({"coeff", "spectral"}))->capture_default_str();
   sub->callback([opt] {
-    const std::vector<float> lambdas = parse_wavelengths(opt->wavelengths);
+    const std::vector<float> lambdas = parse_wavelength_range(opt->wavelengths);
     const std::string text = read_text_file(opt->rgb, 1u << 30);
     const auto uplifter = load_uplifter(
         opt->cube, opt->interp == "coeff" ? Interpolation::Coefficients : Interpolation::Spectra);
@@ -93,12 +72,7 @@ void add_query_command(CLI::App& app) {
     out += '\n';
     std::vector<float> refl(lambdas.size());
     for (const auto& v : rows) {
-      for (size_t i = 0; i < lambdas.size(); i += 4) {
-        float l4[4], o4[4];
-        for (int j = 0; j < 4; ++j) l4[j] = lambdas[std::min(i + j, lambdas.size() - 1)];
-        uplifter->reflectance(v.data(), l4, o4);
-        for (size_t j = 0; j < 4 && i + j < lambdas.size(); ++j) refl[i + j] = o4[j];
-      }
+      uplift_at(*uplifter, v.data(), lambdas.data(), lambdas.size(), refl.data());
       std::snprintf(buf, sizeof buf, "%.9g,%.9g,%.9g", v[0], v[1], v[2]);
       out += buf;
       for (float r : refl) {

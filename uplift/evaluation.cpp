@@ -2,6 +2,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+
 #include "uplift/colorimetry.h"
 
 namespace prism {
@@ -16,6 +18,15 @@ GridSpectrum uplift_on_grid(const Uplifter& u, const Vec3& rgb) {
     for (int j = 0; j < 4 && i + j < kGridCount; ++j) g[i + j] = o[j];
   }
   return g;
+}
+
+void uplift_at(const Uplifter& u, const float rgb[3], const float* lambdas, size_t count, float* out) {
+  for (size_t i = 0; i < count; i += 4) {
+    float l4[4], o4[4];
+    for (size_t j = 0; j < 4; ++j) l4[j] = lambdas[std::min(i + j, count - 1)];
+    u.reflectance(rgb, l4, o4);
+    for (size_t j = 0; j < 4 && i + j < count; ++j) out[i + j] = o4[j];
+  }
 }
 
 std::vector<RoundTrip> round_trips(const Uplifter& cube, const CubeHeader& header,

@@ -15,6 +15,11 @@ namespace prism {
 // The uplifted spectrum of an RGB on the 1 nm grid.
 GridSpectrum uplift_on_grid(const Uplifter& u, const Vec3& rgb);
 
+// The uplifted reflectance of one RGB at `count` wavelengths (`prism query`
+// and the Python module's Cube.query): lookups of 4 wavelengths at a time,
+// the last group padded with the last wavelength.
+void uplift_at(const Uplifter& u, const float rgb[3], const float* lambdas, size_t count, float* out);
+
 struct RoundTrip {
   std::string constraint, illuminant;
   bool seeded = true;

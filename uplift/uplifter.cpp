@@ -20,13 +20,18 @@ std::unique_ptr<Uplifter> load_uplifter(const std::string& name_or_path, Interpo
   } else {
     bytes = read_text_file(name_or_path, size_t(4) << 30);
   }
-  const DecodedCube d = decode_cube(bytes, name_or_path);
+  return uplifter_from_bytes(bytes, name_or_path, interpolation);
+}
+
+std::unique_ptr<Uplifter> uplifter_from_bytes(const std::string& bytes, const std::string& source,
+                                              Interpolation interpolation) {
+  const DecodedCube d = decode_cube(bytes, source);
   if (d.header.model == CubeModel::Sigmoid) {
-    auto cube = std::make_unique<SigmoidCube>(SigmoidCube::decode(bytes, name_or_path));
+    auto cube = std::make_unique<SigmoidCube>(SigmoidCube::decode(bytes, source));
     cube->set_interpolation(interpolation);
     return cube;
   }
-  return std::make_unique<MomentCube>(MomentCube::decode(bytes, name_or_path));
+  return std::make_unique<MomentCube>(MomentCube::decode(bytes, source));
 }
 
 }  // namespace prism

@@ -32,6 +32,10 @@ enum class Interpolation { Coefficients, Spectra };
 // Throws prism::Error with a one-line reason.
 std::unique_ptr<Uplifter> load_uplifter(const std::string& name_or_path,
                                         Interpolation interpolation = Interpolation::Spectra);
+// The same from a cube file's bytes (e.g. a cube fitted in memory); `source`
+// names it in error messages.
+std::unique_ptr<Uplifter> uplifter_from_bytes(const std::string& bytes, const std::string& source,
+                                              Interpolation interpolation = Interpolation::Spectra);
 
 // The spectrum every emitter gets from the chosen illuminant (DESIGN.md §8):
 // the SPD normalised to unit luminance (Y = Σ E ȳ = 1). The renderer

@@ -176,7 +176,9 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
               all_film_samples(job, n, control.spectral, scratch, local_rays, acc);
           }
         rays += local_rays;
-        progress.advance(++done);
+        const int d = ++done;
+        progress.advance(d);
+        if (control.fraction && !timed) control.fraction->store(double(d) / double(std::max<int64_t>(passes * tiles, 1)));
       }
     });
     const double pass_seconds = since(pass_start);
@@ -184,6 +186,7 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
     schedule.seconds_per_sample = pass_seconds / samples;
     schedule.remaining -= samples;
     report.last_pass_seconds = pass_seconds;
+    if (control.fraction && timed) control.fraction->store(std::min(1.0, since(start) / control.time_limit));
   }
   progress.finish();
   const int rendered = spp_done - first;

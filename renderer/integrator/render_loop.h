@@ -47,6 +47,9 @@ struct PassControl {
   double checkpoint_interval = 0;
   std::function<void(const std::vector<Film>&, int spp)> checkpoint;
   const std::atomic<bool>* stop = nullptr;  // stop after the current pass when set
+  // When set, the fraction done so far: tiles of passes, or with a time
+  // limit the share of the budget spent (for a caller on another thread).
+  std::atomic<double>* fraction = nullptr;
   // Optional spectral films, one per output film, fed with every sample
   // and finished (divided by the spp rendered) at the end.
   std::vector<SpectralFilm>* spectral = nullptr;

@@ -267,6 +267,8 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
     signals = std::make_unique<InterruptHandler>();
     control.stop = &InterruptHandler::requested();
   }
+  if (job.stop) control.stop = job.stop;
+  control.fraction = job.progress;
   std::vector<SpectralFilm> spectral_films;
   if (spectral) {
     spectral_films.push_back(std::move(out.spectral));
@@ -280,6 +282,9 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
     std::vector<SampleSums> sums;
     control.sums = &sums;
     out.film = std::move(render_passes(integrator.multi(), camera, range, control, out.stats, report)[0]);
+    if (report.stopped)
+      throw Error("--samples " + std::to_string(job.sample_begin) + ":" + std::to_string(job.sample_end) +
+                  ": stopped before the range was rendered; no partial EXR written");
     PartialHeader h;
     h.seed = s.seed;
     h.first = job.sample_begin, h.end = job.sample_end, h.spp = s.spp;
@@ -313,7 +318,8 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
   t0 = Clock::now();
   write_outputs(out.film, report.spp, true);
   out.write_seconds = seconds_since(t0);
-  if (report.stopped)
+  out.stopped = report.stopped && job.stop;
+  if (report.stopped && !job.stop)
     throw Error(std::string("interrupted by ") + InterruptHandler::signal_name() + " after " +
                 std::to_string(report.spp) + " of " + std::to_string(s.spp) + " spp" +
                 (written.empty() ? std::string() : "; wrote " + written));
@@ -334,7 +340,7 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
   std::snprintf(line, sizeof line,
                 "rendered %dx%d at %d spp%s in %.2f s: %.3g Msamples/s, %.3g Mrays/s, peak memory %.0f MB "
                 "(textures %.0f MB + geometry %.1f MB)%s, load %.2f s, BVH %.2f s, %s, %s%s%s",
-                s.width, s.height, report.spp, report.out_of_time ? " (time limit)" : "", out.stats.seconds, double(out.stats.samples) / secs / 1e6,
+                s.width, s.height, report.spp, report.out_of_time ? " (time limit)" : out.stopped ? " (stopped)" : "", out.stats.seconds, double(out.stats.samples) / secs / 1e6,
                 double(out.stats.rays) / secs / 1e6, double(peak_memory_bytes()) / 1048576.0,
                 double(out.texture_bytes) / 1048576.0, double(out.geometry_bytes) / 1048576.0, extra.c_str(), out.load_seconds,
                 out.build_seconds, L.il->name.c_str(),
@@ -439,7 +445,9 @@ RenderOutcome run_render_sequence(const RenderJob& job, const std::vector<FrameR
     }
     RenderOutcome out = render_frame(frame_job, L, i == 0 ? load_seconds : posed, i == 0 ? build_seconds : rebuilt);
     if (done) done(i, out);
+    const bool stopped = out.stopped;
     last = std::move(out);  // a long sequence keeps one film, not all
+    if (stopped) break;
   }
   return last;
 }

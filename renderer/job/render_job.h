@@ -2,6 +2,7 @@
 // One render from the command line's point of view: load the scene, pick
 // the uplifter / illuminant / camera, render, write the outputs, report.
 // `prism render` and the benchmark both go through here.
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -69,6 +70,14 @@ struct RenderJob {
   // SIGINT / SIGTERM finish the current pass, write what is done and make
   // run_render_job throw an Error naming the spp (prism render only).
   bool handle_signals = false;
+  // A stop request from the caller (the Python module: Ctrl-C, another
+  // thread, a progress callback): the render finishes its current pass and
+  // returns what it has (RenderOutcome::stopped, spp), written like a whole
+  // render; a sequence ends after that frame. nullptr: none.
+  const std::atomic<bool>* stop = nullptr;
+  // When set, the fraction of the frame done so far (passes x tiles, or the
+  // time spent of a time limit), for a caller watching from another thread.
+  std::atomic<double>* progress = nullptr;
   // Issue 17: "LO:HI:STEP" bins written as spectral channels (the layout of
   // Fichet et al. 2021) into OUT.exr; "" : none. The film's memory is
   // checked against max_film_mb before anything is loaded.
@@ -94,6 +103,7 @@ struct RenderOutcome {
   size_t texture_bytes = 0, geometry_bytes = 0;  // decoded texel codes; vertex + index data
   Film film;
   int spp = 0;              // samples per pixel rendered (less than asked after a time limit or a signal)
+  bool stopped = false;     // by RenderJob::stop before the samples asked for
   double last_pass_seconds = 0;  // of the last pass of samples (render_loop.h)
   SpectralFilm spectral;  // empty unless job.spectral
   AovImages aov;          // empty unless job.aov

@@ -1,0 +1,258 @@
+// Fitting and evaluating cubes from Python: fit_moment_cube and
+// fit_sigmoid_cube parse their keyword arguments with the options of
+// `prism fit` (tools/fit_cli.h: the same checks and messages) and call the
+// same fitters; evaluate() is `prism eval`'s round trip (uplift/evaluation.h)
+// as arrays; read_spectra reads a spectra CSV.
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "common/error.h"
+#include "python/background.h"
+#include "python/cube.h"
+#include "python/module.h"
+#include "tools/fit_cli.h"
+#include "uplift/evaluation.h"
+#include "uplift/moment_cube.h"
+
+namespace prism::python {
+namespace {
+
+// Parses argv with the options of `prism fit`; CLI11's own messages for
+// unknown options or bad values become prism.Error.
+std::shared_ptr<cli::FitCliOptions> parse_fit(std::vector<std::string> argv) {
+  CLI::App app{"prism fit"};
+  auto opt = cli::add_fit_options(&app, /*output_required=*/false);
+  std::reverse(argv.begin(), argv.end());
+  try {
+    app.parse(argv);
+  } catch (const CLI::ParseError& e) {
+    throw Error(e.what());
+  }
+  return opt;
+}
+
+std::vector<std::string> fit_argv(const char* model, const py::kwargs& kw) {
+  std::vector<std::string> argv = {"--model", model};
+  const std::vector<std::string> rest = kwargs_to_argv(kw, {"progress"});
+  argv.insert(argv.end(), rest.begin(), rest.end());
+  return argv;
+}
+
+py::object progress_of(const py::kwargs& kw) { return kw.contains("progress") ? py::object(kw["progress"]) : py::none(); }
+
+std::shared_ptr<Cube> fit_sigmoid(const py::kwargs& kw) {
+  auto opt = parse_fit(fit_argv("sigmoid", kw));
+  const SigmoidFitOptions o = cli::sigmoid_fit_options(*opt);
+  std::string bytes, report;
+  std::atomic<double> fraction{0};
+  BackgroundJob job;
+  job.fraction = &fraction;
+  job.progress = progress_of(kw);
+  job.work = [&] {
+    std::unique_ptr<tbb::global_control> threads;
+    if (opt->threads > 0)
+      threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(opt->threads));
+    SigmoidFitStats st;
+    const SigmoidCube cube = fit_sigmoid_cube(o, &st, [&](size_t d, size_t t) { fraction.store(t ? double(d) / t : 0); });
+    bytes = cube.encode();
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "sigmoid %s %d^3 under %s: %zu points in %.2f s wall, %.2f s CPU, %.2f us CPU per point\n"
+                  "gamut-mapped points: %zu (%.2f%%); worst in-gamut fit ΔE00 %.4g\n",
+                  opt->space.c_str(), o.res, cube.header().illuminant.c_str(), st.points, st.seconds, st.cpu_seconds,
+                  1e6 * st.cpu_seconds / st.points, st.gamut_mapped, 100.0 * st.gamut_mapped / st.points,
+                  st.worst_delta_e);
+    report = line;
+  };
+  run_in_background(job);
+  auto cube = Cube::from_bytes(std::move(bytes), "fitted sigmoid cube");
+  cube->report = report;
+  if (!opt->output.empty()) write_file_atomically(opt->output, cube->bytes);
+  return cube;
+}
+
+std::shared_ptr<Cube> fit_moment(const py::handle& wavelengths, const py::handle& values, const py::handle& names,
+                                 const py::handle& source, const py::kwargs& kw) {
+  std::vector<std::string> argv = fit_argv("moment", kw);
+  // The constraints: a CSV path (read as `prism fit` reads it) or arrays.
+  const bool path = py::isinstance<py::str>(wavelengths);
+  if (path) {
+    if (!values.is_none()) throw Error("constraints: a CSV path takes no values array");
+    argv.push_back("--constraints");
+    argv.push_back(wavelengths.cast<std::string>());
+  }
+  auto opt = parse_fit(argv);
+  MomentFitOptions o;
+  if (path) {
+    o = cli::moment_fit_options(*opt);
+  } else {
+    if (values.is_none()) throw Error("constraints: give wavelengths and values (or a CSV path)");
+    const SpectraTable t = spectra_from_arrays(wavelengths, values, names, "constraints");
+    o = cli::moment_fit_options(*opt, &t);
+  }
+  // Recorded in the cube's settings (constraints=...): the CSV path gives
+  // the bytes `prism fit --constraints PATH` writes.
+  if (!source.is_none()) o.constraints_source = source.cast<std::string>();
+  std::string bytes, report;
+  std::atomic<double> fraction{0};
+  BackgroundJob job;
+  job.fraction = &fraction;
+  job.progress = progress_of(kw);
+  job.work = [&] {
+    std::unique_ptr<tbb::global_control> threads;
+    if (opt->threads > 0)
+      threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(opt->threads));
+    MomentFitReport rep;
+    const MomentCube cube = fit_moment_cube(o, &rep, [&](size_t d, size_t t) { fraction.store(t ? double(d) / t : 0); });
+    bytes = cube.encode();
+    report = rep.summary();
+  };
+  run_in_background(job);
+  auto cube = Cube::from_bytes(std::move(bytes), "fitted moment cube");
+  cube->report = report;
+  if (!opt->output.empty()) write_file_atomically(opt->output, cube->bytes);
+  return cube;
+}
+
+std::shared_ptr<Cube> as_cube(const py::handle& h) {
+  if (py::isinstance<Cube>(h)) return h.cast<std::shared_ptr<Cube>>();
+  return Cube::load(h.cast<std::string>());
+}
+
+struct Stats {
+  double sum = 0, max = 0;
+  size_t n = 0, ge1 = 0;
+  void add(double d) {
+    sum += d, max = std::max(max, d), ++n, ge1 += d >= 1.0;
+  }
+  py::dict dict() const {
+    py::dict d;
+    d["mean"] = n ? sum / n : 0.0, d["share_ge_1"] = n ? double(ge1) / n : 0.0, d["max"] = max;
+    d["round_trips"] = n;
+    return d;
+  }
+};
+
+py::list evaluate(const py::handle& wavelengths, const py::handle& values, const py::handle& names,
+                  const py::handle& cubes, const py::handle& illuminants, const std::string& interp) {
+  const SpectraTable table = py::isinstance<py::str>(wavelengths)
+                                 ? read_spectra_csv(wavelengths.cast<std::string>(), SpectrumKind::Reflectance)
+                                 : spectra_from_arrays(wavelengths, values, names, "constraints");
+  const std::vector<std::string> ils = py::isinstance<py::str>(illuminants)
+                                           ? split_illuminant_list(illuminants.cast<std::string>())
+                                           : illuminants.cast<std::vector<std::string>>();
+  if (ils.empty()) throw Error("--illuminants: empty list");
+  for (const auto& n : ils) illuminant(n);  // fail early on a bad name, as prism eval
+  if (interp != "coeff" && interp != "spectral") throw Error("--interp: '" + interp + "' is not one of coeff, spectral");
+  std::vector<std::shared_ptr<Cube>> list;
+  if (py::isinstance<py::str>(cubes) || py::isinstance<Cube>(cubes)) list.push_back(as_cube(cubes));
+  else
+    for (const py::handle c : cubes) list.push_back(as_cube(c));
+  if (list.empty()) throw Error("--cube: no cube given");
+  py::list out;
+  for (const auto& cube : list) {
+    const Uplifter& up = cube->uplifter(interp == "coeff" ? Interpolation::Coefficients : Interpolation::Spectra);
+    // As prism eval: constraints a moment cube did not seed are listed and excluded.
+    std::vector<bool> seeded(table.names.size(), true);
+    std::vector<std::string> unseeded;
+    if (cube->header.model == CubeModel::Moment) {
+      const auto& mc = static_cast<const MomentCube&>(cube->uplifter(Interpolation::Spectra));
+      std::map<std::string, ConstraintStatus> st;
+      for (size_t i = 0; i < mc.constraint_names().size(); ++i) st[mc.constraint_names()[i]] = mc.constraint_status()[i];
+      for (size_t c = 0; c < table.names.size(); ++c) {
+        auto it = st.find(table.names[c]);
+        seeded[c] = it != st.end() && it->second == ConstraintStatus::Seeded;
+        if (!seeded[c]) unseeded.push_back(table.names[c]);
+      }
+    }
+    std::vector<RoundTrip> rt;
+    {
+      py::gil_scoped_release release;
+      rt = round_trips(up, cube->header, table, seeded, ils);
+    }
+    const size_t k = table.names.size(), n = ils.size();
+    py::array_t<double> de({k, n});
+    std::fill(de.mutable_data(), de.mutable_data() + k * n, NAN);
+    std::map<std::string, size_t> row, col;
+    for (size_t c = 0; c < k; ++c) row[table.names[c]] = c;
+    for (size_t i = 0; i < n; ++i) col[ils[i]] = i;
+    std::map<std::string, Stats> per;
+    Stats all;
+    for (const RoundTrip& r : rt) {
+      de.mutable_data()[row[r.constraint] * n + col[r.illuminant]] = r.delta_e;
+      if (!r.seeded) continue;
+      per[r.illuminant].add(r.delta_e);
+      all.add(r.delta_e);
+    }
+    py::dict d, pi;
+    for (const auto& name : ils) pi[py::str(name)] = per[name].dict();
+    py::array_t<bool> seeded_a(static_cast<py::ssize_t>(k));
+    for (size_t c = 0; c < k; ++c) seeded_a.mutable_data()[c] = seeded[c];
+    d["cube"] = cube->source, d["description"] = up.describe();
+    d["constraints"] = table.names, d["illuminants"] = ils;
+    d["delta_e00"] = de, d["seeded"] = seeded_a, d["unseeded"] = unseeded;
+    d["per_illuminant"] = pi, d["overall"] = all.dict();
+    out.append(d);
+  }
+  return out;
+}
+
+}  // namespace
+
+void register_fitting(py::module_& m) {
+  m.def("fit_sigmoid_cube", &fit_sigmoid,
+        R"(fit_sigmoid_cube(*, space='srgb', res=64, illuminant=None, threads=0, output=None, progress=None) -> Cube
+
+Fits a JH19 sigmoid cube: `prism fit --model sigmoid` with the same options
+(keyword names are the CLI's with '_' for '-'; the same checks and messages).
+output: also write the cube file. progress: called with the fraction done.
+The cube's .report holds what `prism fit` prints; .save(path) writes the file
+`prism fit -o` writes (the same bytes).)");
+  m.def("fit_moment_cube", &fit_moment, py::arg("wavelengths"), py::arg("values") = py::none(),
+        py::arg("names") = py::none(), py::kw_only(), py::arg("source") = py::none(),
+        R"(fit_moment_cube(wavelengths, values, names=None, *, source=None, space='srgb', res=32,
+    illuminant=None, max_de=0.1, max_coefficients=64, max_sample_error=0.01,
+    structure='adaptive', metamer_tolerance=1e-5, keep=None, threads=0, output=None,
+    progress=None) -> Cube
+
+Fits a constrained moment cube: `prism fit --model moment` with the same options.
+The constraints are spectra as arrays — wavelengths (N,) nm, values (K, N) one
+reflectance per row, names (K) — or a spectra CSV path as the first argument.
+keep: a name or list of names (repeatable --keep). source: the name recorded in
+the cube's settings as constraints=... (default: the CSV path, or 'constraints');
+pass the CSV path to get the same bytes as `prism fit --constraints PATH`.)");
+  m.def("evaluate", &evaluate, py::arg("wavelengths"), py::arg("values") = py::none(), py::arg("names") = py::none(),
+        py::kw_only(), py::arg("cubes"), py::arg("illuminants") = "table1", py::arg("interp") = "spectral",
+        R"(What `prism eval` computes, as arrays: the round-trip ΔE00 of every constraint
+(spectra as arrays, or a CSV path as the first argument) through each cube (Cube
+objects, paths or builtin names) under each illuminant ('table1', 'A,D65', a list).
+
+Returns one dict per cube: cube, description, constraints, illuminants,
+delta_e00 (constraints x illuminants; also for unseeded constraints), seeded (bool
+per constraint), unseeded (names excluded from the statistics, as prism eval),
+per_illuminant {name: {mean, share_ge_1, max, round_trips}} and overall.)");
+  m.def("read_spectra",
+        [](const std::string& path, const std::string& kind) {
+          const SpectraTable t = read_spectra_csv(path, kind == "emission" ? SpectrumKind::Emission : SpectrumKind::Reflectance);
+          py::array_t<double> v({t.names.size(), t.wavelengths.size()});
+          for (size_t c = 0; c < t.names.size(); ++c)
+            std::copy(t.columns[c].begin(), t.columns[c].end(), v.mutable_data() + c * t.wavelengths.size());
+          return py::make_tuple(py::array(py::cast(t.wavelengths)), v, t.names);
+        },
+        py::arg("path"), py::arg("kind") = "reflectance",
+        R"(Reads a spectra CSV (README, "Spectra CSV"): returns (wavelengths (N,), values (K, N), names).)");
+  m.def("write_spectra",
+        [](const std::string& path, const py::handle& w, const py::handle& v, const py::handle& names, const std::string& comment) {
+          write_spectra_csv(path, spectra_from_arrays(w, v, names, path), comment);
+        },
+        py::arg("path"), py::arg("wavelengths"), py::arg("values"), py::arg("names") = py::none(), py::arg("comment") = "",
+        "Writes spectra (values (K, N), one per row) as a spectra CSV, atomically.");
+}
+
+}  // namespace prism::python
