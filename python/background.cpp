@@ -44,7 +44,11 @@ bool run_in_background(const BackgroundJob& job) {
             py::object r = job.progress(f);
             if (py::isinstance<py::bool_>(r) && !r.cast<bool>() && job.stop) job.stop->store(true);
           } catch (py::error_already_set& e) {
-            pending_type = e.type(), pending = e.value(), pending_trace = e.trace();
+            if (e.matches(PyExc_KeyboardInterrupt) && job.stop) {
+              interrupted = true;  // Ctrl-C arrived while the callback ran
+            } else {
+              pending_type = e.type(), pending = e.value(), pending_trace = e.trace();
+            }
             if (job.stop) job.stop->store(true);
           }
         }

@@ -120,7 +120,7 @@ void register_cubes(py::module_& m) {
 Load one with Cube.load(path_or_builtin_name) or fit one with fit_moment_cube /
 fit_sigmoid_cube. query() uplifts linear RGB of the cube's space to reflectance
 spectra; save() writes the cube file (the bytes `prism fit` writes).)")
-      .def_static("load", &Cube::load, py::arg("name_or_path"),
+      .def_static("load", [](const py::handle& h) { return Cube::load(path_text(h)); }, py::arg("name_or_path"),
                   R"(Loads a cube file written by `prism fit`, or a built-in cube:
 'builtin-sigmoid-srgb', 'builtin-sigmoid-wrgb', 'builtin-moment-srgb'.
 Raises prism.Error for a missing, truncated or corrupted file.)")
@@ -139,7 +139,7 @@ threads: worker threads (0: all cores); the result does not depend on it.
 Returns float32 (N, M), bit for bit the numbers of `prism query`'s CSV.)")
       .def_static("wavelengths", &lambdas_array, py::arg("wavelengths") = "360:830:5",
                   "The wavelengths (float32 nm) that query() uses for this argument.")
-      .def("save", [](const Cube& c, const std::string& path) { write_file_atomically(path, c.bytes); }, py::arg("path"),
+      .def("save", [](const Cube& c, const std::filesystem::path& path) { write_file_atomically(path.string(), c.bytes); }, py::arg("path"),
            "Writes the cube file (atomically: a temporary file, then a rename).")
       .def("to_bytes", [](const Cube& c) { return py::bytes(c.bytes); }, "The cube file's bytes.")
       .def_property_readonly("model", [](const Cube& c) { return std::string(model_name(c.header.model)); },

@@ -81,11 +81,11 @@ std::shared_ptr<Cube> fit_moment(const py::handle& wavelengths, const py::handle
                                  const py::handle& source, const py::kwargs& kw) {
   std::vector<std::string> argv = fit_argv("moment", kw);
   // The constraints: a CSV path (read as `prism fit` reads it) or arrays.
-  const bool path = py::isinstance<py::str>(wavelengths);
+  const bool path = is_path(wavelengths);
   if (path) {
     if (!values.is_none()) throw Error("constraints: a CSV path takes no values array");
     argv.push_back("--constraints");
-    argv.push_back(wavelengths.cast<std::string>());
+    argv.push_back(path_text(wavelengths));
   }
   auto opt = parse_fit(argv);
   MomentFitOptions o;
@@ -98,7 +98,7 @@ std::shared_ptr<Cube> fit_moment(const py::handle& wavelengths, const py::handle
   }
   // Recorded in the cube's settings (constraints=...): the CSV path gives
   // the bytes `prism fit --constraints PATH` writes.
-  if (!source.is_none()) o.constraints_source = source.cast<std::string>();
+  if (!source.is_none()) o.constraints_source = path_text(source);
   std::string bytes, report;
   std::atomic<double> fraction{0};
   BackgroundJob job;
@@ -122,7 +122,7 @@ std::shared_ptr<Cube> fit_moment(const py::handle& wavelengths, const py::handle
 
 std::shared_ptr<Cube> as_cube(const py::handle& h) {
   if (py::isinstance<Cube>(h)) return h.cast<std::shared_ptr<Cube>>();
-  return Cube::load(h.cast<std::string>());
+  return Cube::load(path_text(h));
 }
 
 struct Stats {
@@ -141,8 +141,8 @@ struct Stats {
 
 py::list evaluate(const py::handle& wavelengths, const py::handle& values, const py::handle& names,
                   const py::handle& cubes, const py::handle& illuminants, const std::string& interp) {
-  const SpectraTable table = py::isinstance<py::str>(wavelengths)
-                                 ? read_spectra_csv(wavelengths.cast<std::string>(), SpectrumKind::Reflectance)
+  const SpectraTable table = is_path(wavelengths)
+                                 ? read_spectra_csv(path_text(wavelengths), SpectrumKind::Reflectance)
                                  : spectra_from_arrays(wavelengths, values, names, "constraints");
   const std::vector<std::string> ils = py::isinstance<py::str>(illuminants)
                                            ? split_illuminant_list(illuminants.cast<std::string>())
@@ -151,7 +151,7 @@ py::list evaluate(const py::handle& wavelengths, const py::handle& values, const
   for (const auto& n : ils) illuminant(n);  // fail early on a bad name, as prism eval
   if (interp != "coeff" && interp != "spectral") throw Error("--interp: '" + interp + "' is not one of coeff, spectral");
   std::vector<std::shared_ptr<Cube>> list;
-  if (py::isinstance<py::str>(cubes) || py::isinstance<Cube>(cubes)) list.push_back(as_cube(cubes));
+  if (is_path(cubes) || py::isinstance<Cube>(cubes)) list.push_back(as_cube(cubes));
   else
     for (const py::handle c : cubes) list.push_back(as_cube(c));
   if (list.empty()) throw Error("--cube: no cube given");
@@ -238,8 +238,8 @@ delta_e00 (constraints x illuminants; also for unseeded constraints), seeded (bo
 per constraint), unseeded (names excluded from the statistics, as prism eval),
 per_illuminant {name: {mean, share_ge_1, max, round_trips}} and overall.)");
   m.def("read_spectra",
-        [](const std::string& path, const std::string& kind) {
-          const SpectraTable t = read_spectra_csv(path, kind == "emission" ? SpectrumKind::Emission : SpectrumKind::Reflectance);
+        [](const std::filesystem::path& path, const std::string& kind) {
+          const SpectraTable t = read_spectra_csv(path.string(), kind == "emission" ? SpectrumKind::Emission : SpectrumKind::Reflectance);
           py::array_t<double> v({t.names.size(), t.wavelengths.size()});
           for (size_t c = 0; c < t.names.size(); ++c)
             std::copy(t.columns[c].begin(), t.columns[c].end(), v.mutable_data() + c * t.wavelengths.size());
@@ -248,8 +248,8 @@ per_illuminant {name: {mean, share_ge_1, max, round_trips}} and overall.)");
         py::arg("path"), py::arg("kind") = "reflectance",
         R"(Reads a spectra CSV (README, "Spectra CSV"): returns (wavelengths (N,), values (K, N), names).)");
   m.def("write_spectra",
-        [](const std::string& path, const py::handle& w, const py::handle& v, const py::handle& names, const std::string& comment) {
-          write_spectra_csv(path, spectra_from_arrays(w, v, names, path), comment);
+        [](const std::filesystem::path& path, const py::handle& w, const py::handle& v, const py::handle& names, const std::string& comment) {
+          write_spectra_csv(path.string(), spectra_from_arrays(w, v, names, path.string()), comment);
         },
         py::arg("path"), py::arg("wavelengths"), py::arg("values"), py::arg("names") = py::none(), py::arg("comment") = "",
         "Writes spectra (values (K, N), one per row) as a spectra CSV, atomically.");

@@ -5,8 +5,11 @@
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
+#include <ImfFloatAttribute.h>
+#include <ImfIntAttribute.h>
 #include <ImfStringAttribute.h>
 
+#include <filesystem>
 #include <map>
 
 #include "common/error.h"
@@ -16,10 +19,13 @@
 namespace prism::python {
 namespace {
 
-py::dict read_exr(const std::string& path) {
+py::dict read_exr(const std::filesystem::path& file) {
+  const std::string path = file.string();
   int w = 0, h = 0;
   std::map<std::string, std::vector<float>> planes;
   std::map<std::string, std::string> strings;
+  std::map<std::string, int> ints;
+  std::map<std::string, float> floats;
   {
     py::gil_scoped_release release;
     try {
@@ -36,8 +42,14 @@ py::dict read_exr(const std::string& path) {
       }
       file.setFrameBuffer(fb);
       file.readPixels(dw.min.y, dw.max.y);
-      for (auto it = file.header().begin(); it != file.header().end(); ++it)
-        if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute())) strings[it.name()] = s->value();
+      // By type name: the module's hidden visibility gives it its own
+      // typeinfo for OpenEXR's templates, so dynamic_cast would not match.
+      for (auto it = file.header().begin(); it != file.header().end(); ++it) {
+        const std::string type = it.attribute().typeName();
+        if (type == "string") strings[it.name()] = static_cast<const Imf::StringAttribute&>(it.attribute()).value();
+        else if (type == "int") ints[it.name()] = static_cast<const Imf::IntAttribute&>(it.attribute()).value();
+        else if (type == "float") floats[it.name()] = static_cast<const Imf::FloatAttribute&>(it.attribute()).value();
+      }
     } catch (const Error&) {
       throw;
     } catch (const std::exception& e) {
@@ -51,12 +63,15 @@ py::dict read_exr(const std::string& path) {
     channels[py::str(name)] = a;
   }
   for (auto& [k, v] : strings) attributes[py::str(k)] = v;
+  for (auto& [k, v] : ints) attributes[py::str(k)] = v;
+  for (auto& [k, v] : floats) attributes[py::str(k)] = v;
   py::dict d;
   d["width"] = w, d["height"] = h, d["channels"] = channels, d["attributes"] = attributes;
   return d;
 }
 
-py::tuple read_spectral(const std::string& path) {
+py::tuple read_spectral(const std::filesystem::path& file) {
+  const std::string path = file.string();
   render::SpectralImage im;
   {
     py::gil_scoped_release release;
@@ -72,7 +87,8 @@ py::tuple read_spectral(const std::string& path) {
 void register_images(py::module_& m) {
   m.def("read_exr", &read_exr, py::arg("path"),
         R"(Reads an OpenEXR file: {'width', 'height', 'channels': {name: float32 (H, W)},
-'attributes': {name: str}} (string attributes, e.g. 'prism:spp').)");
+'attributes': {name: str | int | float}} (the string, int and float attributes,
+e.g. 'prism:spp': an int in a plain EXR, a string beside spectral or AOV layers).)");
   m.def("read_spectral_exr", &read_spectral, py::arg("path"),
         R"(Reads the S0 spectra of a spectral OpenEXR (Fichet et al. 2021 layout, what
 `prism render --spectral` writes), checked as `prism spectrum-at` checks it:

@@ -9,8 +9,14 @@
 
 namespace prism::python {
 
+bool is_path(const py::handle& h) { return py::isinstance<py::str>(h) || py::hasattr(h, "__fspath__"); }
+
+std::string path_text(const py::handle& h) {
+  return py::str(py::module_::import("os").attr("fspath")(h)).cast<std::string>();
+}
+
 std::string argument_text(const py::handle& value, const std::string& join) {
-  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if (is_path(value)) return path_text(value);
   if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
     std::string out;
     for (const py::handle item : value) {

@@ -6,6 +6,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include <string>
 #include <vector>
@@ -30,8 +31,12 @@ void register_images(py::module_& m);       // images.cpp: read_exr
 SpectraTable spectra_from_arrays(const py::handle& wavelengths, const py::handle& values, const py::handle& names,
                                  const std::string& what);
 
+// A str or os.PathLike as a path string (is_path: whether it is one).
+bool is_path(const py::handle& h);
+std::string path_text(const py::handle& h);
+
 // A Python value as the text of a command-line argument: str, int, float
-// (shortest round-trip repr), a list or tuple joined with `join`.
+// (shortest round-trip repr), os.PathLike, a list or tuple joined with `join`.
 std::string argument_text(const py::handle& value, const std::string& join = ",");
 
 // Keyword arguments as command-line options: name_with_underscores=value

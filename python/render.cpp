@@ -79,8 +79,8 @@ const StopToken* token_of(const py::kwargs& kw) {
   return kw["stop"].cast<StopToken*>();
 }
 
-py::object render(const std::string& scene, const py::kwargs& kw) {
-  cli::RenderRequest req = parse_render(render_argv(scene, kw));
+py::object render(const std::filesystem::path& scene, const py::kwargs& kw) {
+  cli::RenderRequest req = parse_render(render_argv(scene.string(), kw));
   std::atomic<bool> stop{false};
   std::atomic<double> fraction{0};
   req.job.stop = &stop;
@@ -124,7 +124,8 @@ py::object render(const std::string& scene, const py::kwargs& kw) {
   return std::move(out);
 }
 
-void save(const Image& im, const std::string& path, const py::object& png) {
+void save(const Image& im, const std::filesystem::path& file, const py::object& png) {
+  const std::string path = file.string();
   render::RenderJob job = im.job;
   job.output = path;
   if (!png.is_none()) job.png = png.cast<bool>();
@@ -179,8 +180,9 @@ std::vector<std::string> string_list(const py::handle& h) {
 
 std::string file_label(const std::string& s) { return std::filesystem::path(s).filename().string(); }
 
-py::dict compare(const std::string& scene, const py::handle& illuminants_in, const py::handle& channels_in,
+py::dict compare(const std::filesystem::path& scene_path, const py::handle& illuminants_in, const py::handle& channels_in,
                  const py::handle& truth_in, const py::handle& reference_in, const py::kwargs& kw) {
+  const std::string scene = scene_path.string();
   for (const char* k : {"illuminant", "i", "cube", "uplift", "o", "output"})
     if (kw.contains(k))
       throw Error(std::string("compare: '") + k + "' is not an option of compare (illuminants= and channels= choose what is rendered)");
@@ -192,7 +194,7 @@ py::dict compare(const std::string& scene, const py::handle& illuminants_in, con
   if (ils.empty()) throw Error("--illuminant: empty list");
   if (names.empty()) throw Error("--channels: empty list");
   for (const std::string& n : ils) illuminant(n);  // fail early on a bad name
-  const std::string truth_scene = truth_in.is_none() ? "" : truth_in.cast<std::string>();
+  const std::string truth_scene = truth_in.is_none() ? "" : path_text(truth_in);
   const std::string space = req.job.space;
   // Channel names as prism compare reads them (tools/cmd_compare.cpp).
   std::vector<render::ChannelSpec> channels;
