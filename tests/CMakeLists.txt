@@ -58,6 +58,7 @@ endif()
 # The Python module (python/) where it is built; tests/python/README.md.
 if(TARGET prism_python)
   add_subdirectory(python)
+  add_subdirectory(blender)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cluster/CMakeLists.txt)
   add_subdirectory(cluster)

@@ -11,7 +11,10 @@ cd "$(dirname "$0")/.."
 PACKAGES="cmake g++ make pkg-config libembree-dev nlohmann-json3-dev libstb-dev
 libopenexr-dev libimath-dev libceres-dev libeigen3-dev libtbb-dev doctest-dev libcli11-dev
 libbenchmark-dev libxxhash-dev libdraco-dev libmeshoptimizer-dev libwebp-dev zlib1g-dev python3 slurm-wlm munge
-ninja-build"
+ninja-build pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib"
+# The Blender add-on's test (ctest label blender) needs Blender itself:
+# installed for `test` only (about 170 packages; docs/measurements/ci-timing.md).
+[ "${1:-demo}" = test ] && PACKAGES="$PACKAGES blender"
 
 missing=""
 for p in $PACKAGES; do
