@@ -1,0 +1,124 @@
+#include "tools/fit_cli.h"
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "common/error.h"
+#include "uplift/spectra_csv.h"
+
+namespace prism::cli {
+
+std::shared_ptr<FitCliOptions> add_fit_options(CLI::App* sub, bool output_required) {
+  auto opt = std::make_shared<FitCliOptions>();
+  sub->add_option("--model", opt->model, "sigmoid or moment")->check(CLI::IsMember({"sigmoid", "moment"}))
+      ->capture_default_str();
+  sub->add_option("--space", opt->space, "RGB space of the cube: srgb or wrgb")
+      ->check(CLI::IsMember({"srgb", "wrgb"}))->capture_default_str();
+  sub->add_option("--lattice", opt->res, "lattice points per axis, 2..256 (default 64 sigmoid, 32 moment)")
+      ->check(CLI::Range(2, 256));
+  // --res is the image size in render: kept here as a deprecated alias.
+  sub->add_option("--res", opt->res_deprecated, "deprecated alias of --lattice")->check(CLI::Range(2, 256));
+  sub->add_option("--illuminant", opt->illuminant, "fitting illuminant (default: the space's white)");
+  sub->add_option("--constraints", opt->constraints, "moment model: spectra CSV of the measured constraints");
+  sub->add_option("--max-storage-de", opt->max_de,
+                  "moment model: max FL11 ΔE00 of moment storage (and of the learned fill's colour)")
+      ->check(CLI::Range(1e-6, 100.0))->capture_default_str();
+  // --max-de is the colour scale of compare: kept here as a deprecated alias.
+  sub->add_option("--max-de", opt->max_de_deprecated, "deprecated alias of --max-storage-de")
+      ->check(CLI::Range(1e-6, 100.0));
+  sub->add_option("--fill", opt->fill,
+                  "moment model: how unconstrained points are filled: recalc (the paper's coefficient "
+                  "recalculation, 3 moments; the default) or learned (spectra predicted from the constraints; "
+                  "uplift/MOMENT_CUBE.md)")
+      ->check(CLI::IsMember({"recalc", "learned"}));
+  sub->add_option("--learned-neighbours", opt->learned_neighbours, "learned fill: constraints per prediction (k)")
+      ->check(CLI::Range(1, 256))->capture_default_str();
+  sub->add_option("--learned-reach", opt->learned_reach,
+                  "learned fill: ΔE*ab from the nearest constraint at which its confidence is exp(-1/2)")
+      ->check(CLI::Range(0.1, 1000.0))->capture_default_str();
+  sub->add_option("--learned-moments", opt->learned_moments, "learned fill: moments per learned point")
+      ->check(CLI::Range(3, 64))->capture_default_str();
+  sub->add_option("--max-coefficients", opt->max_coefficients,
+                  "moment model: largest |c| the coefficient-count rule may use (the paper: 21)")
+      ->check(CLI::Range(4, 64))->capture_default_str();
+  sub->add_option("--max-sample-error", opt->max_sample_error,
+                  "moment model: largest deviation of a constraint's stored spectrum from the measured one at "
+                  "any 5 nm sample (the rule's second criterion; 1 turns it off)")
+      ->check(CLI::Range(1e-4, 1.0))->capture_default_str();
+  sub->add_option("--structure", opt->structure,
+                  "moment model: adaptive (refine voxels holding several constraints until each owns a cell) "
+                  "or uniform (the paper's lattice; constraints sharing a voxel are dropped)")
+      ->check(CLI::IsMember({"adaptive", "uniform"}))->capture_default_str();
+  sub->add_option("--metamer-tolerance", opt->metamer_tolerance,
+                  "moment model: constraints whose RGBs differ by at most this in every component are metamers; "
+                  "only one is seeded")
+      ->check(CLI::Range(1e-7, 0.1))->capture_default_str();
+  sub->add_option("--keep", opt->keep,
+                  "moment model: of metamers (uniform: of constraints sharing a voxel) keep this one "
+                  "(repeatable; default: the first in the file)");
+  sub->add_option("--threads", opt->threads, "worker threads (0, the default: all cores)")->check(CLI::Range(0, 1024));
+  sub->add_option("-o,--output", opt->output, "cube file to write")->required(output_required);
+  return opt;
+}
+
+namespace {
+
+// The lattice size and storage tolerance after the deprecated spellings.
+int lattice_of(const FitCliOptions& opt) {
+  if (opt.res_deprecated > 0) {
+    std::fprintf(stderr, "prism: warning: --res is deprecated for fit; use --lattice\n");
+    if (opt.res == 0) return opt.res_deprecated;
+  }
+  return opt.res;
+}
+
+double storage_de_of(const FitCliOptions& opt) {
+  if (opt.max_de_deprecated >= 0) {
+    std::fprintf(stderr, "prism: warning: --max-de is deprecated for fit; use --max-storage-de\n");
+    if (opt.max_de == 0.1) return opt.max_de_deprecated;
+  }
+  return opt.max_de;
+}
+
+}  // namespace
+
+SigmoidFitOptions sigmoid_fit_options(const FitCliOptions& opt) {
+  if (!opt.constraints.empty()) throw Error("--constraints: only the moment model takes constraints");
+  if (!opt.keep.empty()) throw Error("--keep: only the moment model takes constraints");
+  if (!opt.fill.empty()) throw Error("--fill: only the moment model has a fill");
+  SigmoidFitOptions o;
+  o.space = rgb_space(opt.space).id;
+  const int res = lattice_of(opt);
+  o.res = res ? res : 64;
+  o.illuminant = opt.illuminant;
+  return o;
+}
+
+MomentFitOptions moment_fit_options(const FitCliOptions& opt, const SpectraTable* constraints) {
+  if (opt.constraints.empty() && !constraints) throw Error("--constraints: the moment model needs a constraint CSV");
+  MomentFitOptions o;
+  o.space = rgb_space(opt.space).id;
+  const int res = lattice_of(opt);
+  o.res = res ? res : 32;
+  o.illuminant = opt.illuminant;
+  o.max_delta_e = storage_de_of(opt);
+  o.max_coefficients = opt.max_coefficients;
+  o.max_sample_error = opt.max_sample_error;
+  if (constraints) {
+    o.constraints = *constraints;
+  } else {
+    o.constraints = read_spectra_csv(opt.constraints, SpectrumKind::Reflectance);
+    o.constraints_source = opt.constraints;
+  }
+  o.structure = opt.structure == "uniform" ? CubeStructure::Uniform : CubeStructure::Adaptive;
+  o.metamer_tolerance = opt.metamer_tolerance;
+  o.keep = opt.keep;
+  if (opt.fill == "learned") o.fill = FillMethod::Learned;
+  if (opt.fill == "recalc") o.fill = FillMethod::Recalculation;
+  o.learned.neighbours = opt.learned_neighbours;
+  o.learned.reach = opt.learned_reach;
+  o.learned_moments = opt.learned_moments;
+  return o;
+}
+
+}  // namespace prism::cli
