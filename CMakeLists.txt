@@ -76,6 +76,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 pkg_check_modules(WEBP REQUIRED IMPORTED_TARGET libwebp)
+# Animated WebP for turntables (libwebp-dev ships libwebpmux).
+pkg_check_modules(WEBPMUX REQUIRED IMPORTED_TARGET libwebpmux)
 
 add_subdirectory(common)
 add_subdirectory(uplift)

@@ -2,16 +2,21 @@
 // states it against peers: both images are averaged over B×B-pixel blocks
 // (default 4, which removes most per-pixel noise), converted to CIELAB
 // (white of image A, Y = 1 for a white diffuser) and compared with
-// CIEDE2000. Prints mean, 95th percentile and max; --max-mean makes it a
+// CIEDE2000. When B's white differs from A's and either was written
+// white-adapted (`--output-space`, e.g. an ACEScg EXR, D60, against an sRGB
+// one), B is Bradford-adapted to A's white first, undoing the adaptation
+// it was written with. Prints mean, 95th percentile and max; --max-mean makes it a
 // check (exit 1 when exceeded).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "renderer/film/image_read.h"
 #include "tools/commands.h"
 #include "uplift/colorimetry.h"
+#include "uplift/rgb_space.h"
 #include "common/error.h"
 
 namespace prism::cli {
@@ -38,6 +43,11 @@ void add_diff_command(CLI::App& app) {
     const int B = opt->block, bw = a.width / B, bh = a.height / B;
     const double sb = std::exp2(opt->exposure_b);
     const Vec3 white{a.white_xyz[0], a.white_xyz[1], a.white_xyz[2]};
+    const Vec3 white_b{b.white_xyz[0], b.white_xyz[1], b.white_xyz[2]};
+    Mat3 adapt_b = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+    if ((a.white_adapted || b.white_adapted) &&
+        (std::abs(white_b[0] - white[0]) > 1e-6 || std::abs(white_b[2] - white[2]) > 1e-6))
+      adapt_b = bradford(white_b, white);
     auto block_lab = [&](const render::LinearImage& im, int bx, int by, double scale) {
       double rgb[3] = {0, 0, 0};
       for (int y = by * B; y < (by + 1) * B; ++y)
@@ -46,6 +56,7 @@ void add_diff_command(CLI::App& app) {
       Vec3 xyz{0, 0, 0};
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) xyz[r] += im.to_xyz[size_t(r * 3 + c)] * rgb[c] * scale / double(B * B);
+      if (&im == &b) xyz = adapt_b * xyz;
       return xyz_to_lab(xyz, white);
     };
     std::vector<double> de;

@@ -3,11 +3,15 @@
 // hit, emitters get the chosen illuminant's spectrum, the film integrates
 // the CIE observer. Writes OpenEXR plus a PNG preview beside it.
 #include <CLI/CLI.hpp>
+#include <stb_image.h>
+
 #include <cmath>
+#include <memory>
 #include <cstdio>
 #include <filesystem>
 
 #include "common/progress.h"
+#include "renderer/film/animated_webp.h"
 #include "renderer/job/render_job.h"
 #include "tools/commands.h"
 #include "common/error.h"
@@ -69,13 +73,33 @@ void add_render_command(CLI::App& app) {
   sub->add_option("--space", job->space, "RGB space of the scene's colours: srgb | wrgb")->capture_default_str();
   sub->add_flag("--half", job->half, "16-bit half float EXR instead of 32-bit float");
   sub->add_flag("--xyz", job->xyz, "write CIE XYZ instead of RGB to the EXR");
-  sub->add_flag("--white-balance", job->white_balance,
-                "Bradford-adapt the illuminant's white to the output white");
+  auto white_balance = std::make_shared<std::string>();
+  CLI::Option* wb_opt =
+      sub->add_option("--white-balance", *white_balance,
+                      "[ILLUMINANT|none] Bradford-adapt the white of ILLUMINANT (alone: the render's --illuminant) to "
+                      "the output white; default none (the EXR keeps the scene's colour cast, as measured)")
+          ->expected(0, 1);
+  auto focus_on = std::make_shared<std::string>();
+  sub->add_option("--aperture", job->f_number,
+                  "F_NUMBER: a thin-lens camera (depth of field) of this f-number; the focal length comes from the "
+                  "camera's yfov on a --sensor-height sensor (default: the camera's glTF extras, else a pinhole)");
+  sub->add_option("--focus-distance", job->focus_distance, "distance in m of the plane of focus along the view axis");
+  sub->add_option("--focus-on", *focus_on, "X,Y: focus at the depth of what pixel X,Y sees");
+  sub->add_option("--aperture-blades", job->aperture_blades, "N: a polygonal aperture of N blades (< 3: a circle)");
+  sub->add_option("--aperture-rotation", job->aperture_rotation, "rotation of the aperture polygon in degrees");
+  sub->add_option("--sensor-height", job->sensor_height,
+                  "sensor height in mm for the focal length (default 24, a full-frame sensor's height)");
+  sub->add_flag("--transparent", job->transparent,
+                "film alpha: the environment lights the scene but is not seen; glass is transparent by its "
+                "transmittance; EXR RGBA (premultiplied), PNG RGBA");
+  sub->add_option("--output-space", job->output_space,
+                  "the EXR's colour space: srgb | wrgb | acescg | rec2020 | display-p3 | xyz (chromaticities set; "
+                  "default the scene space --space)");
   sub->add_option("--exposure", job->exposure, "PNG preview exposure in stops, added to auto-exposure")
       ->capture_default_str();
   sub->add_flag("--exposure-fixed", job->exposure_fixed,
                 "no auto-exposure of the PNG preview: linear x 2^exposure");
-  sub->add_option("--tonemap", job->tonemap, "PNG preview tone curve: clip | aces")->capture_default_str();
+  sub->add_option("--tonemap", job->tonemap, "PNG preview tone curve: clip | aces | agx | pbr-neutral")->capture_default_str();
   sub->add_flag("--no-png", *no_png, "do not write the PNG preview");
   sub->add_option("--spectral", job->spectral,
                   "LO:HI:STEP (nm): also write the binned spectral radiance into OUT.exr, channels S0.<nm>nm "
@@ -94,10 +118,33 @@ void add_render_command(CLI::App& app) {
   sub->add_option("--frame", *frame, "pose the animation at frame N / --fps");
   sub->add_option("--fps", *fps, "frames per second for --frame / --frames")->capture_default_str();
   sub->add_option("--frames", *frames, "A:B: render frames A..B-1 to OUT.####.exr (and .png)");
+  auto turntable = std::make_shared<int>(0);
+  auto turntable_axis = std::make_shared<std::string>("y");
+  auto webp = std::make_shared<std::string>();
+  sub->add_option("--turntable", *turntable,
+                  "N: orbit the camera once around the scene's bounds centre in N frames, OUT.####.exr (and .png); "
+                  "the scene is loaded once");
+  sub->add_option("--turntable-axis", *turntable_axis, "the orbit's axis: x | y | z or X,Y,Z (default y, glTF's up)")
+      ->capture_default_str();
+  sub->add_option("--animated-webp", *webp, "OUT.webp: also an animated WebP of the sequence's PNG previews (--fps)");
   sub->add_option("--animation", job->animation, "the animation to play, by name or index (default: the first)");
   sub->add_flag("--allow-outside-uris", job->allow_outside_uris,
                 "let the scene reference files outside its folder");
-  sub->callback([job, res, no_env, no_png, env_opt, look_from, look_at, up, spp_given, samples, frames, frame, fps] {
+  sub->callback([job, res, no_env, no_png, env_opt, look_from, look_at, up, spp_given, samples, frames, frame, fps,
+                 white_balance, wb_opt, focus_on, turntable, turntable_axis, webp] {
+    if (!focus_on->empty()) {
+      int fx = 0, fy = 0;
+      char t = 0;
+      if (std::sscanf(focus_on->c_str(), "%d,%d%c", &fx, &fy, &t) != 2)
+        throw Error("--focus-on: '" + *focus_on + "' is not X,Y (a pixel, e.g. 320,180)");
+      job->focus_on = true, job->focus_x = float(fx), job->focus_y = float(fy);
+    }
+    if (wb_opt->count() > 0) {
+      std::string v = *white_balance;
+      for (char& ch : v) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+      job->white_balance = v != "none";
+      job->white_balance_from = v == "none" ? "" : *white_balance;
+    }
     auto vec3 = [](const std::string& opt, const std::string& text) {
       float v[3];
       char tail = 0;
@@ -130,6 +177,59 @@ void add_render_command(CLI::App& app) {
       if (!std::isnan(job->frame_time)) throw Error("--frame and --frame-time exclude each other");
       job->frame_time = *frame / *fps;
     }
+    if (!webp->empty()) {
+      if (frames->empty() && *turntable <= 0) throw Error("--animated-webp: needs a sequence (--frames or --turntable)");
+      if (!job->png) throw Error("--animated-webp: needs the PNG previews (drop --no-png)");
+      if (job->sample_end > 0) throw Error("--animated-webp: partial renders (--samples) have no previews; merge them first");
+      std::filesystem::path w(*webp);
+      std::string ext = w.extension().string();
+      for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+      if (ext != ".webp") throw Error(*webp + ": the animation must be a .webp file");
+      std::error_code ec;
+      if (!w.parent_path().empty() && !std::filesystem::is_directory(w.parent_path(), ec))
+        throw Error(*webp + ": the folder " + w.parent_path().string() + " does not exist");
+    }
+    if (*turntable < 0 || *turntable > 100000) throw Error("--turntable: N must be in 1..100000");
+    if (*turntable > 0) {
+      if (!frames->empty() || *frame >= 0 || !std::isnan(job->frame_time))
+        throw Error("--turntable excludes --frames, --frame and --frame-time");
+      std::string a = *turntable_axis;
+      for (char& ch : a) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+      job->orbit_axis = a == "x" ? render::Vec3f{1, 0, 0} : a == "y" ? render::Vec3f{0, 1, 0} : a == "z" ? render::Vec3f{0, 0, 1}
+                                                                                               : vec3("--turntable-axis", a);
+      if (!(render::length(job->orbit_axis) > 0)) throw Error("--turntable-axis: must be a non-zero direction");
+    }
+    // The frames' PNGs into an animated WebP as they are written.
+    std::unique_ptr<render::AnimatedWebp> anim;
+    auto add_frame = [&](const std::string& exr) {
+      if (webp->empty()) return;
+      const std::string png = std::filesystem::path(exr).replace_extension(".png").string();
+      int w = 0, h = 0, n = 0;
+      unsigned char* px = stbi_load(png.c_str(), &w, &h, &n, 4);
+      if (!px) throw Error(png + ": cannot read the frame back for --animated-webp");
+      std::vector<unsigned char> rgba(px, px + size_t(w) * size_t(h) * 4);
+      stbi_image_free(px);
+      if (!anim) anim = std::make_unique<render::AnimatedWebp>(*webp, w, h, *fps);
+      anim->add(rgba);
+    };
+    auto frame_name = [&](int f) {
+      const std::filesystem::path out_path(job->output);
+      char num[16];
+      std::snprintf(num, sizeof num, ".%04d", f);
+      return (out_path.parent_path() / (out_path.stem().string() + num + out_path.extension().string())).string();
+    };
+    if (*turntable > 0) {
+      // One load; each frame only moves the camera (a sequence at the rest pose).
+      std::vector<render::FrameRequest> sequence;
+      for (int f = 0; f < *turntable; ++f)
+        sequence.push_back({NAN, frame_name(f), float(2 * M_PI * f / *turntable)});
+      render::run_render_sequence(*job, sequence, [&](size_t i, const render::RenderOutcome& out) {
+        std::fprintf(stderr, "prism: frame %d: %s\n", int(i), out.summary.c_str());
+        add_frame(sequence[i].output);
+      });
+      if (anim) anim->finish();
+      return;
+    }
     if (frames->empty()) {
       const render::RenderOutcome out = render::run_render_job(*job);
       std::fprintf(stderr, "prism: %s\n", out.summary.c_str());
@@ -149,9 +249,11 @@ void add_render_command(CLI::App& app) {
       std::snprintf(num, sizeof num, ".%04d", f);
       sequence.push_back({f / *fps, (out_path.parent_path() / (out_path.stem().string() + num + out_path.extension().string())).string()});
     }
-    render::run_render_sequence(*job, sequence, [a](size_t i, const render::RenderOutcome& out) {
+    render::run_render_sequence(*job, sequence, [&](size_t i, const render::RenderOutcome& out) {
       std::fprintf(stderr, "prism: frame %d: %s\n", a + int(i), out.summary.c_str());
+      add_frame(sequence[i].output);
     });
+    if (anim) anim->finish();
   });
 }
 

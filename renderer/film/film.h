@@ -55,6 +55,9 @@ inline Vec3 xyz_of_sample(const Spectral& L, const Wavelengths& wl) { return xyz
 struct Film {
   int width = 0, height = 0;
   std::vector<float> xyz;  // 3 floats per pixel, row-major, top row first
+  // Coverage (film alpha, docs/compositing.md): one float per pixel, the
+  // mean over samples of 1 − the sample's transparency; empty: no alpha.
+  std::vector<float> alpha;
   Film() = default;
   Film(int w, int h) : width(w), height(h), xyz(size_t(w) * size_t(h) * 3, 0.0f) {}
   float* pixel(int x, int y) { return &xyz[(size_t(y) * size_t(width) + size_t(x)) * 3]; }

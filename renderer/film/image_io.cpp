@@ -104,8 +104,9 @@ void put_chunk(std::string& out, const char type[4], const unsigned char* data, 
 // A rendered preview is noise at the pixel level, where adaptive filters and
 // higher levels gain a few percent of size at several times the time (stb's
 // encoder took 4x longer for a 25% larger file at 1920x1080).
-std::string png_bytes(const std::string& path, int width, int height, const std::vector<unsigned char>& px) {
-  const size_t stride = size_t(width) * 3;
+std::string png_bytes(const std::string& path, int width, int height, const std::vector<unsigned char>& px,
+                      int channels = 3) {
+  const size_t stride = size_t(width) * size_t(channels);
   std::vector<unsigned char> filtered(size_t(height) * (stride + 1));
   for (size_t y = 0; y < size_t(height); ++y) {
     unsigned char* out = &filtered[y * (stride + 1)];
@@ -121,7 +122,7 @@ std::string png_bytes(const std::string& path, int width, int height, const std:
   unsigned char ihdr[13] = {};
   for (int k = 0; k < 4; ++k) ihdr[k] = (uint32_t(width) >> (24 - 8 * k)) & 0xff, ihdr[4 + k] = (uint32_t(height) >> (24 - 8 * k)) & 0xff;
   ihdr[8] = 8;   // bits per channel
-  ihdr[9] = 2;   // RGB
+  ihdr[9] = channels == 4 ? 6 : 2;  // RGBA : RGB
   put_chunk(bytes, "IHDR", ihdr, sizeof ihdr);
   put_chunk(bytes, "IDAT", z.data(), size);
   put_chunk(bytes, "IEND", nullptr, 0);
@@ -140,6 +141,22 @@ std::string encode_png(const std::string& path, int width, int height, const std
     px[i] = static_cast<unsigned char>(std::lround(255.0 * encode(std::clamp(double(v), 0.0, 1.0))));
   }
   return png_bytes(path, width, height, px);
+}
+
+std::string encode_png_rgba(const std::string& path, int width, int height, const std::vector<float>& rgb,
+                            const std::vector<float>& alpha, double (*encode)(double)) {
+  const size_t n = size_t(width) * size_t(height);
+  std::vector<unsigned char> px(n * 4);
+  for (size_t i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const float v = rgb[3 * i + size_t(k)];
+      px[4 * i + size_t(k)] =
+          static_cast<unsigned char>(std::lround(255.0 * encode(std::isfinite(v) ? std::clamp(double(v), 0.0, 1.0) : 0.0)));
+    }
+    const float a = alpha[i];
+    px[4 * i + 3] = static_cast<unsigned char>(std::lround(255.0 * (std::isfinite(a) ? std::clamp(double(a), 0.0, 1.0) : 0.0)));
+  }
+  return png_bytes(path, width, height, px, 4);
 }
 
 void write_png(const std::string& path, int width, int height, const std::vector<float>& rgb, float exposure,

@@ -38,6 +38,11 @@ void write_png(const std::string& path, int width, int height, const std::vector
 std::string encode_png(const std::string& path, int width, int height, const std::vector<float>& rgb, float exposure,
                        double (*encode)(double));
 
+// An 8-bit RGBA PNG: `rgb` display-linear and not premultiplied (PNG's
+// convention), encoded; `alpha` (one per pixel, linear) stored as it is.
+std::string encode_png_rgba(const std::string& path, int width, int height, const std::vector<float>& rgb,
+                            const std::vector<float>& alpha, double (*encode)(double));
+
 double srgb_encode(double linear);
 
 }  // namespace prism::render

@@ -3,6 +3,7 @@
 #include <ImfChromaticities.h>
 #include <ImfRgbaFile.h>
 #include <ImfStandardAttributes.h>
+#include <ImfStringAttribute.h>
 #include <stb_image.h>
 
 #include <cmath>
@@ -41,6 +42,7 @@ LinearImage read_exr(const std::string& path) {
       im.rgb[3 * i] = px[i].r, im.rgb[3 * i + 1] = px[i].g, im.rgb[3 * i + 2] = px[i].b;
     }
     set_matrix(im, Imf::hasChromaticities(file.header()) ? Imf::chromaticities(file.header()) : Imf::Chromaticities());
+    im.white_adapted = file.header().findTypedAttribute<Imf::StringAttribute>("prism:output_space") != nullptr;
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {

@@ -14,6 +14,10 @@ struct LinearImage {
   std::vector<float> rgb;             // 3 per pixel, top row first, linear
   std::array<double, 9> to_xyz{};     // row-major: XYZ = M · rgb (white has Y = 1)
   std::array<double, 3> white_xyz{};  // the file's white, Y = 1
+  // The RGB was Bradford-adapted from D65 to the file's white when it was
+  // written (a `prism:output_space` EXR, docs/display-transforms.md): its
+  // white stands for a D65 white, and comparisons adapt it back.
+  bool white_adapted = false;
 };
 
 // Throws prism::Error "<path>: <what is wrong>".

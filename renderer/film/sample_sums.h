@@ -47,6 +47,8 @@ inline double from_fixed(SampleSum s) { return double(s) / kSumScale; }
 struct SampleSums {
   int width = 0, height = 0;
   std::vector<SampleSum> xyz;
+  // The exact sums of coverage (film alpha), one per pixel; empty: no alpha.
+  std::vector<SampleSum> alpha;
   SampleSums() = default;
   SampleSums(int w, int h) : width(w), height(h), xyz(size_t(w) * size_t(h) * 3, 0) {}
   SampleSums(int w, int h, std::vector<SampleSum>&& sums) : width(w), height(h), xyz(std::move(sums)) {}
@@ -55,8 +57,9 @@ struct SampleSums {
   }
   void add(const SampleSums& o) {
     for (size_t i = 0; i < xyz.size(); ++i) xyz[i] += o.xyz[i];
+    for (size_t i = 0; i < alpha.size() && i < o.alpha.size(); ++i) alpha[i] += o.alpha[i];
   }
-  size_t bytes() const { return xyz.size() * sizeof(SampleSum); }
+  size_t bytes() const { return (xyz.size() + alpha.size()) * sizeof(SampleSum); }
 };
 
 }  // namespace prism::render

@@ -3,6 +3,7 @@
 #include <Imath/half.h>
 #include <ImfChannelList.h>
 #include <ImfFloatAttribute.h>
+#include <ImfIntAttribute.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
@@ -90,6 +91,7 @@ void write_exr_channels(const std::string& path, const ExrOutput& out) {
     }
     for (const auto& [k, v] : out.strings) header.insert(k, Imf::StringAttribute(v));
     for (const auto& [k, v] : out.floats) header.insert(k, Imf::FloatAttribute(v));
+    for (const auto& [k, v] : out.ints) header.insert(k, Imf::IntAttribute(v));
     // Every channel gets its own packed, sanitised copy: non-finite values
     // become 0 and halves are clamped (no Inf in the file).
     std::vector<std::vector<float>> floats;

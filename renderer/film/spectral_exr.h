@@ -36,6 +36,7 @@ struct ExrOutput {
   std::vector<ExrChannel> channels;
   std::vector<std::pair<std::string, std::string>> strings;  // string attributes
   std::vector<std::pair<std::string, float>> floats;         // float attributes
+  std::vector<std::pair<std::string, int>> ints;             // int attributes
   bool has_chromaticities = false;
   Chromaticities chromaticities{};
 };

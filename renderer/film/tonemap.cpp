@@ -4,13 +4,17 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "renderer/film/tonemap_agx.h"
+#include "renderer/film/tonemap_pbr_neutral.h"
 
 namespace prism::render {
 
 ToneCurve parse_tone_curve(const std::string& name) {
   if (name == "clip") return ToneCurve::Clip;
   if (name == "aces") return ToneCurve::Aces;
-  throw Error("--tonemap: '" + name + "' is not one of clip, aces");
+  if (name == "agx") return ToneCurve::Agx;
+  if (name == "pbr-neutral") return ToneCurve::PbrNeutral;
+  throw Error("--tonemap: '" + name + "' is not one of clip, aces, agx, pbr-neutral");
 }
 
 double log_average_luminance(const std::vector<float>& rgb) {
@@ -35,6 +39,15 @@ float preview_scale(const std::vector<float>& rgb, const PreviewSettings& s) {
 std::vector<float> tonemap_preview(const std::vector<float>& rgb, const PreviewSettings& s) {
   const float scale = preview_scale(rgb, s);
   std::vector<float> out(rgb.size());
+  if (s.curve == ToneCurve::Agx || s.curve == ToneCurve::PbrNeutral) {
+    // Curves of the whole pixel (hue-keeping): exposure first, then the curve.
+    for (size_t i = 0; i + 2 < rgb.size(); i += 3) {
+      float x[3];
+      for (int k = 0; k < 3; ++k) x[k] = rgb[i + size_t(k)] * scale;
+      (s.curve == ToneCurve::Agx ? agx_display : pbr_neutral_display)(x, &out[i]);
+    }
+    return out;
+  }
   for (size_t i = 0; i < rgb.size(); ++i) {
     float x = rgb[i] * scale;
     if (!std::isfinite(x) || x < 0) x = 0;

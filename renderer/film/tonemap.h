@@ -7,13 +7,15 @@
 // image's log-average lands on middle grey whatever the light's units
 // (a 500 W lamp or a 1-nit sky). Tone curves: `clip` (clamp to [0, 1]) or
 // `aces` (Narkowicz's 2015 fit of the ACES RRT + sRGB ODT, input × 0.6 as
-// in his fit, applied per channel).
+// in his fit, applied per channel), `agx` (Blender's AgX view, tonemap_agx.h)
+// or `pbr-neutral` (Khronos PBR Neutral, tonemap_pbr_neutral.h); the last
+// two work on the pixel, not per channel.
 #include <string>
 #include <vector>
 
 namespace prism::render {
 
-enum class ToneCurve { Clip, Aces };
+enum class ToneCurve { Clip, Aces, Agx, PbrNeutral };
 
 struct PreviewSettings {
   bool auto_exposure = true;
@@ -23,7 +25,7 @@ struct PreviewSettings {
 
 constexpr float kAutoExposureKey = 0.18f;
 
-// Parses "clip" | "aces" (prism::Error otherwise).
+// Parses "clip" | "aces" | "agx" | "pbr-neutral" (prism::Error otherwise).
 ToneCurve parse_tone_curve(const std::string& name);
 
 // Log-average luminance of linear sRGB pixels (3 floats each).

@@ -21,6 +21,7 @@ class NodeWalker {
  public:
   NodeWalker(Document& doc, MeshReader& meshes, Scene& scene) : d_(doc), meshes_(meshes), s_(scene) {}
   void cameras();
+  void read_lens_extras(const Json& extras, const std::string& what, CameraDesc& c);
   void lights();
   void check_graph();
   void visit(int node, const Mat4& parent, int depth);
@@ -38,6 +39,17 @@ class NodeWalker {
   std::vector<PunctualLight> lights_;
   std::vector<size_t> unknown_lights_;  // of a type prism does not know: placed nowhere
 };
+
+// The thin lens of a camera's extras (scene.h, CameraDesc): bad values are
+// refused like any other camera field, absent ones stay 0.
+void NodeWalker::read_lens_extras(const Json& extras, const std::string& what, CameraDesc& c) {
+  const std::string where = what + " extras";
+  c.f_number = float(number(d_, extras, "prism:f_number", 0, where, 0, 1e6));
+  c.focus_distance = float(number(d_, extras, "prism:focus_distance", 0, where, 0, 1e9));
+  c.aperture_blades = int(number(d_, extras, "prism:aperture_blades", 0, where, 0, 64));
+  c.aperture_rotation = float(number(d_, extras, "prism:aperture_rotation", 0, where, -1e6, 1e6));
+  c.sensor_height = float(number(d_, extras, "prism:sensor_height", 0, where, 0, 1e4));
+}
 
 void NodeWalker::cameras() {
   const Json& list = d_.array("cameras");
@@ -71,6 +83,7 @@ void NodeWalker::cameras() {
       d_.warn(what + ": unknown type '" + printable(type, 20) + "' (neither perspective nor orthographic); not usable");
       c.usable = false;
     }
+    if (const Json* extras = object_member(d_, gc, "extras", what)) read_lens_extras(*extras, what, c);
     cameras_.push_back(c);
   }
   placed_.assign(cameras_.size(), false);

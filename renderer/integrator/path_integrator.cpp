@@ -84,7 +84,7 @@ constexpr int kMaxNullCrossings = 32;
 
 template <int MC, int MK, bool Transmissive>
 [[gnu::always_inline]] inline void MultiChannelPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler,
-                                                              uint64_t& rays, Spectral* L) const {
+                                                              uint64_t& rays, Spectral* L, float* transparency) const {
   const int C = MC == 1 ? 1 : channels(), K = MK == 1 ? 1 : illuminants();
   Spectral beta[MC], E[MK];
   for (int c = 0; c < C; ++c) beta[c] = Spectral(1);
@@ -103,6 +103,9 @@ template <int MC, int MK, bool Transmissive>
   // beta · eta_scale, the throughput without the radiance scaling 1/η².
   float eta_scale = 1;
   int nulls = 0;
+  // Only specular transmissions so far (film alpha: transparent glass).
+  bool see_through = true;
+  if (transparency) *transparency = 0;
   PathMedia media;
   Vec3f prev_p, prev_n;
   // Channel c's BSDF at the current vertex: channel 0's is the shading
@@ -121,6 +124,11 @@ template <int MC, int MK, bool Transmissive>
       }
     }
     if (!found) {
+      if (transparency && see_through) {
+        // The background shows through (docs/compositing.md, "Alpha").
+        *transparency = from_camera ? 1.0f : std::clamp(beta[0].average(), 0.0f, 1.0f);
+        break;
+      }
       if (from_camera ? lights0.environment_visible() : lights0.has_environment()) {
         const float w = from_camera || prev_no_mis ? 1.0f : power_heuristic(prev_pdf, lights0.pdf_environment(prev_n, ray.d));
         for (int c = 0; c < C; ++c)
@@ -315,6 +323,7 @@ template <int MC, int MK, bool Transmissive>
       if (sampler.next() >= q) break;
       for (int c = 0; c < C; ++c) beta[c] *= 1.0f / q;
     }
+    see_through = see_through && bs->delta && crosses;
     prev_pdf = bs->pdf;
     prev_no_mis = bs->delta || (Transmissive && crosses && leader.dispersive_transmission());
     prev_p = sp.p;
@@ -333,8 +342,24 @@ template <int MC, int MK, bool Transmissive>
 
 template <int MC, int MK, bool Transmissive>
 [[gnu::noinline]] void MultiChannelPathIntegrator::trace_out_of_line(Ray ray, const Wavelengths& wl, PixelSampler& sampler,
-                                                              uint64_t& rays, Spectral* L) const {
-  trace<MC, MK, Transmissive>(ray, wl, sampler, rays, L);
+                                                              uint64_t& rays, Spectral* L, float* transparency) const {
+  trace<MC, MK, Transmissive>(ray, wl, sampler, rays, L, transparency);
+}
+
+// With film alpha: the general instantiations (never the hot one-channel
+// opaque path, which stays as it is).
+void MultiChannelPathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays,
+                                          Spectral* L, float* transparency) const {
+  if (!transparency) return radiance(ray, wl, sampler, rays, L);
+  const bool one = channels_.size() == 1 && illuminants_.size() == 1;
+  if (!transmissive_ && one)
+    trace_out_of_line<1, 1, false>(ray, wl, sampler, rays, L, transparency);
+  else if (!transmissive_)
+    trace_out_of_line<kMaxChannels, kMaxIlluminants, false>(ray, wl, sampler, rays, L, transparency);
+  else if (one)
+    trace_out_of_line<1, 1, true>(ray, wl, sampler, rays, L, transparency);
+  else
+    trace_out_of_line<kMaxChannels, kMaxIlluminants, true>(ray, wl, sampler, rays, L, transparency);
 }
 
 PRISM_HOT void MultiChannelPathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays,

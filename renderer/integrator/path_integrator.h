@@ -52,6 +52,13 @@ class MultiChannelPathIntegrator {
   // L[c * illuminants() + k]: radiance along `ray` of channel c under
   // illuminant k at the 4 wavelengths.
   void radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L) const;
+  // The same, and the sample's transparency for a film with alpha
+  // (docs/compositing.md): 1 when the camera ray escapes, the mean
+  // throughput of channel 0 when the path escapes after specular
+  // transmissions only (Cycles' "transparent glass"), else 0. Such escapes
+  // add no environment light: the background is what shows through.
+  void radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L,
+                float* transparency) const;
 
  private:
   // radiance() for at most MC channels and MK illuminants. Transmissive:
@@ -60,11 +67,13 @@ class MultiChannelPathIntegrator {
   // same image: it never acts there), which keeps the opaque path's code
   // small enough for the instruction cache (renderer/README.md, "Scenes lit as before").
   template <int MC, int MK, bool Transmissive>
-  inline void trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L) const;
+  inline void trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L,
+                    float* transparency = nullptr) const;
   // trace() as a function of its own: the instantiations other than the
   // one-channel opaque one, which radiance() inlines into the hot text.
   template <int MC, int MK, bool Transmissive>
-  void trace_out_of_line(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L) const;
+  void trace_out_of_line(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L,
+                         float* transparency = nullptr) const;
   const Scene& scene_;
   const RayTracer& tracer_;
   std::vector<Channel> channels_;

@@ -21,9 +21,15 @@ namespace {
 constexpr uint32_t kCameraDims = 0;
 
 // Means of the exact sums (renderer/film/sample_sums.h) over `spp` samples.
-std::vector<Film> films_of(const std::vector<SampleSum>& sum, int n, int width, int height, int spp) {
+std::vector<Film> films_of(const std::vector<SampleSum>& sum, int n, int width, int height, int spp,
+                           const std::vector<SampleSum>& coverage = {}) {
   std::vector<Film> films(size_t(n), Film(width, height));
   const size_t pixels = size_t(width) * size_t(height);
+  if (!coverage.empty())
+    for (Film& f : films) {
+      f.alpha.resize(pixels);
+      for (size_t p = 0; p < pixels; ++p) f.alpha[p] = spp > 0 ? float(from_fixed(coverage[p]) / double(spp)) : 0.0f;
+    }
   for (size_t p = 0; p < pixels; ++p)
     for (int i = 0; i < n; ++i)
       for (int c = 0; c < 3; ++c)
@@ -48,6 +54,12 @@ inline Ray camera_sample(const PixelJob& j, PixelSampler& sampler, Wavelengths& 
   sampler.start_dimension(kCameraDims);
   const float jx = sampler.next(), jy = sampler.next(), ul = sampler.next();
   wl = Wavelengths::sample(ul);
+  if (j.camera.has_lens()) [[unlikely]] {
+    // The aperture point: two more numbers of the camera's block, drawn
+    // only with a lens, so pinhole renders keep their random numbers.
+    const float lu = sampler.next(), lv = sampler.next();
+    return j.camera.generate(float(j.x) + jx, float(j.y) + jy, lu, lv);
+  }
   return j.camera.generate(float(j.x) + jx, float(j.y) + jy);
 }
 
@@ -81,7 +93,8 @@ struct PixelScratch {
 // pixel's sums of the pass are added to `acc` once (the same integers:
 // integer addition is associative).
 [[gnu::noinline]] void all_film_samples(const PixelJob& j, int n, std::vector<SpectralFilm>* spectral,
-                                        PixelScratch& sc, uint64_t& rays, SampleSum* acc) {
+                                        PixelScratch& sc, uint64_t& rays, SampleSum* acc, SampleSum* coverage) {
+  SampleSum covered = 0;
   const size_t nb = sc.bins.size() / size_t(n);
   std::fill(sc.bins.begin(), sc.bins.end(), 0.0);
   std::fill(sc.pixel_sum.begin(), sc.pixel_sum.end(), SampleSum(0));
@@ -89,7 +102,13 @@ struct PixelScratch {
     PixelSampler sampler(j.seed, j.pixel, uint32_t(k));
     Wavelengths wl;
     const Ray ray = camera_sample(j, sampler, wl);
-    j.integrator.radiance(ray, wl, sampler, rays, sc.L.data());
+    if (coverage) {
+      float transparency = 0;
+      j.integrator.radiance(ray, wl, sampler, rays, sc.L.data(), &transparency);
+      covered += to_fixed(1.0 - double(transparency));
+    } else {
+      j.integrator.radiance(ray, wl, sampler, rays, sc.L.data());
+    }
     for (int i = 0; i < n; ++i) {
       const Vec3 xyz = xyz_of_sample(sc.L[size_t(i)], wl, j.cmf);
       for (int c = 0; c < 3; ++c) sc.pixel_sum[size_t(i * 3 + c)] += to_fixed(xyz[size_t(c)]);
@@ -98,6 +117,7 @@ struct PixelScratch {
       for (int i = 0; i < n; ++i) (*spectral)[size_t(i)].add(&sc.bins[size_t(i) * nb], wl, sc.L[size_t(i)]);
   }
   for (size_t i = 0; i < sc.pixel_sum.size(); ++i) acc[i] += sc.pixel_sum[i];
+  if (coverage) *coverage += covered;
   if (nb)
     for (int i = 0; i < n; ++i) (*spectral)[size_t(i)].accumulate(j.x, j.y, &sc.bins[size_t(i) * nb]);
 }
@@ -119,6 +139,7 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
   const size_t nb = control.spectral ? size_t((*control.spectral)[0].bins().count) : 0;
   // Exact running sums (sample_sums.h): pixel-major, then film, then XYZ.
   std::vector<SampleSum> sum(size_t(s.width) * size_t(s.height) * size_t(n) * 3, 0);
+  std::vector<SampleSum> coverage(control.alpha ? size_t(s.width) * size_t(s.height) : 0, 0);
   const CmfTable& cmf = CmfTable::get();
   std::atomic<uint64_t> rays{0};
   std::unique_ptr<tbb::global_control> limit;
@@ -145,7 +166,7 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
         break;
       }
       if (checkpointing && since(last_checkpoint) >= control.checkpoint_interval) {
-        control.checkpoint(films_of(sum, n, s.width, s.height, spp_done - first), spp_done - first);
+        control.checkpoint(films_of(sum, n, s.width, s.height, spp_done - first, coverage), spp_done - first);
         last_checkpoint = clock::now();
       }
     }
@@ -170,10 +191,11 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
             // ask for their cache line now, the samples take far longer.
             __builtin_prefetch(acc, 1);
             const PixelJob job{integrator, camera, cmf, s.seed, x, y, pixel, k0, k1};
-            if (n == 1 && !nb)
+            if (n == 1 && !nb && !control.alpha)
               one_film_samples(job, local_rays, acc);
             else
-              all_film_samples(job, n, control.spectral, scratch, local_rays, acc);
+              all_film_samples(job, n, control.spectral, scratch, local_rays, acc,
+                               control.alpha ? &coverage[size_t(pixel)] : nullptr);
           }
         rays += local_rays;
         progress.advance(++done);
@@ -193,7 +215,7 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
   stats.rays = rays;
   stats.samples = uint64_t(s.width) * uint64_t(s.height) * uint64_t(rendered);
   report.spp = rendered;
-  std::vector<Film> films = films_of(sum, n, s.width, s.height, rendered);
+  std::vector<Film> films = films_of(sum, n, s.width, s.height, rendered, coverage);
   if (control.sums) {
     control.sums->clear();
     if (n == 1) {
@@ -208,6 +230,8 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
           for (int c = 0; c < 3; ++c)
             (*control.sums)[size_t(i)].xyz[p * 3 + size_t(c)] = sum[(p * size_t(n) + size_t(i)) * 3 + size_t(c)];
     }
+    if (control.alpha)
+      for (SampleSums& ss : *control.sums) ss.alpha = coverage;
   }
   return films;
 }

@@ -52,6 +52,10 @@ struct PassControl {
   std::vector<SpectralFilm>* spectral = nullptr;
   // When set: the exact sample sums of every film (for partial renders).
   std::vector<SampleSums>* sums = nullptr;
+  // Film alpha (docs/compositing.md): every film gets `alpha`, from the
+  // integrator's per-sample transparency, summed exactly like XYZ (and
+  // into `sums`' alpha for partial renders).
+  bool alpha = false;
 };
 
 struct PassReport {

@@ -14,6 +14,7 @@
 #include "renderer/lights/environment_map.h"
 #include "renderer/film/partial_exr.h"
 #include "renderer/film/image_io.h"
+#include "renderer/film/output_space.h"
 #include "renderer/job/interrupt.h"
 #include "renderer/integrator/render_loop.h"
 #include "renderer/film/spectral_exr.h"
@@ -47,6 +48,33 @@ std::string png_path_for(const std::string& exr) {
 
 double encode_srgb(double v) { return rgb_space(RgbSpaceId::SRGB).encode(v); }
 
+// The RGBA preview of a film with alpha: the colour un-premultiplied where
+// anything covers the pixel, exposed over the covered pixels only (the
+// transparent ones would pull the log-average down), tone-mapped, encoded.
+std::string encode_preview_rgba(const std::string& path, int w, int h, const std::vector<float>& premultiplied,
+                                const std::vector<float>& alpha, PreviewSettings preview) {
+  constexpr float kCovered = 1e-3f;
+  std::vector<float> straight(premultiplied.size(), 0.0f), covered;
+  for (size_t i = 0; i < alpha.size(); ++i)
+    if (alpha[i] > kCovered)
+      for (int k = 0; k < 3; ++k) {
+        straight[3 * i + size_t(k)] = premultiplied[3 * i + size_t(k)] / alpha[i];
+        covered.push_back(straight[3 * i + size_t(k)]);
+      }
+  preview.exposure = std::log2(preview_scale(covered.empty() ? straight : covered, preview));
+  preview.auto_exposure = false;
+  return encode_png_rgba(path, w, h, tonemap_preview(straight, preview), alpha, &encode_srgb);
+}
+
+// Film XYZ → an --output-space: white-balanced from the illuminant's white,
+// else from D65 (the white prism's sRGB output is relative to: a D65-lit
+// white is (1, 1, 1) in every RGB space, as OCIO's ACES transforms have
+// it), XYZ unadapted (docs/display-transforms.md, "Output spaces").
+Mat3 film_to_output_space(const OutputSpace& s, bool white_balance, const Vec3& white) {
+  if (s.xyz && !white_balance) return s.xyz_to_rgb;
+  return output_space_matrix(s, white_balance ? white : d65_white_xyz());
+}
+
 }  // namespace
 
 CameraDesc choose_camera(const RenderJob& job, const Scene& scene) {
@@ -75,20 +103,66 @@ CameraDesc choose_camera(const RenderJob& job, const Scene& scene) {
   return cam;
 }
 
+ThinLens choose_lens(const RenderJob& job, const CameraDesc& cam, const Scene& scene, const RayTracer& tracer) {
+  ThinLens lens;
+  const float n = job.f_number > 0 ? job.f_number : cam.f_number;
+  if (!(n > 0)) return lens;  // a pinhole
+  if (cam.projection != Projection::Perspective)
+    throw Error("--aperture: the camera is orthographic (a thin lens needs a focal length from yfov)");
+  const float sensor = job.sensor_height > 0 ? job.sensor_height : cam.sensor_height > 0 ? cam.sensor_height : 24.0f;
+  lens.radius = focal_length_m(cam.yfov, sensor) / (2 * n);
+  lens.blades = job.aperture_blades >= 0 ? job.aperture_blades : cam.aperture_blades;
+  lens.rotation = (std::isnan(job.aperture_rotation) ? cam.aperture_rotation : job.aperture_rotation) * kPi / 180.0f;
+  const Camera pinhole(cam, job.settings.width, job.settings.height);
+  if (job.focus_on) {
+    // The depth, along the view axis, of what the pixel's centre sees.
+    const Ray r = pinhole.generate(job.focus_x + 0.5f, job.focus_y + 0.5f);
+    Hit hit;
+    if (!tracer.intersect(r, hit))
+      throw Error("--focus-on " + std::to_string(int(job.focus_x)) + "," + std::to_string(int(job.focus_y)) +
+                  ": the camera ray through that pixel hits nothing");
+    lens.focus_distance = hit.t * dot(r.d, pinhole.forward());
+  } else if (job.focus_distance > 0) {
+    lens.focus_distance = job.focus_distance;
+  } else if (cam.focus_distance > 0) {
+    lens.focus_distance = cam.focus_distance;
+  } else {
+    const Vec3f c = scene.bounds.empty() ? Vec3f{0, 0, 0} : scene.bounds.center();
+    lens.focus_distance = std::max(dot(c - pinhole.origin(), pinhole.forward()), 1e-3f);
+  }
+  return lens;
+}
+
 std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, const SpectralFilm* spectral,
                                const AovImages* aov) {
   if (job.output.empty()) return "";
   const RenderSettings& s = job.settings;
   const RgbSpace& space = rgb_space(job.space);
-  const Vec3 white = Colorimeter(illuminant(job.illuminant)).white();
+  const std::string& wb_from = job.white_balance_from.empty() ? job.illuminant : job.white_balance_from;
+  const Vec3 white = Colorimeter(illuminant(wb_from)).white();
   PreviewSettings preview;
   preview.curve = parse_tone_curve(lower(job.tonemap));
   preview.auto_exposure = !job.exposure_fixed;
   preview.exposure = job.exposure;
   const RgbSpace* target = job.xyz ? nullptr : &space;
-  const std::vector<float> pixels = transform_pixels(film, output_matrix(target, job.white_balance, white));
+  // --output-space: the named space (film/output_space.h); without it the
+  // scene space (or XYZ) as before.
+  const OutputSpace* out_space = job.output_space.empty() ? nullptr : &output_space(job.output_space);
+  const bool alpha = !film.alpha.empty();
+  const std::vector<float> pixels = transform_pixels(
+      film, out_space ? film_to_output_space(*out_space, job.white_balance, white) : output_matrix(target, job.white_balance, white));
   const Chromaticities chroma =
-      job.xyz ? xyz_chromaticities() : (space.id == RgbSpaceId::SRGB ? srgb_chromaticities() : wrgb_chromaticities());
+      out_space ? out_space->chromaticities()
+                : job.xyz ? xyz_chromaticities() : (space.id == RgbSpaceId::SRGB ? srgb_chromaticities() : wrgb_chromaticities());
+  // What the header records beyond the image (issue 32): the white balance
+  // and the output space, only when asked for (other files stay as they were).
+  std::vector<std::pair<std::string, std::string>> records;
+  if (job.white_balance)
+    records.push_back({"prism:white_balance", wb_from + " -> " + (out_space ? out_space->name : job.xyz ? "xyz" : space.name) +
+                                                  " white (Bradford)"});
+  if (out_space) records.push_back({"prism:output_space", out_space->name});
+  if (!records.empty()) records.push_back({"prism:illuminant", job.illuminant});
+  if (alpha) records.push_back({"prism:alpha", "coverage; RGB premultiplied; glass transparent by its transmittance"});
   // The PNG preview (always display-referred sRGB) is tone-mapped and
   // encoded on its own thread while the EXR is written, and written only
   // after the EXR was (no preview without its image).
@@ -99,26 +173,31 @@ std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, 
     png = std::thread([&] {
       try {
         const std::vector<float> linear =
-            (job.xyz || space.id != RgbSpaceId::SRGB)
+            (job.xyz || space.id != RgbSpaceId::SRGB || out_space)
                 ? transform_pixels(film, output_matrix(&rgb_space(RgbSpaceId::SRGB), job.white_balance, white))
                 : pixels;
-        png_bytes = encode_png(png_path_for(job.output), s.width, s.height, tonemap_preview(linear, preview), 0.0f,
-                               &encode_srgb);
+        if (alpha) png_bytes = encode_preview_rgba(png_path_for(job.output), s.width, s.height, linear, film.alpha, preview);
+        else
+          png_bytes = encode_png(png_path_for(job.output), s.width, s.height, tonemap_preview(linear, preview), 0.0f,
+                                 &encode_srgb);
       } catch (...) {
         png_failed = std::current_exception();
       }
     });
   std::exception_ptr exr_failed;
   try {
-    if (spectral || aov) {
+    if (spectral || aov || !records.empty()) {
       // One file: R, G, B (the preview the spectral layout asks for), the
       // S0.<λ>nm bins, the AOV layers.
       ExrOutput exr;
       exr.width = s.width, exr.height = s.height;
       exr.has_chromaticities = true;
       exr.chromaticities = chroma;
-      exr.strings.push_back({"prism:spp", std::to_string(spp)});
+      if (spectral || aov) exr.strings.push_back({"prism:spp", std::to_string(spp)});
+      else if (spp > 0) exr.ints.push_back({kSppAttribute, spp});
+      for (const auto& r : records) exr.strings.push_back(r);
       for (int c = 0; c < 3; ++c) exr.channels.push_back({std::string(1, "RGB"[c]), pixels.data() + c, 3, job.half});
+      if (alpha) exr.channels.push_back({"A", film.alpha.data(), 1, job.half});
       if (spectral) add_spectral_layout(exr, *spectral);
       if (aov) add_aov_layers(exr, *aov, job.half);
       write_exr_channels(job.output, exr);
@@ -165,6 +244,32 @@ void check_job(const RenderJob& job) {
   if (!(job.checkpoint >= 0) || !std::isfinite(job.checkpoint)) throw Error("--checkpoint: must be >= 0 seconds");
   if (job.checkpoint > 0 && job.output.empty()) throw Error("--checkpoint needs an output file");
   parse_tone_curve(lower(job.tonemap));  // a bad --tonemap is refused before any work
+  if (!job.output_space.empty()) {
+    output_space(job.output_space);
+    if (job.xyz) throw Error("--xyz and --output-space exclude each other (--output-space xyz writes XYZ)");
+  }
+  if (!std::isfinite(job.f_number) || job.f_number < 0)
+  {
+    char v[32];
+    std::snprintf(v, sizeof v, "%g", double(job.f_number));
+    throw Error(std::string("--aperture: the f-number must be positive (e.g. 2.8), not ") + v);
+  }
+  if (!std::isfinite(job.focus_distance) || job.focus_distance < 0)
+    throw Error("--focus-distance: must be a positive distance in metres");
+  if (job.focus_on && job.focus_distance > 0) throw Error("--focus-on and --focus-distance exclude each other");
+  if (job.focus_on && (!(job.focus_x >= 0) || !(job.focus_y >= 0) || job.focus_x >= float(s.width) ||
+                       job.focus_y >= float(s.height)))
+    throw Error("--focus-on: pixel " + std::to_string(int(job.focus_x)) + "," + std::to_string(int(job.focus_y)) +
+                " is outside the " + std::to_string(s.width) + "x" + std::to_string(s.height) + " image");
+  if (job.aperture_blades > 64) throw Error("--aperture-blades: at most 64");
+  if (!std::isnan(job.aperture_rotation) && !std::isfinite(job.aperture_rotation))
+    throw Error("--aperture-rotation: must be a finite angle in degrees");
+  if (!std::isfinite(job.sensor_height) || job.sensor_height < 0 || job.sensor_height > 1e4f)
+    throw Error("--sensor-height: must be a positive height in mm (e.g. 24)");
+  if (!job.white_balance_from.empty()) {
+    if (!job.white_balance) throw Error("--white-balance: an illuminant to balance from needs white balancing on");
+    illuminant(job.white_balance_from);  // a bad name is refused before any work
+  }
   parse_light_selection(job.light_sampler);
   const std::string mode = lower(job.lighting_mode);
   if (mode != "photometric" && mode != "standard" && mode != "unitless" && mode != "raw")
@@ -240,10 +345,15 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
   out.texture_bytes = scene.texture_bytes();
   out.geometry_bytes = scene.geometry_bytes();
 
-  const Camera camera(choose_camera(job, scene), s.width, s.height);
+  CameraDesc camera_desc = choose_camera(job, scene);
+  if (job.orbit != 0)
+    camera_desc = orbit_camera(camera_desc, scene.bounds.empty() ? Vec3f{0, 0, 0} : scene.bounds.center(), job.orbit_axis,
+                               job.orbit);
+  const Camera camera(camera_desc, s.width, s.height, choose_lens(job, camera_desc, scene, *L.tracer));
   auto t0 = Clock::now();
   const bool env = job.environment && (job.force_environment || L.env_map || scene.lights.empty());
-  const LightSet lights(scene, L.ctx, env, job.env_strength, L.env_map, job.env_hidden, parse_light_selection(job.light_sampler));
+  const LightSet lights(scene, L.ctx, env, job.env_strength, L.env_map, job.env_hidden || job.transparent,
+                        parse_light_selection(job.light_sampler));
   const PathIntegrator integrator(scene, *L.tracer, lights, L.ctx, s.max_depth);
   out.build_seconds = build_seconds + seconds_since(t0);
   if (spectral) out.spectral = SpectralFilm(s.width, s.height, L.bins);
@@ -260,6 +370,7 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
   PassControl control;
   control.time_limit = job.time_limit;
   control.checkpoint_interval = job.checkpoint;
+  control.alpha = job.transparent;
   if (job.checkpoint > 0) control.checkpoint = [&](const std::vector<Film>& films, int spp) { write_outputs(films[0], spp, false); };
   std::unique_ptr<InterruptHandler> signals;
   if (job.handle_signals) {
@@ -367,8 +478,10 @@ RenderOutcome run_render_sequence(const RenderJob& job, const std::vector<FrameR
     }
   }
   if (!job.aov.empty()) L.aovs = AovSet::parse(job.aov);
+  // A sequence is an animation (every frame has a time) or a turntable at
+  // the rest pose (none has).
   for (const FrameRequest& f : frames)
-    if (std::isnan(f.time)) throw Error("a frame of the sequence has no time");
+    if (std::isnan(f.time) != std::isnan(frames[0].time)) throw Error("a frame of the sequence has no time");
 
   // Colour set-up first: a bad cube or illuminant should not cost a scene load.
   const RgbSpace& space = rgb_space(job.space);
@@ -426,8 +539,9 @@ RenderOutcome run_render_sequence(const RenderJob& job, const std::vector<FrameR
     RenderJob frame_job = job;
     frame_job.frame_time = todo[i].time;
     frame_job.output = todo[i].output;
+    if (!frames.empty()) frame_job.orbit = todo[i].orbit;
     double posed = 0, rebuilt = 0;
-    if (i > 0) {
+    if (i > 0 && animated) {
       // Only the pose changes: the meshes' BVHs are kept, the top level
       // is recommitted, lights and camera are rebuilt by render_frame.
       auto t = Clock::now();

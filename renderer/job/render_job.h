@@ -43,6 +43,33 @@ struct RenderJob {
   std::string interp = "spectral";  // coeff | spectral (sigmoid cubes)
   std::string space = "srgb";     // the scene's RGB space (srgb | wrgb)
   bool half = false, xyz = false, white_balance = false, png = true;
+  // Issue 32 (docs/display-transforms.md): the EXR's colour space
+  // (renderer/film/output_space.h; "" : the scene space, or XYZ with `xyz`)
+  // and the illuminant whose white the white balance adapts from ("" : the
+  // render's illuminant; only with white_balance).
+  std::string output_space;
+  std::string white_balance_from;
+  // Depth of field (docs/depth-of-field.md): a thin lens of f-number
+  // `f_number` (0: the camera's glTF extras, else a pinhole), focused at
+  // `focus_distance` m along the view axis or at the depth of the first hit
+  // through pixel (focus_x, focus_y) (0 and not focus_on: the extras, else
+  // the scene's centre); `aperture_blades` (-1: the extras; < 3 a circle),
+  // `aperture_rotation` degrees (NaN: the extras); the focal length from the
+  // camera's yfov on a sensor `sensor_height` mm high (0: the extras, else 24).
+  float f_number = 0, focus_distance = 0;
+  bool focus_on = false;
+  float focus_x = 0, focus_y = 0;
+  int aperture_blades = -1;
+  float aperture_rotation = NAN;
+  float sensor_height = 0;
+  // Film alpha (docs/compositing.md): coverage of camera rays, glass
+  // transparent by its transmittance; the environment lights the scene but
+  // is not seen; the EXR gets A (RGB premultiplied), the PNG is RGBA.
+  bool transparent = false;
+  // Turntable (a frame of it): the chosen camera orbited by `orbit` radians
+  // about the axis `orbit_axis` through the scene's bounds centre.
+  float orbit = 0;
+  Vec3f orbit_axis{0, 1, 0};
   // PNG preview (renderer/film/tonemap.h): exposure in stops on top of
   // auto-exposure (unless exposure_fixed), tone curve clip | aces.
   float exposure = 0;
@@ -110,8 +137,9 @@ RenderOutcome run_render_job(const RenderJob& job);
 // output. `done` (may be empty) is called after every frame; the last
 // frame's outcome is returned. `frames` empty: the job itself, once.
 struct FrameRequest {
-  double time = NAN;  // seconds into the animation
+  double time = NAN;  // seconds into the animation (NaN: the rest pose)
   std::string output;
+  float orbit = 0;    // turntable angle, radians (RenderJob::orbit)
 };
 RenderOutcome run_render_sequence(const RenderJob& job, const std::vector<FrameRequest>& frames,
                                   const std::function<void(size_t, const RenderOutcome&)>& done);
@@ -121,6 +149,10 @@ RenderOutcome run_render_sequence(const RenderJob& job, const std::vector<FrameR
 // AOV layers when given; returns the paths written.
 std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, const SpectralFilm* spectral = nullptr,
                                const AovImages* aov = nullptr);
+
+// The thin lens of a job's camera (pinhole: radius 0); throws prism::Error
+// when --focus-on's pixel sees nothing or the camera is orthographic.
+ThinLens choose_lens(const RenderJob& job, const CameraDesc& camera, const Scene& scene, const RayTracer& tracer);
 
 // The camera a job asks for: --look-from/--look-at, --camera N, the scene's
 // first camera, or automatic framing of the scene's bounds; --yfov applied.

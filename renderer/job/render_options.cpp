@@ -1,5 +1,6 @@
 // The canonical option string of a render job (what a partial render
 // records and `prism merge` compares) and the scene's content hash.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -63,6 +64,18 @@ std::string image_options(const RenderJob& j) {
   field(o, "tonemap", j.tonemap);
   field(o, "frame_time", j.frame_time);
   field(o, "animation", j.animation);
+  // Options added later are recorded only when given, so that partial
+  // renders without them keep their bytes (and merge with older parts).
+  if (!j.output_space.empty()) field(o, "output_space", j.output_space);
+  if (!j.white_balance_from.empty()) field(o, "white_balance_from", j.white_balance_from);
+  if (j.f_number > 0) field(o, "f_number", j.f_number);
+  if (j.focus_distance > 0) field(o, "focus_distance", j.focus_distance);
+  if (j.focus_on) field(o, "focus_on", std::to_string(j.focus_x) + "," + std::to_string(j.focus_y));
+  if (j.aperture_blades >= 0) field(o, "aperture_blades", j.aperture_blades);
+  if (!std::isnan(j.aperture_rotation)) field(o, "aperture_rotation", j.aperture_rotation);
+  if (j.sensor_height > 0) field(o, "sensor_height", j.sensor_height);
+  if (j.transparent) field(o, "transparent", "1");
+  if (j.orbit != 0) field(o, "orbit", std::to_string(j.orbit) + "@" + vec(j.orbit_axis));
   return o;
 }
 
@@ -90,6 +103,8 @@ RenderJob job_from_image_options(const std::string& options) {
   j.exposure = float(num("exposure"));
   j.exposure_fixed = kv["exposure_fixed"] == "1";
   j.tonemap = kv["tonemap"];
+  j.output_space = kv["output_space"];
+  j.white_balance_from = kv["white_balance_from"];
   return j;
 }
 

@@ -6,8 +6,8 @@
 
 namespace prism::render {
 
-Camera::Camera(const CameraDesc& desc, int width, int height)
-    : desc_(desc), width_(width), height_(height) {
+Camera::Camera(const CameraDesc& desc, int width, int height, const ThinLens& lens)
+    : desc_(desc), width_(width), height_(height), lens_(lens) {
   origin_ = desc.to_world.point({0, 0, 0});
   // Scale in the camera node is not a zoom: normalise the basis.
   right_ = normalize(desc.to_world.vector({1, 0, 0}));
@@ -33,6 +33,51 @@ Ray Camera::generate(float px, float py) const {
     r.tmin = desc_.znear / len;  // the near plane, not a sphere
   }
   return r;
+}
+
+Ray Camera::generate(float px, float py, float u, float v) const {
+  Ray r = generate(px, py);
+  if (!has_lens()) return r;
+  // The pinhole ray meets the plane of focus at p; the lens ray leaves the
+  // aperture point and passes through p, so points on that plane stay sharp.
+  const float along = dot(r.d, forward_);
+  const Vec3f p = r.o + r.d * (lens_.focus_distance / along);
+  float ax, ay;
+  sample_aperture(lens_.blades, lens_.rotation, u, v, ax, ay);
+  const Vec3f o = r.o + right_ * (ax * lens_.radius) + up_ * (ay * lens_.radius);
+  const Vec3f d = normalize(p - o);
+  r.tmin = desc_.znear / std::max(dot(d, forward_), 1e-6f);
+  r.o = o;
+  r.d = d;
+  return r;
+}
+
+float focal_length_m(float yfov, float sensor_height_mm) {
+  return 0.5f * sensor_height_mm * 1e-3f / std::tan(0.5f * yfov);
+}
+
+void sample_aperture(int blades, float rotation, float u, float v, float& x, float& y) {
+  if (blades < 3) {
+    // Shirley and Chiu's concentric map of the square onto the disk.
+    const float a = 2 * u - 1, b = 2 * v - 1;
+    if (a == 0 && b == 0) {
+      x = y = 0;
+      return;
+    }
+    float r, phi;
+    if (std::abs(a) > std::abs(b)) r = a, phi = 0.25f * kPi * (b / a);
+    else r = b, phi = 0.5f * kPi - 0.25f * kPi * (a / b);
+    x = r * std::cos(phi + rotation), y = r * std::sin(phi + rotation);
+    return;
+  }
+  // The polygon is `blades` equal triangles about the centre: pick one with
+  // u, then a uniform point in it (sqrt for the radial coordinate).
+  const float fu = u * float(blades);
+  const int k = std::min(int(fu), blades - 1);
+  const float s = std::sqrt(fu - float(k));
+  const float a0 = rotation + 2 * kPi * float(k) / float(blades), a1 = a0 + 2 * kPi / float(blades);
+  x = s * ((1 - v) * std::cos(a0) + v * std::cos(a1));
+  y = s * ((1 - v) * std::sin(a0) + v * std::sin(a1));
 }
 
 namespace {
@@ -71,6 +116,24 @@ CameraDesc frame_bounds(const Bounds3f& b, float aspect) {
   c.to_world = camera_to_world(right, up, back, eye);
   c.znear = 0;
   return c;
+}
+
+CameraDesc orbit_camera(const CameraDesc& camera, Vec3f center, Vec3f axis, float angle) {
+  if (!(length(axis) > 0) || !finite(axis)) throw Error("--turntable-axis: must be a non-zero direction");
+  const Vec3f k = normalize(axis);
+  // Rodrigues' rotation as a matrix, applied about `center`.
+  const double c = std::cos(double(angle)), s = std::sin(double(angle)), t = 1 - c;
+  const double x = k.x, y = k.y, z = k.z;
+  Mat4 r;
+  r.at(0, 0) = t * x * x + c, r.at(0, 1) = t * x * y - s * z, r.at(0, 2) = t * x * z + s * y;
+  r.at(1, 0) = t * x * y + s * z, r.at(1, 1) = t * y * y + c, r.at(1, 2) = t * y * z - s * x;
+  r.at(2, 0) = t * x * z - s * y, r.at(2, 1) = t * y * z + s * x, r.at(2, 2) = t * z * z + c;
+  Mat4 to, from;
+  to.at(0, 3) = center.x, to.at(1, 3) = center.y, to.at(2, 3) = center.z;
+  from.at(0, 3) = -center.x, from.at(1, 3) = -center.y, from.at(2, 3) = -center.z;
+  CameraDesc out = camera;
+  out.to_world = to * r * from * camera.to_world;
+  return out;
 }
 
 CameraDesc look_at_camera(Vec3f from, Vec3f at, Vec3f up, float yfov) {

@@ -1,16 +1,39 @@
 #pragma once
 // Cameras: glTF perspective (vertical field of view, image aspect) and
 // orthographic (ymag half-height, width from the image aspect), looking
-// down -Z with +Y up in their node's frame. Pinhole, no depth of field.
+// down -Z with +Y up in their node's frame. A pinhole, or a thin lens
+// (depth of field, docs/depth-of-field.md): rays start on the aperture and
+// meet at the plane of focus, the way pbrt-v4 and Cycles model it.
 #include "renderer/scene/scene.h"
 
 namespace prism::render {
 
+// The thin lens of a camera in world units.
+struct ThinLens {
+  float radius = 0;          // of the aperture (focal length / (2 N)); 0: a pinhole
+  float focus_distance = 1;  // of the plane of focus, along the view axis
+  int blades = 0;            // a regular polygon of this many blades; < 3: a circle
+  float rotation = 0;        // of the polygon, radians
+};
+
+// The focal length (m) a vertical field of view gives on a sensor of the
+// given height (mm): (height / 2) / tan(yfov / 2).
+float focal_length_m(float yfov, float sensor_height_mm);
+
+// A point of the aperture of unit radius for (u, v) in [0, 1)²: uniform
+// over the disk (concentric mapping) or over the polygon inscribed in it.
+void sample_aperture(int blades, float rotation, float u, float v, float& x, float& y);
+
 class Camera {
  public:
-  Camera(const CameraDesc& desc, int width, int height);
+  Camera(const CameraDesc& desc, int width, int height, const ThinLens& lens = {});
   // (px, py): continuous pixel coordinates, (0,0) the top-left corner.
   Ray generate(float px, float py) const;
+  // Through the aperture point of (u, v) (sample_aperture) when the camera
+  // has a lens; the pinhole ray otherwise.
+  Ray generate(float px, float py, float u, float v) const;
+  bool has_lens() const { return lens_.radius > 0; }
+  const ThinLens& lens() const { return lens_; }
   const CameraDesc& desc() const { return desc_; }
   // World-space unit view direction (depth AOVs measure along it).
   Vec3f forward() const { return forward_; }
@@ -21,6 +44,7 @@ class Camera {
   int width_, height_;
   Vec3f origin_, right_, up_, forward_;  // world-space, unit
   float tan_half_ = 0, aspect_ = 1;
+  ThinLens lens_;
 };
 
 // A perspective camera that frames the bounds from the front, slightly
@@ -31,5 +55,10 @@ CameraDesc frame_bounds(const Bounds3f& bounds, float aspect);
 // vertical (it need not be orthogonal to the view direction, only not
 // parallel to it). Throws prism::Error for degenerate input.
 CameraDesc look_at_camera(Vec3f from, Vec3f at, Vec3f up, float yfov);
+
+// The camera turned by `angle` radians about the axis through `center`
+// along `axis` (a turntable orbit; the camera keeps looking the same way
+// relative to the scene). Throws prism::Error for a zero axis.
+CameraDesc orbit_camera(const CameraDesc& camera, Vec3f center, Vec3f axis, float angle);
 
 }  // namespace prism::render

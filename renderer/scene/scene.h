@@ -249,6 +249,13 @@ struct CameraDesc {
   int node = -1;              // the glTF node that places it (for animation)
   bool placed = false;        // a node of the chosen scene places it
   bool usable = true;         // false: a camera type prism does not know
+  // A thin lens (issue 32, docs/depth-of-field.md), from the camera's glTF
+  // extras (`prism:f_number`, `prism:focus_distance` in m,
+  // `prism:aperture_blades`, `prism:aperture_rotation` in degrees,
+  // `prism:sensor_height` in mm); 0: not given (a pinhole unless the
+  // command line sets them).
+  float f_number = 0, focus_distance = 0, aperture_rotation = 0, sensor_height = 0;
+  int aperture_blades = 0;
 };
 
 // The glTF node graph, kept so that animations can re-pose the scene
