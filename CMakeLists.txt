@@ -78,6 +78,8 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 pkg_check_modules(WEBP REQUIRED IMPORTED_TARGET libwebp)
 # Animated WebP for turntables (libwebp-dev ships libwebpmux).
 pkg_check_modules(WEBPMUX REQUIRED IMPORTED_TARGET libwebpmux)
+# The PNG preview through an OpenColorIO config (libopencolorio-dev).
+pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
 
 add_subdirectory(common)
 add_subdirectory(uplift)

@@ -10,7 +10,7 @@ endforeach()
 add_library(prism_renderer STATIC ${PRISM_RENDERER_SOURCES})
 target_include_directories(prism_renderer PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(prism_renderer PUBLIC prism_uplift prism_common
-  PRIVATE embree nlohmann_json::nlohmann_json PkgConfig::STB PkgConfig::WEBP PkgConfig::WEBPMUX PkgConfig::XXHASH draco::draco meshoptimizer::meshoptimizer
+  PRIVATE embree nlohmann_json::nlohmann_json PkgConfig::STB PkgConfig::WEBP PkgConfig::WEBPMUX PkgConfig::OCIO PkgConfig::XXHASH draco::draco meshoptimizer::meshoptimizer
           OpenEXR::OpenEXR Imath::Imath TBB::tbb ZLIB::ZLIB)
 # Recorded in partial renders (film/partial_exr.h, build_arch()).
 target_compile_definitions(prism_renderer PRIVATE PRISM_BUILD_ARCH="${PRISM_MARCH}")

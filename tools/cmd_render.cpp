@@ -92,6 +92,10 @@ void add_render_command(CLI::App& app) {
   sub->add_flag("--transparent", job->transparent,
                 "film alpha: the environment lights the scene but is not seen; glass is transparent by its "
                 "transmittance; EXR RGBA (premultiplied), PNG RGBA");
+  sub->add_option("--ocio-config", job->ocio_config,
+                  "FILE: render the PNG preview through this OpenColorIO config (instead of --tonemap)");
+  sub->add_option("--ocio-display", job->ocio_display, "the config's display (default: its default display)");
+  sub->add_option("--ocio-view", job->ocio_view, "the display's view (default: its default view), e.g. Filmic");
   sub->add_option("--output-space", job->output_space,
                   "the EXR's colour space: srgb | wrgb | acescg | rec2020 | display-p3 | xyz (chromaticities set; "
                   "default the scene space --space)");
@@ -124,6 +128,9 @@ void add_render_command(CLI::App& app) {
   sub->add_option("--turntable", *turntable,
                   "N: orbit the camera once around the scene's bounds centre in N frames, OUT.####.exr (and .png); "
                   "the scene is loaded once");
+  auto turntable_frame = std::make_shared<int>(-1);
+  sub->add_option("--turntable-frame", *turntable_frame,
+                  "F: only frame F of the --turntable, to OUT.exr (one task of a farm; works with --samples)");
   sub->add_option("--turntable-axis", *turntable_axis, "the orbit's axis: x | y | z or X,Y,Z (default y, glTF's up)")
       ->capture_default_str();
   sub->add_option("--animated-webp", *webp, "OUT.webp: also an animated WebP of the sequence's PNG previews (--fps)");
@@ -131,7 +138,7 @@ void add_render_command(CLI::App& app) {
   sub->add_flag("--allow-outside-uris", job->allow_outside_uris,
                 "let the scene reference files outside its folder");
   sub->callback([job, res, no_env, no_png, env_opt, look_from, look_at, up, spp_given, samples, frames, frame, fps,
-                 white_balance, wb_opt, focus_on, turntable, turntable_axis, webp] {
+                 white_balance, wb_opt, focus_on, turntable, turntable_axis, webp, turntable_frame] {
     if (!focus_on->empty()) {
       int fx = 0, fy = 0;
       char t = 0;
@@ -218,6 +225,15 @@ void add_render_command(CLI::App& app) {
       std::snprintf(num, sizeof num, ".%04d", f);
       return (out_path.parent_path() / (out_path.stem().string() + num + out_path.extension().string())).string();
     };
+    if (*turntable_frame >= 0) {
+      if (*turntable <= 0 || *turntable_frame >= *turntable)
+        throw Error("--turntable-frame: needs --turntable N and a frame in 0..N-1");
+      if (!webp->empty()) throw Error("--animated-webp: needs the whole --turntable, not one --turntable-frame");
+      job->orbit = float(2 * M_PI * *turntable_frame / *turntable);
+      const render::RenderOutcome out = render::run_render_job(*job);
+      std::fprintf(stderr, "prism: %s\n", out.summary.c_str());
+      return;
+    }
     if (*turntable > 0) {
       // One load; each frame only moves the camera (a sequence at the rest pose).
       std::vector<render::FrameRequest> sequence;

@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 
 PACKAGES="cmake g++ make pkg-config libembree-dev nlohmann-json3-dev libstb-dev
 libopenexr-dev libimath-dev libceres-dev libeigen3-dev libtbb-dev doctest-dev libcli11-dev
-libbenchmark-dev libxxhash-dev libdraco-dev libmeshoptimizer-dev libwebp-dev zlib1g-dev python3 slurm-wlm munge
+libbenchmark-dev libxxhash-dev libdraco-dev libmeshoptimizer-dev libwebp-dev libopencolorio-dev zlib1g-dev python3 slurm-wlm munge
 ninja-build"
 
 missing=""

@@ -14,6 +14,7 @@
 #include "renderer/lights/environment_map.h"
 #include "renderer/film/partial_exr.h"
 #include "renderer/film/image_io.h"
+#include "renderer/film/ocio_view.h"
 #include "renderer/film/output_space.h"
 #include "renderer/job/interrupt.h"
 #include "renderer/integrator/render_loop.h"
@@ -47,6 +48,7 @@ std::string png_path_for(const std::string& exr) {
 }
 
 double encode_srgb(double v) { return rgb_space(RgbSpaceId::SRGB).encode(v); }
+double identity_encode(double v) { return v; }
 
 // The RGBA preview of a film with alpha: the colour un-premultiplied where
 // anything covers the pixel, exposed over the covered pixels only (the
@@ -176,7 +178,14 @@ std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, 
             (job.xyz || space.id != RgbSpaceId::SRGB || out_space)
                 ? transform_pixels(film, output_matrix(&rgb_space(RgbSpaceId::SRGB), job.white_balance, white))
                 : pixels;
-        if (alpha) png_bytes = encode_preview_rgba(png_path_for(job.output), s.width, s.height, linear, film.alpha, preview);
+        if (!job.ocio_config.empty()) {
+          // The config's view takes the exposed linear light and encodes it.
+          const OcioView ocio(job.ocio_config, job.ocio_display, job.ocio_view);
+          std::vector<float> exposed(linear);
+          const float scale = preview_scale(linear, preview);
+          for (float& v : exposed) v *= scale;
+          png_bytes = encode_png(png_path_for(job.output), s.width, s.height, ocio.apply(exposed), 0.0f, &identity_encode);
+        } else if (alpha) png_bytes = encode_preview_rgba(png_path_for(job.output), s.width, s.height, linear, film.alpha, preview);
         else
           png_bytes = encode_png(png_path_for(job.output), s.width, s.height, tonemap_preview(linear, preview), 0.0f,
                                  &encode_srgb);
@@ -248,6 +257,9 @@ void check_job(const RenderJob& job) {
     output_space(job.output_space);
     if (job.xyz) throw Error("--xyz and --output-space exclude each other (--output-space xyz writes XYZ)");
   }
+  if (!job.ocio_config.empty()) OcioView(job.ocio_config, job.ocio_display, job.ocio_view);  // refused before any work
+  else if (!job.ocio_display.empty() || !job.ocio_view.empty())
+    throw Error("--ocio-display and --ocio-view need --ocio-config FILE");
   if (!std::isfinite(job.f_number) || job.f_number < 0)
   {
     char v[32];

@@ -70,6 +70,9 @@ struct RenderJob {
   // about the axis `orbit_axis` through the scene's bounds centre.
   float orbit = 0;
   Vec3f orbit_axis{0, 1, 0};
+  // The PNG preview through an OpenColorIO config's display and view
+  // (renderer/film/ocio_view.h) instead of --tonemap; "" : the defaults.
+  std::string ocio_config, ocio_display, ocio_view;
   // PNG preview (renderer/film/tonemap.h): exposure in stops on top of
   // auto-exposure (unless exposure_fixed), tone curve clip | aces.
   float exposure = 0;

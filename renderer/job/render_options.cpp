@@ -75,6 +75,7 @@ std::string image_options(const RenderJob& j) {
   if (!std::isnan(j.aperture_rotation)) field(o, "aperture_rotation", j.aperture_rotation);
   if (j.sensor_height > 0) field(o, "sensor_height", j.sensor_height);
   if (j.transparent) field(o, "transparent", "1");
+  if (!j.ocio_config.empty()) field(o, "ocio", j.ocio_config + "|" + j.ocio_display + "|" + j.ocio_view);
   if (j.orbit != 0) field(o, "orbit", std::to_string(j.orbit) + "@" + vec(j.orbit_axis));
   return o;
 }
@@ -105,6 +106,12 @@ RenderJob job_from_image_options(const std::string& options) {
   j.tonemap = kv["tonemap"];
   j.output_space = kv["output_space"];
   j.white_balance_from = kv["white_balance_from"];
+  if (kv.count("ocio")) {
+    const std::string& v = kv["ocio"];
+    const size_t a = v.find('|'), b = v.find('|', a + 1);
+    if (a != std::string::npos && b != std::string::npos)
+      j.ocio_config = v.substr(0, a), j.ocio_display = v.substr(a + 1, b - a - 1), j.ocio_view = v.substr(b + 1);
+  }
   return j;
 }
 

@@ -8,8 +8,12 @@
 #include <ImfStringAttribute.h>
 #include <doctest/doctest.h>
 
-#include <cmath>
+#include <stb_image.h>
 
+#include <cmath>
+#include <filesystem>
+
+#include "renderer/film/ocio_view.h"
 #include "renderer/film/output_space.h"
 #include "renderer/film/tonemap.h"
 #include "renderer/film/tonemap_agx.h"
@@ -220,4 +224,75 @@ TEST_CASE("--white-balance FL11 makes a white patch under FL11 neutral; the head
   write_film_outputs(job, film, 1);
   const std::vector<float> a = read_rgb(job.output, w, h);
   CHECK(std::abs(a[0] - a[2]) > 0.1f);
+}
+
+namespace {
+
+std::vector<unsigned char> read_png(const std::string& path) {
+  int w = 0, h = 0, n = 0;
+  unsigned char* p = stbi_load(path.c_str(), &w, &h, &n, 3);
+  REQUIRE(p);
+  std::vector<unsigned char> v(p, p + size_t(w) * size_t(h) * 3);
+  stbi_image_free(p);
+  return v;
+}
+
+int max_code_difference(const std::vector<unsigned char>& a, const std::vector<unsigned char>& b) {
+  int d = 0;
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i) d = std::max(d, std::abs(int(a[i]) - int(b[i])));
+  return a.size() == b.size() ? d : 256;
+}
+
+// The preview of a small sphere through --ocio-config, and with --tonemap clip.
+struct OcioCase {
+  test::TempDir dir{"ocio"};
+  test::SmoothUplifter up;
+  RenderJob job;
+  OcioCase() {
+    job.scene_path = dir.write("sphere.gltf", test::gltf_json(test::uv_sphere(1, 32, 16),
+                                                            R"({"pbrMetallicRoughness":{"baseColorFactor":[0.8,0.3,0.1,1]}})"));
+    job.settings.width = 24, job.settings.height = 16, job.settings.spp = 4;
+    job.settings.threads = 2;
+    job.uplifter_override = &up;
+    job.exposure = 1;  // some pixels above 1: the clip must agree too
+    job.output = (dir.path / "clip.exr").string();
+    run_render_job(job);
+  }
+  std::vector<unsigned char> through(const std::string& config, const std::string& view) {
+    RenderJob j = job;
+    j.ocio_config = config, j.ocio_view = view;
+    j.output = (dir.path / ("ocio-" + view + ".exr")).string();
+    run_render_job(j);
+    return read_png((dir.path / ("ocio-" + view + ".png")).string());
+  }
+  std::vector<unsigned char> clip() { return read_png((dir.path / "clip.png").string()); }
+};
+
+}  // namespace
+
+TEST_CASE("--ocio-config: the shipped tiny config's Standard view is prism's clip + sRGB preview") {
+  OcioCase c;
+  const std::string config = std::string(PRISM_SOURCE_DIR) + "/tests/data/ocio/tiny.ocio";
+  CHECK(max_code_difference(c.through(config, "Standard"), c.clip()) <= 1);
+  // Raw is linear: another image (the comparison can fail).
+  CHECK(max_code_difference(c.through(config, "Raw"), c.clip()) > 20);
+  CHECK_THROWS_WITH_AS(OcioView(config, "sRGB", "Filmic"), doctest::Contains("has no view 'Filmic'"), Error);
+  CHECK_THROWS_WITH_AS(OcioView(config, "P3", ""), doctest::Contains("no display 'P3'"), Error);
+}
+
+TEST_CASE("--ocio-config: Blender's own config (Standard as prism's sRGB preview; Filmic another image)") {
+  // Blender's datafiles (Debian's blender-data; CI installs blender): the
+  // test fails, not skips, without them.
+  std::string config;
+  for (const char* p : {"/usr/share/blender/datafiles/colormanagement/config.ocio"})
+    if (std::filesystem::exists(p)) config = p;
+  if (config.empty())
+    for (const auto& e : std::filesystem::directory_iterator("/usr/share/blender", std::filesystem::directory_options::skip_permission_denied))
+      if (std::filesystem::exists(e.path() / "datafiles/colormanagement/config.ocio"))
+        config = (e.path() / "datafiles/colormanagement/config.ocio").string();
+  REQUIRE_MESSAGE(!config.empty(), "Blender's config.ocio is not installed (/usr/share/blender/*/datafiles/colormanagement)");
+  OcioCase c;
+  CHECK(OcioView(config, "sRGB", "Standard").input_role() == "aces_interchange");
+  CHECK(max_code_difference(c.through(config, "Standard"), c.clip()) <= 2);
+  CHECK(max_code_difference(c.through(config, "Filmic"), c.clip()) > 10);
 }
