@@ -5,6 +5,7 @@
 // take the same options and refuse bad ones with the same one-line messages
 // (docs/python.md, "prism.render").
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "renderer/job/render_job.h"
@@ -19,8 +20,10 @@ namespace prism::cli {
 // --frames A:B the sequence of frames A..B-1 (each with its own output).
 struct RenderRequest {
   render::RenderJob job;
-  std::vector<render::FrameRequest> frames;
+  std::vector<render::FrameRequest> frames;  // --frames A:B or --turntable N
   int first_frame = 0;
+  double fps = 24;
+  std::string animated_webp;  // --animated-webp OUT.webp of the sequence's PNGs
 };
 
 // Defines every option of `prism render` on `sub` (-o required unless
