@@ -3,7 +3,7 @@
 #include <chrono>
 #include <numeric>
 
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/evaluation.h"
 
 namespace prism {

@@ -9,7 +9,7 @@
 #include "uplift/builtin_data.h"
 #include "uplift/colorimetry.h"
 #include "uplift/cross_validation.h"
-#include "uplift/error.h"
+#include "common/error.h"
 #include "uplift/evaluation.h"
 #include "uplift/illuminant.h"
 #include "uplift/moment_fit.h"
