@@ -5,7 +5,7 @@ round trip (what the cube stores) and each cube's uplift of its RGB, titled
 with the round-trip ΔE00 under FL11 and the Table 1 mean.
 
     PYTHONPATH=build/python examples/figure5_atlas.py [ATLAS.csv] [-o figure5.png]
-        [--res 16] [--columns N] [--compare builtin-sigmoid-srgb ...]
+        [--lattice 16] [--columns N] [--compare builtin-sigmoid-srgb ...]
 
 Headless: matplotlib's Agg backend, the figure is written to a PNG.
 """
@@ -29,7 +29,7 @@ def main():
     ap.add_argument("atlas", nargs="?", default=str(REPO / "uplift/data/reflectances/colorchecker_n_ohta.csv"),
                     help="spectra CSV of measured reflectances (default: the ColorChecker)")
     ap.add_argument("-o", "--output", default="figure5.png")
-    ap.add_argument("--res", type=int, default=16, help="lattice points per axis of the fitted cube")
+    ap.add_argument("--lattice", type=int, default=16, help="lattice points per axis of the fitted cube")
     ap.add_argument("--columns", type=int, default=0, help="use only the first N spectra (0: all)")
     ap.add_argument("--compare", nargs="*", default=["builtin-sigmoid-srgb"], help="other cubes to plot")
     ap.add_argument("--save-cube", help="also write the fitted cube file")
@@ -38,15 +38,15 @@ def main():
     wl, values, names = prism.read_spectra(args.atlas)
     if args.columns:
         values, names = values[: args.columns], names[: args.columns]
-    print(f"fitting a {args.res}^3 moment cube to {len(names)} spectra of {args.atlas} ...")
-    cube = prism.fit_moment_cube(wl, values, names, source=args.atlas, res=args.res,
+    print(f"fitting a {args.lattice}^3 moment cube to {len(names)} spectra of {args.atlas} ...")
+    cube = prism.fit_moment_cube(wl, values, names, source=args.atlas, lattice=args.lattice,
                                  progress=lambda f: print(f"\r  {100 * f:5.1f}%", end="", flush=True))
     print("\r" + cube.report.strip().splitlines()[0])
     if args.save_cube:
         cube.save(args.save_cube)
 
     cubes = [cube] + [prism.Cube.load(c) for c in args.compare]
-    labels = [f"moment {args.res}^3 (fitted)"] + args.compare
+    labels = [f"moment {args.lattice}^3 (fitted)"] + args.compare
     # Table 1: the round trip under the 24 illuminants, per cube.
     results = prism.evaluate(wl, values, names, cubes=cubes, illuminants="table1")
     for label, r in zip(labels, results):

@@ -207,7 +207,7 @@ py::list evaluate(const py::handle& wavelengths, const py::handle& values, const
 
 void register_fitting(py::module_& m) {
   m.def("fit_sigmoid_cube", &fit_sigmoid,
-        R"(fit_sigmoid_cube(*, space='srgb', res=64, illuminant=None, threads=0, output=None, progress=None) -> Cube
+        R"(fit_sigmoid_cube(*, space='srgb', lattice=64, illuminant=None, threads=0, output=None, progress=None) -> Cube
 
 Fits a JH19 sigmoid cube: `prism fit --model sigmoid` with the same options
 (keyword names are the CLI's with '_' for '-'; the same checks and messages).
@@ -216,8 +216,8 @@ The cube's .report holds what `prism fit` prints; .save(path) writes the file
 `prism fit -o` writes (the same bytes).)");
   m.def("fit_moment_cube", &fit_moment, py::arg("wavelengths"), py::arg("values") = py::none(),
         py::arg("names") = py::none(), py::kw_only(), py::arg("source") = py::none(),
-        R"(fit_moment_cube(wavelengths, values, names=None, *, source=None, space='srgb', res=32,
-    illuminant=None, max_de=0.1, max_coefficients=64, max_sample_error=0.01,
+        R"(fit_moment_cube(wavelengths, values, names=None, *, source=None, space='srgb', lattice=32,
+    illuminant=None, max_storage_de=0.1, fill=None, max_coefficients=64, max_sample_error=0.01,
     structure='adaptive', metamer_tolerance=1e-5, keep=None, threads=0, output=None,
     progress=None) -> Cube
 

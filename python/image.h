@@ -16,6 +16,7 @@ struct Image {
   bool has_spectral = false;
   render::SpectralFilm spectral;
   render::AovImages aov;
+  std::vector<unsigned char> key_mask;  // the preview's exposure key (RenderOutcome::key_mask)
   int spp = 0, spp_requested = 0;
   bool stopped = false;      // by a StopToken, a progress callback or Ctrl-C
   bool interrupted = false;  // by Ctrl-C

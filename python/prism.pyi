@@ -49,13 +49,13 @@ class Cube:
     @property
     def constraints(self) -> list[tuple[str, str]]: ...
 
-def fit_sigmoid_cube(*, space: str = "srgb", res: int = 64, illuminant: Optional[str] = None,
+def fit_sigmoid_cube(*, space: str = "srgb", lattice: int = 64, illuminant: Optional[str] = None,
                      threads: int = 0, output: Optional[str] = None,
                      progress: Optional[Progress] = None) -> Cube: ...
 def fit_moment_cube(wavelengths: Union[str, ArrayLike], values: Optional[ArrayLike] = None,
                     names: Optional[Sequence[str]] = None, *, source: Optional[str] = None,
-                    space: str = "srgb", res: int = 32, illuminant: Optional[str] = None,
-                    max_de: float = 0.1, max_coefficients: int = 64, max_sample_error: float = 0.01,
+                    space: str = "srgb", lattice: int = 32, illuminant: Optional[str] = None,
+                    max_storage_de: float = 0.1, fill: Optional[str] = None, max_coefficients: int = 64, max_sample_error: float = 0.01,
                     structure: str = "adaptive", metamer_tolerance: float = 1e-5,
                     keep: Union[str, Sequence[str], None] = None, threads: int = 0,
                     output: Optional[str] = None, progress: Optional[Progress] = None) -> Cube: ...

@@ -99,6 +99,7 @@ py::object render(const std::filesystem::path& scene, const py::kwargs& kw) {
       im.has_spectral = !job.spectral.empty();
       im.spectral = out.spectral;
       im.aov = out.aov;
+      im.key_mask = out.key_mask;
       im.stopped = out.stopped;
       im.stats = out.stats;
       im.summary = out.summary;
@@ -111,6 +112,7 @@ py::object render(const std::filesystem::path& scene, const py::kwargs& kw) {
         render::RenderJob frame = req.job;
         frame.frame_time = req.frames[i].time;
         frame.output = req.frames[i].output;
+        frame.orbit = req.frames[i].orbit;
         keep(frame, out);
         images.back().label = "frame " + std::to_string(req.first_frame + int(i));
       });
@@ -139,7 +141,7 @@ void save(const Image& im, const std::filesystem::path& file, const py::object& 
     throw Error(path + ": the folder " + dir.string() + " does not exist");
   py::gil_scoped_release release;
   render::write_film_outputs(job, im.film, im.spp, im.has_spectral ? &im.spectral : nullptr,
-                             im.aov.set.any() ? &im.aov : nullptr);
+                             im.aov.set.any() ? &im.aov : nullptr, im.key_mask);
 }
 
 py::dict aov_dict(const py::object& self) {

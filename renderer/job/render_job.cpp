@@ -369,6 +369,7 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
   const std::vector<unsigned char> key_mask =
       job.png && !job.exposure_fixed ? camera_coverage(*L.tracer, camera, s.width, s.height)
                                                  : std::vector<unsigned char>{};
+  out.key_mask = key_mask;
   const bool env = job.environment && (job.force_environment || L.env_map || scene.lights.empty());
   const LightSet lights(scene, L.ctx, env, job.env_strength, L.env_map, job.env_hidden || job.transparent,
                         parse_light_selection(job.light_sampler));

@@ -137,6 +137,9 @@ struct RenderOutcome {
   double last_pass_seconds = 0;  // of the last pass of samples (render_loop.h)
   SpectralFilm spectral;  // empty unless job.spectral
   AovImages aov;          // empty unless job.aov
+  // The pixels whose camera ray hit geometry: the PNG preview's exposure
+  // key (empty with --exposure-fixed or without a preview).
+  std::vector<unsigned char> key_mask;
   double aov_seconds = 0;
   std::string summary;  // the closing line
 };

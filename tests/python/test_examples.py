@@ -19,7 +19,7 @@ def run_example(name, *args, tmp_path):
 
 
 def test_figure5_atlas(tmp_path):
-    out = run_example("figure5_atlas", "--columns", "4", "--res", "6", tmp_path=tmp_path)
+    out = run_example("figure5_atlas", "--columns", "4", "--lattice", "6", tmp_path=tmp_path)
     assert "Table 1 mean" in out
 
 

@@ -6,9 +6,9 @@ from conftest import cli_error_line, prism, run_cli
 
 
 def test_sigmoid_fit_equals_cli(tmp_path):
-    run_cli("fit", "--model", "sigmoid", "--space", "wrgb", "--res", "6", "--illuminant", "D50", "-o", tmp_path / "cli.cube")
+    run_cli("fit", "--model", "sigmoid", "--space", "wrgb", "--lattice", "6", "--illuminant", "D50", "-o", tmp_path / "cli.cube")
     fractions = []
-    cube = prism.fit_sigmoid_cube(space="wrgb", res=6, illuminant="D50", progress=fractions.append)
+    cube = prism.fit_sigmoid_cube(space="wrgb", lattice=6, illuminant="D50", progress=fractions.append)
     cube.save(str(tmp_path / "py.cube"))
     assert (tmp_path / "py.cube").read_bytes() == (tmp_path / "cli.cube").read_bytes()
     assert "sigmoid wrgb 6^3 under D50" in cube.report
@@ -16,11 +16,11 @@ def test_sigmoid_fit_equals_cli(tmp_path):
 
 
 def test_moment_fit_from_arrays_equals_cli(tmp_path, cc3):
-    opts = ["--res", "6", "--max-coefficients", "16", "--structure", "uniform", "--metamer-tolerance", "1e-4"]
+    opts = ["--lattice", "6", "--max-coefficients", "16", "--structure", "uniform", "--metamer-tolerance", "1e-4"]
     run_cli("fit", "--model", "moment", "--constraints", cc3, *opts, "-o", tmp_path / "cli.cube")
     wl, values, names = prism.read_spectra(str(cc3))
     assert values.shape == (3, len(wl))
-    cube = prism.fit_moment_cube(wl, values, names, source=str(cc3), res=6, max_coefficients=16,
+    cube = prism.fit_moment_cube(wl, values, names, source=str(cc3), lattice=6, max_coefficients=16,
                                  structure="uniform", metamer_tolerance=1e-4, threads=1)
     cube.save(str(tmp_path / "py.cube"))
     assert (tmp_path / "py.cube").read_bytes() == (tmp_path / "cli.cube").read_bytes()
@@ -38,17 +38,17 @@ def test_moment_fit_from_arrays_equals_cli(tmp_path, cc3):
 
 def test_fit_errors_are_the_cli_messages(cc3):
     cases = [
-        (dict(res=1), ["--res", "1"]),
-        (dict(max_de=-1), ["--max-de", "-1"]),
+        (dict(lattice=1), ["--lattice", "1"]),
+        (dict(max_storage_de=-1), ["--max-storage-de", "-1"]),
         (dict(structure="octree"), ["--structure", "octree"]),
         (dict(keep="nobody"), ["--keep", "nobody"]),
         (dict(illuminant="D66"), ["--illuminant", "D66"]),
     ]
     wl, values, names = prism.read_spectra(str(cc3))
     for kwargs, argv in cases:
-        expected = cli_error_line("fit", "--model", "moment", "--constraints", cc3, "--res", "4", *argv, "-o", "/tmp/x.cube")
+        expected = cli_error_line("fit", "--model", "moment", "--constraints", cc3, "--lattice", "4", *argv, "-o", "/tmp/x.cube")
         try:
-            prism.fit_moment_cube(wl, values, names, source=str(cc3), **{"res": 4, **kwargs})
+            prism.fit_moment_cube(wl, values, names, source=str(cc3), **{"lattice": 4, **kwargs})
         except prism.Error as e:
             assert str(e) == expected, (kwargs, str(e), expected)
         else:
@@ -58,7 +58,7 @@ def test_fit_errors_are_the_cli_messages(cc3):
     bad[1, 3] = -0.5
     for args in [(wl[::-1], values, names), (wl, bad, names), (wl, values, ["a", "a", "b"]), (wl, values[:, :5], names)]:
         try:
-            prism.fit_moment_cube(*args, res=4)
+            prism.fit_moment_cube(*args, lattice=4)
         except prism.Error as e:
             assert str(e).startswith("constraints: ")
         else:
