@@ -23,3 +23,7 @@ target_link_libraries(bench_glass PRIVATE prism_builtin_cubes prism_renderer pri
 # Mean CIEDE2000 of two EXRs over 4x4 blocks (the Cycles peers in bench/blender/).
 add_executable(bench_compare_exr compare_exr.cpp)
 target_link_libraries(bench_compare_exr PRIVATE prism_renderer prism_uplift)
+# The C++ lookup's throughput against the Python module's Cube.query
+# (bench/bench_python.py).
+add_executable(bench_query bench_query.cpp)
+target_link_libraries(bench_query PRIVATE prism_builtin_cubes prism_uplift TBB::tbb)

@@ -23,6 +23,14 @@ set_target_properties(prism_python PROPERTIES
   CXX_VISIBILITY_PRESET hidden
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_include_directories(prism_python PRIVATE ${PROJECT_SOURCE_DIR})
+# The static libraries' symbols stay inside the module (--exclude-libs) and
+# its calls bind directly (-Bsymbolic), not through the PLT as a shared
+# object's exported functions otherwise are: the lookups and the path loop
+# then run as in the executable (docs/measurements/python-blender.md).
+target_link_options(prism_python PRIVATE -Wl,--exclude-libs,ALL -Wl,-Bsymbolic)
+# One unity unit: pybind11's and CLI11's headers are compiled once, not per
+# file (the files' file-local names are distinct).
+set_target_properties(prism_python PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 # The stub beside the module, for editors and type checkers.
 add_custom_command(TARGET prism_python POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/prism.pyi ${CMAKE_BINARY_DIR}/python/prism.pyi)

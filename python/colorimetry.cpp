@@ -169,7 +169,7 @@ Returns a dict: names, illuminants (canonical), and xyz, lab, srgb, wrgb of shap
           py::array_t<double> out(static_cast<py::ssize_t>(n));
           for (size_t i = 0; i < n; ++i) out.mutable_data()[i] = ciede2000(x[x.size() == 1 ? 0 : i], y[y.size() == 1 ? 0 : i]);
           if (is_one(a) && is_one(b)) return py::float_(out.data()[0]);
-          return std::move(out);
+          return out;
         },
         py::arg("lab1"), py::arg("lab2"),
         "CIEDE2000 (Sharma, Wu & Dalal 2005) between CIELAB colours (N, 3) and (N, 3) or one triple.");

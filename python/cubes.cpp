@@ -67,15 +67,29 @@ std::vector<float> query_wavelengths(const py::handle& w) {
 }
 
 py::array_t<float> query(const Cube& cube, const py::handle& rgb_in, const py::handle& wavelengths,
-                         const std::string& interp, int threads) {
+                         const std::string& interp, int threads, const py::object& out_in) {
   const auto rgb = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(rgb_in);
-  if (!rgb || !(rgb.ndim() == 2 && rgb.shape(1) == 3) && !(rgb.ndim() == 1 && rgb.shape(0) == 3))
+  if (!rgb || (!(rgb.ndim() == 2 && rgb.shape(1) == 3) && !(rgb.ndim() == 1 && rgb.shape(0) == 3)))
     throw Error("rgb: must be an (N, 3) array of linear RGB (or one RGB triple)");
   const std::vector<float> lambdas = query_wavelengths(wavelengths);
   const Uplifter& up = cube.uplifter(parse_interp(interp));
   const size_t n = rgb.ndim() == 1 ? 1 : size_t(rgb.shape(0)), m = lambdas.size();
-  py::array_t<float> out(rgb.ndim() == 1 ? std::vector<py::ssize_t>{py::ssize_t(m)}
-                                         : std::vector<py::ssize_t>{py::ssize_t(n), py::ssize_t(m)});
+  const std::vector<py::ssize_t> shape = rgb.ndim() == 1 ? std::vector<py::ssize_t>{py::ssize_t(m)}
+                                                          : std::vector<py::ssize_t>{py::ssize_t(n), py::ssize_t(m)};
+  // out=: the caller's array (no allocation: a fresh result of 10^6 x 95
+  // floats costs more in page faults than in lookups).
+  py::array_t<float> out;
+  if (out_in.is_none()) {
+    out = py::array_t<float>(shape);
+  } else {
+    const py::array a = py::array::ensure(out_in);
+    if (!a || a.dtype().kind() != 'f' || a.itemsize() != 4) throw Error("out: must be a float32 numpy array");
+    out = py::reinterpret_borrow<py::array_t<float>>(a);
+    if (!(out.flags() & py::array::c_style) || !out.writeable() || out.ndim() != py::ssize_t(shape.size()) ||
+        !std::equal(shape.begin(), shape.end(), out.shape()))
+      throw Error("out: must be a writeable C-contiguous float32 array of shape (" + std::to_string(n) + ", " +
+                  std::to_string(m) + ")");
+  }
   const float* in = rgb.data();
   float* o = out.mutable_data();
   {
@@ -127,7 +141,7 @@ Raises prism.Error for a missing, truncated or corrupted file.)")
       .def_static("from_bytes", [](py::bytes b, const std::string& source) { return Cube::from_bytes(std::string(b), source); },
                   py::arg("data"), py::arg("source") = "bytes", "A cube from the bytes of a cube file.")
       .def("query", &query, py::arg("rgb"), py::arg("wavelengths") = "360:830:5", py::arg("interp") = "spectral",
-           py::arg("threads") = 0,
+           py::arg("threads") = 0, py::arg("out") = py::none(),
            R"(Uplifts linear RGB of the cube's space to reflectances.
 
 rgb: (N, 3) array (or one triple); components are clamped to [0, 1].
@@ -136,6 +150,8 @@ wavelengths: 'START:END:STEP' in nm, END included (as `prism query --wavelengths
 interp: 'spectral' or 'coeff' (sigmoid cubes: interpolate spectra or coefficients
     inside a voxel; moment cubes always interpolate spectra).
 threads: worker threads (0: all cores); the result does not depend on it.
+out: a float32 C-contiguous (N, M) array to write into (and return), for
+    repeated queries of many RGBs: a new result array is mostly page faults.
 Returns float32 (N, M), bit for bit the numbers of `prism query`'s CSV.)")
       .def_static("wavelengths", &lambdas_array, py::arg("wavelengths") = "360:830:5",
                   "The wavelengths (float32 nm) that query() uses for this argument.")
@@ -178,7 +194,7 @@ Returns float32 (N, M), bit for bit the numbers of `prism query`'s CSV.)")
                 const GridSpectrum g = reconstruct_on_grid(std::vector<double>(a, a + sd->count));
                 py::array_t<double> out(kGridCount);
                 std::copy(g.begin(), g.end(), out.mutable_data());
-                return std::move(out);
+                return out;
               }
             throw Error(c.source + ": no constraint named '" + name + "'");
           },

@@ -121,7 +121,7 @@ py::object render(const std::filesystem::path& scene, const py::kwargs& kw) {
   if (req.frames.empty()) return py::cast(std::move(images.at(0)));
   py::list out;
   for (Image& im : images) out.append(py::cast(std::move(im)));
-  return std::move(out);
+  return out;
 }
 
 void save(const Image& im, const std::filesystem::path& file, const py::object& png) {
@@ -345,7 +345,7 @@ valid as long as the Image lives:
         if (!im.has_spectral) return py::none();
         py::array_t<double> a(im.spectral.bins().count);
         for (int i = 0; i < im.spectral.bins().count; ++i) a.mutable_data()[i] = im.spectral.bins().centre(i);
-        return std::move(a);
+        return a;
       }, "centres of the spectral bins in nm (None without --spectral)")
       .def_property_readonly("aov", &aov_dict)
       .def_property_readonly("material_names", [](const Image& im) { return im.aov.material_names; },

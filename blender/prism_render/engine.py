@@ -91,7 +91,7 @@ class PrismRenderEngine(bpy.types.RenderEngine):
             self.update_stats("", "prism: exporting the scene (glTF)")
             t0 = time.perf_counter()
             gltf = os.path.join(folder, "scene.gltf")
-            scene_export.export_gltf(gltf, s.lighting_mode)
+            scene_export.export_gltf(gltf, s.lighting_mode, s.keep_original_textures)
             t_export = time.perf_counter() - t0
             warnings = []
             exr = os.path.join(folder, "render.exr")

@@ -59,6 +59,11 @@ class PrismRenderSettings(bpy.types.PropertyGroup):
                ("raw", "Raw", "the exporter's Raw mode"),
                ("photometric", "Photometric", "the glTF's units as glTF defines them")],
         description="How lamp intensities are read (--lighting-mode; docs/lighting.md)")
+    keep_original_textures: BoolProperty(
+        name="Keep original textures", default=True,
+        description="Export image textures as their original files instead of re-encoding them (the glTF "
+                    "exporter's Keep original: much faster; wrong only when separate images feed metallic, roughness "
+                    "or occlusion, which the exporter would otherwise combine)")
     spectral: BoolProperty(name="Spectral output", default=False,
                            description="also write the binned spectral radiance (--spectral)")
     spectral_range: StringProperty(name="Bins", default="380:780:5", description="LO:HI:STEP in nm")
@@ -110,6 +115,7 @@ class PRISM_PT_render(bpy.types.Panel):
         col.prop(s, "seed_per_frame")
         col.prop(s, "threads")
         col.prop(s, "lighting_mode")
+        col.prop(s, "keep_original_textures")
 
 
 class PRISM_PT_output(bpy.types.Panel):

@@ -32,14 +32,15 @@ def fix_numpy():
         pass
 
 
-def export_gltf(path, lighting_mode):
+def export_gltf(path, lighting_mode, keep_originals=True):
     """The scene as .gltf + .bin + image files (no base64: faster to write and read)."""
     fix_numpy()
     op = bpy.ops.export_scene.gltf
     available = set(op.get_rna_type().properties.keys())
     options = dict(filepath=path, export_format="GLTF_SEPARATE", export_image_format="AUTO", use_selection=False,
                    use_renderable=True, use_active_scene=True, export_cameras=False, export_lights=True,
-                   export_apply=True, export_yup=True, export_animations=False, export_extras=False)
+                   export_apply=True, export_yup=True, export_animations=False, export_extras=False,
+                   export_keep_originals=keep_originals)
     # Blender 3.4 names the lighting option convert_lighting_mode; newer
     # exporters export_import_convert_lighting_mode.
     for name in ("convert_lighting_mode", "export_import_convert_lighting_mode"):
