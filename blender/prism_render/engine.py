@@ -105,6 +105,10 @@ class PrismRenderEngine(bpy.types.RenderEngine):
                    "--max-depth", str(s.max_depth), "--threads", str(s.threads),
                    "--seed", str(s.seed + (scene.frame_current if s.seed_per_frame else 0)),
                    "--lighting-mode", s.lighting_mode]
+            if s.keep_original_textures:
+                # The export then refers to the .blend's own image files
+                # where they are, outside the temporary folder.
+                cmd.append("--allow-outside-uris")
             if s.illuminant == "CSV":
                 if not s.illuminant_csv:
                     raise PrismFailure("prism: illuminant CSV: no file chosen")

@@ -78,3 +78,26 @@ def test_missing_executable_is_a_clear_report(tmp_path):
     rc, log = blender(tmp_path / "x.exr", "/nonexistent/prism")
     assert "prism executable not found: /nonexistent/prism (set it in Preferences > Add-ons > prism)" in log, log
     assert "prism: command:" not in log  # nothing was run
+
+
+def test_camera_carries_over(rendered):
+    """The depth pass against the floor seen through Blender's camera
+    (render_scene.py: at (0, -6.5, 2.6), tilted 1.2 rad about X, 50 mm lens
+    on a 36 mm sensor, AUTO fit at 96x64): the planar depth of the floor
+    plane z = 0 along the centre column, from Blender's conventions alone, so
+    a wrong axis conversion or field of view fails."""
+    out, _ = rendered
+    depth = prism.read_exr(str(out))["channels"]["ViewLayer.Depth.Z"]
+    w, h = 96, 64
+    tan_x = 18.0 / 50.0  # AUTO fit, landscape: the sensor width spans the image width
+    tan_y = tan_x * h / w
+    a = 1.2
+    forward = np.array([0, np.sin(a), -np.cos(a)])
+    up = np.array([0, np.cos(a), np.sin(a)])
+    eye = np.array([0, -6.5, 2.6])
+    # Blender saves rows top first in the EXR, as prism does.
+    for row in (20, 32, 44, 56):  # hits on the 6 m floor, between the sphere and the cube
+        v = (1 - 2 * (row + 0.5) / h) * tan_y
+        d = forward + v * up
+        t = -eye[2] / d[2]  # along d, whose forward component is 1: the planar depth
+        assert abs(depth[row, w // 2] - t) < 0.02 * t, (row, depth[row, w // 2], t)
