@@ -79,3 +79,18 @@ def test_ctrl_c_returns_the_partial_image(tmp_path):
     assert interrupted == "True" and stopped == "True" and 0 < int(spp) < MANY
     exr = prism.read_exr(str(tmp_path / "part.exr"))
     assert str(exr["attributes"]["prism:spp"]) == spp
+
+
+def test_stopped_partial_render_writes_nothing(tmp_path):
+    # A partial EXR records its sample range: stopped early, it would claim
+    # samples it does not hold, so it is not written.
+    token = prism.StopToken()
+    threading.Timer(0.3, token.set).start()
+    part = tmp_path / "part.exr"
+    try:
+        prism.render(str(SCENE), spp=MANY, samples=f"0:{MANY}", o=str(part), stop=token, **OPTS)
+    except prism.Error as e:
+        assert "stopped before the range was rendered; no partial EXR written" in str(e)
+    else:
+        raise AssertionError("no prism.Error")
+    assert not part.exists() and not list(tmp_path.iterdir())
