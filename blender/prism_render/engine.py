@@ -91,7 +91,7 @@ class PrismRenderEngine(bpy.types.RenderEngine):
             self.update_stats("", "prism: exporting the scene (glTF)")
             t0 = time.perf_counter()
             gltf = os.path.join(folder, "scene.gltf")
-            scene_export.export_gltf(gltf, s.lighting_mode)
+            scene_export.export_gltf(gltf, s.lighting_mode, s.keep_original_textures)
             t_export = time.perf_counter() - t0
             warnings = []
             exr = os.path.join(folder, "render.exr")
@@ -105,6 +105,10 @@ class PrismRenderEngine(bpy.types.RenderEngine):
                    "--max-depth", str(s.max_depth), "--threads", str(s.threads),
                    "--seed", str(s.seed + (scene.frame_current if s.seed_per_frame else 0)),
                    "--lighting-mode", s.lighting_mode]
+            if s.keep_original_textures:
+                # The export then refers to the .blend's own image files
+                # where they are, outside the temporary folder.
+                cmd.append("--allow-outside-uris")
             if s.illuminant == "CSV":
                 if not s.illuminant_csv:
                     raise PrismFailure("prism: illuminant CSV: no file chosen")
