@@ -331,19 +331,24 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
     const LearnedPrior::Prediction pr = learned_prior.predict(tgt);
     if (pr.confidence < kMinConfidence) return fill_fit(ctx, sigmoid_fitter, tgt, generic);
     // Blend towards the generic prior by the confidence, back to the
-    // target's RGB along the linear model; stored as its first |c| moments
-    // (bounded MESE: the smoothest spectrum with them, always in [0, 1]),
-    // the colour restored to within the tolerance.
+    // target's RGB along the linear model; its first |c| moments (bounded
+    // MESE: the smoothest spectrum with them, always in [0, 1]) start a
+    // colour-only LM fit, whose steps are the smallest changes of the
+    // moments that restore the colour. (Restoring it instead by moving the
+    // aim along the linear model and taking moments again, cheaper per
+    // round, measured worse: CES-99 2-fold held-out mean 1.35 against 1.15,
+    // MOMENT_CUBE.md.)
     GridSpectrum aim;
     for (int i = 0; i < kGridCount; ++i) aim[i] = pr.confidence * pr.spectrum[i] + (1 - pr.confidence) * generic[i];
     learned_prior.correct_to(aim, tgt);
-    Fitted f = learned_point_fit(ctx, tgt, aim, opt.learned_moments, learned_prior.correction(), learned_tolerance);
-    if (f.ok) {
+    Fitted f = fit_point(ctx, tgt, trigonometric_moments(aim, opt.learned_moments), nullptr, 20);
+    if (f.ok && f.delta_e <= learned_tolerance) {
       ++learned_points;
       return f;
     }
     ++learned_fallbacks;
-    return fill_fit(ctx, sigmoid_fitter, tgt, generic);
+    Fitted g = fill_fit(ctx, sigmoid_fitter, tgt, generic);
+    return f.ok && f.delta_e < g.delta_e && f.delta_e <= opt.max_delta_e ? f : g;
   };
   if (seeds.empty()) seeds = lattice.centre_points();
   std::vector<double> fill_de(points, 0.0);

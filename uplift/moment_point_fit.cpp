@@ -238,40 +238,4 @@ Fitted fill_fit(const FitContext& ctx, const SigmoidPointFitter& sigmoid_fitter,
   return f;
 }
 
-Fitted learned_point_fit(const FitContext& ctx, const Vec3& tgt, GridSpectrum aim, int n,
-                         const std::array<GridSpectrum, 3>& correction, double tolerance) {
-  const SpectrumToRgb& to_rgb = *ctx.to_rgb;
-  const Vec3& white = to_rgb.colorimeter().white();
-  const Vec3 target_lab = xyz_to_lab(to_rgb.rgb_to_xyz(tgt), white);
-  Fitted best;
-  // Fixed-point rounds: the reconstruction is close to the aim, so moving
-  // the aim by the colour it misses converges in two or three rounds, at
-  // the cost of one reconstruction each (an LM step costs 2n + 1).
-  for (int round = 0; round < 4; ++round) {
-    std::vector<double> m = trigonometric_moments(aim, n);
-    GridSpectrum rec;
-    std::vector<double> a;
-    if (!reconstruct(m.data(), n, rec, &a)) break;
-    const double de = ciede2000(target_lab, xyz_to_lab(to_rgb.colorimeter().xyz(rec), white));
-    if (de < best.delta_e) {
-      best.moments = std::move(m);
-      best.lagrange = std::move(a);
-      best.delta_e = de;
-      best.ok = true;
-    }
-    if (de <= tolerance) return best;
-    const Vec3 got = to_rgb.rgb(rec);
-    const Vec3 miss = {tgt[0] - got[0], tgt[1] - got[1], tgt[2] - got[2]};
-    for (int i = 0; i < kGridCount; ++i)
-      aim[i] = std::clamp(aim[i] + miss[0] * correction[0][i] + miss[1] * correction[1][i] +
-                              miss[2] * correction[2][i], 0.0, 1.0);
-  }
-  if (best.ok) {
-    Fitted g = fit_point(ctx, tgt, best.moments, nullptr, 20);
-    if (g.ok && g.delta_e < best.delta_e) best = std::move(g);
-  }
-  best.ok = best.ok && best.delta_e <= tolerance;
-  return best;
-}
-
 }  // namespace prism::moment_fit_detail

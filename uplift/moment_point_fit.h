@@ -52,13 +52,4 @@ GridSpectrum averaged_spectrum(const std::vector<Fitted>& reps);
 Fitted fill_fit(const FitContext& ctx, const SigmoidPointFitter& sigmoid_fitter, const Vec3& tgt,
                 const GridSpectrum& prior);
 
-// A learned fill point: the |c| = n moments of `aim` (the bounded MESE
-// reconstruction, always in [0, 1]), with the colour restored by moving the
-// aim along `correction` (RGB offset -> spectral offset) by what the
-// reconstruction misses, a few fixed-point rounds; then, if still above
-// `tolerance`, a colour-only LM polish. Not ok (delta_e above tolerance)
-// when neither reaches it: the caller falls back.
-Fitted learned_point_fit(const FitContext& ctx, const Vec3& tgt, GridSpectrum aim, int n,
-                         const std::array<GridSpectrum, 3>& correction, double tolerance);
-
 }  // namespace prism::moment_fit_detail

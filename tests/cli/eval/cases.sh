@@ -13,7 +13,7 @@ heldout_summary)
   # Spectra that are not constraints of a cube are evaluated, not "0 of N":
   # CES-99 through the ColorChecker cube and the sigmoid cube, the same 99
   # spectra (and the same 9 outside the sRGB cube) for both.
-  out=$("$prism" eval --constraints "$ces" --cube builtin-moment-srgb --cube builtin-sigmoid-srgb -i D65,FL11 --json) ||
+  out=$("$prism" eval --constraints "$ces" --cube builtin-moment-srgb --cube builtin-sigmoid-srgb --illuminants D65,FL11 --json) ||
     fail "eval exited $?"
   python3 - "$out" <<'PY' || exit 1
 import json, sys
@@ -21,21 +21,21 @@ d = json.loads(sys.argv[1])["cubes"]
 m, s = d
 err = []
 for c in d:
-    if c["evaluated"] != 99: err.append(f"{c['cube']}: {c['evaluated']} evaluated")
+    if c.get("evaluated") != 99: err.append(f"{c['cube']}: {c.get('evaluated')} evaluated")
     if c["overall"]["round_trips"] != 198: err.append(f"{c['cube']}: {c['overall']['round_trips']} round trips")
-    if c["outside_cube"] != 9: err.append(f"{c['cube']}: {c['outside_cube']} outside the cube")
+    if c.get("outside_cube") != 9: err.append(f"{c['cube']}: {c.get('outside_cube')} outside the cube")
     if not c["overall"]["mean"] > 0.1: err.append(f"{c['cube']}: mean {c['overall']['mean']}")
 if m.get("held_out") != 99 or m.get("seeded") != 0: err.append(f"moment cube: seeded {m.get('seeded')}, held out {m.get('held_out')}")
 if err: print("FAIL (heldout_summary): " + "; ".join(err)); sys.exit(1)
 PY
-  txt=$("$prism" eval --constraints "$ces" --cube builtin-moment-srgb -i D65) || fail "eval exited $?"
+  txt=$("$prism" eval --constraints "$ces" --cube builtin-moment-srgb --illuminants D65) || fail "eval exited $?"
   grep -q "99 spectra evaluated: 0 seeded, 0 constraints not seeded (metamer, collision), 99 not constraints of this cube (held out); 9 outside the cube" <<<"$txt" ||
     fail "summary line missing: $(grep evaluated <<<"$txt")"
   ;;
 seeded_summary)
   # The ColorChecker through its own cube: 23 seeded, cyan outside; the
   # summary still covers all 24, the seeded ones on their own line.
-  txt=$("$prism" eval --constraints "$cc" --cube builtin-moment-srgb --cube builtin-sigmoid-srgb -i D65) || fail "eval exited $?"
+  txt=$("$prism" eval --constraints "$cc" --cube builtin-moment-srgb --cube builtin-sigmoid-srgb --illuminants D65) || fail "eval exited $?"
   [ "$(grep -c '(24 round trips)' <<<"$txt")" = 2 ] || fail "both cubes must be summarised over 24 round trips"
   grep -q "24 spectra evaluated: 23 seeded, 0 constraints not seeded (metamer, collision), 0 not constraints of this cube (held out); 1 outside the cube" <<<"$txt" ||
     fail "moment counts: $(grep evaluated <<<"$txt")"

@@ -15,7 +15,7 @@ cubes = ["builtin-moment-srgb", "builtin-sigmoid-srgb", "builtin-sigmoid-wrgb"]
 
 def sheet(cs, name):
     path = f"{out}/{name}.svg"
-    args = [prism, "eval", "--constraints", spectra, "-i", "D65", "--plot", path]
+    args = [prism, "eval", "--constraints", spectra, "--illuminants", "D65", "--plot", path]
     for c in cs:
         args += ["--cube", c]
     subprocess.run(args, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -53,7 +53,7 @@ for n in (1, 2, 3):
         # only cyan, outside the sRGB cube, is not seeded.
         if ("not seeded" in title) != title.startswith("cyan"):
             fail.append(f"{n} cubes: panel titled '{title}'")
-    if n >= 2 and all(c[1][2][1] == c[1][3][1] for c in panels):
+    if n >= 2 and all(len(c[1]) >= 4 and c[1][2][1] == c[1][3][1] for c in panels):
         fail.append(f"{n} cubes: every panel shows the same curve for two different cubes")
 if fail:
     print("FAIL:\n  " + "\n  ".join(fail[:20]))
