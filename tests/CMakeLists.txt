@@ -26,13 +26,22 @@ set(PRISM_UPLIFT_HEAVY "adaptive: every distinct-RGB constraint inside the cube 
 # already make (continuity over every voxel face; the same bytes from 1 and
 # 2 threads, a race that ASan cannot see anyway) cost minutes and find
 # nothing new: the release run keeps them.
-set(PRISM_UPLIFT_EXCLUDE "${PRISM_UPLIFT_HEAVY}")
+# The learned-fill cases (issue 35) share two fitted 11^3 cubes: one entry,
+# beside the others under `ctest -j2`, fits them once.
+set(PRISM_UPLIFT_LEARNED "learned fill*")
+set(PRISM_UPLIFT_EXCLUDE "${PRISM_UPLIFT_HEAVY},${PRISM_UPLIFT_LEARNED}")
 if(PRISM_SANITIZE)
   string(APPEND PRISM_UPLIFT_EXCLUDE ",*lookups are continuous across*,*same bytes from 1 and 2 threads*")
 endif()
 add_test(NAME test_uplift_main COMMAND test_uplift "--test-case-exclude=${PRISM_UPLIFT_EXCLUDE}")
 add_test(NAME test_uplift_adaptive_seeding COMMAND test_uplift "--test-case=${PRISM_UPLIFT_HEAVY}")
-set_tests_properties(test_uplift_main test_uplift_adaptive_seeding PROPERTIES LABELS unit)
+if(PRISM_SANITIZE)
+  add_test(NAME test_uplift_learned_fill COMMAND test_uplift "--test-case=${PRISM_UPLIFT_LEARNED}"
+           "--test-case-exclude=*lookups are continuous across*")
+else()
+  add_test(NAME test_uplift_learned_fill COMMAND test_uplift "--test-case=${PRISM_UPLIFT_LEARNED}")
+endif()
+set_tests_properties(test_uplift_main test_uplift_adaptive_seeding test_uplift_learned_fill PROPERTIES LABELS unit)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/renderer/CMakeLists.txt)
   add_subdirectory(renderer)
