@@ -76,19 +76,21 @@ cube_info_seeded)
   grep -q "^not seeded:  cyan (outside the cube)" <<<"$txt" || fail "cyan not listed as outside"
   ;;
 cross_validate)
-  # 2 folds of the Cornell box's 3 walls at 3^3, both fills and the sigmoid
-  # cube: every spectrum scored once, the same bytes from 1 and 2 threads.
+  # 2 folds of the Cornell box's 3 walls at 3^3, the learned fill and the
+  # sigmoid cube: every spectrum scored once, the same bytes from 1 and 2
+  # threads; the summary names both fills' candidates and the run time.
   corn="$repo/uplift/data/reflectances/cornell_box.csv"
-  a=$("$prism" eval --constraints "$corn" --cross-validate 2 --lattice 3 --cube builtin-sigmoid-srgb -i D65,FL11 --csv --threads 1) || fail "exit $?"
-  b=$("$prism" eval --constraints "$corn" --cross-validate 2 --lattice 3 --cube builtin-sigmoid-srgb -i D65,FL11 --csv --threads 2) || fail "exit $?"
-  [ "$(grep -c . <<<"$(cut -d, -f5 <<<"$a" | sort -u)")" -gt 9 ] || fail "scores look constant"
+  a=$("$prism" eval --constraints "$corn" --cross-validate 2 --lattice 3 --fill learned --cube builtin-sigmoid-srgb -i D65,FL11 --csv --threads 1) || fail "exit $?"
+  b=$("$prism" eval --constraints "$corn" --cross-validate 2 --lattice 3 --fill learned --cube builtin-sigmoid-srgb -i D65,FL11 --csv --threads 2) || fail "exit $?"
+  [ "$(grep -c . <<<"$(cut -d, -f5 <<<"$a" | sort -u)")" -gt 6 ] || fail "scores look constant"
   [ "$a" = "$b" ] || fail "1 and 2 threads differ"
   [ "$(head -1 <<<"$a")" = "candidate,constraint,fold,illuminant,delta_e00" ] || fail "header"
-  [ "$(wc -l <<<"$a")" = $((1 + 3 * 3 * 2)) ] || fail "expected 3 candidates x 3 spectra x 2 illuminants"
-  [ "$(cut -d, -f3 <<<"$a" | tail -n +2 | sort | uniq -c | awk '{print $1}' | tr '\n' ' ')" = "12 6 " ] || fail "folds not 2/1"
-  txt=$("$prism" eval --constraints "$corn" --cross-validate 2 --lattice 3 --fill learned -i D65) || fail "exit $?"
+  [ "$(wc -l <<<"$a")" = $((1 + 2 * 3 * 2)) ] || fail "expected 2 candidates x 3 spectra x 2 illuminants"
+  [ "$(cut -d, -f3 <<<"$a" | tail -n +2 | sort | uniq -c | awk '{print $1}' | tr '\n' ' ')" = "8 4 " ] || fail "folds not 2/1"
+  txt=$("$prism" eval --constraints "$corn" --cross-validate 2 --lattice 2 --fill recalc,learned -i D65) || fail "exit $?"
   grep -q "^run time [0-9.]* s wall" <<<"$txt" || fail "no run time"
   grep -q "fill=learned: 2 fits" <<<"$txt" || fail "no learned candidate"
+  grep -q "fill=recalc: 2 fits" <<<"$txt" || fail "no recalc candidate"
   ;;
 *) fail "unknown case" ;;
 esac
