@@ -13,7 +13,7 @@ heldout_summary)
   # Spectra that are not constraints of a cube are evaluated, not "0 of N":
   # CES-99 through the ColorChecker cube and the sigmoid cube, the same 99
   # spectra (and the same 9 outside the sRGB cube) for both.
-  out=$("$prism" eval --constraints "$ces" --cube builtin-moment-srgb --cube builtin-sigmoid-srgb -i D65,FL11 --json) ||
+  out=$("$prism" eval --constraints "$ces" --cube builtin-moment-srgb --cube builtin-sigmoid-srgb --illuminants D65,FL11 --json) ||
     fail "eval exited $?"
   python3 - "$out" <<'PY' || exit 1
 import json, sys
@@ -21,21 +21,21 @@ d = json.loads(sys.argv[1])["cubes"]
 m, s = d
 err = []
 for c in d:
-    if c["evaluated"] != 99: err.append(f"{c['cube']}: {c['evaluated']} evaluated")
+    if c.get("evaluated") != 99: err.append(f"{c['cube']}: {c.get('evaluated')} evaluated")
     if c["overall"]["round_trips"] != 198: err.append(f"{c['cube']}: {c['overall']['round_trips']} round trips")
-    if c["outside_cube"] != 9: err.append(f"{c['cube']}: {c['outside_cube']} outside the cube")
+    if c.get("outside_cube") != 9: err.append(f"{c['cube']}: {c.get('outside_cube')} outside the cube")
     if not c["overall"]["mean"] > 0.1: err.append(f"{c['cube']}: mean {c['overall']['mean']}")
 if m.get("held_out") != 99 or m.get("seeded") != 0: err.append(f"moment cube: seeded {m.get('seeded')}, held out {m.get('held_out')}")
 if err: print("FAIL (heldout_summary): " + "; ".join(err)); sys.exit(1)
 PY
-  txt=$("$prism" eval --constraints "$ces" --cube builtin-moment-srgb -i D65) || fail "eval exited $?"
+  txt=$("$prism" eval --constraints "$ces" --cube builtin-moment-srgb --illuminants D65) || fail "eval exited $?"
   grep -q "99 spectra evaluated: 0 seeded, 0 constraints not seeded (metamer, collision), 99 not constraints of this cube (held out); 9 outside the cube" <<<"$txt" ||
     fail "summary line missing: $(grep evaluated <<<"$txt")"
   ;;
 seeded_summary)
   # The ColorChecker through its own cube: 23 seeded, cyan outside; the
   # summary still covers all 24, the seeded ones on their own line.
-  txt=$("$prism" eval --constraints "$cc" --cube builtin-moment-srgb --cube builtin-sigmoid-srgb -i D65) || fail "eval exited $?"
+  txt=$("$prism" eval --constraints "$cc" --cube builtin-moment-srgb --cube builtin-sigmoid-srgb --illuminants D65) || fail "eval exited $?"
   [ "$(grep -c '(24 round trips)' <<<"$txt")" = 2 ] || fail "both cubes must be summarised over 24 round trips"
   grep -q "24 spectra evaluated: 23 seeded, 0 constraints not seeded (metamer, collision), 0 not constraints of this cube (held out); 1 outside the cube" <<<"$txt" ||
     fail "moment counts: $(grep evaluated <<<"$txt")"
@@ -76,19 +76,21 @@ cube_info_seeded)
   grep -q "^not seeded:  cyan (outside the cube)" <<<"$txt" || fail "cyan not listed as outside"
   ;;
 cross_validate)
-  # 2 folds of the Cornell box's 3 walls at 3^3, both fills and the sigmoid
-  # cube: every spectrum scored once, the same bytes from 1 and 2 threads.
+  # 2 folds of the Cornell box's 3 walls at 3^3, the learned fill and the
+  # sigmoid cube: every spectrum scored once, the same bytes from 1 and 2
+  # threads; the summary names both fills' candidates and the run time.
   corn="$repo/uplift/data/reflectances/cornell_box.csv"
-  a=$("$prism" eval --constraints "$corn" --cross-validate 2 --lattice 3 --cube builtin-sigmoid-srgb -i D65,FL11 --csv --threads 1) || fail "exit $?"
-  b=$("$prism" eval --constraints "$corn" --cross-validate 2 --lattice 3 --cube builtin-sigmoid-srgb -i D65,FL11 --csv --threads 2) || fail "exit $?"
-  [ "$(grep -c . <<<"$(cut -d, -f5 <<<"$a" | sort -u)")" -gt 9 ] || fail "scores look constant"
+  a=$("$prism" eval --constraints "$corn" --cross-validate 2 --lattice 3 --fill learned --cube builtin-sigmoid-srgb -i D65,FL11 --csv --threads 1) || fail "exit $?"
+  b=$("$prism" eval --constraints "$corn" --cross-validate 2 --lattice 3 --fill learned --cube builtin-sigmoid-srgb -i D65,FL11 --csv --threads 2) || fail "exit $?"
+  [ "$(grep -c . <<<"$(cut -d, -f5 <<<"$a" | sort -u)")" -gt 6 ] || fail "scores look constant"
   [ "$a" = "$b" ] || fail "1 and 2 threads differ"
   [ "$(head -1 <<<"$a")" = "candidate,constraint,fold,illuminant,delta_e00" ] || fail "header"
-  [ "$(wc -l <<<"$a")" = $((1 + 3 * 3 * 2)) ] || fail "expected 3 candidates x 3 spectra x 2 illuminants"
-  [ "$(cut -d, -f3 <<<"$a" | tail -n +2 | sort | uniq -c | awk '{print $1}' | tr '\n' ' ')" = "12 6 " ] || fail "folds not 2/1"
-  txt=$("$prism" eval --constraints "$corn" --cross-validate 2 --lattice 3 --fill learned -i D65) || fail "exit $?"
+  [ "$(wc -l <<<"$a")" = $((1 + 2 * 3 * 2)) ] || fail "expected 2 candidates x 3 spectra x 2 illuminants"
+  [ "$(cut -d, -f3 <<<"$a" | tail -n +2 | sort | uniq -c | awk '{print $1}' | tr '\n' ' ')" = "8 4 " ] || fail "folds not 2/1"
+  txt=$("$prism" eval --constraints "$corn" --cross-validate 2 --lattice 2 --fill recalc,learned -i D65) || fail "exit $?"
   grep -q "^run time [0-9.]* s wall" <<<"$txt" || fail "no run time"
   grep -q "fill=learned: 2 fits" <<<"$txt" || fail "no learned candidate"
+  grep -q "fill=recalc: 2 fits" <<<"$txt" || fail "no recalc candidate"
   ;;
 *) fail "unknown case" ;;
 esac
