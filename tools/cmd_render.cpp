@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "common/progress.h"
@@ -96,6 +97,12 @@ void add_render_command(CLI::App& app) {
                   "FILE: render the PNG preview through this OpenColorIO config (instead of --tonemap)");
   sub->add_option("--ocio-display", job->ocio_display, "the config's display (default: its default display)");
   sub->add_option("--ocio-view", job->ocio_view, "the display's view (default: its default view), e.g. Filmic");
+  auto ground = std::make_shared<std::string>();
+  CLI::Option* ground_opt =
+      sub->add_option("--ground", *ground,
+                      "[HEIGHT]: a shadow-catching ground plane under the scene's bounds (or at y = HEIGHT): seen only "
+                      "through the shadows the scene casts on it, as film alpha (implies --transparent)")
+          ->expected(0, 1);
   sub->add_option("--output-space", job->output_space,
                   "the EXR's colour space: srgb | wrgb | acescg | rec2020 | display-p3 | xyz (chromaticities set; "
                   "default the scene space --space)");
@@ -138,7 +145,16 @@ void add_render_command(CLI::App& app) {
   sub->add_flag("--allow-outside-uris", job->allow_outside_uris,
                 "let the scene reference files outside its folder");
   sub->callback([job, res, no_env, no_png, env_opt, look_from, look_at, up, spp_given, samples, frames, frame, fps,
-                 white_balance, wb_opt, focus_on, turntable, turntable_axis, webp, turntable_frame] {
+                 white_balance, wb_opt, focus_on, turntable, turntable_axis, webp, turntable_frame, ground, ground_opt] {
+    if (ground_opt->count() > 0) {
+      job->ground = true;
+      if (!ground->empty()) {
+        char* end = nullptr;
+        job->ground_height = std::strtof(ground->c_str(), &end);
+        if (end == ground->c_str() || *end || !std::isfinite(job->ground_height))
+          throw Error("--ground: '" + *ground + "' is not a height in metres");
+      }
+    }
     if (!focus_on->empty()) {
       int fx = 0, fy = 0;
       char t = 0;

@@ -4,6 +4,7 @@
 // in the units of the emission convention: a white diffuser lit by a
 // unit environment has Y = 1. Conversion to an output RGB space happens
 // once at the end (optionally white-balanced with Bradford).
+#include <algorithm>
 #include <vector>
 
 #include "renderer/base/spectral.h"
@@ -68,6 +69,17 @@ struct Film {
 // Bradford adaptation from `scene_white` (XYZ of the illuminant's white) to
 // the space's white when white balancing. `space == nullptr`: XYZ output.
 Mat3 output_matrix(const RgbSpace* space, bool white_balance, const Vec3& scene_white);
+
+// A pixel's alpha from its exact sums over `spp` samples: the objects'
+// coverage, plus the share of samples that saw a shadow catcher times the
+// light the scene takes from it there, 1 − shadowed / lit (Cycles' shadow
+// catcher convention, docs/compositing.md).
+inline float pixel_alpha(double coverage, double catcher, double lit, double shadowed, int spp) {
+  if (spp <= 0) return 0;
+  double a = coverage / spp;
+  if (catcher > 0 && lit > 0) a += catcher / spp * std::clamp(1.0 - shadowed / lit, 0.0, 1.0);
+  return float(std::clamp(a, 0.0, 1.0));
+}
 
 // Applies a 3x3 matrix to every pixel.
 std::vector<float> transform_pixels(const Film& film, const Mat3& m);

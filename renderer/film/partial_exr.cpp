@@ -23,8 +23,20 @@
 namespace prism::render {
 namespace {
 
-// X, Y, Z and, for films with alpha (docs/compositing.md), A: coverage.
-const char* const kComponents[] = {"X", "Y", "Z", "A"};
+// X, Y, Z; for films with alpha (docs/compositing.md) A, the coverage;
+// with a shadow catcher C, L, S: the samples that saw it, their lit and
+// shadowed light.
+const char* const kComponents[] = {"X", "Y", "Z", "A", "C", "L", "S"};
+constexpr int kMaxComponents = 7;
+int component_of(char c) {
+  for (int k = 0; k < kMaxComponents; ++k)
+    if (kComponents[k][0] == c) return k;
+  return -1;
+}
+// Sum i of component c.
+SampleSum component_sum(const SampleSums& s, size_t i, int c) {
+  return c < 3 ? s.xyz[3 * i + size_t(c)] : c == 3 ? s.alpha[i] : s.catcher[3 * i + size_t(c - 4)];
+}
 const SampleSum kPartSumLimit = SampleSum(1) << 117;
 
 // Partials are written and read in bands of about 64k pixels: the word
@@ -95,20 +107,21 @@ void write_partial_exr(const std::string& path, const PartialHeader& hd, const S
   set(header, "prism:options", hd.options);
   set(header, "prism:options_hash", hd.options_hash);
   if (!hd.build.empty()) set(header, "prism:build_arch", hd.build);
-  const bool alpha = !sums.alpha.empty();
-  int words[4] = {1, 1, 1, alpha ? 1 : 0};
+  const bool alpha = !sums.alpha.empty(), catcher = alpha && !sums.catcher.empty();
+  int words[kMaxComponents] = {1, 1, 1, alpha ? 1 : 0, catcher ? 1 : 0, catcher ? 1 : 0, catcher ? 1 : 0};
   for (size_t i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c) words[c] = std::max(words[c], sum_words(sums.xyz[3 * i + size_t(c)]));
-  if (alpha)
-    for (size_t i = 0; i < n; ++i) words[3] = std::max(words[3], sum_words(sums.alpha[i]));
-  for (int c = 0; c < 4; ++c)
+    for (int c = 0; c < kMaxComponents; ++c)
+      if (words[c]) words[c] = std::max(words[c], sum_words(component_sum(sums, i, c)));
+  int all_words = 0;
+  for (int c = 0; c < kMaxComponents; ++c) all_words += words[c];
+  for (int c = 0; c < kMaxComponents; ++c)
     for (int k = 0; k < words[c]; ++k) header.channels().insert(channel(c, k), Imf::Channel(Imf::UINT));
   // The words of each 128-bit sum, planar per channel, a band of about 64k
   // pixels at a time (no whole-image copy of the sums).
   const size_t row = size_t(w);
   const int band = band_rows(w);
   const size_t planes_per_band = row * size_t(band);
-  std::vector<uint32_t> planes(planes_per_band * size_t(words[0] + words[1] + words[2] + words[3]));
+  std::vector<uint32_t> planes(planes_per_band * size_t(all_words));
   const std::string tmp = path + ".tmp";
   try {
     Imf::OutputFile file(tmp.c_str(), header);
@@ -117,11 +130,10 @@ void write_partial_exr(const std::string& path, const PartialHeader& hd, const S
       const size_t first = row * size_t(y0), count = row * size_t(y1 - y0);
       Imf::FrameBuffer fb;
       uint32_t* plane = planes.data();
-      for (int c = 0; c < 4; ++c)
+      for (int c = 0; c < kMaxComponents; ++c)
         for (int k = 0; k < words[c]; ++k, plane += planes_per_band) {
           for (size_t i = 0; i < count; ++i)
-            plane[i] = uint32_t(static_cast<unsigned __int128>(c == 3 ? sums.alpha[first + i] : sums.xyz[3 * (first + i) + size_t(c)]) >>
-                                (32 * k));
+            plane[i] = uint32_t(static_cast<unsigned __int128>(component_sum(sums, first + i, c)) >> (32 * k));
           fb.insert(channel(c, k),
                     Imf::Slice(Imf::UINT, row_origin(plane, y0, row), sizeof(uint32_t), sizeof(uint32_t) * row));
         }
@@ -174,19 +186,21 @@ class SumReader {
       file_ = std::make_unique<Imf::InputFile>(path.c_str());
       const Imf::Header& h = file_->header();
       header_ = parse_header(h, path);
-      for (int c = 0; c < 4; ++c) {
+      for (int c = 0; c < kMaxComponents; ++c) {
         while (words_[c] < 4 && h.channels().findChannel(channel(c, words_[c]))) ++words_[c];
         if (words_[c] == 0 && c < 3) throw Error(path + ": channel " + channel(c, 0) + " is missing");
       }
+      if ((words_[4] > 0 || words_[5] > 0 || words_[6] > 0) && (!words_[3] || !words_[4] || !words_[5] || !words_[6]))
+        throw Error(path + ": the shadow catcher's sums need channels sum.A, sum.C, sum.L and sum.S");
       for (auto it = h.channels().begin(); it != h.channels().end(); ++it) {
         bool known = false;
-        for (int c = 0; c < 4; ++c)
+        for (int c = 0; c < kMaxComponents; ++c)
           for (int k = 0; k < words_[c]; ++k) known |= channel(c, k) == it.name();
         if (!known) throw Error(path + ": unexpected channel " + std::string(it.name()));
         if (it.channel().type != Imf::UINT || it.channel().xSampling != 1 || it.channel().ySampling != 1)
           throw Error(path + ": channel " + std::string(it.name()) + " is not a full-resolution UINT channel");
         const std::string name = it.name();
-        order_.push_back({name[4] == 'X' ? 0 : name[4] == 'Y' ? 1 : name[4] == 'Z' ? 2 : 3, name[6] - '0'});
+        order_.push_back({component_of(name[4]), name[6] - '0'});
       }
       // What prism writes: scanlines without compression, read raw below.
       raw_ = h.compression() == Imf::NO_COMPRESSION && !h.hasTileDescription();
@@ -194,6 +208,7 @@ class SumReader {
   }
   const PartialHeader& header() const { return header_; }
   bool has_alpha() const { return words_[3] > 0; }
+  bool has_catcher() const { return words_[4] > 0; }
 
   // Hands the sums of rows [y0, y1) to add(index in the band, component, value).
   template <class Add>
@@ -201,12 +216,14 @@ class SumReader {
     guarded([&] {
       const size_t row = size_t(header_.width), count = row * size_t(y1 - y0);
       if (capacity_ < count) {
-        planes_.reset(new uint32_t[count * size_t(words_[0] + words_[1] + words_[2] + words_[3])]);
+        int all = 0;
+        for (int c = 0; c < kMaxComponents; ++c) all += words_[c];
+        planes_.reset(new uint32_t[count * size_t(all)]);
         capacity_ = count;
       }
       uint32_t* plane = planes_.get();
-      uint32_t* word[4][4] = {};
-      for (int c = 0; c < 4; ++c)
+      uint32_t* word[kMaxComponents][4] = {};
+      for (int c = 0; c < kMaxComponents; ++c)
         for (int k = 0; k < words_[c]; ++k, plane += count) word[c][k] = plane;
       if (raw_) {
         // An uncompressed scanline chunk is the row of each channel in the
@@ -226,14 +243,14 @@ class SumReader {
         }
       } else {
         Imf::FrameBuffer fb;
-        for (int c = 0; c < 4; ++c)
+        for (int c = 0; c < kMaxComponents; ++c)
           for (int k = 0; k < words_[c]; ++k)
             fb.insert(channel(c, k), Imf::Slice(Imf::UINT, row_origin(word[c][k], y0, row), sizeof(uint32_t),
                                                 sizeof(uint32_t) * row));
         file_->setFrameBuffer(fb);
         file_->readPixels(y0, y1 - 1);
       }
-      for (int c = 0; c < 4; ++c) {
+      for (int c = 0; c < kMaxComponents; ++c) {
         if (words_[c] == 0) continue;
         const int top = words_[c] - 1;
         for (size_t i = 0; i < count; ++i) {
@@ -267,7 +284,7 @@ class SumReader {
   std::string path_;
   std::unique_ptr<Imf::InputFile> file_;
   PartialHeader header_;
-  int words_[4] = {0, 0, 0, 0};
+  int words_[kMaxComponents] = {0, 0, 0, 0, 0, 0, 0};
   std::vector<std::pair<int, int>> order_;  // (component, word) of the file's channels in order
   bool raw_ = false;
   std::unique_ptr<uint32_t[]> planes_;
@@ -284,12 +301,14 @@ Partial read_partial_exr(const std::string& path) {
   p.header = reader.header();
   p.sums = SampleSums(p.header.width, p.header.height);
   if (reader.has_alpha()) p.sums.alpha.assign(size_t(p.header.width) * size_t(p.header.height), 0);
+  if (reader.has_catcher()) p.sums.catcher.assign(size_t(p.header.width) * size_t(p.header.height) * 3, 0);
   const size_t row = size_t(p.header.width);
   const int band = band_rows(p.header.width);
   for (int y = 0; y < p.header.height; y += band) {
     const int y1 = std::min(p.header.height, y + band);
     reader.read_rows(y, y1, [&](size_t i, int c, SampleSum v) {
       if (c == 3) p.sums.alpha[row * size_t(y) + i] = v;
+      else if (c > 3) p.sums.catcher[3 * (row * size_t(y) + i) + size_t(c - 4)] = v;
       else p.sums.xyz[3 * (row * size_t(y) + i) + size_t(c)] = v;
     });
   }
@@ -309,7 +328,11 @@ Film merge_partials(const std::vector<std::string>& paths, int threads) {
   threads = std::clamp(threads, 1, bands);
   Film film(w, h);
   // Alpha when the first part has it; every part must then (their options agree).
-  const bool alpha = SumReader(paths[0]).has_alpha();
+  bool alpha = false, catcher = false;
+  {
+    const SumReader first(paths[0]);
+    alpha = first.has_alpha(), catcher = first.has_catcher();
+  }
   if (alpha) film.alpha.resize(row * size_t(h));
   std::vector<std::exception_ptr> failed(static_cast<size_t>(threads));
   auto work = [&](int t) {
@@ -322,21 +345,27 @@ Film merge_partials(const std::vector<std::string>& paths, int threads) {
         if (hd.width != w || hd.height != h)
           throw Error(p + ": " + std::to_string(hd.width) + "x" + std::to_string(hd.height) + " pixels, not " +
                       std::to_string(w) + "x" + std::to_string(h) + " like " + paths[0]);
-        if (readers.back().has_alpha() != alpha)
-          throw Error(p + ": " + (alpha ? "has no alpha, unlike " : "has alpha, unlike ") + paths[0]);
+        if (readers.back().has_alpha() != alpha || readers.back().has_catcher() != catcher)
+          throw Error(p + ": its alpha channels (sum.A, sum.C, ...) differ from " + paths[0] + "'s");
       }
-      std::vector<SampleSum> acc(row * size_t(band) * 3), acc_a(alpha ? row * size_t(band) : 0);
+      std::vector<SampleSum> acc(row * size_t(band) * 3), acc_a(alpha ? row * size_t(band) : 0),
+          acc_c(catcher ? row * size_t(band) * 3 : 0);
       for (int b = t; b < bands; b += threads) {
         const int y0 = b * band, y1 = std::min(h, y0 + band);
         std::fill(acc.begin(), acc.end(), SampleSum(0));
         std::fill(acc_a.begin(), acc_a.end(), SampleSum(0));
+        std::fill(acc_c.begin(), acc_c.end(), SampleSum(0));
         for (SumReader& r : readers)
           r.read_rows(y0, y1, [&](size_t i, int c, SampleSum v) {
             if (c == 3) acc_a[i] += v;
+            else if (c > 3) acc_c[3 * i + size_t(c - 4)] += v;
             else acc[3 * i + size_t(c)] += v;
           });
         for (size_t i = 0; i < acc_a.size() && i < row * size_t(y1 - y0); ++i)
-          film.alpha[row * size_t(y0) + i] = float(from_fixed(acc_a[i]) / double(h0.spp));
+          film.alpha[row * size_t(y0) + i] =
+              catcher ? pixel_alpha(from_fixed(acc_a[i]), from_fixed(acc_c[3 * i]), from_fixed(acc_c[3 * i + 1]),
+                                    from_fixed(acc_c[3 * i + 2]), h0.spp)
+                      : pixel_alpha(from_fixed(acc_a[i]), 0, 0, 0, h0.spp);
         float* out = film.xyz.data() + 3 * row * size_t(y0);
         const size_t n = 3 * row * size_t(y1 - y0);
         for (size_t i = 0; i < n; ++i) out[i] = float(from_fixed(acc[i]) / double(h0.spp));

@@ -49,6 +49,9 @@ struct SampleSums {
   std::vector<SampleSum> xyz;
   // The exact sums of coverage (film alpha), one per pixel; empty: no alpha.
   std::vector<SampleSum> alpha;
+  // With a shadow catcher (docs/compositing.md): 3 per pixel, the samples
+  // that saw the catcher and their lit and shadowed light; empty: none.
+  std::vector<SampleSum> catcher;
   SampleSums() = default;
   SampleSums(int w, int h) : width(w), height(h), xyz(size_t(w) * size_t(h) * 3, 0) {}
   SampleSums(int w, int h, std::vector<SampleSum>&& sums) : width(w), height(h), xyz(std::move(sums)) {}
@@ -58,8 +61,9 @@ struct SampleSums {
   void add(const SampleSums& o) {
     for (size_t i = 0; i < xyz.size(); ++i) xyz[i] += o.xyz[i];
     for (size_t i = 0; i < alpha.size() && i < o.alpha.size(); ++i) alpha[i] += o.alpha[i];
+    for (size_t i = 0; i < catcher.size() && i < o.catcher.size(); ++i) catcher[i] += o.catcher[i];
   }
-  size_t bytes() const { return (xyz.size() + alpha.size()) * sizeof(SampleSum); }
+  size_t bytes() const { return (xyz.size() + alpha.size() + catcher.size()) * sizeof(SampleSum); }
 };
 
 }  // namespace prism::render

@@ -85,6 +85,10 @@ void read_prism_extras(const Document& doc, const Json& gm, const std::string& w
       doc.fail(what + ": prism:ior '" + printable(name, 40) + "' is not in the catalogue (" + dielectric_names() + ")");
     mat.extensions.push_back("prism:ior " + name);
   }
+  if (boolean(doc, *extras, "prism:shadow_catcher", false, what + " extras")) {
+    mat.shadow_catcher = true;
+    mat.extensions.push_back("prism:shadow_catcher");
+  }
   if (member(*extras, "prism:conductor")) {
     const std::string name = string(doc, *extras, "prism:conductor", "", what + " extras");
     mat.conductor = find_conductor(name);

@@ -240,6 +240,11 @@ void NodeWalker::visit(int index, const Mat4& parent, int depth) {
     const Json* gpu = ext ? member(*ext, "EXT_mesh_gpu_instancing") : nullptr;
     if (mesh >= 0 && gpu) instanced(*gpu, mesh, index, world, what);
     else if (mesh >= 0) place(mesh, index, world, Mat4{});
+    // A shadow catcher node (docs/compositing.md): its mesh's materials catch.
+    const Json* extras = object_member(d_, n, "extras", what);
+    if (mesh >= 0 && extras && boolean(d_, *extras, "prism:shadow_catcher", false, what + " extras"))
+      for (const MeshPrimitive& p : s_.meshes[size_t(mesh)].primitives)
+        if (p.material >= 0 && size_t(p.material) < s_.materials.size()) s_.materials[size_t(p.material)].shadow_catcher = true;
   }
   const int camera = index_into(d_, n, "camera", "cameras", what);
   if (camera >= 0 && !placed_[size_t(camera)]) {

@@ -84,7 +84,7 @@ constexpr int kMaxNullCrossings = 32;
 
 template <int MC, int MK, bool Transmissive>
 [[gnu::always_inline]] inline void MultiChannelPathIntegrator::trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler,
-                                                              uint64_t& rays, Spectral* L, float* transparency) const {
+                                                              uint64_t& rays, Spectral* L, AlphaSample* alpha) const {
   const int C = MC == 1 ? 1 : channels(), K = MK == 1 ? 1 : illuminants();
   Spectral beta[MC], E[MK];
   for (int c = 0; c < C; ++c) beta[c] = Spectral(1);
@@ -105,7 +105,7 @@ template <int MC, int MK, bool Transmissive>
   int nulls = 0;
   // Only specular transmissions so far (film alpha: transparent glass).
   bool see_through = true;
-  if (transparency) *transparency = 0;
+  if (alpha) *alpha = AlphaSample{};
   PathMedia media;
   Vec3f prev_p, prev_n;
   // Channel c's BSDF at the current vertex: channel 0's is the shading
@@ -124,9 +124,9 @@ template <int MC, int MK, bool Transmissive>
       }
     }
     if (!found) {
-      if (transparency && see_through) {
+      if (alpha && see_through) {
         // The background shows through (docs/compositing.md, "Alpha").
-        *transparency = from_camera ? 1.0f : std::clamp(beta[0].average(), 0.0f, 1.0f);
+        alpha->transparency = from_camera ? 1.0f : std::clamp(beta[0].average(), 0.0f, 1.0f);
         break;
       }
       if (from_camera ? lights0.environment_visible() : lights0.has_environment()) {
@@ -194,6 +194,10 @@ template <int MC, int MK, bool Transmissive>
     // cache, arrives while the point is shaded. The normal is shade()'s ng.
     const float nee_u0 = sampler.next(), nee_u1 = sampler.next(), nee_u2 = sampler.next();
     const LightSet::Choice light = lights0.choose(sp.p, front ? sp.ng : -sp.ng, nee_u0);
+    if (alpha && from_camera && mat.shadow_catcher) [[unlikely]] {
+      catcher_light(sp, front ? sp.ng : -sp.ng, light, wl, E[0], nee_u1, nee_u2, rays, *alpha);
+      break;
+    }
     const ShadingPoint sh = shade(scene_, channels_[0].ctx, sp, wo, wl, E[0], eta);
     // Channel 0 shades with the full material; the others re-use its
     // textures and frame and only uplift the RGB their own way.
@@ -342,24 +346,51 @@ template <int MC, int MK, bool Transmissive>
 
 template <int MC, int MK, bool Transmissive>
 [[gnu::noinline]] void MultiChannelPathIntegrator::trace_out_of_line(Ray ray, const Wavelengths& wl, PixelSampler& sampler,
-                                                              uint64_t& rays, Spectral* L, float* transparency) const {
-  trace<MC, MK, Transmissive>(ray, wl, sampler, rays, L, transparency);
+                                                              uint64_t& rays, Spectral* L, AlphaSample* alpha) const {
+  trace<MC, MK, Transmissive>(ray, wl, sampler, rays, L, alpha);
+}
+
+// A shadow catcher seen by the camera (docs/compositing.md, "Shadow
+// catcher"): one light sample, the cosine-weighted light it brings (the
+// catcher's albedo cancels in the ratio the film takes), with and without
+// the shadow ray's verdict.
+[[gnu::noinline]] void MultiChannelPathIntegrator::catcher_light(const SurfacePoint& sp, const Vec3f& n,
+                                                                 const LightSet::Choice& light, const Wavelengths& wl,
+                                                                 const Spectral& E, float u1, float u2, uint64_t& rays,
+                                                                 AlphaSample& alpha) const {
+  alpha.catcher = 1;
+  const LightSet& lights = *channels_[0].lights;
+  LightSample ls;
+  if (!lights.sample_direction(light, sp.p, n, wl, E, u1, u2, ls) || !(dot(ls.wi, n) > 0)) return;
+  Ray shadow;
+  shadow.o = offset_origin(sp.p, n, ls.wi);
+  shadow.d = ls.wi;
+  shadow.tmin = 0;
+  shadow.tmax = std::isinf(ls.distance) ? INFINITY : ls.distance * (1.0f - 1e-4f);
+  shadow.mask = ls.shadow_mask;
+  ++rays;
+  const bool visible = !tracer_.occluded(shadow);
+  if (!lights.resolve(ls, wl, E)) return;
+  const float v = ls.Li.average() * dot(ls.wi, n) / ls.pdf;
+  if (!std::isfinite(v)) return;
+  alpha.lit = v;
+  alpha.shadowed = visible ? v : 0.0f;
 }
 
 // With film alpha: the general instantiations (never the hot one-channel
 // opaque path, which stays as it is).
 void MultiChannelPathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays,
-                                          Spectral* L, float* transparency) const {
-  if (!transparency) return radiance(ray, wl, sampler, rays, L);
+                                          Spectral* L, AlphaSample* alpha) const {
+  if (!alpha) return radiance(ray, wl, sampler, rays, L);
   const bool one = channels_.size() == 1 && illuminants_.size() == 1;
   if (!transmissive_ && one)
-    trace_out_of_line<1, 1, false>(ray, wl, sampler, rays, L, transparency);
+    trace_out_of_line<1, 1, false>(ray, wl, sampler, rays, L, alpha);
   else if (!transmissive_)
-    trace_out_of_line<kMaxChannels, kMaxIlluminants, false>(ray, wl, sampler, rays, L, transparency);
+    trace_out_of_line<kMaxChannels, kMaxIlluminants, false>(ray, wl, sampler, rays, L, alpha);
   else if (one)
-    trace_out_of_line<1, 1, true>(ray, wl, sampler, rays, L, transparency);
+    trace_out_of_line<1, 1, true>(ray, wl, sampler, rays, L, alpha);
   else
-    trace_out_of_line<kMaxChannels, kMaxIlluminants, true>(ray, wl, sampler, rays, L, transparency);
+    trace_out_of_line<kMaxChannels, kMaxIlluminants, true>(ray, wl, sampler, rays, L, alpha);
 }
 
 PRISM_HOT void MultiChannelPathIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays,

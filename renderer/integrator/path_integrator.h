@@ -31,6 +31,15 @@ namespace prism::render {
 // Emission is linear in the illuminant: illuminant k only changes E_k(λ).
 // With one channel the channel's own BSDF samples (the best importance
 // sampling for it), which is `PathIntegrator`.
+// What a camera sample tells a film with alpha (docs/compositing.md).
+struct AlphaSample {
+  float transparency = 0;  // the background shows through (1: the camera ray escaped)
+  float catcher = 0;       // 1: the sample's visible surface is a shadow catcher
+  // There: the direct light it would receive without the rest of the scene
+  // (lit) and with it (shadowed), one light sample each (the same sample).
+  float lit = 0, shadowed = 0;
+};
+
 class MultiChannelPathIntegrator {
  public:
   static constexpr int kMaxChannels = 8, kMaxIlluminants = 8;
@@ -52,13 +61,15 @@ class MultiChannelPathIntegrator {
   // L[c * illuminants() + k]: radiance along `ray` of channel c under
   // illuminant k at the 4 wavelengths.
   void radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L) const;
-  // The same, and the sample's transparency for a film with alpha
-  // (docs/compositing.md): 1 when the camera ray escapes, the mean
-  // throughput of channel 0 when the path escapes after specular
-  // transmissions only (Cycles' "transparent glass"), else 0. Such escapes
-  // add no environment light: the background is what shows through.
+  // The same, and what the sample means for film alpha
+  // (docs/compositing.md): transparency 1 when the camera ray escapes, the
+  // mean throughput of channel 0 when the path escapes after specular
+  // transmissions only (Cycles' "transparent glass"), else 0 (such escapes
+  // add no environment light: the background is what shows through); a
+  // camera ray that meets a shadow catcher ends there with its lit and
+  // shadowed direct light and no radiance.
   void radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L,
-                float* transparency) const;
+                AlphaSample* alpha) const;
 
  private:
   // radiance() for at most MC channels and MK illuminants. Transmissive:
@@ -68,12 +79,14 @@ class MultiChannelPathIntegrator {
   // small enough for the instruction cache (renderer/README.md, "Scenes lit as before").
   template <int MC, int MK, bool Transmissive>
   inline void trace(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L,
-                    float* transparency = nullptr) const;
+                    AlphaSample* alpha = nullptr) const;
   // trace() as a function of its own: the instantiations other than the
   // one-channel opaque one, which radiance() inlines into the hot text.
   template <int MC, int MK, bool Transmissive>
   void trace_out_of_line(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L,
-                         float* transparency = nullptr) const;
+                         AlphaSample* alpha = nullptr) const;
+  void catcher_light(const SurfacePoint& sp, const Vec3f& n, const LightSet::Choice& light, const Wavelengths& wl,
+                     const Spectral& E, float u1, float u2, uint64_t& rays, AlphaSample& alpha) const;
   const Scene& scene_;
   const RayTracer& tracer_;
   std::vector<Channel> channels_;

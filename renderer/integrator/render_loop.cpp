@@ -22,13 +22,16 @@ constexpr uint32_t kCameraDims = 0;
 
 // Means of the exact sums (renderer/film/sample_sums.h) over `spp` samples.
 std::vector<Film> films_of(const std::vector<SampleSum>& sum, int n, int width, int height, int spp,
-                           const std::vector<SampleSum>& coverage = {}) {
+                           const std::vector<SampleSum>& coverage = {}, const std::vector<SampleSum>& catcher = {}) {
   std::vector<Film> films(size_t(n), Film(width, height));
   const size_t pixels = size_t(width) * size_t(height);
   if (!coverage.empty())
     for (Film& f : films) {
       f.alpha.resize(pixels);
-      for (size_t p = 0; p < pixels; ++p) f.alpha[p] = spp > 0 ? float(from_fixed(coverage[p]) / double(spp)) : 0.0f;
+      for (size_t p = 0; p < pixels; ++p)
+        f.alpha[p] = catcher.empty() ? pixel_alpha(from_fixed(coverage[p]), 0, 0, 0, spp)
+                                     : pixel_alpha(from_fixed(coverage[p]), from_fixed(catcher[3 * p]),
+                                                   from_fixed(catcher[3 * p + 1]), from_fixed(catcher[3 * p + 2]), spp);
     }
   for (size_t p = 0; p < pixels; ++p)
     for (int i = 0; i < n; ++i)
@@ -93,8 +96,9 @@ struct PixelScratch {
 // pixel's sums of the pass are added to `acc` once (the same integers:
 // integer addition is associative).
 [[gnu::noinline]] void all_film_samples(const PixelJob& j, int n, std::vector<SpectralFilm>* spectral,
-                                        PixelScratch& sc, uint64_t& rays, SampleSum* acc, SampleSum* coverage) {
-  SampleSum covered = 0;
+                                        PixelScratch& sc, uint64_t& rays, SampleSum* acc, SampleSum* coverage,
+                                        SampleSum* catcher) {
+  SampleSum covered = 0, caught[3] = {0, 0, 0};
   const size_t nb = sc.bins.size() / size_t(n);
   std::fill(sc.bins.begin(), sc.bins.end(), 0.0);
   std::fill(sc.pixel_sum.begin(), sc.pixel_sum.end(), SampleSum(0));
@@ -103,9 +107,14 @@ struct PixelScratch {
     Wavelengths wl;
     const Ray ray = camera_sample(j, sampler, wl);
     if (coverage) {
-      float transparency = 0;
-      j.integrator.radiance(ray, wl, sampler, rays, sc.L.data(), &transparency);
-      covered += to_fixed(1.0 - double(transparency));
+      AlphaSample a;
+      j.integrator.radiance(ray, wl, sampler, rays, sc.L.data(), &a);
+      covered += to_fixed(1.0 - double(a.transparency) - double(a.catcher));
+      if (a.catcher > 0) {
+        caught[0] += to_fixed(a.catcher);
+        caught[1] += to_fixed(a.lit);
+        caught[2] += to_fixed(a.shadowed);
+      }
     } else {
       j.integrator.radiance(ray, wl, sampler, rays, sc.L.data());
     }
@@ -118,6 +127,8 @@ struct PixelScratch {
   }
   for (size_t i = 0; i < sc.pixel_sum.size(); ++i) acc[i] += sc.pixel_sum[i];
   if (coverage) *coverage += covered;
+  if (catcher)
+    for (int k = 0; k < 3; ++k) catcher[k] += caught[k];
   if (nb)
     for (int i = 0; i < n; ++i) (*spectral)[size_t(i)].accumulate(j.x, j.y, &sc.bins[size_t(i) * nb]);
 }
@@ -140,6 +151,7 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
   // Exact running sums (sample_sums.h): pixel-major, then film, then XYZ.
   std::vector<SampleSum> sum(size_t(s.width) * size_t(s.height) * size_t(n) * 3, 0);
   std::vector<SampleSum> coverage(control.alpha ? size_t(s.width) * size_t(s.height) : 0, 0);
+  std::vector<SampleSum> catcher(control.alpha && control.catcher ? size_t(s.width) * size_t(s.height) * 3 : 0, 0);
   const CmfTable& cmf = CmfTable::get();
   std::atomic<uint64_t> rays{0};
   std::unique_ptr<tbb::global_control> limit;
@@ -166,7 +178,7 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
         break;
       }
       if (checkpointing && since(last_checkpoint) >= control.checkpoint_interval) {
-        control.checkpoint(films_of(sum, n, s.width, s.height, spp_done - first, coverage), spp_done - first);
+        control.checkpoint(films_of(sum, n, s.width, s.height, spp_done - first, coverage, catcher), spp_done - first);
         last_checkpoint = clock::now();
       }
     }
@@ -195,7 +207,8 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
               one_film_samples(job, local_rays, acc);
             else
               all_film_samples(job, n, control.spectral, scratch, local_rays, acc,
-                               control.alpha ? &coverage[size_t(pixel)] : nullptr);
+                               control.alpha ? &coverage[size_t(pixel)] : nullptr,
+                               catcher.empty() ? nullptr : &catcher[3 * size_t(pixel)]);
           }
         rays += local_rays;
         progress.advance(++done);
@@ -215,7 +228,7 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
   stats.rays = rays;
   stats.samples = uint64_t(s.width) * uint64_t(s.height) * uint64_t(rendered);
   report.spp = rendered;
-  std::vector<Film> films = films_of(sum, n, s.width, s.height, rendered, coverage);
+  std::vector<Film> films = films_of(sum, n, s.width, s.height, rendered, coverage, catcher);
   if (control.sums) {
     control.sums->clear();
     if (n == 1) {
@@ -231,7 +244,7 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
             (*control.sums)[size_t(i)].xyz[p * 3 + size_t(c)] = sum[(p * size_t(n) + size_t(i)) * 3 + size_t(c)];
     }
     if (control.alpha)
-      for (SampleSums& ss : *control.sums) ss.alpha = coverage;
+      for (SampleSums& ss : *control.sums) ss.alpha = coverage, ss.catcher = catcher;
   }
   return films;
 }

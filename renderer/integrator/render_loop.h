@@ -56,6 +56,8 @@ struct PassControl {
   // integrator's per-sample transparency, summed exactly like XYZ (and
   // into `sums`' alpha for partial renders).
   bool alpha = false;
+  // With alpha: the scene has a shadow catcher (3 more exact sums a pixel).
+  bool catcher = false;
 };
 
 struct PassReport {

@@ -3,6 +3,7 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -11,6 +12,7 @@
 #include <thread>
 
 #include "renderer/scene/animation.h"
+#include "renderer/scene/ground.h"
 #include "renderer/lights/environment_map.h"
 #include "renderer/film/partial_exr.h"
 #include "renderer/film/image_io.h"
@@ -343,6 +345,7 @@ struct LoadedJob {
   SpectralBins bins;
   size_t spectral_bytes = 0;
   AovSet aovs;
+  bool catcher = false;  // a material is a shadow catcher: the film has alpha
 };
 
 // One frame of a loaded job (job.frame_time already posed): lights, the
@@ -364,7 +367,7 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
   const Camera camera(camera_desc, s.width, s.height, choose_lens(job, camera_desc, scene, *L.tracer));
   auto t0 = Clock::now();
   const bool env = job.environment && (job.force_environment || L.env_map || scene.lights.empty());
-  const LightSet lights(scene, L.ctx, env, job.env_strength, L.env_map, job.env_hidden || job.transparent,
+  const LightSet lights(scene, L.ctx, env, job.env_strength, L.env_map, job.env_hidden || job.transparent || L.catcher,
                         parse_light_selection(job.light_sampler));
   const PathIntegrator integrator(scene, *L.tracer, lights, L.ctx, s.max_depth);
   out.build_seconds = build_seconds + seconds_since(t0);
@@ -382,7 +385,8 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
   PassControl control;
   control.time_limit = job.time_limit;
   control.checkpoint_interval = job.checkpoint;
-  control.alpha = job.transparent;
+  control.alpha = job.transparent || L.catcher;
+  control.catcher = L.catcher;
   if (job.checkpoint > 0) control.checkpoint = [&](const std::vector<Film>& films, int spp) { write_outputs(films[0], spp, false); };
   std::unique_ptr<InterruptHandler> signals;
   if (job.handle_signals) {
@@ -515,6 +519,8 @@ RenderOutcome run_render_sequence(const RenderJob& job, const std::vector<FrameR
   lo.space = &space;
   Scene scene = load_gltf(job.scene_path, lo);
   L.scene = &scene;
+  if (job.ground) add_ground(scene, job.ground_height);
+  L.catcher = std::any_of(scene.materials.begin(), scene.materials.end(), [](const Material& m) { return m.shadow_catcher; });
   // Blender's exporter (gltf2_blender_gather_lights.py) writes a lamp of P
   // watts as P/4π cd (sun: S W/m² as S lux), × 683 in its Standard mode,
   // and P itself in Raw mode; emission and the world stay in Blender's

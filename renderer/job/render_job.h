@@ -66,6 +66,11 @@ struct RenderJob {
   // transparent by its transmittance; the environment lights the scene but
   // is not seen; the EXR gets A (RGB premultiplied), the PNG is RGBA.
   bool transparent = false;
+  // A shadow-catching ground plane (renderer/scene/ground.h) at
+  // ground_height (NaN: under the scene's bounds). A scene with a shadow
+  // catcher (this or glTF extras) renders with film alpha.
+  bool ground = false;
+  float ground_height = NAN;
   // Turntable (a frame of it): the chosen camera orbited by `orbit` radians
   // about the axis `orbit_axis` through the scene's bounds centre.
   float orbit = 0;

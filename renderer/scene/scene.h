@@ -40,6 +40,12 @@ struct Material {
   // KHR_materials_unlit: the base colour is emitted radiance under the
   // chosen illuminant (E(λ) · uplift), nothing scatters.
   bool unlit = false;
+  // A shadow catcher (issue 32, docs/compositing.md): seen from the camera
+  // it shows only the light the rest of the scene takes from it (film
+  // alpha); to every other ray it is an ordinary surface. Material extras
+  // `prism:shadow_catcher`, a node's extras (its mesh's materials), or
+  // `--ground`.
+  bool shadow_catcher = false;
   // KHR_materials_ior.
   float ior = 1.5f;
   // KHR_materials_specular: specularFactor × texture.A scales the
