@@ -83,7 +83,8 @@ void NodeWalker::cameras() {
       d_.warn(what + ": unknown type '" + printable(type, 20) + "' (neither perspective nor orthographic); not usable");
       c.usable = false;
     }
-    if (const Json* extras = object_member(d_, gc, "extras", what)) read_lens_extras(*extras, what, c);
+    // extras may hold any JSON value; only an object can carry prism's keys.
+    if (const Json* extras = member(gc, "extras"); extras && extras->is_object()) read_lens_extras(*extras, what, c);
     cameras_.push_back(c);
   }
   placed_.assign(cameras_.size(), false);
@@ -241,8 +242,8 @@ void NodeWalker::visit(int index, const Mat4& parent, int depth) {
     if (mesh >= 0 && gpu) instanced(*gpu, mesh, index, world, what);
     else if (mesh >= 0) place(mesh, index, world, Mat4{});
     // A shadow catcher node (docs/compositing.md): its mesh's materials catch.
-    const Json* extras = object_member(d_, n, "extras", what);
-    if (mesh >= 0 && extras && boolean(d_, *extras, "prism:shadow_catcher", false, what + " extras"))
+    const Json* extras = member(n, "extras");
+    if (mesh >= 0 && extras && extras->is_object() && boolean(d_, *extras, "prism:shadow_catcher", false, what + " extras"))
       for (const MeshPrimitive& p : s_.meshes[size_t(mesh)].primitives)
         if (p.material >= 0 && size_t(p.material) < s_.materials.size()) s_.materials[size_t(p.material)].shadow_catcher = true;
   }
