@@ -21,5 +21,7 @@ target_compile_definitions(bench_render PRIVATE
 add_executable(bench_glass bench_glass.cpp)
 target_link_libraries(bench_glass PRIVATE prism_builtin_cubes prism_renderer prism_uplift TBB::tbb)
 # Mean CIEDE2000 of two EXRs over 4x4 blocks (the Cycles peers in bench/blender/).
+add_executable(bench_compare_alpha compare_alpha.cpp)
+target_link_libraries(bench_compare_alpha PRIVATE OpenEXR::OpenEXR Imath::Imath)
 add_executable(bench_compare_exr compare_exr.cpp)
 target_link_libraries(bench_compare_exr PRIVATE prism_renderer prism_uplift)

@@ -10,7 +10,7 @@
 #       0.6,0.4,2.6 0,0,0 0.45 320x240 256 5 2.8 2.7 24 [threads]
 #
 # then `prism diff /tmp/helmet-prism.exr /tmp/helmet-cycles.exr --block 4`
-# (target: mean ΔE00 ≤ 1.5) and `bench/blender/compare_alpha.py` for the
+# (target: mean ΔE00 ≤ 1.5) and `build/bin/bench_compare_alpha` for the
 # alpha channels (target: mean |Δα| ≤ 0.02). The lens matches prism's
 # (docs/depth-of-field.md): sensor fit VERTICAL with the given height, so
 # the focal length from yfov is the same; f-stop and focus distance as

@@ -38,3 +38,6 @@ foreach(cube builtin-moment-srgb builtin-sigmoid-srgb cube/good_moment_srgb.cube
   list(APPEND HOSTILE_TESTS cli.hostile.query_clamps_${id})
 endforeach()
 set_tests_properties(${HOSTILE_TESTS} PROPERTIES LABELS "cli;hostile" TIMEOUT 60)
+# Issue 32: alpha, shadow-catcher and lens sums survive a split render.
+add_test(NAME cli.split_alpha COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/split_alpha.sh $<TARGET_FILE:prism> ${HOSTILE_DIR}/gltf/good.gltf)
+set_tests_properties(cli.split_alpha PROPERTIES LABELS "cli" TIMEOUT 60)
