@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Cost per sample of issue 32's camera and film options against the plain
 # render, in rotated rounds (docs/benchmarking.md): DamagedHelmet, the same
-# seed and samples, variants `plain`, `dof` (--aperture 2.8
-# --focus-distance 3), `alpha` (--transparent), `ground` (--ground). Prints
+# seed and samples, variants `plain`, `lens` (a thin lens too small to blur,
+# f/100000: the lens code's own cost on the same image), `dof` (--aperture
+# 2.8 --focus-distance 3: also the blur's effect on what rays hit),
+# `alpha` (--transparent), `ground` (--ground). Prints
 # per round the render seconds of each variant (the summary line's "in S
 # s", rendering only) and the median ratio to `plain`.
 #   bench/bench_lens_alpha.sh [PRISM] [ROUNDS] [RES] [SPP]
@@ -10,8 +12,8 @@ set -euo pipefail
 P=${1:-build/bin/prism}; R=${2:-5}; RES=${3:-320x180}; SPP=${4:-32}
 S=tests/data/models/DamagedHelmet/DamagedHelmet.gltf
 out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
-declare -A opts=([plain]="" [dof]="--aperture 2.8 --focus-distance 3" [alpha]="--transparent" [ground]="--ground")
-names=(plain dof alpha ground)
+declare -A opts=([plain]="" [lens]="--aperture 100000 --focus-distance 3" [dof]="--aperture 2.8 --focus-distance 3" [alpha]="--transparent" [ground]="--ground")
+names=(plain lens dof alpha ground)
 declare -A all
 for ((r = 0; r < R; r++)); do
   line="round $r:"
