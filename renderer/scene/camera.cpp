@@ -1,5 +1,7 @@
 #include "renderer/scene/camera.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "common/error.h"
@@ -35,6 +37,55 @@ Ray Camera::generate(float px, float py) const {
   return r;
 }
 
+namespace {
+
+// sin and cos on [−π/4, π/4] by their Taylor series to x⁹ / x⁸ (errors
+// below 2e-9 / 3e-8, under float's rounding): the concentric map needs no
+// wider range, and libm's calls were most of a lens ray's cost
+// (docs/measurements/lens-alpha.md).
+inline void sin_cos_quarter(float x, float& s, float& c) {
+  const float x2 = x * x;
+  s = x * (1 + x2 * (-1.0f / 6 + x2 * (1.0f / 120 + x2 * (-1.0f / 5040 + x2 * (1.0f / 362880)))));
+  c = 1 + x2 * (-0.5f + x2 * (1.0f / 24 + x2 * (-1.0f / 720 + x2 * (1.0f / 40320))));
+}
+
+// Shirley and Chiu's concentric map of [0, 1)² onto the unit disk.
+inline void concentric_disk(float u, float v, float& x, float& y) {
+  const float a = 2 * u - 1, b = 2 * v - 1;
+  if (a == 0 && b == 0) {
+    x = y = 0;
+    return;
+  }
+  float s, c;
+  if (std::abs(a) > std::abs(b)) {
+    sin_cos_quarter(0.25f * kPi * (b / a), s, c);  // φ = (π/4) b/a
+    x = a * c, y = a * s;
+  } else {
+    sin_cos_quarter(0.25f * kPi * (a / b), s, c);  // φ = π/2 − (π/4) a/b
+    x = b * s, y = b * c;
+  }
+}
+
+// A uniform point of the polygon with vertices (vx, vy)[0..n] (vertex n =
+// vertex 0): one of its n triangles about the centre by u, then sqrt for the
+// radial coordinate.
+inline void polygon_point(int n, const float* vx, const float* vy, float u, float v, float& x, float& y) {
+  const float fu = u * float(n);
+  const int k = std::min(int(fu), n - 1);
+  const float s = std::sqrt(fu - float(k));
+  x = s * ((1 - v) * vx[k] + v * vx[k + 1]);
+  y = s * ((1 - v) * vy[k] + v * vy[k + 1]);
+}
+
+void polygon_vertices(int n, float rotation, float* vx, float* vy) {
+  for (int k = 0; k <= n; ++k) {
+    const float a = rotation + 2 * kPi * float(k % n) / float(n);
+    vx[k] = std::cos(a), vy[k] = std::sin(a);
+  }
+}
+
+}  // namespace
+
 Ray Camera::generate(float px, float py, float u, float v) const {
   Ray r = generate(px, py);
   if (!has_lens()) return r;
@@ -58,26 +109,12 @@ float focal_length_m(float yfov, float sensor_height_mm) {
 
 void sample_aperture(int blades, float rotation, float u, float v, float& x, float& y) {
   if (blades < 3) {
-    // Shirley and Chiu's concentric map of the square onto the disk.
-    const float a = 2 * u - 1, b = 2 * v - 1;
-    if (a == 0 && b == 0) {
-      x = y = 0;
-      return;
-    }
-    float r, phi;
-    if (std::abs(a) > std::abs(b)) r = a, phi = 0.25f * kPi * (b / a);
-    else r = b, phi = 0.5f * kPi - 0.25f * kPi * (a / b);
-    x = r * std::cos(phi + rotation), y = r * std::sin(phi + rotation);
+    concentric_disk(u, v, x, y);  // a circle: rotation changes nothing
     return;
   }
-  // The polygon is `blades` equal triangles about the centre: pick one with
-  // u, then a uniform point in it (sqrt for the radial coordinate).
-  const float fu = u * float(blades);
-  const int k = std::min(int(fu), blades - 1);
-  const float s = std::sqrt(fu - float(k));
-  const float a0 = rotation + 2 * kPi * float(k) / float(blades), a1 = a0 + 2 * kPi / float(blades);
-  x = s * ((1 - v) * std::cos(a0) + v * std::cos(a1));
-  y = s * ((1 - v) * std::sin(a0) + v * std::sin(a1));
+  float vx[65], vy[65];
+  polygon_vertices(std::min(blades, 64), rotation, vx, vy);
+  polygon_point(std::min(blades, 64), vx, vy, u, v, x, y);
 }
 
 namespace {
