@@ -42,6 +42,9 @@ Mat3 srgb_to_ap0() {
   return inverse(ap0_to_xyz) * bradford(srgb.white_xyz(), w) * srgb.rgb_to_xyz;
 }
 
+std::string build_view(OcioView::Impl& impl, const std::string& file, const OCIO::Config& cfg, const std::string& display,
+                       const std::string& view);
+
 std::string list_of(int n, const std::function<const char*(int)>& at) {
   std::string s;
   for (int i = 0; i < n && i < 20; ++i) s += std::string(i ? ", " : "") + at(i);
@@ -65,6 +68,24 @@ OcioView::OcioView(const std::string& file, const std::string& display, const st
       if (c == '\n' || c == '\r') c = ' ';
     throw Error(file + ": not a usable OpenColorIO config (" + what.substr(0, 300) + ")");
   }
+  try {
+    role_ = build_view(*impl_, file, *config, display, view);
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(file + ": " + std::string(e.what()).substr(0, 300));
+  }
+}
+
+namespace {
+
+// The display and view checked against the config, the input role chosen,
+// the processor built (OcioView's constructor; OCIO may throw anywhere).
+std::string build_view(OcioView::Impl& impl, const std::string& file, const OCIO::Config& cfg, const std::string& display,
+                       const std::string& view) {
+  const OCIO::Config* config = &cfg;
+  std::string role_;
+  OcioView::Impl* impl_ = &impl;
   const char* d = display.empty() ? config->getDefaultDisplay() : display.c_str();
   bool known = false;
   for (int i = 0; i < config->getNumDisplays(); ++i) known |= display.empty() || display == config->getDisplay(i);
@@ -95,7 +116,10 @@ OcioView::OcioView(const std::string& file, const std::string& display, const st
       if (c == '\n' || c == '\r') c = ' ';
     throw Error(file + ": display '" + dn + "' view '" + v + "' cannot be built (" + what.substr(0, 300) + ")");
   }
+  return role_;
 }
+
+}  // namespace
 
 OcioView::~OcioView() = default;
 
@@ -108,8 +132,12 @@ std::vector<float> OcioView::apply(const std::vector<float>& linear) const {
     if (impl_->to_ap0) v = impl_->srgb_to_ap0 * v;
     for (int k = 0; k < 3; ++k) out[i + size_t(k)] = float(v[size_t(k)]);
   }
-  OCIO::PackedImageDesc img(out.data(), long(out.size() / 3), 1, 3);
-  impl_->cpu->apply(img);
+  try {
+    OCIO::PackedImageDesc img(out.data(), long(out.size() / 3), 1, 3);
+    impl_->cpu->apply(img);
+  } catch (const std::exception& e) {
+    throw Error(std::string("OpenColorIO: cannot apply the view (") + std::string(e.what()).substr(0, 200) + ")");
+  }
   return out;
 }
 

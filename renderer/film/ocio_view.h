@@ -23,9 +23,9 @@ class OcioView {
   // Linear sRGB pixels (3 floats each, already exposed) → display-encoded values.
   std::vector<float> apply(const std::vector<float>& linear_srgb) const;
   const std::string& input_role() const { return role_; }
+  struct Impl;  // the OpenColorIO processor (opaque)
 
  private:
-  struct Impl;
   std::shared_ptr<Impl> impl_;
   std::string role_;
 };
