@@ -87,19 +87,23 @@ void polygon_vertices(int n, float rotation, float* vx, float* vy) {
 }  // namespace
 
 Ray Camera::generate(float px, float py, float u, float v) const {
-  Ray r = generate(px, py);
-  if (!has_lens()) return r;
-  // The pinhole ray meets the plane of focus at p; the lens ray leaves the
-  // aperture point and passes through p, so points on that plane stay sharp.
-  const float along = dot(r.d, forward_);
-  const Vec3f p = r.o + r.d * (lens_.focus_distance / along);
+  if (!has_lens() || desc_.projection == Projection::Orthographic) return generate(px, py);
+  // The pinhole direction before normalising, q, has a forward component
+  // of 1, so the plane of focus is met at o + q·s; the lens ray leaves the
+  // aperture point o + a (a ⟂ forward) towards it, d ∝ q·s − a, and its
+  // forward component is s / |q·s − a|: one square root and one division
+  // (the pinhole's count), so that the lens costs little more than the pinhole.
+  const float sx = 2.0f * px / float(width_) - 1.0f, sy = 1.0f - 2.0f * py / float(height_);
+  const Vec3f q = forward_ + right_ * (sx * tan_half_ * aspect_) + up_ * (sy * tan_half_);
   float ax, ay;
   sample_aperture(lens_.blades, lens_.rotation, u, v, ax, ay);
-  const Vec3f o = r.o + right_ * (ax * lens_.radius) + up_ * (ay * lens_.radius);
-  const Vec3f d = normalize(p - o);
-  r.tmin = desc_.znear / std::max(dot(d, forward_), 1e-6f);
-  r.o = o;
-  r.d = d;
+  const Vec3f a = right_ * (ax * lens_.radius) + up_ * (ay * lens_.radius);
+  const Vec3f w = q * lens_.focus_distance - a;
+  const float inv = 1.0f / length(w);
+  Ray r;
+  r.o = origin_ + a;
+  r.d = w * inv;
+  r.tmin = desc_.znear / (lens_.focus_distance * inv);  // the near plane along the view axis
   return r;
 }
 
