@@ -3,6 +3,7 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -11,6 +12,7 @@
 #include <thread>
 
 #include "renderer/scene/animation.h"
+#include "renderer/scene/ground.h"
 #include "renderer/lights/environment_map.h"
 #include "renderer/film/partial_exr.h"
 #include "renderer/film/image_io.h"
@@ -52,18 +54,19 @@ double encode_srgb(double v) { return rgb_space(RgbSpaceId::SRGB).encode(v); }
 double identity_encode(double v) { return v; }
 
 // The RGBA preview of a film with alpha: the colour un-premultiplied where
-// anything covers the pixel, exposed over the covered pixels only (the
-// transparent ones would pull the log-average down), tone-mapped, encoded.
+// anything covers the pixel, exposed over the pixels that show some light
+// (the transparent ones and a shadow catcher's, black with partial alpha,
+// would pull the log-average down), tone-mapped, encoded.
 std::string encode_preview_rgba(const std::string& path, int w, int h, const std::vector<float>& premultiplied,
                                 const std::vector<float>& alpha, PreviewSettings preview) {
   constexpr float kCovered = 1e-3f;
   std::vector<float> straight(premultiplied.size(), 0.0f), covered;
   for (size_t i = 0; i < alpha.size(); ++i)
-    if (alpha[i] > kCovered)
-      for (int k = 0; k < 3; ++k) {
-        straight[3 * i + size_t(k)] = premultiplied[3 * i + size_t(k)] / alpha[i];
-        covered.push_back(straight[3 * i + size_t(k)]);
-      }
+    if (alpha[i] > kCovered) {
+      const float* p = &premultiplied[3 * i];
+      for (int k = 0; k < 3; ++k) straight[3 * i + size_t(k)] = p[k] / alpha[i];
+      if (p[0] + p[1] + p[2] > 0) covered.insert(covered.end(), &straight[3 * i], &straight[3 * i] + 3);
+    }
   preview.exposure = std::log2(preview_scale(covered.empty() ? straight : covered, preview));
   preview.auto_exposure = false;
   return encode_png_rgba(path, w, h, tonemap_preview(straight, preview), alpha, &encode_srgb);
@@ -345,6 +348,7 @@ struct LoadedJob {
   SpectralBins bins;
   size_t spectral_bytes = 0;
   AovSet aovs;
+  bool catcher = false;  // a material is a shadow catcher: the film has alpha
 };
 
 // One frame of a loaded job (job.frame_time already posed): lights, the
@@ -371,7 +375,7 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
                                                  : std::vector<unsigned char>{};
   out.key_mask = key_mask;
   const bool env = job.environment && (job.force_environment || L.env_map || scene.lights.empty());
-  const LightSet lights(scene, L.ctx, env, job.env_strength, L.env_map, job.env_hidden || job.transparent,
+  const LightSet lights(scene, L.ctx, env, job.env_strength, L.env_map, job.env_hidden || job.transparent || L.catcher,
                         parse_light_selection(job.light_sampler));
   const PathIntegrator integrator(scene, *L.tracer, lights, L.ctx, s.max_depth);
   out.build_seconds = build_seconds + seconds_since(t0);
@@ -389,7 +393,8 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
   PassControl control;
   control.time_limit = job.time_limit;
   control.checkpoint_interval = job.checkpoint;
-  control.alpha = job.transparent;
+  control.alpha = job.transparent || L.catcher;
+  control.catcher = L.catcher;
   if (job.checkpoint > 0) control.checkpoint = [&](const std::vector<Film>& films, int spp) { write_outputs(films[0], spp, false); };
   std::unique_ptr<InterruptHandler> signals;
   if (job.handle_signals) {
@@ -529,6 +534,8 @@ RenderOutcome run_render_sequence(const RenderJob& job, const std::vector<FrameR
   lo.space = &space;
   Scene scene = load_gltf(job.scene_path, lo);
   L.scene = &scene;
+  if (job.ground) add_ground(scene, job.ground_height);
+  L.catcher = std::any_of(scene.materials.begin(), scene.materials.end(), [](const Material& m) { return m.shadow_catcher; });
   // Blender's exporter (gltf2_blender_gather_lights.py) writes a lamp of P
   // watts as P/4π cd (sun: S W/m² as S lux), × 683 in its Standard mode,
   // and P itself in Raw mode; emission and the world stay in Blender's
