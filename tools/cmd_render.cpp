@@ -62,6 +62,11 @@ void add_render_command(CLI::App& app) {
   sub->add_option("--time-limit", job->time_limit,
                   "render whole passes until SECONDS are spent (at most --spp samples if given)");
   sub->add_option("--checkpoint", job->checkpoint, "rewrite the EXR and PNG every SECONDS while rendering");
+  sub->add_option("--noise-threshold", job->settings.noise_threshold,
+                  "adaptive sampling: a pixel stops when it and its 3x3 neighbours have a luminance standard error "
+                  "below T relative to sqrt(pixel x image mean luminance) (docs/adaptive-sampling.md); --spp is the most");
+  sub->add_option("--min-spp", job->settings.min_spp, "adaptive sampling: samples every pixel gets before it may stop")
+      ->capture_default_str();
   sub->add_option("--uplift", job->uplift, "moment | sigmoid (built-in cubes)")->capture_default_str();
   sub->add_option("--cube", job->cube, "uplifting cube file or builtin-* name (overrides --uplift)");
   sub->add_option("--interp", job->interp, "coeff | spectral: interpolation inside sigmoid cube voxels")

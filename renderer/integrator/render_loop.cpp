@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <memory>
 
+#include "renderer/integrator/adaptive_sampling.h"
 #include "renderer/integrator/pass_schedule.h"
 #include "common/progress.h"
 #include "common/hot_text.h"
@@ -20,15 +21,19 @@ namespace {
 // Dimension block 0 of the sampler is the camera's.
 constexpr uint32_t kCameraDims = 0;
 
-// Means of the exact sums (renderer/sample_sums.h) over `spp` samples.
-std::vector<Film> films_of(const std::vector<SampleSum>& sum, int n, int width, int height, int spp) {
+// Means of the exact sums (renderer/sample_sums.h) over `spp` samples, or
+// over each pixel's own count (adaptive renders).
+std::vector<Film> films_of(const std::vector<SampleSum>& sum, int n, int width, int height, int spp,
+                           const std::vector<uint32_t>* counts = nullptr) {
   std::vector<Film> films(size_t(n), Film(width, height));
   const size_t pixels = size_t(width) * size_t(height);
-  for (size_t p = 0; p < pixels; ++p)
+  for (size_t p = 0; p < pixels; ++p) {
+    const double d = counts ? double((*counts)[p]) : double(spp);
     for (int i = 0; i < n; ++i)
       for (int c = 0; c < 3; ++c)
         films[size_t(i)].xyz[p * 3 + size_t(c)] =
-            spp > 0 ? float(from_fixed(sum[(p * size_t(n) + size_t(i)) * 3 + size_t(c)]) / double(spp)) : 0.0f;
+            d > 0 ? float(from_fixed(sum[(p * size_t(n) + size_t(i)) * 3 + size_t(c)]) / d) : 0.0f;
+  }
   return films;
 }
 
@@ -55,8 +60,11 @@ inline Ray camera_sample(const PixelJob& j, PixelSampler& sampler, Wavelengths& 
 // most renders, apart from the general one below (together they made the
 // pass loop 8.4 KB of code beside the path vertex's; this one is 3.1 KB,
 // in the hot text).
-[[gnu::noinline]] PRISM_HOT void one_film_samples(const PixelJob& j, uint64_t& rays, SampleSum* acc) {
-  SampleSum s0[3] = {0, 0, 0};
+// Adaptive: also Σ Y² into *sq (adaptive_sampling.h).
+template <bool Adaptive>
+[[gnu::noinline]] PRISM_HOT void one_film_samples(const PixelJob& j, uint64_t& rays, SampleSum* acc,
+                                                  SampleSum* sq = nullptr) {
+  SampleSum s0[3] = {0, 0, 0}, q = 0;
   for (int k = j.k0; k < j.k1; ++k) {
     PixelSampler sampler(j.seed, j.pixel, uint32_t(k));
     Wavelengths wl;
@@ -65,8 +73,10 @@ inline Ray camera_sample(const PixelJob& j, PixelSampler& sampler, Wavelengths& 
     j.integrator.radiance(ray, wl, sampler, rays, &L);
     const Vec3 xyz = xyz_of_sample(L, wl, j.cmf);
     for (int c = 0; c < 3; ++c) s0[c] += to_fixed(xyz[size_t(c)]);
+    if constexpr (Adaptive) q += to_fixed(xyz[1] * xyz[1]);
   }
   for (int c = 0; c < 3; ++c) acc[c] += s0[c];
+  if constexpr (Adaptive) *sq += q;
 }
 
 // A thread's buffers for all_film_samples.
@@ -81,7 +91,7 @@ struct PixelScratch {
 // pixel's sums of the pass are added to `acc` once (the same integers:
 // integer addition is associative).
 [[gnu::noinline]] void all_film_samples(const PixelJob& j, int n, std::vector<SpectralFilm>* spectral,
-                                        PixelScratch& sc, uint64_t& rays, SampleSum* acc) {
+                                        PixelScratch& sc, uint64_t& rays, SampleSum* acc, SampleSum* sq) {
   const size_t nb = sc.bins.size() / size_t(n);
   std::fill(sc.bins.begin(), sc.bins.end(), 0.0);
   std::fill(sc.pixel_sum.begin(), sc.pixel_sum.end(), SampleSum(0));
@@ -93,6 +103,7 @@ struct PixelScratch {
     for (int i = 0; i < n; ++i) {
       const Vec3 xyz = xyz_of_sample(sc.L[size_t(i)], wl, j.cmf);
       for (int c = 0; c < 3; ++c) sc.pixel_sum[size_t(i * 3 + c)] += to_fixed(xyz[size_t(c)]);
+      if (sq) sq[i] += to_fixed(xyz[1] * xyz[1]);
     }
     if (nb)
       for (int i = 0; i < n; ++i) (*spectral)[size_t(i)].add(&sc.bins[size_t(i) * nb], wl, sc.L[size_t(i)]);
@@ -119,6 +130,13 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
   const size_t nb = control.spectral ? size_t((*control.spectral)[0].bins().count) : 0;
   // Exact running sums (sample_sums.h): pixel-major, then film, then XYZ.
   std::vector<SampleSum> sum(size_t(s.width) * size_t(s.height) * size_t(n) * 3, 0);
+  // Adaptive sampling: per-pixel counts, Σ Y² and the active set.
+  std::unique_ptr<AdaptiveSampling> adapt;
+  if (s.noise_threshold > 0) {
+    if (first > 0) throw std::invalid_argument("render_passes: adaptive sampling renders whole images (no first_sample)");
+    if (nb) throw std::invalid_argument("render_passes: spectral films are not adaptive");
+    adapt = std::make_unique<AdaptiveSampling>(s.width, s.height, n, s.noise_threshold, s.min_spp, s.spp);
+  }
   const CmfTable& cmf = CmfTable::get();
   std::atomic<uint64_t> rays{0};
   std::unique_ptr<tbb::global_control> limit;
@@ -145,7 +163,8 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
         break;
       }
       if (checkpointing && since(last_checkpoint) >= control.checkpoint_interval) {
-        control.checkpoint(films_of(sum, n, s.width, s.height, spp_done - first), spp_done - first);
+        control.checkpoint(films_of(sum, n, s.width, s.height, spp_done - first, adapt ? &adapt->counts() : nullptr),
+                           spp_done - first);
         last_checkpoint = clock::now();
       }
     }
@@ -169,11 +188,24 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
             // The pixel's running sums are read and written once per pass:
             // ask for their cache line now, the samples take far longer.
             __builtin_prefetch(acc, 1);
+            if (adapt) {
+              // The pixel's own next samples, if it is still active.
+              if (!adapt->active(size_t(pixel))) continue;
+              uint32_t& count = adapt->counts()[size_t(pixel)];
+              const int a0 = int(count), a1 = std::min(a0 + samples, s.spp);
+              const PixelJob job{integrator, camera, cmf, s.seed, x, y, pixel, a0, a1};
+              if (n == 1)
+                one_film_samples<true>(job, local_rays, acc, adapt->squares(size_t(pixel)));
+              else
+                all_film_samples(job, n, nullptr, scratch, local_rays, acc, adapt->squares(size_t(pixel)));
+              count = uint32_t(a1);
+              continue;
+            }
             const PixelJob job{integrator, camera, cmf, s.seed, x, y, pixel, k0, k1};
             if (n == 1 && !nb)
-              one_film_samples(job, local_rays, acc);
+              one_film_samples<false>(job, local_rays, acc);
             else
-              all_film_samples(job, n, control.spectral, scratch, local_rays, acc);
+              all_film_samples(job, n, control.spectral, scratch, local_rays, acc, nullptr);
           }
         rays += local_rays;
         progress.advance(++done);
@@ -184,16 +216,41 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
     schedule.seconds_per_sample = pass_seconds / samples;
     schedule.remaining -= samples;
     report.last_pass_seconds = pass_seconds;
+    if (adapt) {
+      // Decisions at the pass boundary, from the integer sums only.
+      const size_t was_active = adapt->active_pixels();
+      adapt->update(sum);
+      if (adapt->active_pixels() == 0) break;
+      // The next pass costs in proportion to the pixels it renders; it
+      // ends when the least-sampled active pixel reaches spp.
+      schedule.seconds_per_sample *= double(adapt->active_pixels()) / double(std::max<size_t>(was_active, 1));
+      uint32_t least = uint32_t(s.spp);
+      for (size_t p = 0; p < adapt->counts().size(); ++p)
+        if (adapt->active(p)) least = std::min(least, adapt->counts()[p]);
+      schedule.remaining = s.spp - int(least);
+    }
   }
   progress.finish();
-  const int rendered = spp_done - first;
+  int rendered = spp_done - first;
   if (nb)
     for (SpectralFilm& f : *control.spectral) f.finish(uint64_t(rendered));
   stats.seconds = since(start);
   stats.rays = rays;
   stats.samples = uint64_t(s.width) * uint64_t(s.height) * uint64_t(rendered);
+  if (adapt) {
+    uint64_t total = 0;
+    uint32_t most = 0, least = UINT32_MAX;
+    for (uint32_t c : adapt->counts()) total += c, most = std::max(most, c), least = std::min(least, c);
+    stats.samples = total;
+    rendered = int(most);
+    report.spp_min = int(least);
+    report.spp_mean = double(total) / double(adapt->counts().size());
+    report.pixel_spp = adapt->counts();
+    report.pixel_error.resize(report.pixel_spp.size());
+    for (size_t p = 0; p < report.pixel_error.size(); ++p) report.pixel_error[p] = adapt->error(p);
+  }
   report.spp = rendered;
-  std::vector<Film> films = films_of(sum, n, s.width, s.height, rendered);
+  std::vector<Film> films = films_of(sum, n, s.width, s.height, rendered, adapt ? &adapt->counts() : nullptr);
   if (control.sums) {
     control.sums->clear();
     if (n == 1) {

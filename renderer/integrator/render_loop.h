@@ -29,6 +29,10 @@ struct RenderSettings {
   uint64_t seed = 0;
   int threads = 0;        // 0: all cores
   bool progress = false;  // progress bar on stderr
+  // Adaptive sampling (adaptive_sampling.h) when > 0: spp is the most a
+  // pixel gets, min_spp the least; not with first_sample > 0.
+  double noise_threshold = 0;
+  int min_spp = 16;
 };
 
 struct RenderStats {
@@ -45,6 +49,7 @@ struct PassControl {
   // Seconds between calls of `checkpoint` (0: none), with the films so far
   // and their spp.
   double checkpoint_interval = 0;
+  // Adaptive renders: spp is the most any pixel has.
   std::function<void(const std::vector<Film>&, int spp)> checkpoint;
   const std::atomic<bool>* stop = nullptr;  // stop after the current pass when set
   // Optional spectral films, one per output film, fed with every sample
@@ -61,6 +66,12 @@ struct PassReport {
   // The last pass alone: it was sized to fit the budget, so the render
   // ends at most about this long after it.
   double last_pass_seconds = 0;
+  // Adaptive renders: the samples each pixel received (row-major), their
+  // mean and least; spp is then the most.
+  std::vector<uint32_t> pixel_spp;
+  std::vector<float> pixel_error;  // each pixel's error at the last decision (adaptive_sampling.h)
+  double spp_mean = 0;
+  int spp_min = 0;
 };
 
 // settings.spp is the number of samples (the upper bound with a time

@@ -76,7 +76,7 @@ CameraDesc choose_camera(const RenderJob& job, const Scene& scene) {
 }
 
 std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, const SpectralFilm* spectral,
-                               const AovImages* aov) {
+                               const AovImages* aov, const std::vector<uint32_t>* pixel_spp) {
   if (job.output.empty()) return "";
   const RenderSettings& s = job.settings;
   const RgbSpace& space = rgb_space(job.space);
@@ -110,9 +110,10 @@ std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, 
     });
   std::exception_ptr exr_failed;
   try {
-    if (spectral || aov) {
+    std::vector<float> spp_layer;
+    if (spectral || aov || pixel_spp) {
       // One file: R, G, B (the preview the spectral layout asks for), the
-      // S0.<λ>nm bins, the AOV layers.
+      // S0.<λ>nm bins, the AOV layers, the adaptive render's spp.
       ExrOutput exr;
       exr.width = s.width, exr.height = s.height;
       exr.has_chromaticities = true;
@@ -121,6 +122,21 @@ std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, 
       for (int c = 0; c < 3; ++c) exr.channels.push_back({std::string(1, "RGB"[c]), pixels.data() + c, 3, job.half});
       if (spectral) add_spectral_layout(exr, *spectral);
       if (aov) add_aov_layers(exr, *aov, job.half);
+      if (pixel_spp) {
+        // Float: exact for counts below 2^24.
+        spp_layer.assign(pixel_spp->begin(), pixel_spp->end());
+        exr.channels.push_back({"spp", spp_layer.data(), 1, false});
+        uint64_t total = 0;
+        uint32_t least = UINT32_MAX;
+        for (uint32_t c : *pixel_spp) total += c, least = std::min(least, c);
+        char b[64];
+        std::snprintf(b, sizeof b, "%.6g", double(total) / double(std::max<size_t>(pixel_spp->size(), 1)));
+        exr.strings.push_back({"prism:spp_mean", b});
+        exr.strings.push_back({"prism:spp_min", std::to_string(least)});
+        exr.strings.push_back({"prism:spp_max", std::to_string(spp)});
+        std::snprintf(b, sizeof b, "%.9g", job.settings.noise_threshold);
+        exr.strings.push_back({"prism:noise_threshold", b});
+      }
       write_exr_channels(job.output, exr);
     } else {
       write_exr(job.output, s.width, s.height, pixels, chroma, job.half, spp);
@@ -153,6 +169,17 @@ void check_job(const RenderJob& job) {
       throw Error("--samples: spectral films and AOVs are not split across partial renders (render them whole)");
     if (job.time_limit > 0 || job.checkpoint > 0) throw Error("--samples: a partial render has no time limit or checkpoints");
     if (job.output.empty()) throw Error("--samples: needs -o PART.exr");
+  }
+  if (s.noise_threshold != 0) {
+    if (!(s.noise_threshold > 0) || !std::isfinite(s.noise_threshold))
+      throw Error("--noise-threshold: must be a positive relative error (e.g. 0.01)");
+    // Refused rather than split: a pixel's stop decision needs all of its
+    // samples so far, which a part of a split does not have.
+    if (partial)
+      throw Error("--samples: adaptive sampling (--noise-threshold) decides from every sample a pixel has, which a part "
+                  "does not have; render adaptive images whole");
+    if (!job.spectral.empty()) throw Error("--noise-threshold: spectral films are rendered at a fixed --spp");
+    if (s.min_spp < 1) throw Error("--min-spp: must be at least 1");
   }
   if (s.width <= 0 || s.height <= 0 || s.width > 32768 || s.height > 32768)
     throw Error("--res: " + std::to_string(s.width) + "x" + std::to_string(s.height) + " is not a valid resolution");
@@ -252,9 +279,10 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
   // each file is replaced atomically, so a checkpoint is always readable.
   // with_layers: the spectral bins and AOVs too (the final write; checkpoints
   // hold the beauty pass only).
+  const std::vector<uint32_t>* pixel_spp = nullptr;  // set after an adaptive render
   auto write_outputs = [&](const Film& film, int spp, bool with_layers) {
     written = write_film_outputs(job, film, spp, with_layers && spectral ? &out.spectral : nullptr,
-                                 with_layers && L.aovs.any() ? &out.aov : nullptr);
+                                 with_layers && L.aovs.any() ? &out.aov : nullptr, with_layers ? pixel_spp : nullptr);
   };
 
   PassControl control;
@@ -310,6 +338,10 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
     out.aov = render_aovs(scene, *L.tracer, camera, L.ctx, s, L.aovs, job.xyz ? space.rgb_to_xyz : identity);
     out.aov_seconds = seconds_since(t0);
   }
+  if (s.noise_threshold > 0) {
+    out.pixel_spp = std::move(report.pixel_spp);
+    pixel_spp = &out.pixel_spp;
+  }
   t0 = Clock::now();
   write_outputs(out.film, report.spp, true);
   out.write_seconds = seconds_since(t0);
@@ -317,7 +349,7 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
     throw Error(std::string("interrupted by ") + InterruptHandler::signal_name() + " after " +
                 std::to_string(report.spp) + " of " + std::to_string(s.spp) + " spp" +
                 (written.empty() ? std::string() : "; wrote " + written));
-  std::string extra;
+  std::string extra, adaptive;
   if (spectral) {
     char b[160];
     std::snprintf(b, sizeof b, ", spectral film %d bins %g-%g nm: %.1f MB", L.bins.count, L.bins.lo, L.bins.hi,
@@ -329,12 +361,18 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
     std::snprintf(b, sizeof b, ", AOVs %.2f s: %.1f MB", out.aov_seconds, double(out.aov.bytes()) / 1048576.0);
     extra += b;
   }
+  if (s.noise_threshold > 0) {
+    char b[200];
+    std::snprintf(b, sizeof b, " (adaptive, noise threshold %g: mean %.1f, min %d, max %d spp)", s.noise_threshold,
+                  report.spp_mean, report.spp_min, report.spp);
+    adaptive = b;
+  }
   char line[1024];
   const double secs = std::max(out.stats.seconds, 1e-9);
   std::snprintf(line, sizeof line,
-                "rendered %dx%d at %d spp%s in %.2f s: %.3g Msamples/s, %.3g Mrays/s, peak memory %.0f MB "
+                "rendered %dx%d at %d spp%s%s in %.2f s: %.3g Msamples/s, %.3g Mrays/s, peak memory %.0f MB "
                 "(textures %.0f MB + geometry %.1f MB)%s, load %.2f s, BVH %.2f s, %s, %s%s%s",
-                s.width, s.height, report.spp, report.out_of_time ? " (time limit)" : "", out.stats.seconds, double(out.stats.samples) / secs / 1e6,
+                s.width, s.height, report.spp, adaptive.c_str(), report.out_of_time ? " (time limit)" : "", out.stats.seconds, double(out.stats.samples) / secs / 1e6,
                 double(out.stats.rays) / secs / 1e6, double(peak_memory_bytes()) / 1048576.0,
                 double(out.texture_bytes) / 1048576.0, double(out.geometry_bytes) / 1048576.0, extra.c_str(), out.load_seconds,
                 out.build_seconds, L.il->name.c_str(),

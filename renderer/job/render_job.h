@@ -97,6 +97,7 @@ struct RenderOutcome {
   double last_pass_seconds = 0;  // of the last pass of samples (render_loop.h)
   SpectralFilm spectral;  // empty unless job.spectral
   AovImages aov;          // empty unless job.aov
+  std::vector<uint32_t> pixel_spp;  // adaptive renders: samples per pixel
   double aov_seconds = 0;
   std::string summary;  // the closing line
 };
@@ -119,8 +120,11 @@ RenderOutcome run_render_sequence(const RenderJob& job, const std::vector<FrameR
 // The EXR (and PNG preview unless job.png is false) of a finished film of
 // `spp` samples, as `prism render` writes them, with the spectral bins and
 // AOV layers when given; returns the paths written.
+// pixel_spp: an adaptive render's samples per pixel, written as the
+// layer `spp` with prism:spp_mean / prism:spp_min in the header (prism:spp
+// is then the most).
 std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, const SpectralFilm* spectral = nullptr,
-                               const AovImages* aov = nullptr);
+                               const AovImages* aov = nullptr, const std::vector<uint32_t>* pixel_spp = nullptr);
 
 // The camera a job asks for: --look-from/--look-at, --camera N, the scene's
 // first camera, or automatic framing of the scene's bounds; --yfov applied.

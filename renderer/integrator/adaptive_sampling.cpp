@@ -1,0 +1,53 @@
+#include "renderer/integrator/adaptive_sampling.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace prism::render {
+
+AdaptiveSampling::AdaptiveSampling(int width, int height, int films, double threshold, int min_spp, int max_spp)
+    : width_(width), height_(height), films_(films), threshold_(threshold), min_spp_(uint32_t(std::max(min_spp, 0))),
+      max_spp_(uint32_t(max_spp)), count_(size_t(width) * size_t(height), 0),
+      sq_(size_t(width) * size_t(height) * size_t(films), 0), error_(size_t(width) * size_t(height), INFINITY),
+      active_(size_t(width) * size_t(height), 1), active_count_(size_t(width) * size_t(height)) {}
+
+void AdaptiveSampling::update(const std::vector<SampleSum>& sums) {
+  const size_t pixels = count_.size(), n = size_t(films_);
+  // The image's mean luminance per film, summed in pixel order (deterministic).
+  std::vector<double> mean_img(n, 0.0);
+  for (size_t p = 0; p < pixels; ++p)
+    if (count_[p] > 0)
+      for (size_t i = 0; i < n; ++i) mean_img[i] += from_fixed(sums[(p * n + i) * 3 + 1]) / double(count_[p]);
+  for (double& m : mean_img) m /= double(pixels);
+  for (size_t p = 0; p < pixels; ++p) {
+    const double N = count_[p];
+    float e = N < 2 ? INFINITY : 0.0f;
+    if (N >= 2)
+      for (size_t i = 0; i < n; ++i) {
+        if (!(mean_img[i] > 0)) continue;  // a black image: nothing to resolve
+        const double s = from_fixed(sums[(p * n + i) * 3 + 1]), q = from_fixed(sq_[p * n + i]);
+        const double var = std::max(0.0, (q - s * s / N) / (N - 1));
+        const double se = std::sqrt(var / N);
+        const double mean = std::max(s / N, 1e-3 * mean_img[i]);
+        e = std::max(e, float(se / std::sqrt(mean * mean_img[i])));
+      }
+    error_[p] = e;
+  }
+  active_count_ = 0;
+  for (int y = 0; y < height_; ++y)
+    for (int x = 0; x < width_; ++x) {
+      const size_t p = size_t(y) * size_t(width_) + size_t(x);
+      bool on = count_[p] < max_spp_ && count_[p] < min_spp_;
+      if (count_[p] < max_spp_ && !on)
+        for (int dy = -1; dy <= 1 && !on; ++dy)
+          for (int dx = -1; dx <= 1 && !on; ++dx) {
+            const int qx = x + dx, qy = y + dy;
+            if (qx < 0 || qy < 0 || qx >= width_ || qy >= height_) continue;
+            on = !(error_[size_t(qy) * size_t(width_) + size_t(qx)] < threshold_);
+          }
+      active_[p] = on;
+      active_count_ += on;
+    }
+}
+
+}  // namespace prism::render
