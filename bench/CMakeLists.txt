@@ -23,3 +23,6 @@ target_link_libraries(bench_glass PRIVATE prism_builtin_cubes prism_renderer pri
 # Mean CIEDE2000 of two EXRs over 4x4 blocks (the Cycles peers in bench/blender/).
 add_executable(bench_compare_exr compare_exr.cpp)
 target_link_libraries(bench_compare_exr PRIVATE prism_renderer prism_uplift)
+# Relative RMSE of an EXR against a reference (bench_convergence.sh).
+add_executable(bench_relative_rmse relative_rmse.cpp)
+target_link_libraries(bench_relative_rmse PRIVATE prism_renderer prism_uplift)

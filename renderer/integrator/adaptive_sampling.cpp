@@ -28,8 +28,8 @@ void AdaptiveSampling::update(const std::vector<SampleSum>& sums) {
         const double s = from_fixed(sums[(p * n + i) * 3 + 1]), q = from_fixed(sq_[p * n + i]);
         const double var = std::max(0.0, (q - s * s / N) / (N - 1));
         const double se = std::sqrt(var / N);
-        const double mean = std::max(s / N, 1e-3 * mean_img[i]);
-        e = std::max(e, float(se / std::sqrt(mean * mean_img[i])));
+        const double mean = std::max(s / N, kDarkFloor * mean_img[i]);
+        e = std::max(e, float(se / mean));
       }
     error_[p] = e;
   }

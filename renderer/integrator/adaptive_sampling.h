@@ -7,12 +7,12 @@
 // after N samples the standard error of the pixel's mean luminance is
 //   se = sqrt((ΣY² − (ΣY)²/N) / ((N − 1) N)),
 // a deterministic function of integers (any thread count, any pass split
-// of the same decisions). The pixel's error is
-//   e = se / sqrt(max(Ȳ, 10⁻³ Ȳ_img) · Ȳ_img),
-// Ȳ the pixel's mean luminance and Ȳ_img the image's: the relative standard
-// error for a pixel as bright as the image's mean, looser in darker pixels
-// and tighter in brighter ones (as Cycles' |I − A| / sqrt(I), but exposure
-// invariant). With several films (compare) the largest e counts.
+// of the same decisions). The pixel's error is the relative standard error
+//   e = se / max(Ȳ, kDarkFloor · Ȳ_img),
+// Ȳ the pixel's mean luminance and Ȳ_img the image's: pixels darker than
+// 5% of the image's mean are judged against 5% of it (their noise is
+// invisible at the image's exposure, and a relative error of a black pixel
+// is undefined). With several films (compare) the largest e counts.
 //
 // Stopping. At a pass boundary a pixel is active (renders the next pass)
 // when it has fewer than the maximum spp and either fewer than min_spp, or
@@ -31,6 +31,7 @@ namespace prism::render {
 
 class AdaptiveSampling {
  public:
+  static constexpr double kDarkFloor = 0.05;
   AdaptiveSampling(int width, int height, int films, double threshold, int min_spp, int max_spp);
 
   // Sample counts so far and the exact Σ Y² per pixel × film.

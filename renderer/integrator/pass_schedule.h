@@ -29,6 +29,9 @@ struct PassSchedule {
     double seconds_per_sample = 0;  // the previous pass's seconds / its samples (0: no pass yet)
     int remaining = 0;              // samples still to render
     double budget_left = INFINITY;  // seconds left of a time limit
+    // Samples of an untimed pass: kPassSamples, more in an adaptive render
+    // with few pixels left (render_loop.cpp).
+    int pass_samples = kPassSamples;
   };
 
   // The next pass's samples per pixel; 0: stop (nothing remains, or not
@@ -36,7 +39,7 @@ struct PassSchedule {
   // a render always has at least one pass.
   static int next(const State& s) {
     if (s.remaining <= 0) return 0;
-    int n = std::min(s.remaining, kPassSamples);
+    int n = std::min(s.remaining, s.pass_samples);
     if (s.seconds_per_sample > 0 && std::isfinite(s.budget_left))
       n = std::min(n, int(std::min(std::max(0.0, s.budget_left) / s.seconds_per_sample, 1e9)));
     return n;

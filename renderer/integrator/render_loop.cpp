@@ -176,6 +176,36 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
     }
     const int k0 = spp_done, k1 = k0 + samples;
     const auto pass_start = clock::now();
+    if (adapt) {
+      // The active pixels in tile order, shared out in chunks (not tiles:
+      // late passes have few pixels, often in one tile).
+      std::vector<uint32_t> todo;
+      todo.reserve(adapt->active_pixels());
+      for (int t = 0; t < tiles; ++t) {
+        const int x0 = (t % tiles_x) * kTile, y0 = (t / tiles_x) * kTile;
+        for (int y = y0; y < std::min(y0 + kTile, s.height); ++y)
+          for (int x = x0; x < std::min(x0 + kTile, s.width); ++x)
+            if (adapt->active(size_t(y) * size_t(s.width) + size_t(x))) todo.push_back(uint32_t(y * s.width + x));
+      }
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, todo.size(), 4), [&](const tbb::blocked_range<size_t>& r) {
+        PixelScratch scratch(n, 0);
+        uint64_t local_rays = 0;
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+          const uint64_t pixel = todo[i];
+          const int x = int(pixel % uint64_t(s.width)), y = int(pixel / uint64_t(s.width));
+          SampleSum* acc = &sum[size_t(pixel) * size_t(n) * 3];
+          uint32_t& count = adapt->counts()[size_t(pixel)];
+          const int a0 = int(count), a1 = std::min(a0 + samples, s.spp);
+          const PixelJob job{integrator, camera, cmf, s.seed, x, y, pixel, a0, a1};
+          if (n == 1)
+            one_film_samples<true>(job, local_rays, acc, adapt->squares(size_t(pixel)));
+          else
+            all_film_samples(job, n, nullptr, scratch, local_rays, acc, adapt->squares(size_t(pixel)));
+          count = uint32_t(a1);
+        }
+        rays += local_rays;
+      });
+    } else
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
       PixelScratch scratch(n, nb);
       for (int t = r.begin(); t != r.end(); ++t) {
@@ -188,19 +218,6 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
             // The pixel's running sums are read and written once per pass:
             // ask for their cache line now, the samples take far longer.
             __builtin_prefetch(acc, 1);
-            if (adapt) {
-              // The pixel's own next samples, if it is still active.
-              if (!adapt->active(size_t(pixel))) continue;
-              uint32_t& count = adapt->counts()[size_t(pixel)];
-              const int a0 = int(count), a1 = std::min(a0 + samples, s.spp);
-              const PixelJob job{integrator, camera, cmf, s.seed, x, y, pixel, a0, a1};
-              if (n == 1)
-                one_film_samples<true>(job, local_rays, acc, adapt->squares(size_t(pixel)));
-              else
-                all_film_samples(job, n, nullptr, scratch, local_rays, acc, adapt->squares(size_t(pixel)));
-              count = uint32_t(a1);
-              continue;
-            }
             const PixelJob job{integrator, camera, cmf, s.seed, x, y, pixel, k0, k1};
             if (n == 1 && !nb)
               one_film_samples<false>(job, local_rays, acc);
@@ -228,6 +245,11 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
       for (size_t p = 0; p < adapt->counts().size(); ++p)
         if (adapt->active(p)) least = std::min(least, adapt->counts()[p]);
       schedule.remaining = s.spp - int(least);
+      // Fewer pixels, longer passes (decided from the active count only,
+      // so deterministic): a pass keeps enough work to share out, and the
+      // loop's per-pass cost stays small.
+      const double boost = double(adapt->counts().size()) / double(adapt->active_pixels());
+      schedule.pass_samples = PassSchedule::kPassSamples * int(std::clamp(boost, 1.0, 16.0));
     }
   }
   progress.finish();

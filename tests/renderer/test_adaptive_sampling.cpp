@@ -4,7 +4,15 @@
 // and bitwise determinism across thread counts.
 #include <doctest/doctest.h>
 
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfFrameBuffer.h>
+#include <ImfStringAttribute.h>
+
 #include <cstring>
+
+#include "common/error.h"
+#include "renderer/job/render_job.h"
 
 #include "renderer/gltf/loader.h"
 #include "renderer/integrator/path_integrator.h"
@@ -148,4 +156,42 @@ TEST_CASE("adaptive sampling: bitwise identical image and counts with 1 and 2 th
   CHECK(std::memcmp(a.xyz.data(), b.xyz.data(), a.xyz.size() * sizeof(float)) == 0);
   CHECK(r1.pixel_spp == r2.pixel_spp);
   CHECK(r1.spp_min < s.spp);
+}
+
+TEST_CASE("adaptive sampling: the EXR holds each pixel's spp (layer spp, mean/min/max in the header); splits are refused") {
+  test::TempDir dir("adaptive_exr");
+  test::SmoothUplifter up;
+  RenderJob job;
+  job.scene_path = std::string(PRISM_SOURCE_DIR) + "/tests/data/models/BoxTextured-glTF/BoxTextured.gltf";
+  job.output = (dir.path / "a.exr").string();
+  job.settings = settings(0.05, 3);
+  job.uplifter_override = &up;
+  job.png = false;
+  const RenderOutcome out = run_render_job(job);
+  CHECK(out.summary.find("adaptive, noise threshold 0.05") != std::string::npos);
+  REQUIRE(out.pixel_spp.size() == size_t(24 * 16));
+  Imf::InputFile file(job.output.c_str());
+  const Imf::Header& h = file.header();
+  auto text = [&](const char* key) {
+    const auto* a = h.findTypedAttribute<Imf::StringAttribute>(key);
+    REQUIRE(a != nullptr);
+    return a->value();
+  };
+  uint64_t total = 0;
+  uint32_t least = UINT32_MAX, most = 0;
+  for (uint32_t c : out.pixel_spp) total += c, least = std::min(least, c), most = std::max(most, c);
+  CHECK(std::stod(text("prism:spp_mean")) == doctest::Approx(double(total) / 384).epsilon(1e-5));
+  CHECK(std::stoi(text("prism:spp_min")) == int(least));
+  CHECK(std::stoi(text("prism:spp_max")) == int(most));
+  CHECK(least < most);
+  std::vector<float> spp(24 * 16);
+  Imf::FrameBuffer fb;
+  fb.insert("spp", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(spp.data()), sizeof(float), sizeof(float) * 24));
+  file.setFrameBuffer(fb);
+  file.readPixels(0, 15);
+  for (size_t p = 0; p < spp.size(); ++p) CHECK(spp[p] == float(out.pixel_spp[p]));
+  // A part of a split cannot decide (it lacks the other parts' samples).
+  job.sample_begin = 0, job.sample_end = 32;
+  job.output = (dir.path / "part.exr").string();
+  CHECK_THROWS_WITH_AS(run_render_job(job), doctest::Contains("--samples: adaptive sampling"), Error);
 }
