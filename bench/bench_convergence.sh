@@ -8,7 +8,12 @@
 # summary line, no load), then per scene the time each method needs for 1%
 # per-pixel relative RMSE, interpolated log-log between the two renders that
 # bracket it, and their ratio. Metrics: bench/relative_rmse.cpp.
-# Env: SCENES="helmet cornell", DEPTH (5), THREADS (2).
+# Adaptive renders run at one threshold T (0.007, below the 1% target: a
+# stopped pixel's relative error is about T) with the maximum spp swept as
+# fixed renders sweep spp: what a user sets (--spp as for a fixed render,
+# T to stop the pixels that are already good), so adaptive can only save.
+# Env: SCENES="helmet cornell", DEPTH (5), THREADS (2), CACHE (a folder
+# keeping the references between runs; default: none).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 prism=${1:-$here/build/bin/prism}
@@ -24,12 +29,12 @@ path[helmet]=$here/tests/data/models/DamagedHelmet/DamagedHelmet.gltf
 res[helmet]=64x36
 fixed[helmet]="512 1024 2048"
 ref[helmet]=49152
-adaptive[helmet]="2048:0.02 2048:0.015 4096:0.01"
+adaptive[helmet]="512:0.007 1024:0.007 2048:0.007"
 path[cornell]=$here/scenes/cornell-box/cornell-box.gltf
 res[cornell]=32x32
 fixed[cornell]="1024 2048 4096"
 ref[cornell]=98304
-adaptive[cornell]="4096:0.02 4096:0.015 8192:0.01"
+adaptive[cornell]="1024:0.007 2048:0.007 4096:0.007"
 
 render() {  # out.exr spp [args...] -> prints seconds
   local out=$1 spp=$2
@@ -42,11 +47,12 @@ printf "%-8s %-9s %-16s %9s %10s %10s %9s\n" scene method setting seconds global
 for name in ${SCENES:-helmet cornell}; do
   scene=${path[$name]}
   r=${res[$name]}
-  render "$dir/ref.exr" "${ref[$name]}" --seed 999 >/dev/null
+  refexr=${CACHE:-$dir}/ref-$name-${r}-${ref[$name]}-d$depth.exr
+  [ -f "$refexr" ] || render "$refexr" "${ref[$name]}" --seed 999 >/dev/null
   rows=()
   for n in ${fixed[$name]}; do
     t=$(render "$dir/f.exr" "$n" --seed 1)
-    read -r g p < <("$rmse" "$dir/f.exr" "$dir/ref.exr")
+    read -r g p < <("$rmse" "$dir/f.exr" "$refexr")
     printf "%-8s %-9s %-16s %9s %10s %10s %9s\n" "$name" fixed "spp $n" "$t" "$g" "$p" "$n"
     rows+=("fixed $t $p")
   done
@@ -56,7 +62,7 @@ for name in ${SCENES:-helmet cornell}; do
              --threads "$threads" --no-png --seed 1 2>&1 | tail -1)
     t=$(sed -n 's/.* in \([0-9.]*\) s[:,].*/\1/p' <<<"$line")
     mean=$(sed -n 's/.*mean \([0-9.]*\),.*/\1/p' <<<"$line")
-    read -r g p < <("$rmse" "$dir/a.exr" "$dir/ref.exr")
+    read -r g p < <("$rmse" "$dir/a.exr" "$refexr")
     printf "%-8s %-9s %-16s %9s %10s %10s %9s\n" "$name" adaptive "max $max T $thr" "$t" "$g" "$p" "$mean"
     rows+=("adaptive $t $p")
   done

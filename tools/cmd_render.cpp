@@ -64,7 +64,7 @@ void add_render_command(CLI::App& app) {
   sub->add_option("--checkpoint", job->checkpoint, "rewrite the EXR and PNG every SECONDS while rendering");
   sub->add_option("--noise-threshold", job->settings.noise_threshold,
                   "adaptive sampling: a pixel stops when it and its 3x3 neighbours have a relative standard error of "
-                  "their luminance below T, e.g. 0.01 (docs/adaptive-sampling.md); --spp is the most");
+                  "their X, Y and Z below T, e.g. 0.01 (docs/adaptive-sampling.md); --spp is the most");
   sub->add_option("--min-spp", job->settings.min_spp, "adaptive sampling: samples every pixel gets before it may stop")
       ->capture_default_str();
   sub->add_option("--uplift", job->uplift, "moment | sigmoid (built-in cubes)")->capture_default_str();

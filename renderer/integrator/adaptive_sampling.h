@@ -3,16 +3,19 @@
 // next pass of the image loop renders.
 //
 // Error estimate. Per pixel and film the loop keeps, beside the exact sums
-// of X, Y, Z, the exact sum of Y² (sample_sums.h: fixed-point integers), so
-// after N samples the standard error of the pixel's mean luminance is
-//   se = sqrt((ΣY² − (ΣY)²/N) / ((N − 1) N)),
-// a deterministic function of integers (any thread count, any pass split
-// of the same decisions). The pixel's error is the relative standard error
-//   e = se / max(Ȳ, kDarkFloor · Ȳ_img),
-// Ȳ the pixel's mean luminance and Ȳ_img the image's: pixels darker than
-// 5% of the image's mean are judged against 5% of it (their noise is
-// invisible at the image's exposure, and a relative error of a black pixel
-// is undefined). With several films (compare) the largest e counts.
+// of X, Y, Z, the exact sums of X², Y², Z² (sample_sums.h: fixed-point
+// integers), so after N samples the standard error of the pixel's mean of
+// each component c is
+//   se_c = sqrt((Σc² − (Σc)²/N) / ((N − 1) N)),
+// a deterministic function of integers (any thread count). The pixel's
+// error is the largest relative standard error of its X, Y, Z,
+//   e = max_c se_c / max(c̄, kDarkFloor · c̄_img),
+// c̄ the pixel's mean and c̄_img the image's: components darker than 5% of
+// the image's mean are judged against 5% of it (their noise is invisible
+// at the image's exposure, and a relative error of a black pixel is
+// undefined). Luminance alone is not enough: spectral (chroma) noise
+// leaves Y converged while X or Z are not (bench_convergence.sh measured
+// it). With several films (compare) the largest e counts.
 //
 // Stopping. At a pass boundary a pixel is active (renders the next pass)
 // when it has fewer than the maximum spp and either fewer than min_spp, or
@@ -34,10 +37,10 @@ class AdaptiveSampling {
   static constexpr double kDarkFloor = 0.05;
   AdaptiveSampling(int width, int height, int films, double threshold, int min_spp, int max_spp);
 
-  // Sample counts so far and the exact Σ Y² per pixel × film.
+  // Sample counts so far and the exact Σ X², Σ Y², Σ Z² per pixel × film.
   std::vector<uint32_t>& counts() { return count_; }
   const std::vector<uint32_t>& counts() const { return count_; }
-  SampleSum* squares(size_t pixel) { return &sq_[pixel * size_t(films_)]; }
+  SampleSum* squares(size_t pixel) { return &sq_[pixel * size_t(films_) * 3]; }
   bool active(size_t pixel) const { return active_[pixel] != 0; }
   size_t active_pixels() const { return active_count_; }
 

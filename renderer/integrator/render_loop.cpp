@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <memory>
 
+#include "renderer/base/deferred.h"
 #include "renderer/integrator/adaptive_sampling.h"
 #include "renderer/integrator/pass_schedule.h"
 #include "common/progress.h"
@@ -60,11 +61,11 @@ inline Ray camera_sample(const PixelJob& j, PixelSampler& sampler, Wavelengths& 
 // most renders, apart from the general one below (together they made the
 // pass loop 8.4 KB of code beside the path vertex's; this one is 3.1 KB,
 // in the hot text).
-// Adaptive: also Σ Y² into *sq (adaptive_sampling.h).
+// Adaptive: also Σ X², Σ Y², Σ Z² into sq[0..2] (adaptive_sampling.h).
 template <bool Adaptive>
 [[gnu::noinline]] PRISM_HOT void one_film_samples(const PixelJob& j, uint64_t& rays, SampleSum* acc,
                                                   SampleSum* sq = nullptr) {
-  SampleSum s0[3] = {0, 0, 0}, q = 0;
+  SampleSum s0[3] = {0, 0, 0}, q[3] = {0, 0, 0};
   for (int k = j.k0; k < j.k1; ++k) {
     PixelSampler sampler(j.seed, j.pixel, uint32_t(k));
     Wavelengths wl;
@@ -73,10 +74,12 @@ template <bool Adaptive>
     j.integrator.radiance(ray, wl, sampler, rays, &L);
     const Vec3 xyz = xyz_of_sample(L, wl, j.cmf);
     for (int c = 0; c < 3; ++c) s0[c] += to_fixed(xyz[size_t(c)]);
-    if constexpr (Adaptive) q += to_fixed(xyz[1] * xyz[1]);
+    if constexpr (Adaptive)
+      for (int c = 0; c < 3; ++c) q[c] += to_fixed(xyz[size_t(c)] * xyz[size_t(c)]);
   }
   for (int c = 0; c < 3; ++c) acc[c] += s0[c];
-  if constexpr (Adaptive) *sq += q;
+  if constexpr (Adaptive)
+    for (int c = 0; c < 3; ++c) sq[c] += q[c];
 }
 
 // A thread's buffers for all_film_samples.
@@ -103,7 +106,8 @@ struct PixelScratch {
     for (int i = 0; i < n; ++i) {
       const Vec3 xyz = xyz_of_sample(sc.L[size_t(i)], wl, j.cmf);
       for (int c = 0; c < 3; ++c) sc.pixel_sum[size_t(i * 3 + c)] += to_fixed(xyz[size_t(c)]);
-      if (sq) sq[i] += to_fixed(xyz[1] * xyz[1]);
+      if (sq)
+        for (int c = 0; c < 3; ++c) sq[i * 3 + c] += to_fixed(xyz[size_t(c)] * xyz[size_t(c)]);
     }
     if (nb)
       for (int i = 0; i < n; ++i) (*spectral)[size_t(i)].add(&sc.bins[size_t(i) * nb], wl, sc.L[size_t(i)]);
@@ -187,8 +191,9 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
           for (int x = x0; x < std::min(x0 + kTile, s.width); ++x)
             if (adapt->active(size_t(y) * size_t(s.width) + size_t(x))) todo.push_back(uint32_t(y * s.width + x));
       }
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, todo.size(), 4), [&](const tbb::blocked_range<size_t>& r) {
-        PixelScratch scratch(n, 0);
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, todo.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
+        Deferred<PixelScratch> scratch;  // several films only
+        if (n > 1) scratch.emplace(n, 0);
         uint64_t local_rays = 0;
         for (size_t i = r.begin(); i != r.end(); ++i) {
           const uint64_t pixel = todo[i];
@@ -200,7 +205,7 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
           if (n == 1)
             one_film_samples<true>(job, local_rays, acc, adapt->squares(size_t(pixel)));
           else
-            all_film_samples(job, n, nullptr, scratch, local_rays, acc, adapt->squares(size_t(pixel)));
+            all_film_samples(job, n, nullptr, *scratch, local_rays, acc, adapt->squares(size_t(pixel)));
           count = uint32_t(a1);
         }
         rays += local_rays;
