@@ -27,6 +27,7 @@ double on_grid(const GridSpectrum& g, double lambda) {
 WavelengthDistribution::WavelengthDistribution(const std::vector<const EmissionSpectrum*>& illuminants,
                                                double visual_share) {
   if (!(visual_share >= 0 && visual_share <= 1)) throw std::invalid_argument("WavelengthDistribution: share in [0, 1]");
+  fixed_ = illuminants.size() > 1;  // a compare pass (the header says why)
   const double alpha = illuminants.empty() ? 1.0 : visual_share;
   const Observer& o = cie1931();
   const double step = 1.0 / kSubPerNm;
@@ -87,6 +88,7 @@ WavelengthDistribution::WavelengthDistribution(const std::vector<const EmissionS
 }
 
 float WavelengthDistribution::pdf(float lambda) const {
+  if (fixed_) return lambda >= float(kLambdaMin) && lambda <= float(kLambdaMax) ? Wavelengths::warp_pdf(lambda) : 0.0f;
   if (!(lambda >= edge_.front() && lambda <= edge_.back())) return 0.0f;
   const size_t k = size_t(std::upper_bound(edge_.begin(), edge_.end(), lambda) - edge_.begin());
   return density_[std::min(k == 0 ? 0 : k - 1, size_t(kCells) - 1)];

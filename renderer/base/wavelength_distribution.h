@@ -14,10 +14,17 @@
 // component's weight E_k c / p stays within 3 / (1 − α) of that ideal
 // (E_k · (x̄ + ȳ + z̄) instead lets z̄, whose integral is the largest, starve
 // Y of samples: 1.5-2x the seed-to-seed ΔE under A and D65,
-// docs/measurements/wavelength-sampling.md). The average over the K
-// illuminants of one compare pass is a mixture (one-sample MIS with the
-// balance heuristic): each illuminant's image stays unbiased, and its
-// second moment is at most K / (1 − α) times that of sampling it alone.
+// docs/measurements/wavelength-sampling.md).
+//
+// Several illuminants (a compare pass): the fixed distribution, exactly
+// Wavelengths::sample. Measured (docs/measurements/wavelength-sampling.md):
+// the mixture (1/K) Σ_k p_k, i.e. one-sample MIS with the balance
+// heuristic, and multi-sample MIS with one lane per illuminant both keep
+// every image unbiased, but in a pass of D65, A, FL11 and LED-B1 they left
+// D65 and A 1.5-2x noisier than the fixed distribution and FL11 about as
+// noisy (each illuminant's weights are near 0 on the lanes placed for a
+// spiky other, and large on its own few).
+//
 // α = 0.1 of the visual distribution is a floor: it costs at most 1/0.9 in
 // any weight, and keeps λ reachable where every E_k is zero (nothing
 // prism emits is lit there today; a future emitter that is not E_k-scaled
@@ -52,12 +59,14 @@ class WavelengthDistribution {
 
   // The fixed visual-response distribution alone (tabulated).
   WavelengthDistribution() : WavelengthDistribution(std::vector<const EmissionSpectrum*>{}) {}
-  // The mixture above for these illuminants (empty: the visual distribution).
+  // The density above for one illuminant; none (the visual distribution,
+  // tabulated) or several: the fixed Wavelengths::sample.
   explicit WavelengthDistribution(const std::vector<const EmissionSpectrum*>& illuminants,
                                   double visual_share = kVisualShare);
 
   // The 4 wavelengths of a camera sample for u in [0, 1).
   Wavelengths sample(float u) const {
+    if (fixed_) return Wavelengths::sample(u);
     Wavelengths w;
     for (int j = 0; j < kSpectralSamples; ++j) {
       float uj = u + float(j) * (1.0f / kSpectralSamples);
@@ -73,6 +82,7 @@ class WavelengthDistribution {
   float pdf(float lambda) const;
 
  private:
+  bool fixed_ = false;          // Wavelengths::sample (several illuminants)
   std::vector<float> edge_;     // kCells + 1 cell boundaries (nm), the quantiles k / kCells
   std::vector<float> width_;    // kCells: edge_[k + 1] − edge_[k]
   std::vector<float> density_;  // kCells: 1 / (kCells · width_[k])

@@ -1,9 +1,10 @@
 // Light-driven hero wavelengths (renderer/base/wavelength_distribution.h):
 // the sampled histogram against the density the sampler reports
-// (chi-square, every lane), unbiased colorimetry under spiky illuminants
-// and in mixtures, and the variance it is there to remove.
+// (chi-square, every lane), unbiased colorimetry under spiky illuminants,
+// the variance it is there to remove, and compare passes' fixed distribution.
 #include <doctest/doctest.h>
 
+#include <cstring>
 #include <random>
 
 #include "renderer/base/wavelength_distribution.h"
@@ -127,20 +128,25 @@ TEST_CASE("light-driven wavelengths: the film's estimator gives every illuminant
 TEST_CASE("light-driven wavelengths: a spiky illuminant's white is estimated with far less variance") {
   // The fixed visual distribution against the light-driven one: the relative
   // variance of one sample's (4 stratified lanes) X, Y, Z of a white
-  // surface, summed; in a mixture of K the second moment is at most
-  // K / (1 - alpha) times that alone.
+  // surface, summed.
   for (const char* name : {"FL11", "LED-B1", "D65", "A"}) {
     Emitters one({name});
     const WavelengthDistribution alone(one.ptr);
     const double fixed = estimate(one.em[0], [](float u) { return Wavelengths::sample(u); }).rel_var;
     const Estimate light = estimate(one.em[0], [&](float u) { return alone.sample(u); });
-    Emitters mix({name, "D65", "FL11", "HP2"});
-    const WavelengthDistribution mixed(mix.ptr);
-    const Estimate m = estimate(mix.em[0], [&](float u) { return mixed.sample(u); });
-    MESSAGE(std::string(name) << ": relative variance of a sample's XYZ, fixed " << fixed << ", light-driven " << light.rel_var
-                 << ", in a mixture of 4 " << m.rel_var);
+    MESSAGE(std::string(name) << ": relative variance of a sample's XYZ, fixed " << fixed << ", light-driven "
+                              << light.rel_var);
     if (std::string(name) == "FL11" || std::string(name) == "LED-B1") CHECK(light.rel_var < fixed / 4);
     CHECK(light.rel_var < fixed);
-    CHECK(m.rel_m2 < 4 / (1 - WavelengthDistribution::kVisualShare) * light.rel_m2);
+  }
+}
+
+TEST_CASE("light-driven wavelengths: a compare pass of several illuminants draws the fixed distribution, bit for bit") {
+  Emitters pass({"D65", "FL11", "HP2"});
+  const WavelengthDistribution d(pass.ptr);
+  for (int i = 0; i < 1000; ++i) {
+    const float u = (float(i) + 0.5f) / 1000.0f;
+    const Wavelengths a = d.sample(u), b = Wavelengths::sample(u);
+    CHECK(std::memcmp(&a, &b, sizeof a) == 0);
   }
 }
