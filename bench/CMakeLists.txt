@@ -29,3 +29,6 @@ target_link_libraries(bench_compare_exr PRIVATE prism_renderer prism_uplift)
 # (bench/bench_python.py).
 add_executable(bench_query bench_query.cpp)
 target_link_libraries(bench_query PRIVATE prism_builtin_cubes prism_uplift TBB::tbb)
+# Relative RMSE of an EXR against a reference (bench_convergence.sh).
+add_executable(bench_relative_rmse relative_rmse.cpp)
+target_link_libraries(bench_relative_rmse PRIVATE prism_renderer prism_uplift)

@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <memory>
 
+#include "renderer/base/deferred.h"
+#include "renderer/integrator/adaptive_sampling.h"
 #include "renderer/integrator/pass_schedule.h"
 #include "common/progress.h"
 #include "common/hot_text.h"
@@ -20,24 +22,30 @@ namespace {
 // Dimension block 0 of the sampler is the camera's.
 constexpr uint32_t kCameraDims = 0;
 
-// Means of the exact sums (renderer/film/sample_sums.h) over `spp` samples.
+// Means of the exact sums (renderer/film/sample_sums.h) over `spp` samples,
+// or over each pixel's own count (adaptive renders).
 std::vector<Film> films_of(const std::vector<SampleSum>& sum, int n, int width, int height, int spp,
-                           const std::vector<SampleSum>& coverage = {}, const std::vector<SampleSum>& catcher = {}) {
+                           const std::vector<SampleSum>& coverage = {}, const std::vector<SampleSum>& catcher = {},
+                           const std::vector<uint32_t>* counts = nullptr) {
   std::vector<Film> films(size_t(n), Film(width, height));
   const size_t pixels = size_t(width) * size_t(height);
+  auto count = [&](size_t p) { return counts ? int((*counts)[p]) : spp; };
   if (!coverage.empty())
     for (Film& f : films) {
       f.alpha.resize(pixels);
       for (size_t p = 0; p < pixels; ++p)
-        f.alpha[p] = catcher.empty() ? pixel_alpha(from_fixed(coverage[p]), 0, 0, 0, spp)
+        f.alpha[p] = catcher.empty() ? pixel_alpha(from_fixed(coverage[p]), 0, 0, 0, count(p))
                                      : pixel_alpha(from_fixed(coverage[p]), from_fixed(catcher[3 * p]),
-                                                   from_fixed(catcher[3 * p + 1]), from_fixed(catcher[3 * p + 2]), spp);
+                                                   from_fixed(catcher[3 * p + 1]), from_fixed(catcher[3 * p + 2]),
+                                                   count(p));
     }
-  for (size_t p = 0; p < pixels; ++p)
+  for (size_t p = 0; p < pixels; ++p) {
+    const double d = double(count(p));
     for (int i = 0; i < n; ++i)
       for (int c = 0; c < 3; ++c)
         films[size_t(i)].xyz[p * 3 + size_t(c)] =
-            spp > 0 ? float(from_fixed(sum[(p * size_t(n) + size_t(i)) * 3 + size_t(c)]) / double(spp)) : 0.0f;
+            d > 0 ? float(from_fixed(sum[(p * size_t(n) + size_t(i)) * 3 + size_t(c)]) / d) : 0.0f;
+  }
   return films;
 }
 
@@ -70,8 +78,11 @@ inline Ray camera_sample(const PixelJob& j, PixelSampler& sampler, Wavelengths& 
 // most renders, apart from the general one below (together they made the
 // pass loop 8.4 KB of code beside the path vertex's; this one is 3.1 KB,
 // in the hot text).
-[[gnu::noinline]] PRISM_HOT void one_film_samples(const PixelJob& j, uint64_t& rays, SampleSum* acc) {
-  SampleSum s0[3] = {0, 0, 0};
+// Adaptive: also Σ X², Σ Y², Σ Z² into sq[0..2] (adaptive_sampling.h).
+template <bool Adaptive>
+[[gnu::noinline]] PRISM_HOT void one_film_samples(const PixelJob& j, uint64_t& rays, SampleSum* acc,
+                                                  SampleSum* sq = nullptr) {
+  SampleSum s0[3] = {0, 0, 0}, q[3] = {0, 0, 0};
   for (int k = j.k0; k < j.k1; ++k) {
     PixelSampler sampler(j.seed, j.pixel, uint32_t(k));
     Wavelengths wl;
@@ -80,8 +91,12 @@ inline Ray camera_sample(const PixelJob& j, PixelSampler& sampler, Wavelengths& 
     j.integrator.radiance(ray, wl, sampler, rays, &L);
     const Vec3 xyz = xyz_of_sample(L, wl, j.cmf);
     for (int c = 0; c < 3; ++c) s0[c] += to_fixed(xyz[size_t(c)]);
+    if constexpr (Adaptive)
+      for (int c = 0; c < 3; ++c) q[c] += to_fixed(xyz[size_t(c)] * xyz[size_t(c)]);
   }
   for (int c = 0; c < 3; ++c) acc[c] += s0[c];
+  if constexpr (Adaptive)
+    for (int c = 0; c < 3; ++c) sq[c] += q[c];
 }
 
 // A thread's buffers for all_film_samples.
@@ -97,7 +112,7 @@ struct PixelScratch {
 // integer addition is associative).
 [[gnu::noinline]] void all_film_samples(const PixelJob& j, int n, std::vector<SpectralFilm>* spectral,
                                         PixelScratch& sc, uint64_t& rays, SampleSum* acc, SampleSum* coverage,
-                                        SampleSum* catcher) {
+                                        SampleSum* catcher, SampleSum* sq) {
   SampleSum covered = 0, caught[3] = {0, 0, 0};
   const size_t nb = sc.bins.size() / size_t(n);
   std::fill(sc.bins.begin(), sc.bins.end(), 0.0);
@@ -121,6 +136,8 @@ struct PixelScratch {
     for (int i = 0; i < n; ++i) {
       const Vec3 xyz = xyz_of_sample(sc.L[size_t(i)], wl, j.cmf);
       for (int c = 0; c < 3; ++c) sc.pixel_sum[size_t(i * 3 + c)] += to_fixed(xyz[size_t(c)]);
+      if (sq)
+        for (int c = 0; c < 3; ++c) sq[i * 3 + c] += to_fixed(xyz[size_t(c)] * xyz[size_t(c)]);
     }
     if (nb)
       for (int i = 0; i < n; ++i) (*spectral)[size_t(i)].add(&sc.bins[size_t(i) * nb], wl, sc.L[size_t(i)]);
@@ -152,6 +169,13 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
   std::vector<SampleSum> sum(size_t(s.width) * size_t(s.height) * size_t(n) * 3, 0);
   std::vector<SampleSum> coverage(control.alpha ? size_t(s.width) * size_t(s.height) : 0, 0);
   std::vector<SampleSum> catcher(control.alpha && control.catcher ? size_t(s.width) * size_t(s.height) * 3 : 0, 0);
+  // Adaptive sampling: per-pixel counts, Σ Y² and the active set.
+  std::unique_ptr<AdaptiveSampling> adapt;
+  if (s.noise_threshold > 0) {
+    if (first > 0) throw std::invalid_argument("render_passes: adaptive sampling renders whole images (no first_sample)");
+    if (nb) throw std::invalid_argument("render_passes: spectral films are not adaptive");
+    adapt = std::make_unique<AdaptiveSampling>(s.width, s.height, n, s.noise_threshold, s.min_spp, s.spp);
+  }
   const CmfTable& cmf = CmfTable::get();
   std::atomic<uint64_t> rays{0};
   std::unique_ptr<tbb::global_control> limit;
@@ -178,7 +202,9 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
         break;
       }
       if (checkpointing && since(last_checkpoint) >= control.checkpoint_interval) {
-        control.checkpoint(films_of(sum, n, s.width, s.height, spp_done - first, coverage, catcher), spp_done - first);
+        control.checkpoint(films_of(sum, n, s.width, s.height, spp_done - first, coverage, catcher,
+                                    adapt ? &adapt->counts() : nullptr),
+                           spp_done - first);
         last_checkpoint = clock::now();
       }
     }
@@ -190,6 +216,39 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
     }
     const int k0 = spp_done, k1 = k0 + samples;
     const auto pass_start = clock::now();
+    if (adapt) {
+      // The active pixels in tile order, shared out in chunks (not tiles:
+      // late passes have few pixels, often in one tile).
+      std::vector<uint32_t> todo;
+      todo.reserve(adapt->active_pixels());
+      for (int t = 0; t < tiles; ++t) {
+        const int x0 = (t % tiles_x) * kTile, y0 = (t / tiles_x) * kTile;
+        for (int y = y0; y < std::min(y0 + kTile, s.height); ++y)
+          for (int x = x0; x < std::min(x0 + kTile, s.width); ++x)
+            if (adapt->active(size_t(y) * size_t(s.width) + size_t(x))) todo.push_back(uint32_t(y * s.width + x));
+      }
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, todo.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
+        Deferred<PixelScratch> scratch;  // several films only
+        if (n > 1 || control.alpha) scratch.emplace(n, 0);
+        uint64_t local_rays = 0;
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+          const uint64_t pixel = todo[i];
+          const int x = int(pixel % uint64_t(s.width)), y = int(pixel / uint64_t(s.width));
+          SampleSum* acc = &sum[size_t(pixel) * size_t(n) * 3];
+          uint32_t& count = adapt->counts()[size_t(pixel)];
+          const int a0 = int(count), a1 = std::min(a0 + samples, s.spp);
+          const PixelJob job{integrator, camera, cmf, s.seed, x, y, pixel, a0, a1};
+          if (n == 1 && !control.alpha)
+            one_film_samples<true>(job, local_rays, acc, adapt->squares(size_t(pixel)));
+          else
+            all_film_samples(job, n, nullptr, *scratch, local_rays, acc,
+                             control.alpha ? &coverage[size_t(pixel)] : nullptr,
+                             catcher.empty() ? nullptr : &catcher[3 * size_t(pixel)], adapt->squares(size_t(pixel)));
+          count = uint32_t(a1);
+        }
+        rays += local_rays;
+      });
+    } else
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
       PixelScratch scratch(n, nb);
       for (int t = r.begin(); t != r.end(); ++t) {
@@ -204,11 +263,11 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
             __builtin_prefetch(acc, 1);
             const PixelJob job{integrator, camera, cmf, s.seed, x, y, pixel, k0, k1};
             if (n == 1 && !nb && !control.alpha)
-              one_film_samples(job, local_rays, acc);
+              one_film_samples<false>(job, local_rays, acc);
             else
               all_film_samples(job, n, control.spectral, scratch, local_rays, acc,
                                control.alpha ? &coverage[size_t(pixel)] : nullptr,
-                               catcher.empty() ? nullptr : &catcher[3 * size_t(pixel)]);
+                               catcher.empty() ? nullptr : &catcher[3 * size_t(pixel)], nullptr);
           }
         rays += local_rays;
         const int d = ++done;
@@ -222,16 +281,47 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
     schedule.remaining -= samples;
     report.last_pass_seconds = pass_seconds;
     if (control.fraction && timed) control.fraction->store(std::min(1.0, since(start) / control.time_limit));
+    if (adapt) {
+      // Decisions at the pass boundary, from the integer sums only.
+      const size_t was_active = adapt->active_pixels();
+      adapt->update(sum);
+      if (adapt->active_pixels() == 0) break;
+      // The next pass costs in proportion to the pixels it renders; it
+      // ends when the least-sampled active pixel reaches spp.
+      schedule.seconds_per_sample *= double(adapt->active_pixels()) / double(std::max<size_t>(was_active, 1));
+      uint32_t least = uint32_t(s.spp);
+      for (size_t p = 0; p < adapt->counts().size(); ++p)
+        if (adapt->active(p)) least = std::min(least, adapt->counts()[p]);
+      schedule.remaining = s.spp - int(least);
+      // Fewer pixels, longer passes (decided from the active count only,
+      // so deterministic): a pass keeps enough work to share out, and the
+      // loop's per-pass cost stays small.
+      const double boost = double(adapt->counts().size()) / double(adapt->active_pixels());
+      schedule.pass_samples = PassSchedule::kPassSamples * int(std::clamp(boost, 1.0, 16.0));
+    }
   }
   progress.finish();
-  const int rendered = spp_done - first;
+  int rendered = spp_done - first;
   if (nb)
     for (SpectralFilm& f : *control.spectral) f.finish(uint64_t(rendered));
   stats.seconds = since(start);
   stats.rays = rays;
   stats.samples = uint64_t(s.width) * uint64_t(s.height) * uint64_t(rendered);
+  if (adapt) {
+    uint64_t total = 0;
+    uint32_t most = 0, least = UINT32_MAX;
+    for (uint32_t c : adapt->counts()) total += c, most = std::max(most, c), least = std::min(least, c);
+    stats.samples = total;
+    rendered = int(most);
+    report.spp_min = int(least);
+    report.spp_mean = double(total) / double(adapt->counts().size());
+    report.pixel_spp = adapt->counts();
+    report.pixel_error.resize(report.pixel_spp.size());
+    for (size_t p = 0; p < report.pixel_error.size(); ++p) report.pixel_error[p] = adapt->error(p);
+  }
   report.spp = rendered;
-  std::vector<Film> films = films_of(sum, n, s.width, s.height, rendered, coverage, catcher);
+  std::vector<Film> films =
+      films_of(sum, n, s.width, s.height, rendered, coverage, catcher, adapt ? &adapt->counts() : nullptr);
   if (control.sums) {
     control.sums->clear();
     if (n == 1) {

@@ -145,6 +145,7 @@ struct RenderOutcome {
   // The pixels whose camera ray hit geometry: the PNG preview's exposure
   // key (empty with --exposure-fixed or without a preview).
   std::vector<unsigned char> key_mask;
+  std::vector<uint32_t> pixel_spp;  // adaptive renders: samples per pixel
   double aov_seconds = 0;
   std::string summary;  // the closing line
 };
@@ -169,8 +170,12 @@ RenderOutcome run_render_sequence(const RenderJob& job, const std::vector<FrameR
 // `spp` samples, as `prism render` writes them, with the spectral bins and
 // AOV layers when given; returns the paths written. key_mask: the pixels
 // the preview's auto-exposure keys on (integrator/coverage.h; empty: all).
+// pixel_spp: an adaptive render's samples per pixel, written as the layer
+// `spp` with prism:spp_mean / prism:spp_min in the header (prism:spp is
+// then the most).
 std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, const SpectralFilm* spectral = nullptr,
-                               const AovImages* aov = nullptr, const std::vector<unsigned char>& key_mask = {});
+                               const AovImages* aov = nullptr, const std::vector<unsigned char>& key_mask = {},
+                               const std::vector<uint32_t>* pixel_spp = nullptr);
 
 // The thin lens of a job's camera (pinhole: radius 0); throws prism::Error
 // when --focus-on's pixel sees nothing or the camera is orthographic.
