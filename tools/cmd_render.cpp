@@ -10,78 +10,44 @@
 #include "common/progress.h"
 #include "renderer/job/render_job.h"
 #include "tools/commands.h"
+#include "tools/shared_options.h"
 #include "common/error.h"
 
 namespace prism::cli {
 
 void add_render_command(CLI::App& app) {
   auto job = std::make_shared<render::RenderJob>();
-  auto res = std::make_shared<std::string>("640x360");
-  auto no_env = std::make_shared<bool>(false);
   auto no_png = std::make_shared<bool>(false);
   auto look_from = std::make_shared<std::string>(), look_at = std::make_shared<std::string>(),
        up = std::make_shared<std::string>();
   CLI::App* sub = app.add_subcommand("render", "Spectral path tracing of a glTF 2.0 scene (OpenEXR + PNG preview)");
   sub->add_option("scene", job->scene_path, "glTF 2.0 scene (.gltf or .glb)")->required();
-  sub->add_option("-o,--output", job->output, "output OpenEXR file; a .png preview is written beside it")->required();
+  sub->add_option("-o,--output", job->output,
+                  "output OpenEXR file (a .png preview is written beside it), or OUT.png: the preview alone")
+      ->required();
+  const auto shared = add_shared_render_options(sub, *job);
   sub->add_option("--lighting-mode", job->lighting_mode,
                   "photometric | standard | unitless | raw: the glTF's lamp units (photometric: as glTF defines "
                   "them; the others: Blender exporter's Lighting Mode, to keep Cycles' lamp/world balance)")
       ->capture_default_str();
-  CLI::Option* spp_given = sub->add_option("--spp", job->settings.spp, "samples per pixel")->capture_default_str();
-  sub->add_option("--res", *res, "resolution WxH")->capture_default_str();
-  sub->add_option("--max-depth", job->settings.max_depth, "maximum number of bounces (0: emission only)")
-      ->capture_default_str();
-  sub->add_option("--seed", job->settings.seed, "random seed (same seed: bitwise identical image)")
-      ->capture_default_str();
-  sub->add_option("--threads", job->settings.threads, "worker threads (0: all cores)")->capture_default_str();
-  sub->add_option("--camera", job->camera, "glTF camera index (default: the first camera, or automatic framing)");
   sub->add_option("--look-from", *look_from, "a look-at camera at X,Y,Z (world space) instead of the scene's cameras");
   sub->add_option("--look-at", *look_at, "the point X,Y,Z the --look-from camera looks at (default: the scene's centre)");
   sub->add_option("--up", *up, "the up direction X,Y,Z of the --look-from camera (default 0,1,0)");
-  sub->add_option("--yfov", job->yfov, "vertical field of view in radians of the look-at, automatic or chosen perspective camera");
   sub->add_option("--scene", job->scene, "glTF scene index (default: the file's default scene)");
-  sub->add_option("--variant", job->variant, "KHR_materials_variants variant to apply, by name");
   sub->add_option("--illuminant,-i", job->illuminant, "spectrum of every emitter: CIE name (D65, A, FL11, ...) or CSV")
       ->capture_default_str();
-  CLI::Option* env_opt = sub->add_option("--env-strength", job->env_strength,
-                                         "luminance of the uniform environment of the illuminant (on by default "
-                                         "only when the scene has no punctual lights; giving this turns it on)")
-                             ->capture_default_str();
-  sub->add_flag("--no-env", *no_env, "no environment light");
-  sub->add_option("--env-map", job->env_map,
-                  "equirectangular environment map (.exr or .hdr; Blender Cycles' orientation for the glTF); "
-                  "--env-strength multiplies it");
-  sub->add_option("--env-rotate", job->env_rotate,
-                  "rotation of the environment map about the up axis in degrees (Blender Mapping node Z rotation)")
-      ->capture_default_str();
-  sub->add_flag("--env-hidden", job->env_hidden, "the environment lights the scene but camera rays see black");
-  sub->add_option("--light-sampler", job->light_sampler,
-                  "bvh | power: choose lights by spatial importance (light BVH) or by power alone")
-      ->capture_default_str();
-  sub->add_option("--time-limit", job->time_limit,
-                  "render whole passes until SECONDS are spent (at most --spp samples if given)");
   sub->add_option("--checkpoint", job->checkpoint, "rewrite the EXR and PNG every SECONDS while rendering");
   sub->add_option("--uplift", job->uplift, "moment | sigmoid (built-in cubes)")->capture_default_str();
   sub->add_option("--cube", job->cube, "uplifting cube file or builtin-* name (overrides --uplift)");
   sub->add_option("--interp", job->interp, "coeff | spectral: interpolation inside sigmoid cube voxels")
       ->capture_default_str();
-  sub->add_option("--space", job->space, "RGB space of the scene's colours: srgb | wrgb")->capture_default_str();
   sub->add_flag("--half", job->half, "16-bit half float EXR instead of 32-bit float");
   sub->add_flag("--xyz", job->xyz, "write CIE XYZ instead of RGB to the EXR");
   sub->add_flag("--white-balance", job->white_balance,
                 "Bradford-adapt the illuminant's white to the output white");
-  sub->add_option("--exposure", job->exposure, "PNG preview exposure in stops, added to auto-exposure")
-      ->capture_default_str();
   sub->add_flag("--exposure-fixed", job->exposure_fixed,
                 "no auto-exposure of the PNG preview: linear x 2^exposure");
-  sub->add_option("--tonemap", job->tonemap, "PNG preview tone curve: clip | aces")->capture_default_str();
   sub->add_flag("--no-png", *no_png, "do not write the PNG preview");
-  sub->add_option("--spectral", job->spectral,
-                  "LO:HI:STEP (nm): also write the binned spectral radiance into OUT.exr, channels S0.<nm>nm "
-                  "(OpenEXR spectral layout of Fichet et al. 2021; e.g. 380:780:5 = 81 bins)");
-  sub->add_option("--max-film-memory", job->max_film_mb, "limit in MB for the spectral film (checked before rendering)")
-      ->capture_default_str();
   sub->add_option("--aov", job->aov,
                   "extra EXR layers, comma-separated: albedo, normal, depth, position, uv, material, instance");
   auto samples = std::make_shared<std::string>(), frames = std::make_shared<std::string>();
@@ -95,9 +61,9 @@ void add_render_command(CLI::App& app) {
   sub->add_option("--fps", *fps, "frames per second for --frame / --frames")->capture_default_str();
   sub->add_option("--frames", *frames, "A:B: render frames A..B-1 to OUT.####.exr (and .png)");
   sub->add_option("--animation", job->animation, "the animation to play, by name or index (default: the first)");
-  sub->add_flag("--allow-outside-uris", job->allow_outside_uris,
-                "let the scene reference files outside its folder");
-  sub->callback([job, res, no_env, no_png, env_opt, look_from, look_at, up, spp_given, samples, frames, frame, fps] {
+  sub->callback([sub, job, shared, no_png, look_from, look_at, up, samples, frames, frame, fps] {
+    apply_shared_render_options(*shared, *job);
+    if (sub->get_option("--exposure-fixed")->count()) job->given.insert("exposure_fixed");
     auto vec3 = [](const std::string& opt, const std::string& text) {
       float v[3];
       char tail = 0;
@@ -108,17 +74,11 @@ void add_render_command(CLI::App& app) {
     if (!look_from->empty()) job->look_from = vec3("--look-from", *look_from), job->look_from_set = true;
     if (!look_at->empty()) job->look_at = vec3("--look-at", *look_at), job->look_at_set = true;
     if (!up->empty()) job->up = vec3("--up", *up);
-    int w = 0, h = 0;
     char tail = 0;
-    if (std::sscanf(res->c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w <= 0 || h <= 0)
-      throw Error("--res: '" + *res + "' is not WxH (e.g. 640x360)");
-    job->settings.width = w, job->settings.height = h;
-    job->environment = !*no_env;
-    job->force_environment = env_opt->count() > 0;
     job->png = !*no_png;
     job->settings.progress = ProgressBar::stderr_is_terminal();
     // A time limit without --spp: as many samples as the budget allows.
-    if (job->time_limit > 0 && spp_given->count() == 0) job->settings.spp = 1 << 20;
+    if (job->time_limit > 0 && !job->given.count("spp")) job->settings.spp = 1 << 20;
     job->handle_signals = true;
     if (!samples->empty()) {
       if (std::sscanf(samples->c_str(), "%d:%d%c", &job->sample_begin, &job->sample_end, &tail) != 2)

@@ -43,10 +43,7 @@ std::vector<float> tonemap_preview(const std::vector<float>& rgb, const PreviewS
   for (size_t i = 0; i < rgb.size(); ++i) {
     float x = rgb[i] * scale;
     if (!std::isfinite(x) || x < 0) x = 0;
-    if (s.curve == ToneCurve::Aces) {
-      x *= 0.6f;
-      x = (x * (2.51f * x + 0.03f)) / (x * (2.43f * x + 0.59f) + 0.14f);
-    }
+    if (s.curve == ToneCurve::Aces) x = aces_fit(x);
     out[i] = std::clamp(x, 0.0f, 1.0f);
   }
   return out;

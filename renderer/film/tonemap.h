@@ -32,6 +32,12 @@ struct PreviewSettings {
 
 constexpr float kAutoExposureKey = 0.18f;
 
+// Narkowicz's ACES fit of x (linear, before the × 0.6 of his fit).
+inline float aces_fit(float x) {
+  x *= 0.6f;
+  return (x * (2.51f * x + 0.03f)) / (x * (2.43f * x + 0.59f) + 0.14f);
+}
+
 // Parses "clip" | "aces" (prism::Error otherwise).
 ToneCurve parse_tone_curve(const std::string& name);
 

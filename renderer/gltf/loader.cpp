@@ -70,7 +70,30 @@ int read_variants(const Document& d, const std::string& wanted, SceneInfo& info)
          (names.empty() ? std::string("the file defines no KHR_materials_variants") : "its variants: " + names) + ")");
 }
 
-void read_info(const Document& d, SceneInfo& info) {
+// The render settings the file records (asset, then the chosen scene's
+// extras "prism:render"): scalars kept as they are, checked by the job.
+void read_render_settings(const Document& d, const Json& owner, const std::string& where, SceneInfo& info) {
+  const Json* extras = gltf::member(owner, "extras");
+  const Json* settings = extras && extras->is_object() ? gltf::member(*extras, "prism:render") : nullptr;
+  if (!settings) return;
+  if (!settings->is_object()) d.fail(where + ": \"prism:render\" must be an object of settings");
+  for (auto it = settings->begin(); it != settings->end(); ++it) {
+    SceneSetting s;
+    s.key = it.key();
+    s.where = where;
+    if (it->is_number()) s.kind = SceneSetting::Kind::Number, s.number = it->get<double>();
+    else if (it->is_boolean()) s.kind = SceneSetting::Kind::Boolean, s.boolean = it->get<bool>();
+    else if (it->is_string()) s.kind = SceneSetting::Kind::Text, s.text = it->get<std::string>();
+    info.render_settings.push_back(std::move(s));
+  }
+}
+
+void read_info(const Document& d, SceneInfo& info, int scene_index) {
+  if (const Json* asset = gltf::member(d.json, "asset")) read_render_settings(d, *asset, "asset extras", info);
+  const Json& scenes = d.array("scenes");
+  const int64_t s = scene_index >= 0 ? scene_index : std::max<int64_t>(0, gltf::integer(d, d.json, "scene", -1, "the root"));
+  if (uint64_t(s) < scenes.size() && scenes[size_t(s)].is_object())
+    read_render_settings(d, scenes[size_t(s)], "scene " + std::to_string(s) + " extras", info);
   if (const Json* asset = gltf::member(d.json, "asset")) info.generator = gltf::string(d, *asset, "generator", "", "asset");
   info.extensions_used = d.extensions_used;
   info.extensions_required = d.extensions_required;
@@ -93,7 +116,7 @@ Scene load_gltf(const std::string& path, const LoadOptions& options) {
   ro.allow_outside_uris = options.allow_outside_uris;
   const std::unique_ptr<Document> doc = gltf::read_document(path, ro, &scene.warnings);
   check_extensions(*doc);
-  read_info(*doc, scene.info);
+  read_info(*doc, scene.info, options.scene);
   const int variant = read_variants(*doc, options.variant, scene.info);
 
   gltf::TextureReader textures(*doc, scene, options.space);

@@ -25,7 +25,7 @@ struct RenderSettings {
   // Render only samples [first_sample, spp) of every pixel (a part of a
   // split render, docs/split-renders.md); 0: all.
   int first_sample = 0;
-  int max_depth = 5;
+  int max_depth = 12;  // Cycles' default (issue 29; docs/measurements/max-depth.md)
   uint64_t seed = 0;
   int threads = 0;        // 0: all cores
   bool progress = false;  // progress bar on stderr

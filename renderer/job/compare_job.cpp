@@ -11,6 +11,9 @@
 #include "renderer/film/spectral_exr.h"
 #include "renderer/job/compare_html.h"
 #include "renderer/job/compare_sheet.h"
+#include "renderer/job/interrupt.h"
+#include "renderer/film/tonemap.h"
+#include "renderer/job/scene_settings.h"
 #include "renderer/lights/environment_map.h"
 #include "renderer/scene/measured_materials.h"
 #include "uplift/colorimetry.h"
@@ -27,7 +30,7 @@ namespace prism::render {
 // The scene, its BVH and the camera are built once, then every channel x
 // illuminant is rendered in a single pass (see MultiChannelPathIntegrator).
 CompareResult run_compare_job(const CompareJob& job) {
-  const RenderJob& b = job.base;
+  RenderJob b = job.base;  // + the scene's own settings, once it is loaded
   const RenderSettings& s = b.settings;
   if (job.channels.empty()) throw Error("no channels to render");
   if (job.illuminants.empty()) throw Error("no illuminants to render");
@@ -79,11 +82,18 @@ CompareResult run_compare_job(const CompareJob& job) {
   lo.allow_outside_uris = b.allow_outside_uris;
   lo.variant = b.variant;
   lo.space = &space;
-  const Scene scene = load_gltf(b.scene_path, lo);
+  Scene scene = load_gltf(b.scene_path, lo);
+  // The scene's own settings (extras "prism:render") for the options not
+  // given, and the camera's aspect ratio without --res, as for render.
+  const std::string scene_settings = apply_scene_settings(b, scene);
+  fit_to_camera_aspect(b, scene);
+  if (!scene_settings.empty())
+    std::fprintf(stderr, "prism: %s: the scene's settings (prism:render): %s\n", b.scene_path.c_str(), scene_settings.c_str());
   bool any_truth = false;
   for (const ChannelSpec& c : job.channels) any_truth |= c.truth;
   const MeasuredMaterials measured =
       any_truth ? load_measured_materials(b.scene_path, b.allow_outside_uris) : MeasuredMaterials{};
+  if (any_truth && measured.spectra.empty()) out.truth_unmeasured = true;
 
   std::unique_ptr<EnvironmentMap> env_map;
   if (!b.env_map.empty() && b.environment) env_map = load_environment_map(b.env_map, b.env_strength, b.env_rotate);
@@ -109,7 +119,17 @@ CompareResult run_compare_job(const CompareJob& job) {
   const MultiChannelPathIntegrator integrator(scene, tracer, chans, ems, s.max_depth, /*proxy_sampling=*/true);
   if (!b.spectral.empty())
     out.spectral.assign(job.channels.size() * job.illuminants.size(), SpectralFilm(s.width, s.height, bins));
-  out.films = render_images(integrator, camera, s, out.stats, b.spectral.empty() ? nullptr : &out.spectral);
+  // Passes as for render: a time limit and a stop request end the render
+  // after a whole pass (the films hold what is done).
+  PassControl control;
+  control.time_limit = b.time_limit;
+  control.stop = job.stop;
+  control.spectral = b.spectral.empty() ? nullptr : &out.spectral;
+  PassReport report;
+  out.films = render_passes(integrator, camera, s, control, out.stats, report);
+  out.spp = report.spp;
+  out.stopped = report.stopped;
+  out.out_of_time = report.out_of_time;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.stats.seconds = out.seconds;
   return out;
@@ -202,7 +222,7 @@ std::string spectra_svg(const std::string& scene_path, bool allow_outside, const
 void write_channel_exrs(const CompareOptions& o, const std::vector<ChannelSpec>& channels,
                         const std::vector<std::string>& ils, const std::vector<Film>& films,
                         const std::vector<SpectralFilm>& spectra) {
-  const int w = o.base.settings.width, h = o.base.settings.height;
+  const int w = films[0].width, h = films[0].height;
   using prism::operator*;  // Mat3 x Vec3 (uplift/vec3.h), hidden by renderer's Vec3f operators
   const Mat3 to_srgb = rgb_space(RgbSpaceId::SRGB).xyz_to_rgb;
   for (size_t c = 0; c < channels.size(); ++c)
@@ -231,7 +251,7 @@ void write_channel_exrs(const CompareOptions& o, const std::vector<ChannelSpec>&
 }  // namespace
 
 CompareOutcome run_compare(const CompareOptions& o) {
-  const int w = o.base.settings.width, h = o.base.settings.height;
+  int w = 0, h = 0;  // the size the first pass renders at (the camera's aspect without --res)
   const std::vector<std::string> ils = split_illuminant_list(o.illuminants);
   const std::vector<std::string> names = split(o.channels);
   if (ils.empty()) throw Error("--illuminant: empty list");
@@ -245,12 +265,47 @@ CompareOutcome run_compare(const CompareOptions& o) {
     if (channels[i].name == reference) ref = i;
   if (ref == channels.size()) throw Error("--reference: '" + reference + "' is not one of the channels");
 
+  // A truth channel is only truth where the scene has measured materials
+  // (extras "prism:reflectance"); elsewhere it is the moment channel and
+  // its ΔE 0 says nothing. Checked before any render.
+  bool wants_truth = false;
+  for (const auto& c : channels) wants_truth |= c.truth;
+  if (wants_truth) {
+    const std::string truth_path = o.truth_scene.empty() ? o.base.scene_path : o.truth_scene;
+    if (load_measured_materials(truth_path, o.base.allow_outside_uris).spectra.empty()) {
+      const std::string why = truth_path + ": no material has a measured spectrum (glTF extras \"prism:reflectance\"), so "
+                              "the truth channel would be the moment channel (ΔE 0 by construction)";
+      if (o.channels_given) throw Error(why + "; give --truth MATERIAL-SCENE or leave truth out of --channels");
+      std::fprintf(stderr, "prism: warning: %s; truth left out of the channels\n", why.c_str());
+      std::vector<std::string> kept;
+      for (const auto& n : names)
+        if (n != "truth") kept.push_back(n);
+      if (kept.empty()) throw Error(why);
+      return run_compare([&] {
+        CompareOptions without = o;
+        without.channels.clear();
+        for (const auto& n : kept) without.channels += (without.channels.empty() ? "" : ",") + n;
+        without.channels_given = true;
+        if (without.reference == "truth") without.reference.clear();
+        return without;
+      }());
+    }
+  }
+
   std::error_code ec;
   std::filesystem::create_directories(o.output, ec);
   if (ec) throw Error(o.output + ": cannot create the folder (" + ec.message() + ")");
 
   CompareJob job;
   job.base = o.base;
+  // SIGINT / SIGTERM: the pass under way finishes, the folder is written
+  // with what is done, then an Error names the spp (as render does).
+  std::unique_ptr<InterruptHandler> signals;
+  if (o.base.handle_signals) {
+    InterruptHandler::clear();
+    signals = std::make_unique<InterruptHandler>();
+    job.stop = &InterruptHandler::requested();
+  }
   if (!o.base.spectral.empty()) SpectralBins::parse(o.base.spectral);  // fail before rendering
   job.illuminants = ils;
   // The truth channel may come from its own scene (same geometry and
@@ -259,6 +314,7 @@ CompareOutcome run_compare(const CompareOptions& o) {
   for (const auto& c : channels) (c.truth && !o.truth_scene.empty() ? truth_channels : main_channels).push_back(c);
   std::vector<Film> films(channels.size() * ils.size());
   std::vector<SpectralFilm> spectra(o.base.spectral.empty() ? 0 : films.size());
+  bool first_pass = true;
   std::vector<Vec3> whites;
   double seconds = 0;
   auto place = [&](const CompareResult& r, const std::vector<ChannelSpec>& subset) {
@@ -270,20 +326,31 @@ CompareOutcome run_compare(const CompareOptions& o) {
         if (!spectra.empty()) spectra[c * ils.size() + i] = r.spectral[s * ils.size() + i];
       }
     }
+    if (first_pass) w = r.width, h = r.height, first_pass = false;
+    if (r.width != w || r.height != h) throw Error(o.truth_scene + ": renders at a different size");
     whites = r.illuminant_white;
     seconds += r.seconds;
   };
+  int spp = 0;
+  bool stopped = false, out_of_time = false;
   if (!main_channels.empty()) {
     job.channels = main_channels;
-    place(run_compare_job(job), main_channels);
+    const CompareResult r = run_compare_job(job);
+    spp = r.spp, stopped = r.stopped, out_of_time = r.out_of_time;
+    place(r, main_channels);
   }
   if (!truth_channels.empty()) {
+    // The same paths: the spp the first pass reached, without a budget of
+    // its own (and, after a stop request, without stopping again).
     job.base.scene_path = o.truth_scene;
     job.channels = truth_channels;
+    if (spp > 0) job.base.settings.spp = spp, job.base.given.insert("spp"), job.base.time_limit = 0;
+    if (stopped) job.stop = nullptr;
     const CompareResult r = run_compare_job(job);
-    if (r.width != w || r.height != h) throw Error(o.truth_scene + ": renders at a different size");
+    if (spp == 0) spp = r.spp, stopped = r.stopped, out_of_time = r.out_of_time;
     place(r, truth_channels);
   }
+  signals.reset();
 
   // Outputs: the EXRs, the table, the sheet, the page.
   write_channel_exrs(o, channels, ils, films, spectra);
@@ -306,12 +373,13 @@ CompareOutcome run_compare(const CompareOptions& o) {
   std::snprintf(line, sizeof line, "%-24s %-12s %10s %10s %10s   (ΔE00 against %s)\n", "channel", "illuminant", "mean",
                 "p95", "max", reference.c_str());
   out.table = line;
-  const double scale = std::pow(2.0, o.exposure);
+  const double scale = std::pow(2.0, o.base.exposure);
+  const ToneCurve curve = parse_tone_curve(o.base.tonemap);
   for (size_t i = 0; i < ils.size(); ++i) {
     const Vec3& white = whites[i];
     std::vector<SheetCell> row;
     for (size_t c = 0; c < channels.size(); ++c) {
-      row.push_back({display_srgb(image_of(films[c * ils.size() + i]), white, o.white_balance, scale), channels[c].name});
+      row.push_back({display_srgb(image_of(films[c * ils.size() + i]), white, o.white_balance, scale, curve == ToneCurve::Aces), channels[c].name});
       if (o.html) report.srgb[i * channels.size() + c] = row.back().rgb;
     }
     for (size_t c = 0; c < channels.size(); ++c) {
@@ -354,6 +422,15 @@ CompareOutcome run_compare(const CompareOptions& o) {
   std::snprintf(line, sizeof line, "rendered %zu channels x %zu illuminants in %.2f s -> %s/sheet.png, table.csv, table.json\n",
                 channels.size(), ils.size(), seconds, o.output.c_str());
   out.summary += line;
+  out.spp = spp;
+  if (stopped)
+    throw Error(std::string("interrupted by ") + InterruptHandler::signal_name() + " after " + std::to_string(spp) +
+                " of " + std::to_string(o.base.settings.spp) + " spp; wrote " + o.output + "/ (sheet.png, table.csv, "
+                "table.json, EXRs)");
+  if (out_of_time) {
+    std::snprintf(line, sizeof line, "time limit: %d spp\n", spp);
+    out.summary = line + out.summary;
+  }
   out.seconds = seconds;
   return out;
 }

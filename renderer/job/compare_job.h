@@ -5,6 +5,7 @@
 // channels — and each channel weights its own throughput by its own
 // reflectances. Emission is linear in the illuminant, so K illuminants are
 // K weights on the same paths.
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,7 @@ struct CompareJob {
   RenderJob base;  // scene, camera, resolution, spp, seed, depth, environment ...
   std::vector<ChannelSpec> channels;
   std::vector<std::string> illuminants;
+  const std::atomic<bool>* stop = nullptr;  // stop after the current pass when set (base.time_limit: a budget)
 };
 
 struct CompareResult {
@@ -35,6 +37,9 @@ struct CompareResult {
   std::vector<Vec3> illuminant_white;  // XYZ of each illuminant's white (Y = 1)
   RenderStats stats;
   double seconds = 0;
+  int spp = 0;                      // rendered (fewer than asked after a time limit or a stop)
+  bool stopped = false, out_of_time = false;
+  bool truth_unmeasured = false;    // a truth channel, but no measured material in the scene
 };
 
 // Throws prism::Error for bad input (scene, cube, illuminant, a measured
@@ -54,13 +59,21 @@ struct CompareOptions {
   std::string truth_scene;  // "" : the truth channel renders from base.scene_path
   std::string reference;    // "" : truth if a channel, else the first
   std::string output;       // the folder
-  double max_de = 3.0;      // ΔE00 at the top of the colour scale
-  double exposure = 0;      // stops, the sheet's and page's images
+  double max_de = 3.0;      // ΔE00 at the top of the colour scale (--de-scale)
+  // base.exposure (stops) and base.tonemap shape the sheet's and page's
+  // images; base.time_limit and base.handle_signals end the passes early
+  // (the folder is written with what is done; after a signal run_compare
+  // then throws an Error naming the spp, as render does).
+  // A truth channel on a scene (or --truth scene) without measured
+  // materials: refused when the channels were given, else left out with a
+  // warning.
+  bool channels_given = false;
   bool white_balance = true;  // the sheet's images Bradford-adapted to D65 per illuminant
   bool html = false;
 };
 
 struct CompareOutcome {
+  int spp = 0;
   std::string table;    // the ΔE table as printed (one line per channel x illuminant, with a header)
   std::string summary;  // the closing lines ("wrote ...", "rendered ...")
   double seconds = 0;

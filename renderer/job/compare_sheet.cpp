@@ -8,6 +8,7 @@
 #include <stb/stb_easy_font.h>
 #include <stb/stb_image_write.h>
 
+#include "renderer/film/tonemap.h"
 #include "uplift/colorimetry.h"
 #include "common/error.h"
 #include "uplift/rgb_space.h"
@@ -38,7 +39,7 @@ DeltaEStats delta_e_stats(std::vector<float> m) {
   return s;
 }
 
-std::vector<unsigned char> display_srgb(const XyzImage& img, const Vec3& il_white, bool wb, double scale) {
+std::vector<unsigned char> display_srgb(const XyzImage& img, const Vec3& il_white, bool wb, double scale, bool aces) {
   const RgbSpace& srgb = rgb_space(RgbSpaceId::SRGB);
   const Mat3 adapt = wb ? bradford(il_white, srgb.white_xyz()) : Mat3{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
   const Mat3 m = srgb.xyz_to_rgb * adapt;
@@ -46,8 +47,11 @@ std::vector<unsigned char> display_srgb(const XyzImage& img, const Vec3& il_whit
   std::vector<unsigned char> out(3 * n);
   for (size_t i = 0; i < n; ++i) {
     const Vec3 rgb = m * Vec3{img.xyz[3 * i] * scale, img.xyz[3 * i + 1] * scale, img.xyz[3 * i + 2] * scale};
-    for (int k = 0; k < 3; ++k)
-      out[3 * i + k] = static_cast<unsigned char>(std::lround(255.0 * std::clamp(srgb.encode(std::max(0.0, rgb[k])), 0.0, 1.0)));
+    for (int k = 0; k < 3; ++k) {
+      double v = std::max(0.0, rgb[k]);
+      if (aces) v = aces_fit(float(v));
+      out[3 * i + k] = static_cast<unsigned char>(std::lround(255.0 * std::clamp(srgb.encode(v), 0.0, 1.0)));
+    }
   }
   return out;
 }

@@ -24,9 +24,11 @@ std::vector<float> delta_e_map(const XyzImage& a, const XyzImage& b, const Vec3&
 DeltaEStats delta_e_stats(std::vector<float> map);
 
 // 8-bit sRGB of an XYZ image: Bradford from `illuminant_white` to D65 when
-// white balancing, scaled so that `white` (after adaptation) maps to 1.
+// white balancing, scaled so that `white` (after adaptation) maps to 1;
+// aces: Narkowicz's ACES fit (film/tonemap.h) before the sRGB curve
+// instead of clipping.
 std::vector<unsigned char> display_srgb(const XyzImage& img, const Vec3& illuminant_white, bool white_balance,
-                                        double exposure_scale);
+                                        double exposure_scale, bool aces = false);
 // ΔE map as colours: 0 black, through blue, green, yellow, to red at max_de.
 std::vector<unsigned char> colour_map(const std::vector<float>& de, double max_de);
 

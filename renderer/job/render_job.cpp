@@ -1,5 +1,6 @@
 #include "renderer/job/render_job.h"
 #include "renderer/job/render_options.h"
+#include "renderer/job/scene_settings.h"
 
 #include <sys/resource.h>
 
@@ -49,6 +50,13 @@ std::string png_path_for(const std::string& exr) {
 double encode_srgb(double v) { return rgb_space(RgbSpaceId::SRGB).encode(v); }
 
 }  // namespace
+
+void fit_to_camera_aspect(RenderJob& job, const Scene& scene) {
+  if (job.given.count("res")) return;
+  const CameraDesc cam = choose_camera(job, scene);
+  if (cam.aspect > 0 && std::isfinite(cam.aspect))
+    job.settings.height = std::clamp(int(std::lround(double(job.settings.width) / double(cam.aspect))), 1, 32768);
+}
 
 CameraDesc choose_camera(const RenderJob& job, const Scene& scene) {
   const float aspect = float(job.settings.width) / float(job.settings.height);
@@ -352,9 +360,10 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
 
 }  // namespace
 
-RenderOutcome run_render_sequence(const RenderJob& job, const std::vector<FrameRequest>& frames,
+RenderOutcome run_render_sequence(const RenderJob& asked, const std::vector<FrameRequest>& frames,
                                   const std::function<void(size_t, const RenderOutcome&)>& done) {
-  check_job(job);
+  check_job(asked);
+  RenderJob job = asked;  // + the scene's own settings, once it is loaded
   const RenderSettings& s = job.settings;
   LoadedJob L;
   // Spectral film and AOVs: parsed, and the film's memory checked, before
@@ -420,7 +429,20 @@ RenderOutcome run_render_sequence(const RenderJob& job, const std::vector<FrameR
   } else if (!job.animation.empty()) {
     throw Error("--animation needs --frame-time or --frame");
   }
+  // The scene's own settings (extras "prism:render") for the options the
+  // command line did not give, and the camera's aspect ratio without --res.
+  const std::string scene_settings = apply_scene_settings(job, scene);
+  fit_to_camera_aspect(job, scene);
+  check_job(job);
+  if (L.spectral) {
+    L.spectral_bytes = SpectralFilm::bytes_for(s.width, s.height, L.bins.count);
+    if (double(L.spectral_bytes) > job.max_film_mb * 1048576.0)
+      throw Error("--spectral " + job.spectral + ": the spectral film of " + std::to_string(s.width) + "x" +
+                  std::to_string(s.height) + " pixels is above the limit of --max-film-memory");
+  }
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "prism: warning: %s\n", w.c_str());
+  if (!scene_settings.empty())
+    std::fprintf(stderr, "prism: %s: the scene's settings (prism:render): %s\n", job.scene_path.c_str(), scene_settings.c_str());
   const double load_seconds = seconds_since(t0);
 
   t0 = Clock::now();

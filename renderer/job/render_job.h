@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -84,6 +85,11 @@ struct RenderJob {
   // or index; "" : the first); NaN: the rest pose.
   double frame_time = NAN;
   std::string animation;
+  // The options the command line gave, by their scene-setting key
+  // ("max_depth", "spp", "res", ...): the scene's "prism:render" extras
+  // (job/scene_settings.h) fill only the others. Without "res" the height
+  // follows the camera's aspectRatio (settings.width kept).
+  std::set<std::string> given;
   // For tests: use this uplifter instead of loading one.
   const Uplifter* uplifter_override = nullptr;
 };
@@ -126,6 +132,10 @@ std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, 
 // The camera a job asks for: --look-from/--look-at, --camera N, the scene's
 // first camera, or automatic framing of the scene's bounds; --yfov applied.
 CameraDesc choose_camera(const RenderJob& job, const Scene& scene);
+
+// Without "res" in job.given: the height that gives the chosen camera's
+// aspectRatio at settings.width (unchanged when the camera has none).
+void fit_to_camera_aspect(RenderJob& job, const Scene& scene);
 
 // Peak resident memory of this process in bytes (getrusage).
 size_t peak_memory_bytes();

@@ -281,8 +281,23 @@ struct Animation {
 };
 
 // What the loader saw beyond the renderable scene, for `prism info`.
+// One render setting a glTF file records for itself (issue 29): a member
+// of the object `"prism:render"` in the asset's or the chosen scene's
+// extras (docs/scene-settings.md), e.g. {"max_depth": 16}. The loader keeps
+// the JSON scalar; renderer/job/scene_settings.cpp knows the keys.
+struct SceneSetting {
+  enum class Kind : uint8_t { Number, Boolean, Text, Other };
+  std::string key;
+  Kind kind = Kind::Other;
+  double number = 0;
+  bool boolean = false;
+  std::string text;
+  std::string where;  // "asset extras" | "scene 0 extras"
+};
+
 struct SceneInfo {
   std::string generator;
+  std::vector<SceneSetting> render_settings;  // asset's first, then the scene's (later ones win)
   std::vector<std::string> extensions_used, extensions_required;
   struct ImageSource {
     int gltf_index = -1;
