@@ -42,7 +42,7 @@ add_library(prism_builtin_cubes OBJECT builtin_cubes_embed.cpp ${PRISM_CUBES_ASM
 target_link_libraries(prism_builtin_cubes PUBLIC prism_uplift)
 
 file(GLOB PRISM_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(prism prism.cpp cpu_guard.cpp shared_options.cpp ${PRISM_TOOL_SOURCES})
+add_executable(prism prism.cpp cpu_guard.cpp shared_options.cpp cli_errors.cpp ${PRISM_TOOL_SOURCES})
 # The guard tests the CPU for a -march level that __builtin_cpu_supports
 # knows (x86-64-v2 ... v4); it is compiled without that level itself and
 # never merged into a unity unit with code that is.
@@ -59,3 +59,4 @@ target_link_libraries(prism PRIVATE prism_builtin_cubes prism_uplift prism_rende
 # release build by ~2 min of CPU on 2 cores. Their code is the command
 # line's glue: the render's hot path is in prism_renderer.
 set_target_properties(prism PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+target_compile_definitions(prism PRIVATE PRISM_VERSION="${PROJECT_VERSION}")

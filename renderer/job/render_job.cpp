@@ -47,6 +47,9 @@ std::string png_path_for(const std::string& exr) {
   return p.string();
 }
 
+// -o OUT.png: the preview alone, no EXR.
+bool png_only(const RenderJob& job) { return lower(std::filesystem::path(job.output).extension().string()) == ".png"; }
+
 double encode_srgb(double v) { return rgb_space(RgbSpaceId::SRGB).encode(v); }
 
 }  // namespace
@@ -120,7 +123,9 @@ std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, 
     });
   std::exception_ptr exr_failed;
   try {
-    if (spectral || aov) {
+    if (png_only(job)) {
+      // -o OUT.png: the preview is the output.
+    } else if (spectral || aov) {
       // One file: R, G, B (the preview the spectral layout asks for), the
       // S0.<λ>nm bins, the AOV layers.
       ExrOutput exr;
@@ -141,6 +146,10 @@ std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, 
   if (png.joinable()) png.join();
   if (exr_failed) std::rethrow_exception(exr_failed);
   if (png_failed) std::rethrow_exception(png_failed);
+  if (png_only(job)) {
+    write_file_atomically(job.output, png_bytes);
+    return job.output;
+  }
   std::string written = job.output;
   if (job.png) {
     write_file_atomically(png_path_for(job.output), png_bytes);
@@ -183,8 +192,16 @@ void check_job(const RenderJob& job) {
   if (job.look_at_set && !job.look_from_set) throw Error("--look-at needs --look-from");
   if (!(job.yfov >= 0 && job.yfov < 3.14159f)) throw Error("--yfov: must be in (0, pi) radians");
   if (!job.output.empty()) {
-    if (lower(std::filesystem::path(job.output).extension().string()) != ".exr")
-      throw Error(job.output + ": the output must be an OpenEXR file (.exr)");
+    const std::string ext = lower(std::filesystem::path(job.output).extension().string());
+    if (ext != ".exr" && ext != ".png")
+      throw Error(job.output + ": the output must be an OpenEXR file (.exr), or a .png for the preview alone");
+    if (ext == ".png") {
+      if (!job.png) throw Error(job.output + ": --no-png with a .png output would write nothing");
+      if (partial) throw Error(job.output + ": a partial render (--samples) is an OpenEXR file (.exr)");
+      if (!job.spectral.empty() || !job.aov.empty())
+        throw Error(job.output + ": --spectral and --aov write EXR layers; give -o OUT.exr");
+      if (job.xyz || job.half) throw Error(job.output + ": --xyz and --half are EXR options; give -o OUT.exr");
+    }
     const auto dir = std::filesystem::path(job.output).parent_path();
     std::error_code ec;
     if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
@@ -193,19 +210,20 @@ void check_job(const RenderJob& job) {
 }
 
 // The uplifter a job names (or its override); `owned` keeps a loaded one.
-const Uplifter& choose_uplifter(const RenderJob& job, const RgbSpace& space, std::unique_ptr<Uplifter>& owned) {
+// A --cube's file says its RGB space: without --space the scene's space is
+// the cube's (job.space is set to it).
+const Uplifter& choose_uplifter(RenderJob& job, std::unique_ptr<Uplifter>& owned) {
   const Uplifter* up = job.uplifter_override;
   if (!up) {
     std::string name = job.cube;
     if (name.empty()) {
       const std::string u = lower(job.uplift);
       if (u == "moment") {
-        if (space.id != RgbSpaceId::SRGB)
-          throw Error("--uplift moment: the built-in moment cube is for srgb; pass --cube FILE for " +
-                      std::string(space.name));
+        if (rgb_space(job.space).id != RgbSpaceId::SRGB)
+          throw Error("--uplift moment: the built-in moment cube is for srgb; pass --cube FILE for " + job.space);
         name = "builtin-moment-srgb";
       } else if (u == "sigmoid") {
-        name = std::string("builtin-sigmoid-") + space.name;
+        name = std::string("builtin-sigmoid-") + rgb_space(job.space).name;
       } else {
         throw Error("--uplift: '" + job.uplift + "' is not one of moment, sigmoid");
       }
@@ -214,7 +232,9 @@ const Uplifter& choose_uplifter(const RenderJob& job, const RgbSpace& space, std
     if (interp != "coeff" && interp != "spectral") throw Error("--interp: '" + job.interp + "' is not one of coeff, spectral");
     owned = load_uplifter(name, interp == "coeff" ? Interpolation::Coefficients : Interpolation::Spectra);
     up = owned.get();
+    if (!job.cube.empty() && !job.given.count("space")) job.space = rgb_space(up->space()).name;
   }
+  const RgbSpace& space = rgb_space(job.space);
   if (up->space() != space.id)
     throw Error((job.cube.empty() ? std::string("uplifter") : job.cube) + ": the cube is for " +
                 rgb_space(up->space()).name + " but the scene space is " + space.name + " (--space)");
@@ -387,11 +407,11 @@ RenderOutcome run_render_sequence(const RenderJob& asked, const std::vector<Fram
     if (std::isnan(f.time)) throw Error("a frame of the sequence has no time");
 
   // Colour set-up first: a bad cube or illuminant should not cost a scene load.
-  const RgbSpace& space = rgb_space(job.space);
   const Illuminant il = illuminant(job.illuminant);
   const EmissionSpectrum emission(il);
   std::unique_ptr<Uplifter> owned;
-  L.up = &choose_uplifter(job, space, owned);
+  L.up = &choose_uplifter(job, owned);
+  const RgbSpace& space = rgb_space(job.space);
   L.il = &il;
   L.ctx = SpectralContext{L.up, &emission};
 

@@ -1,0 +1,142 @@
+#!/usr/bin/env bash
+# The command line's language (issue 29), one case per ctest:
+#   options.sh PRISM REPO CASE
+# Each case runs the real prism on small inputs and checks what a user
+# sees: one-line errors with "did you mean", --version, -o OUT.png, degrees
+# for --yfov, a cube's own space, the camera's aspect, scene settings
+# (extras "prism:render"), compare's truth check, SIGINT and budget.
+set -u
+prism="$1"; repo="$2"; case="$3"
+work=$(mktemp -d /tmp/prism_options.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+good="$repo/tests/cli/hostile/gltf/good.gltf"
+cornell="$repo/scenes/cornell-box/cornell-box.gltf"
+fail() { echo "FAIL ($case): $*"; exit 1; }
+# Width and height of a PNG (its IHDR).
+png_size() { python3 -c "import struct,sys; d=open(sys.argv[1],'rb').read(24); print('%dx%d' % struct.unpack('>II', d[16:24]))" "$1"; }
+# Runs prism, keeping stdout, stderr and the exit code.
+run() { "$prism" "$@" >"$work/out" 2>"$work/err"; rc=$?; }
+one_line() { [ "$(wc -l <"$work/err")" = 1 ] || fail "expected one line on stderr, got: $(cat "$work/err")"; }
+
+case "$case" in
+  unknown_command)
+    run rendr "$good" -o "$work/x.exr"
+    [ $rc -ne 0 ] || fail "exit code 0"
+    one_line
+    grep -qx "prism: unknown command 'rendr' (did you mean render?)" "$work/err" || fail "got: $(cat "$work/err")" ;;
+  unknown_option)
+    run render "$good" --samples-per-pixel 4 -o "$work/x.exr"
+    [ $rc -ne 0 ] || fail "exit code 0"
+    one_line
+    grep -qx "prism render: unknown option '--samples-per-pixel' (did you mean --spp?)" "$work/err" || fail "got: $(cat "$work/err")"
+    run compare "$good" --channel moment -o "$work/c"
+    grep -qx "prism compare: unknown option '--channel' (did you mean --channels?)" "$work/err" || fail "got: $(cat "$work/err")"
+    [ ! -e "$work/c" ] || fail "an output folder was left" ;;
+  parse_error_prefix)
+    run render "$good" --spp abc -o "$work/x.exr"
+    [ $rc -ne 0 ] || fail "exit code 0"
+    one_line
+    grep -q "^prism render: --spp" "$work/err" || fail "got: $(cat "$work/err")" ;;
+  version)
+    run --version
+    [ $rc -eq 0 ] || fail "exit code $rc"
+    head -1 "$work/out" | grep -Eq '^prism [0-9]+\.[0-9]+\.[0-9]+ \(built for [a-z0-9-]+\)$' || fail "first line: $(head -1 "$work/out")"
+    for lib in Embree OpenEXR oneTBB Draco meshoptimizer libwebp zlib; do
+      grep -Eq "^  $lib [0-9]" "$work/out" || fail "no $lib version in: $(cat "$work/out")"
+    done ;;
+  png_output)
+    run render "$good" --res 16x16 --spp 1 -o "$work/only.png"
+    [ $rc -eq 0 ] || fail "exit code $rc: $(cat "$work/err")"
+    [ -s "$work/only.png" ] || fail "no PNG written"
+    [ ! -e "$work/only.exr" ] || fail "an EXR was written too"
+    [ "$(png_size "$work/only.png")" = 16x16 ] || fail "PNG is $(png_size "$work/only.png")"
+    # The same preview the EXR render writes beside its EXR.
+    run render "$good" --res 16x16 --spp 1 -o "$work/both.exr"
+    cmp -s "$work/only.png" "$work/both.png" || fail "the PNG differs from the EXR render's preview" ;;
+  yfov_degrees)
+    run render "$cornell" --res 24x24 --spp 1 --yfov 40deg -o "$work/deg.exr"
+    [ $rc -eq 0 ] || fail "--yfov 40deg: $(cat "$work/err")"
+    run render "$cornell" --res 24x24 --spp 1 --fov 40 -o "$work/fov.exr"
+    [ $rc -eq 0 ] || fail "--fov 40: $(cat "$work/err")"
+    run render "$cornell" --res 24x24 --spp 1 --yfov 0.6981317 -o "$work/rad.exr"
+    cmp -s "$work/deg.exr" "$work/fov.exr" || fail "--fov 40 and --yfov 40deg differ"
+    cmp -s "$work/deg.exr" "$work/rad.exr" || fail "--yfov 40deg and 0.6981317 rad differ"
+    run render "$cornell" --res 24x24 --spp 1 --yfov 40 -o "$work/bad.exr"
+    [ $rc -ne 0 ] || fail "--yfov 40 (radians) accepted"
+    grep -q "40deg" "$work/err" || fail "the error does not name the fix: $(cat "$work/err")" ;;
+  cube_space)
+    run render "$good" --res 8x8 --spp 1 --cube "$repo/tests/cli/hostile/cube/good_sigmoid_wrgb.cube" -o "$work/w.exr"
+    [ $rc -eq 0 ] || fail "a wRGB cube without --space: $(cat "$work/err")"
+    grep -q "wrgb" "$work/err" || fail "the summary does not say the cube's space: $(cat "$work/err")" ;;
+  camera_aspect)
+    # The Cornell box's camera is square (aspectRatio 1): without --res the
+    # image is 640 wide and square.
+    run render "$cornell" --spp 1 --max-depth 0 -o "$work/c.png"
+    [ $rc -eq 0 ] || fail "$(cat "$work/err")"
+    [ "$(png_size "$work/c.png")" = 640x640 ] || fail "without --res: $(png_size "$work/c.png"), camera aspect 1"
+    run render "$cornell" --spp 1 --max-depth 1 --res 64x36 -o "$work/r.png"
+    [ "$(png_size "$work/r.png")" = 64x36 ] || fail "--res 64x36 gave $(png_size "$work/r.png")" ;;
+  scene_settings)
+    python3 - "$good" "$work/set.gltf" <<'PY'
+import json, sys
+g = json.load(open(sys.argv[1]))
+g["asset"]["extras"] = {"prism:render": {"max_depth": 3, "exposure": 1.5}}
+json.dump(g, open(sys.argv[2], "w"))
+PY
+    run render "$work/set.gltf" --res 16x16 --spp 2 -o "$work/a.exr"
+    [ $rc -eq 0 ] || fail "$(cat "$work/err")"
+    grep -q "prism:render): .*max_depth=3" "$work/err" && grep -q "prism:render): .*exposure=1.5" "$work/err" || fail "no note of the scene's settings: $(cat "$work/err")"
+    run render "$good" --res 16x16 --spp 2 --max-depth 3 --exposure 1.5 -o "$work/b.exr"
+    cmp -s "$work/a.png" "$work/b.png" || fail "the scene's settings render unlike the same options given"
+    cmp -s "$work/a.exr" "$work/b.exr" || fail "EXRs differ"
+    # The command line wins.
+    run render "$work/set.gltf" --res 16x16 --spp 2 --max-depth 7 -o "$work/c.exr"
+    grep -q "max_depth=3" "$work/err" && fail "the scene's max_depth overrode --max-depth 7"
+    python3 - "$good" "$work/bad.gltf" <<'PY'
+import json, sys
+g = json.load(open(sys.argv[1]))
+g["asset"]["extras"] = {"prism:render": {"max_depth": "deep"}}
+json.dump(g, open(sys.argv[2], "w"))
+PY
+    run render "$work/bad.gltf" --res 16x16 --spp 2 -o "$work/d.exr"
+    [ $rc -ne 0 ] || fail "max_depth \"deep\" accepted"
+    one_line
+    grep -q "bad.gltf: asset extras \"prism:render\": max_depth: must be a number" "$work/err" || fail "got: $(cat "$work/err")" ;;
+  compare_truth)
+    run compare "$good" --channels truth,moment -i D65 --res 8x8 --spp 1 -o "$work/t"
+    [ $rc -ne 0 ] || fail "truth without measured materials accepted (ΔE 0 by construction)"
+    one_line
+    grep -q "no material has a measured spectrum" "$work/err" || fail "got: $(cat "$work/err")"
+    run compare "$good" -i D65 --res 8x8 --spp 1 -o "$work/d"
+    [ $rc -eq 0 ] || fail "default channels: $(cat "$work/err")"
+    grep -q "warning: .*truth left out" "$work/err" || fail "no warning: $(cat "$work/err")"
+    grep -q "^truth," "$work/d/table.csv" && fail "a truth row in the table"
+    true ;;
+  compare_budget)
+    run compare "$cornell" --channels moment,sigmoid -i D65 --res 16x16 --time-limit 0.5 --threads 1 --tonemap aces -o "$work/b"
+    [ $rc -eq 0 ] || fail "$(cat "$work/err")"
+    grep -q "time limit: [0-9]* spp" "$work/out" || fail "no spp reported: $(cat "$work/out")"
+    [ -s "$work/b/sheet.png" ] || fail "no sheet" ;;
+  compare_sigint)
+    # Job control on: a background job of a script otherwise starts with
+    # SIGINT ignored, and the test would not test the signal.
+    set -m
+    "$prism" compare "$cornell" --channels moment,sigmoid -i D65 --res 32x32 --spp 1000000 -o "$work/s" >"$work/out" 2>"$work/err" &
+    pid=$!
+    sleep 3
+    kill -INT $pid
+    wait $pid; rc=$?
+    set +m
+    [ $rc -ne 0 ] || fail "exit code 0 after SIGINT"
+    grep -q "interrupted by SIGINT after [0-9]* of 1000000 spp; wrote" "$work/err" || fail "got: $(cat "$work/err")"
+    for f in sheet.png table.csv table.json moment-D65.exr sigmoid-D65.exr; do
+      [ -s "$work/s/$f" ] || fail "$f missing after SIGINT"
+    done ;;
+  deprecated_alias)
+    run compare "$cornell" --channels moment,sigmoid -i D65 --res 8x8 --spp 1 --max-de 2 -o "$work/a"
+    [ $rc -eq 0 ] || fail "$(cat "$work/err")"
+    [ "$(grep -c 'warning: --max-de is deprecated, use --de-scale' "$work/err")" = 1 ] || fail "got: $(cat "$work/err")"
+    grep -q '"max_de": 2.0' "$work/a/table.json" || fail "--max-de 2 not applied" ;;
+  *) fail "unknown case" ;;
+esac
+echo "ok: $case"
