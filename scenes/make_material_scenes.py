@@ -214,8 +214,10 @@ class Gltf:
             n["scale"] = list(s)
         self.nodes.append(n)
 
-    def write(self, name, eye, target, yfov=0.6, bin_name=None):
-        """bin_name: use that scene's .bin (the same geometry) instead of writing one."""
+    def write(self, name, eye, target, yfov=0.6, bin_name=None, render=None):
+        """bin_name: use that scene's .bin (the same geometry) instead of writing one.
+        render: the scene's own render settings, asset extras "prism:render"
+        (docs/scene-settings.md): what a plain `prism render` needs to show it."""
         # look-at camera (glTF cameras look down -Z)
         f = [target[i] - eye[i] for i in range(3)]
         ln = math.sqrt(sum(x * x for x in f))
@@ -231,6 +233,8 @@ class Gltf:
              "cameras": [{"type": "perspective", "perspective": {"yfov": yfov, "aspectRatio": 16 / 9, "znear": 0.01}}],
              "buffers": [{"byteLength": len(self.bin), "uri": (bin_name or name) + ".bin"}], "bufferViews": self.views,
              "accessors": self.accessors}
+        if render:
+            g["asset"]["extras"] = {"prism:render": render}
         if self.used:
             g["extensionsUsed"] = sorted(self.used)
         if self.images:
@@ -321,7 +325,10 @@ def prism_spectrum():
     screen = g.material("screen", (0.9, 0.9, 0.9), 0, 1)
     g.node(g.mesh(shapes.box(0.005, 0.3, length / 2 + 0.1), screen), t=world(along(p2, d_out, 0.6)), r=quat(phi - dev / 2))
     scr = world(along(p2, d_out, 0.6))
-    g.write("prism-spectrum", (scr[0] - 0.95, 1.0, 0.95), (scr[0] - 0.3, 0.58, 0.0), yfov=0.6)
+    # A dark room (a dim environment), deep paths through the prism, the
+    # bright spectrum a stop down.
+    g.write("prism-spectrum", (scr[0] - 0.95, 1.0, 0.95), (scr[0] - 0.3, 0.58, 0.0), yfov=0.6,
+            render={"env_strength": 0.03, "max_depth": 12, "exposure": -1})
 
 
 def liquid_glass():
@@ -337,7 +344,9 @@ def liquid_glass():
                             glass_ext(1.333, {"thicknessFactor": 0.4, "attenuationDistance": 0.15,
                                               "attenuationColor": list(colour)}), {"prism:ior": "water"})
         g.node(g.mesh(cylinder(r_liquid, y_liquid, 0.42, 64), liquid))
-        g.write(name, (0.0, 0.8, 1.6), (0, 0.3, 0), bin_name=bin_name)
+        # glass in, liquid in, out, glass out and back: 16 bounces (at 5
+        # the liquid renders black)
+        g.write(name, (0.0, 0.8, 1.6), (0, 0.3, 0), bin_name=bin_name, render={"max_depth": 16})
     # 1 mm wider and lower than the cavity: it overlaps the wall (media rule)
     scene("liquid-glass", 0.231, 0.029)
     # 0.5 mm inside the cavity: glass -> air -> liquid, two separate
@@ -355,7 +364,7 @@ def liquid_glass():
                         glass_ext(1.333, {"thicknessFactor": 0.4, "attenuationDistance": 0.15,
                                           "attenuationColor": [0.9, 0.15, 0.1]}), {"prism:ior": "water"})
     g.node(g.mesh(cylinder(0.231, 0.02, 0.44, 64), liquid))
-    g.write("liquid-column", (0.0, 0.8, 1.6), (0, 0.3, 0))
+    g.write("liquid-column", (0.0, 0.8, 1.6), (0, 0.3, 0), render={"max_depth": 16})
 
 
 def soap_bubble():
@@ -387,7 +396,9 @@ def soap_bubble():
     s = g.mesh(shapes.sphere(0.3, 64, 32), bubble)
     for x, y, sc in ((-0.45, 0.5, 1.0), (0.35, 0.65, 0.7), (0.05, 0.25, 0.5)):
         g.node(s, t=(x, y, 0), s=(sc, sc, sc))
-    g.write("soap-bubble", (0, 0.5, 2.0), (0, 0.45, 0))
+    # Against the black backdrop auto-exposure would key on the bubbles'
+    # faint film: a fixed exposure shows them as the gallery does.
+    g.write("soap-bubble", (0, 0.5, 2.0), (0, 0.45, 0), render={"exposure_fixed": True, "exposure": 2})
 
 
 def car_paint():

@@ -12,7 +12,10 @@ OUT=out/material-gallery
 mkdir -p "$OUT" scenes/gallery
 SCALE=${SCALE:-1}
 
-# scene | spp | extra options
+# scene | spp | extra options. What each scene needs to render as intended
+# (depth, environment, exposure) is in the scene itself (asset extras
+# "prism:render", docs/scene-settings.md); here only the gallery's size and
+# sample count.
 while IFS='|' read -r scene spp opts; do
   [ -n "$scene" ] || continue
   if [ -n "${ONLY:-}" ] && [ "$ONLY" != "$scene" ]; then continue; fi
@@ -26,10 +29,10 @@ while IFS='|' read -r scene spp opts; do
     cp "$OUT/$scene-$lc.png" "scenes/gallery/$scene-$lc.png"
   done
 done <<'SCENES'
-soap-bubble|1024|--res 320x180 --exposure-fixed --exposure 2
+soap-bubble|1024|--res 320x180
 car-paint|256|--res 320x180
 velvet|256|--res 320x180
-liquid-glass|512|--res 320x180 --max-depth 16
-prism-spectrum|6144|--res 240x135 --env-strength 0.03 --max-depth 12 --exposure -1
+liquid-glass|512|--res 320x180
+prism-spectrum|6144|--res 240x135
 SCENES
 echo "material gallery: scenes/gallery/{soap-bubble,car-paint,velvet,liquid-glass,prism-spectrum}-{d65,fl11}.png"

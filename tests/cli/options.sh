@@ -102,6 +102,15 @@ PY
     [ $rc -ne 0 ] || fail "max_depth \"deep\" accepted"
     one_line
     grep -q "bad.gltf: asset extras \"prism:render\": max_depth: must be a number" "$work/err" || fail "got: $(cat "$work/err")" ;;
+  shipped_scene_settings)
+    # The glass of liquid needs 16 bounces (at 5 the liquid is black): the
+    # shipped scene says so itself, so the default render equals the one
+    # with --max-depth 16.
+    gap="$repo/scenes/materials/liquid-glass-gap.gltf"
+    run render "$gap" --res 32x18 --spp 2 -o "$work/default.exr"
+    [ $rc -eq 0 ] || fail "$(cat "$work/err")"
+    run render "$gap" --res 32x18 --spp 2 --max-depth 16 -o "$work/d16.exr"
+    cmp -s "$work/default.exr" "$work/d16.exr" || fail "the default render of liquid-glass-gap is not its --max-depth 16 render" ;;
   compare_truth)
     run compare "$good" --channels truth,moment -i D65 --res 8x8 --spp 1 -o "$work/t"
     [ $rc -ne 0 ] || fail "truth without measured materials accepted (ΔE 0 by construction)"
