@@ -17,6 +17,7 @@ void add_spectrum_command(CLI::App& app) {
     std::string file;
     std::string illuminants = "D65";
     bool csv = false;
+    std::string units;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -26,8 +27,11 @@ void add_spectrum_command(CLI::App& app) {
                   "comma-separated CIE names or CSV paths; 'table1' = the 24 of the paper's Table 1")
       ->capture_default_str();
   sub->add_flag("--csv", opt->csv, "one CSV row per spectrum and illuminant");
+  sub->add_option("--units", opt->units,
+                  "the file's units when not nm and fractions: um (wavelengths), percent (reflectance), fraction "
+                  "(reflectances above 2 as they are); comma-separated, e.g. um,percent");
   sub->callback([opt] {
-    const SpectraTable table = read_spectra_csv(opt->file, SpectrumKind::Reflectance);
+    const SpectraTable table = read_spectra_csv(opt->file, SpectrumKind::Reflectance, SpectraUnits::parse(opt->units));
     const std::vector<std::string> names = split_illuminant_list(opt->illuminants);
     if (names.empty()) throw Error("--illuminant: empty list");
     std::vector<Illuminant> ils;

@@ -67,7 +67,8 @@ std::vector<std::string> split_illuminant_list(const std::string& list) {
 Illuminant illuminant(const std::string& name_or_path) {
   const bool looks_like_path = name_or_path.find('/') != std::string::npos ||
                                (name_or_path.size() > 4 &&
-                                lower(name_or_path.substr(name_or_path.size() - 4)) == ".csv");
+                                lower(name_or_path.substr(name_or_path.size() - 4)) == ".csv") ||
+                               lower(name_or_path).find(".csv:") != std::string::npos;
   if (!looks_like_path) {
     const std::string want = lower(name_or_path);
     for (const std::string& n : builtin_illuminant_names()) {
@@ -82,7 +83,21 @@ Illuminant illuminant(const std::string& name_or_path) {
                 "' (built in: A, B, C, D50..D75, E, FL1..FL12, FL3.1..FL3.15, HP1..HP5, "
                 "LED-B1..LED-V2, ID50, ID65, cornell_box_light; or give a CSV path)");
   }
-  return from_table(read_spectra_csv(name_or_path, SpectrumKind::Emission), name_or_path);
+  // FILE.csv:COLUMN names one column of a table (issue 29): a lamp is one
+  // spectrum, so a file of several needs the one to use named.
+  std::string path = name_or_path, column;
+  const size_t colon = lower(name_or_path).rfind(".csv:");
+  if (colon != std::string::npos) path = name_or_path.substr(0, colon + 4), column = name_or_path.substr(colon + 5);
+  SpectraTable t = read_spectra_csv(path, SpectrumKind::Emission);
+  if (!column.empty()) {
+    const size_t c = t.column_index(column, path);
+    t.columns = {t.columns[c]};
+    t.names = {t.names[c]};
+  } else if (t.names.size() > 1) {
+    throw Error(path + ": " + std::to_string(t.names.size()) + " spectra ('" + t.names[0] + "', '" + t.names[1] +
+                "', ...); an illuminant is one: name the column as " + path + ":" + t.names[0]);
+  }
+  return from_table(t, name_or_path);
 }
 
 }  // namespace prism

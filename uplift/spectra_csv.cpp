@@ -1,5 +1,6 @@
 #include "uplift/spectra_csv.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -67,8 +68,85 @@ size_t SpectraTable::column_index(const std::string& name, const std::string& so
   throw Error(source + ": no column named '" + name + "'");
 }
 
+SpectraUnits SpectraUnits::parse(const std::string& list, const std::string& option) {
+  SpectraUnits u;
+  size_t start = 0;
+  for (;;) {
+    const size_t comma = list.find(',', start);
+    const std::string item = trim(std::string_view(list).substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (item == "nm") u.wavelength = Wavelength::Nanometre;
+    else if (item == "um" || item == "\u00b5m" || item == "micrometre" || item == "micron") u.wavelength = Wavelength::Micrometre;
+    else if (item == "fraction") u.value = Value::Fraction;
+    else if (item == "percent" || item == "%") u.value = Value::Percent;
+    else if (!item.empty()) throw Error(option + ": '" + item + "' is not one of nm, um, fraction, percent");
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return u;
+}
+
+namespace {
+
+std::string g(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+// Units and plausibility (issue 29): a file in µm or percent renders as
+// flat grey or L* = 343 when read as nm and fractions, so it is refused
+// with the fix named unless its units are given; noise just below zero is
+// clamped with a warning.
+void check_units(SpectraTable& t, const std::string& source, SpectrumKind kind, const SpectraUnits& units) {
+  using U = SpectraUnits;
+  if (units.wavelength == U::Wavelength::Micrometre) {
+    for (double& l : t.wavelengths) l *= 1000.0;
+  } else if (t.wavelengths.back() < 100.0) {
+    throw Error(source + ": wavelengths " + g(t.wavelengths.front()) + ".." + g(t.wavelengths.back()) +
+                " look like micrometres, prism reads nanometres: multiply them by 1000 or give --units um");
+  }
+  for (size_t c = 0; c < t.columns.size(); ++c) {
+    std::vector<double>& col = t.columns[c];
+    const std::string what = "column " + std::to_string(c + 2) + " (" + t.names[c] + ")";
+    if (kind == SpectrumKind::Reflectance) {
+      if (units.value == U::Value::Percent) {
+        for (double& v : col) v /= 100.0;
+      } else if (units.value == U::Value::Auto) {
+        double hi = 0;
+        for (double v : col) hi = std::max(hi, v);
+        if (hi > 2.0)
+          throw Error(source + ": " + what + ": reflectance up to " + g(hi) +
+                      " looks like percent, prism reads fractions (0-1): divide by 100 or give --units percent "
+                      "(--units fraction keeps it)");
+      }
+    }
+    double peak = 0;
+    for (double v : col) peak = std::max(peak, v);
+    const double tolerance = kind == SpectrumKind::Reflectance ? kNegativeTolerance : kNegativeTolerance * peak;
+    size_t clamped = 0;
+    double lowest = 0;
+    for (size_t r = 0; r < col.size(); ++r) {
+      if (col[r] >= 0) continue;
+      if (col[r] < -tolerance)
+        throw Error(source + ": " + what + " at " + g(t.wavelengths[r]) + " nm: negative " +
+                    (kind == SpectrumKind::Reflectance ? "reflectance " : "power ") + g(col[r]) + " (below the " +
+                    (kind == SpectrumKind::Reflectance ? "noise tolerance -" + g(tolerance)
+                                                       : "noise tolerance of 1% of the peak, -" + g(tolerance)) +
+                    ")");
+      lowest = std::min(lowest, col[r]);
+      col[r] = 0;
+      ++clamped;
+    }
+    if (clamped)
+      t.warnings.push_back(source + ": " + what + ": " + std::to_string(clamped) + " value" + (clamped > 1 ? "s" : "") +
+                           " between " + g(lowest) + " and 0 clamped to 0 (measurement noise)");
+  }
+}
+
+}  // namespace
+
 SpectraTable parse_spectra_csv(const std::string& text, const std::string& source,
-                               SpectrumKind kind) {
+                               SpectrumKind kind, const SpectraUnits& units) {
   SpectraTable t;
   std::istringstream in(text);
   std::string raw;
@@ -110,15 +188,19 @@ SpectraTable parse_spectra_csv(const std::string& text, const std::string& sourc
     t.wavelengths.push_back(lambda);
     for (size_t c = 1; c < cells.size(); ++c) {
       const double v = parse_number(cells[c], source, line_no, c, t.names[c - 1]);
-      if (v < 0)
+      // Far below zero is an error here, with its line; small negatives
+      // are noise (check_units) once the column's units are known.
+      if (v < -kNegativeTolerance * (units.value == SpectraUnits::Value::Percent ? 100.0 : 1.0) &&
+          kind == SpectrumKind::Reflectance)
         fail(source, line_no, std::string("column ") + std::to_string(c + 1) + " (" + t.names[c - 1] +
-                                  "): negative " +
-                                  (kind == SpectrumKind::Reflectance ? "reflectance " : "power ") + cells[c]);
+                                  "): negative reflectance " + cells[c] + " (values down to -" +
+                                  g(kNegativeTolerance) + " are clamped as measurement noise)");
       t.columns[c - 1].push_back(v);
     }
   }
   if (!have_header) throw Error(source + ": empty file (no header 'wavelength_nm,...')");
   if (t.wavelengths.empty()) throw Error(source + ": no data rows after the header");
+  check_units(t, source, kind, units);
   return t;
 }
 
@@ -139,8 +221,10 @@ std::string read_text_file(const std::string& path, size_t max_bytes) {
   return s;
 }
 
-SpectraTable read_spectra_csv(const std::string& path, SpectrumKind kind) {
-  return parse_spectra_csv(read_text_file(path, 64u << 20), path, kind);
+SpectraTable read_spectra_csv(const std::string& path, SpectrumKind kind, const SpectraUnits& units) {
+  SpectraTable t = parse_spectra_csv(read_text_file(path, 64u << 20), path, kind, units);
+  for (const std::string& w : t.warnings) std::fprintf(stderr, "prism: warning: %s\n", w.c_str());
+  return t;
 }
 
 void write_file_atomically(const std::string& path, const std::string& bytes) {

@@ -146,6 +146,54 @@ PY
     [ $rc -eq 0 ] || fail "$(cat "$work/err")"
     [ "$(grep -c 'warning: --max-de is deprecated, use --de-scale' "$work/err")" = 1 ] || fail "got: $(cat "$work/err")"
     grep -q '"max_de": 2.0' "$work/a/table.json" || fail "--max-de 2 not applied" ;;
+  query_spectra_layout)
+    # query --spectra writes the layout `prism spectrum` reads.
+    printf 'r,g,b\n0.8,0.2,0.1\n0.1,0.5,0.9\n' >"$work/in.csv"
+    run query --rgb "$work/in.csv" --spectra
+    [ $rc -eq 0 ] || fail "$(cat "$work/err")"
+    head -1 "$work/out" | grep -qx "wavelength_nm,0.8 0.2 0.1,0.1 0.5 0.9" || fail "header: $(head -1 "$work/out")"
+    cp "$work/out" "$work/spectra.csv"
+    run spectrum "$work/spectra.csv" --csv
+    [ $rc -eq 0 ] || fail "prism spectrum refuses query's output: $(cat "$work/err")"
+    grep -q "^0.8 0.2 0.1,D65," "$work/out" || fail "$(cat "$work/out")" ;;
+  query_inputs)
+    # Inputs echo exactly as given; clamping is reported; stdin and inline.
+    printf 'r,g,b\n0.8,0.2,0.1\n1.2,-0.1,0.3\n' >"$work/in.csv"
+    run query --rgb "$work/in.csv" --wavelengths 400:700:100
+    [ $rc -eq 0 ] || fail "$(cat "$work/err")"
+    sed -n 2p "$work/out" | grep -q "^0.8,0.2,0.1," || fail "echo: $(sed -n 2p "$work/out")"
+    grep -q "in.csv:3: 1.2,-0.1,0.3 is outside \[0, 1\]: uplifted as 1,0,0.3" "$work/err" || fail "no clamp warning: $(cat "$work/err")"
+    cp "$work/out" "$work/file.out"
+    "$prism" query --rgb - --wavelengths 400:700:100 <"$work/in.csv" >"$work/stdin.out" 2>/dev/null || fail "--rgb - failed"
+    cmp -s "$work/file.out" "$work/stdin.out" || fail "stdin differs from the file"
+    run query --rgb 0.8,0.2,0.1 --wavelengths 400:700:100
+    [ $rc -eq 0 ] || fail "inline: $(cat "$work/err")"
+    [ "$(sed -n 2p "$work/out")" = "$(sed -n 2p "$work/file.out")" ] || fail "inline differs: $(sed -n 2p "$work/out")" ;;
+  illuminant_column)
+    printf 'wavelength_nm,a,b\n380,1,2\n780,1,3\n' >"$work/lamps.csv"
+    run render "$good" --res 8x8 --spp 1 -i "$work/lamps.csv" -o "$work/x.exr"
+    [ $rc -ne 0 ] || fail "a 2-column CSV accepted as one illuminant"
+    one_line
+    grep -q "lamps.csv: 2 spectra ('a', 'b', ...); an illuminant is one: name the column as .*lamps.csv:a" "$work/err" || fail "got: $(cat "$work/err")"
+    [ ! -e "$work/x.exr" ] || fail "output written"
+    run render "$good" --res 8x8 --spp 1 -i "$work/lamps.csv:b" -o "$work/y.exr"
+    [ $rc -eq 0 ] || fail "FILE.csv:b: $(cat "$work/err")" ;;
+  spectrum_units)
+    printf 'wavelength_nm,a\n0.40,0.2\n0.70,0.5\n' >"$work/um.csv"
+    run spectrum "$work/um.csv"
+    [ $rc -ne 0 ] || fail "micrometres read as nm"
+    one_line
+    grep -q "look like micrometres.*--units um" "$work/err" || fail "got: $(cat "$work/err")"
+    run spectrum "$work/um.csv" --units um --csv
+    [ $rc -eq 0 ] || fail "--units um: $(cat "$work/err")"
+    printf 'wavelength_nm,a\n400,20\n700,50\n' >"$work/pc.csv"
+    run spectrum "$work/pc.csv"
+    [ $rc -ne 0 ] || fail "percent read as fractions (L* > 100)"
+    grep -q "looks like percent.*--units percent" "$work/err" || fail "got: $(cat "$work/err")"
+    printf 'wavelength_nm,a\n400,0.2\n500,-0.001\n700,0.5\n' >"$work/noise.csv"
+    run spectrum "$work/noise.csv"
+    [ $rc -eq 0 ] || fail "-0.001 refused: $(cat "$work/err")"
+    grep -q "warning: .*noise.csv: column 2 (a): 1 value between -0.001 and 0 clamped to 0" "$work/err" || fail "no warning: $(cat "$work/err")" ;;
   *) fail "unknown case" ;;
 esac
 echo "ok: $case"
