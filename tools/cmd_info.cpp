@@ -3,11 +3,13 @@
 // extensions, images (source, format, size, decoded bytes), lights,
 // cameras, variants, animations, and what was ignored and why.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
 #include "renderer/gltf/loader.h"
 #include "renderer/scene/mesh_topology.h"
+#include "renderer/scene/measured_materials.h"
 #include "tools/commands.h"
 
 namespace prism::cli {
@@ -33,10 +35,24 @@ void textures_of(const render::Material& m, std::vector<std::string>& out) {
                     (slot->transform.identity ? "" : " (transformed)"));
 }
 
-void print(const render::Scene& s) {
+void print(const render::Scene& s, const render::MeasuredMaterials& measured) {
   const render::SceneInfo& in = s.info;
   std::printf("%s\n", s.source.c_str());
   std::printf("  generator: %s\n", in.generator.empty() ? "(not stated)" : in.generator.c_str());
+  // The scene's own render settings (docs/scene-settings.md).
+  std::vector<std::string> settings;
+  for (const render::SceneSetting& st : in.render_settings) {
+    std::string v = st.kind == render::SceneSetting::Kind::Boolean ? (st.boolean ? "true" : "false")
+                    : st.kind == render::SceneSetting::Kind::Text  ? "\"" + st.text + "\""
+                                                                    : std::string();
+    if (st.kind == render::SceneSetting::Kind::Number) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%g", st.number);
+      v = b;
+    }
+    settings.push_back(st.key + "=" + v + " (" + st.where + ")");
+  }
+  std::printf("  render settings (prism:render): %s\n", join(settings).c_str());
   std::printf("  extensions used: %s\n", join(in.extensions_used).c_str());
   std::printf("  extensions required: %s\n", join(in.extensions_required).c_str());
   size_t prims = 0, tris = 0, placed_tris = 0;
@@ -67,6 +83,11 @@ void print(const render::Scene& s) {
                 m.alpha_mode == render::AlphaMode::Mask ? ", alpha MASK" : m.alpha_mode == render::AlphaMode::Blend ? ", alpha BLEND" : "",
                 m.double_sided ? ", double sided" : "");
     std::printf("      textures: %s\n      extensions: %s\n", join(tex).c_str(), join(m.extensions).c_str());
+    if (m.is_emissive() || m.emissive_texture.valid())
+      std::printf("      emission: (%.4g, %.4g, %.4g) = factor x strength %g%s\n", m.emissive[0], m.emissive[1],
+                  m.emissive[2], m.emissive_strength, m.emissive_texture.valid() ? " x emissiveTexture" : "");
+    if (i < measured.spectrum_of_material.size() && measured.spectrum_of_material[i] >= 0)
+      std::printf("      prism:reflectance: a measured spectrum (the truth channel of compare uses it)\n");
   }
   std::printf("images (%zu decoded, %s):\n", s.images.size(), mib(s.texture_bytes()).c_str());
   for (size_t i = 0; i < s.images.size(); ++i) {
@@ -90,7 +111,9 @@ void print(const render::Scene& s) {
     const render::CameraDesc& c = s.cameras[i];
     const render::Vec3f o = c.to_world.point({0, 0, 0});
     if (c.projection == render::Projection::Perspective)
-      std::printf("  %zu '%s': perspective, yfov %.4g rad, at (%g, %g, %g)\n", i, c.name.c_str(), c.yfov, o.x, o.y, o.z);
+      std::printf("  %zu '%s': perspective, yfov %.4g rad (%.1f deg), aspect ratio %s, at (%g, %g, %g)\n", i,
+                  c.name.c_str(), c.yfov, c.yfov * 180.0 / M_PI,
+                  c.aspect > 0 ? std::to_string(c.aspect).substr(0, 6).c_str() : "none (from --res)", o.x, o.y, o.z);
     else
       std::printf("  %zu '%s': orthographic, xmag %g ymag %g, at (%g, %g, %g)\n", i, c.name.c_str(), c.xmag, c.ymag,
                   o.x, o.y, o.z);
@@ -123,7 +146,8 @@ void add_info_command(CLI::App& app) {
     lo.scene = opt->scene_index;
     lo.variant = opt->variant;
     lo.allow_outside_uris = opt->allow_outside;
-    print(render::load_gltf(opt->scene, lo));
+    const render::Scene scene = render::load_gltf(opt->scene, lo);
+    print(scene, render::load_measured_materials(opt->scene, opt->allow_outside));
   });
 }
 

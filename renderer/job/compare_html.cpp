@@ -80,14 +80,22 @@ table.grid td{vertical-align:top;padding:2px 4px} canvas{image-rendering:pixelat
 .sw{display:inline-block;width:14px;height:14px;border:1px solid #888;vertical-align:middle}
 table.stats{border-collapse:collapse} table.stats th{cursor:pointer;background:#eee} table.stats td,table.stats th{border:1px solid #ccc;padding:2px 8px;text-align:right}
 .box{border:1px solid #ddd;padding:8px}
-#readout{position:fixed;right:8px;top:8px;background:#fffe;z-index:2;box-shadow:0 1px 4px #0003}
+.main{display:flex;align-items:flex-start;gap:12px}
+.gridwrap{flex:1 1 auto;min-width:0;overflow-x:auto}
+#readout{position:sticky;top:8px;flex:0 0 auto;max-height:calc(100vh - 16px);overflow:auto;background:#fff}
 )";
 
 // The page's logic, plain JS.
 const char* kScript = R"JS(
 const D = JSON.parse(document.getElementById('data').textContent);
 const W = D.w, H = D.h, C = D.channels.length, I = D.illuminants.length;
-const scale = Math.max(1, Math.floor(256 / Math.max(W, H)));
+// Cells as large as 256 px, but every column of the grid fits beside the
+// readout (at 1400 px the last ΔE column was cut off); below 1 the images
+// are scaled down by CSS (pixelOf measures the canvas as shown).
+const columns = C + D.de.slice(0, C).filter(d => d !== null).length;
+const roomy = Math.max(1, Math.floor(256 / Math.max(W, H)));
+const fit = Math.max(320, document.documentElement.clientWidth - 420) / (columns * (W + 8) + 120);
+const scale = Math.min(roomy, fit);
 const srgb = [], de = [];
 let sel = {x: 0, y: 0, il: 0}, pinned = false;
 function decode(b64) {
@@ -299,7 +307,8 @@ std::string compare_html(const HtmlReport& r) {
                   "</title><style>" + kStyle + "</style></head><body>\n<h1>" + html_escape(r.title) + "</h1>\n";
   h += "<p>Hover a pixel of any image for every channel's sRGB and its ΔE00 to <b>" + html_escape(r.reference) +
        "</b> under that row's illuminant; click to pin. ΔE maps: black 0 to red " + std::to_string(r.max_de).substr(0, 5) +
-       ".</p>\n<div class=\"box\" id=\"readout\">decoding…</div><table class=\"grid\" id=\"grid\"></table>\n"
+       ".</p>\n<div class=\"main\"><div class=\"gridwrap\"><table class=\"grid\" id=\"grid\"></table></div>"
+       "<div class=\"box\" id=\"readout\">decoding…</div></div>\n"
        "<h2>Flip / swipe</h2><div class=\"box\">A <select id=\"va\"></select> B <select id=\"vb\"></select> "
        "<select id=\"mode\"><option value=\"flip\">flip</option><option value=\"swipe\">swipe</option></select> "
        "<button id=\"flip\">flip A/B</button> <label><input type=\"checkbox\" id=\"auto\"> auto</label> "

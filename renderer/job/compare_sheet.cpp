@@ -109,7 +109,14 @@ void write_sheet_png(const std::string& path, int w, int h, const std::vector<st
                      const std::vector<std::string>& row_labels, const std::string& title, double max_de) {
   size_t cols = 0;
   for (const auto& r : rows) cols = std::max(cols, r.size());
-  const int label_h = 22, left = 90, top = 34, gap = 6, scale_h = 46;
+  // The row labels' column: 90 px, wider when a label needs it (an
+  // illuminant CSV's file name: "cornell_box_light.csv" was cut to "cornell_").
+  int left = 90;
+  for (const std::string& l : row_labels) {
+    std::string t = l;
+    left = std::max(left, 8 + 2 * stb_easy_font_width(t.data()) + 8);
+  }
+  const int label_h = 22, top = 34, gap = 6, scale_h = 46;
   const int width = left + int(cols) * (w + gap) + gap;
   const int height = top + int(rows.size()) * (h + label_h + gap) + scale_h;
   Canvas c(width, height);

@@ -151,9 +151,22 @@ EnvironmentImage read_environment_image(const std::string& path, std::vector<std
   if (ext == ".exr") im = read_exr(path);
   else if (ext == ".hdr") im = read_hdr(path);
   else throw Error(path + ": the environment map must be OpenEXR (.exr) or Radiance (.hdr)");
+  // Filtered and compressed HDRIs (every Blender studio light) hold tiny
+  // negative components, ringing around zero: below 5% of the image's mean
+  // component (the studio lights' reach -2.5%, night.exr) they are noise
+  // and become 0 silently; larger negatives and
+  // non-finite values are a defect worth a warning.
+  double mean = 0;
+  size_t n = 0;
+  for (float v : im.rgb)
+    if (std::isfinite(v) && v > 0) mean += v, ++n;
+  mean = n ? mean / double(im.rgb.size()) : 0;
+  const double noise = 0.05 * mean;
   size_t bad = 0, clamped = 0;
   for (float& v : im.rgb) {
-    if (!std::isfinite(v) || v < 0) {
+    if (std::isfinite(v) && v < 0 && v >= -noise) {
+      v = 0;
+    } else if (!std::isfinite(v) || v < 0) {
       ++bad;
       v = 0;
     } else if (v > kMaxEnvironmentRadiance) {
@@ -162,7 +175,7 @@ EnvironmentImage read_environment_image(const std::string& path, std::vector<std
     }
   }
   if (bad)
-    warnings.push_back(path + ": " + std::to_string(bad) + " non-finite or negative texel components set to 0");
+    warnings.push_back(path + ": " + std::to_string(bad) + " non-finite or negative texel components (below -5% of the mean) set to 0");
   if (clamped)
     warnings.push_back(path + ": " + std::to_string(clamped) + " texel components above 1e20 clamped to 1e20");
   return im;

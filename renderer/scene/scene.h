@@ -32,6 +32,7 @@ struct Material {
   TextureSlot normal_texture;
   float normal_scale = 1;
   float emissive[3] = {0, 0, 0};  // factor × KHR_materials_emissive_strength
+  float emissive_strength = 1;    // that strength alone (for `prism info`)
   TextureSlot emissive_texture;
   AlphaMode alpha_mode = AlphaMode::Opaque;
   float alpha_cutoff = 0.5f;

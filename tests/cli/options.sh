@@ -194,6 +194,15 @@ PY
     run spectrum "$work/noise.csv"
     [ $rc -eq 0 ] || fail "-0.001 refused: $(cat "$work/err")"
     grep -q "warning: .*noise.csv: column 2 (a): 1 value between -0.001 and 0 clamped to 0" "$work/err" || fail "no warning: $(cat "$work/err")" ;;
+  info_extras)
+    # info shows the scene's render settings, emission strength and the
+    # camera's aspect ratio.
+    run info "$repo/scenes/materials/liquid-glass-gap.gltf"
+    [ $rc -eq 0 ] || fail "$(cat "$work/err")"
+    grep -q "render settings (prism:render): max_depth=16 (asset extras)" "$work/out" || fail "no render settings: $(head -3 "$work/out")"
+    grep -q "aspect ratio 1.777" "$work/out" || fail "no aspect ratio: $(grep perspective "$work/out")"
+    run info "$cornell"
+    grep -q "emission: .* = factor x strength" "$work/out" || fail "no emission strength: $(grep -A3 -i light "$work/out" | head -8)" ;;
   *) fail "unknown case" ;;
 esac
 echo "ok: $case"

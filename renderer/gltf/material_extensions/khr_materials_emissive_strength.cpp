@@ -7,6 +7,7 @@ namespace prism::render::gltf {
 void read_khr_materials_emissive_strength(const ExtensionObject& e, Material& m) {
   const float s = e.number("emissiveStrength", 1.0f, 0.0f, 1e30f);
   for (float& c : m.emissive) c *= s;
+  m.emissive_strength = s;
 }
 
 }  // namespace prism::render::gltf
