@@ -8,11 +8,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 P=${1:-build/bin/prism}; OUT=${2:-docs/measurements/first-user}
 mkdir -p "$OUT"
+LOG=$(mktemp -d /tmp/prism_first_user.XXXXXX)
 render() {  # name scene [options]
   local name=$1 scene=$2; shift 2
   local t0=$(date +%s.%N)
-  "$P" render "$scene" -o "$OUT/$name.png" "$@" 2>"$OUT/$name.log" || { echo "$name: FAILED: $(tail -1 "$OUT/$name.log")"; return; }
-  printf "%-24s %6.1f s  %s\n" "$name" "$(echo "$(date +%s.%N) - $t0" | bc)" "$(grep -o 'rendered [0-9x]* at [0-9]* spp' "$OUT/$name.log")"
+  "$P" render "$scene" -o "$OUT/$name.png" "$@" 2>"$LOG/$name.log" || { echo "$name: FAILED: $(tail -1 "$LOG/$name.log")"; return; }
+  printf "%-24s %6.1f s  %s\n" "$name" "$(echo "$(date +%s.%N) - $t0" | bc)" "$(grep -o 'rendered [0-9x]* at [0-9]* spp' "$LOG/$name.log")"
 }
 render default scenes/default/default.gltf
 render booth-materials scenes/colorchecker-booth/materials.gltf

@@ -154,12 +154,12 @@ EnvironmentImage read_environment_image(const std::string& path, std::vector<std
   // Filtered and compressed HDRIs (every Blender studio light) hold tiny
   // negative components, ringing around zero: below 5% of the image's mean
   // component (the studio lights' reach -2.5%, night.exr) they are noise
-  // and become 0 silently; larger negatives and
-  // non-finite values are a defect worth a warning.
+  // and become 0 silently; larger negatives and non-finite values are a
+  // defect worth a warning.
   double mean = 0;
   size_t n = 0;
-  for (float v : im.rgb)
-    if (std::isfinite(v) && v > 0) mean += v, ++n;
+  for (float v : im.rgb)  // values the clamp below keeps (a broken texel of 1e30 is no scale)
+    if (std::isfinite(v) && v > 0 && v <= kMaxEnvironmentRadiance) mean += v, ++n;
   mean = n ? mean / double(im.rgb.size()) : 0;
   const double noise = 0.05 * mean;
   size_t bad = 0, clamped = 0;
