@@ -250,13 +250,23 @@ void write_channel_exrs(const CompareOptions& o, const std::vector<ChannelSpec>&
 
 }  // namespace
 
-CompareOutcome run_compare(const CompareOptions& o) {
+CompareOutcome run_compare(const CompareOptions& options) {
+  CompareOptions o = options;
+  // Without --space, a cube file's own space is the scene's (as for render).
+  if (!o.base.given.count("space"))
+    for (const std::string& n : split(o.channels))
+      if (n != "truth" && n != "moment" && n != "sigmoid") {
+        o.base.space = rgb_space(load_uplifter(n, Interpolation::Spectra)->space()).name;
+        break;
+      }
   int w = 0, h = 0;  // the size the first pass renders at (the camera's aspect without --res)
   const std::vector<std::string> ils = split_illuminant_list(o.illuminants);
   const std::vector<std::string> names = split(o.channels);
   if (ils.empty()) throw Error("--illuminant: empty list");
   if (names.empty()) throw Error("--channels: empty list");
   for (const std::string& n : ils) illuminant(n);  // fail early on a bad name
+  parse_tone_curve(o.base.tonemap);                 // and on a bad --tonemap
+  if (!(o.base.time_limit >= 0) || !std::isfinite(o.base.time_limit)) throw Error("--time-limit: must be >= 0 seconds");
   const std::vector<ChannelSpec> channels = parse_channels(names, o.base.space);
   std::string reference = o.reference;
   if (reference.empty()) reference = std::find(names.begin(), names.end(), "truth") != names.end() ? "truth" : channels[0].name;

@@ -194,6 +194,16 @@ PY
     run spectrum "$work/noise.csv"
     [ $rc -eq 0 ] || fail "-0.001 refused: $(cat "$work/err")"
     grep -q "warning: .*noise.csv: column 2 (a): 1 value between -0.001 and 0 clamped to 0" "$work/err" || fail "no warning: $(cat "$work/err")" ;;
+  compare_cube_space)
+    # A wRGB cube channel makes the scene wRGB without --space; a bad
+    # --tonemap is refused before rendering (no folder).
+    run compare "$repo/scenes/rainbow/rainbow-wrgb.gltf" --channels "$repo/tests/cli/hostile/cube/good_sigmoid_wrgb.cube,sigmoid" \
+      -i D65 --res 16x8 --spp 1 -o "$work/w"
+    [ $rc -eq 0 ] || fail "$(cat "$work/err")"
+    run compare "$cornell" --channels moment,sigmoid -i D65 --res 8x8 --spp 1 --tonemap filmic -o "$work/t"
+    [ $rc -ne 0 ] || fail "--tonemap filmic accepted"
+    one_line
+    [ ! -e "$work/t" ] || fail "a folder was left" ;;
   info_extras)
     # info shows the scene's render settings, emission strength and the
     # camera's aspect ratio.
