@@ -1,5 +1,6 @@
 #include "renderer/job/render_job.h"
 #include "renderer/job/render_options.h"
+#include "renderer/job/scene_settings.h"
 
 #include <sys/resource.h>
 
@@ -50,6 +51,9 @@ std::string png_path_for(const std::string& exr) {
   return p.string();
 }
 
+// -o OUT.png: the preview alone, no EXR.
+bool png_only(const RenderJob& job) { return lower(std::filesystem::path(job.output).extension().string()) == ".png"; }
+
 double encode_srgb(double v) { return rgb_space(RgbSpaceId::SRGB).encode(v); }
 double identity_encode(double v) { return v; }
 
@@ -82,6 +86,13 @@ Mat3 film_to_output_space(const OutputSpace& s, bool white_balance, const Vec3& 
 }
 
 }  // namespace
+
+void fit_to_camera_aspect(RenderJob& job, const Scene& scene) {
+  if (job.given.count("res")) return;
+  const CameraDesc cam = choose_camera(job, scene);
+  if (cam.aspect > 0 && std::isfinite(cam.aspect))
+    job.settings.height = std::clamp(int(std::lround(double(job.settings.width) / double(cam.aspect))), 1, 32768);
+}
 
 CameraDesc choose_camera(const RenderJob& job, const Scene& scene) {
   const float aspect = float(job.settings.width) / float(job.settings.height);
@@ -202,7 +213,9 @@ std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, 
   std::exception_ptr exr_failed;
   try {
     std::vector<float> spp_layer;
-    if (spectral || aov || !records.empty() || pixel_spp) {
+    if (png_only(job)) {
+      // -o OUT.png: the preview is the output.
+    } else if (spectral || aov || !records.empty() || pixel_spp) {
       // One file: R, G, B (the preview the spectral layout asks for), the
       // S0.<λ>nm bins, the AOV layers, the adaptive render's spp.
       ExrOutput exr;
@@ -241,6 +254,10 @@ std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, 
   if (png.joinable()) png.join();
   if (exr_failed) std::rethrow_exception(exr_failed);
   if (png_failed) std::rethrow_exception(png_failed);
+  if (png_only(job)) {
+    write_file_atomically(job.output, png_bytes);
+    return job.output;
+  }
   std::string written = job.output;
   if (job.png) {
     write_file_atomically(png_path_for(job.output), png_bytes);
@@ -323,8 +340,16 @@ void check_job(const RenderJob& job) {
   if (job.look_at_set && !job.look_from_set) throw Error("--look-at needs --look-from");
   if (!(job.yfov >= 0 && job.yfov < 3.14159f)) throw Error("--yfov: must be in (0, pi) radians");
   if (!job.output.empty()) {
-    if (lower(std::filesystem::path(job.output).extension().string()) != ".exr")
-      throw Error(job.output + ": the output must be an OpenEXR file (.exr)");
+    const std::string ext = lower(std::filesystem::path(job.output).extension().string());
+    if (ext != ".exr" && ext != ".png")
+      throw Error(job.output + ": the output must be an OpenEXR file (.exr), or a .png for the preview alone");
+    if (ext == ".png") {
+      if (!job.png) throw Error(job.output + ": --no-png with a .png output would write nothing");
+      if (partial) throw Error(job.output + ": a partial render (--samples) is an OpenEXR file (.exr)");
+      if (!job.spectral.empty() || !job.aov.empty())
+        throw Error(job.output + ": --spectral and --aov write EXR layers; give -o OUT.exr");
+      if (job.xyz || job.half) throw Error(job.output + ": --xyz and --half are EXR options; give -o OUT.exr");
+    }
     const auto dir = std::filesystem::path(job.output).parent_path();
     std::error_code ec;
     if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
@@ -333,19 +358,20 @@ void check_job(const RenderJob& job) {
 }
 
 // The uplifter a job names (or its override); `owned` keeps a loaded one.
-const Uplifter& choose_uplifter(const RenderJob& job, const RgbSpace& space, std::unique_ptr<Uplifter>& owned) {
+// A --cube's file says its RGB space: without --space the scene's space is
+// the cube's (job.space is set to it).
+const Uplifter& choose_uplifter(RenderJob& job, std::unique_ptr<Uplifter>& owned) {
   const Uplifter* up = job.uplifter_override;
   if (!up) {
     std::string name = job.cube;
     if (name.empty()) {
       const std::string u = lower(job.uplift);
       if (u == "moment") {
-        if (space.id != RgbSpaceId::SRGB)
-          throw Error("--uplift moment: the built-in moment cube is for srgb; pass --cube FILE for " +
-                      std::string(space.name));
+        if (rgb_space(job.space).id != RgbSpaceId::SRGB)
+          throw Error("--uplift moment: the built-in moment cube is for srgb; pass --cube FILE for " + job.space);
         name = "builtin-moment-srgb";
       } else if (u == "sigmoid") {
-        name = std::string("builtin-sigmoid-") + space.name;
+        name = std::string("builtin-sigmoid-") + rgb_space(job.space).name;
       } else {
         throw Error("--uplift: '" + job.uplift + "' is not one of moment, sigmoid");
       }
@@ -354,7 +380,9 @@ const Uplifter& choose_uplifter(const RenderJob& job, const RgbSpace& space, std
     if (interp != "coeff" && interp != "spectral") throw Error("--interp: '" + job.interp + "' is not one of coeff, spectral");
     owned = load_uplifter(name, interp == "coeff" ? Interpolation::Coefficients : Interpolation::Spectra);
     up = owned.get();
+    if (!job.cube.empty() && !job.given.count("space")) job.space = rgb_space(up->space()).name;
   }
+  const RgbSpace& space = rgb_space(job.space);
   if (up->space() != space.id)
     throw Error((job.cube.empty() ? std::string("uplifter") : job.cube) + ": the cube is for " +
                 rgb_space(up->space()).name + " but the scene space is " + space.name + " (--space)");
@@ -527,9 +555,10 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
 
 }  // namespace
 
-RenderOutcome run_render_sequence(const RenderJob& job, const std::vector<FrameRequest>& frames,
+RenderOutcome run_render_sequence(const RenderJob& asked, const std::vector<FrameRequest>& frames,
                                   const std::function<void(size_t, const RenderOutcome&)>& done) {
-  check_job(job);
+  check_job(asked);
+  RenderJob job = asked;  // + the scene's own settings, once it is loaded
   const RenderSettings& s = job.settings;
   LoadedJob L;
   // Spectral film and AOVs: parsed, and the film's memory checked, before
@@ -555,11 +584,11 @@ RenderOutcome run_render_sequence(const RenderJob& job, const std::vector<FrameR
     if (std::isnan(f.time) != std::isnan(frames[0].time)) throw Error("a frame of the sequence has no time");
 
   // Colour set-up first: a bad cube or illuminant should not cost a scene load.
-  const RgbSpace& space = rgb_space(job.space);
   const Illuminant il = illuminant(job.illuminant);
   const EmissionSpectrum emission(il);
   std::unique_ptr<Uplifter> owned;
-  L.up = &choose_uplifter(job, space, owned);
+  L.up = &choose_uplifter(job, owned);
+  const RgbSpace& space = rgb_space(job.space);
   L.il = &il;
   L.ctx = SpectralContext{L.up, &emission};
 
@@ -599,7 +628,20 @@ RenderOutcome run_render_sequence(const RenderJob& job, const std::vector<FrameR
   } else if (!job.animation.empty()) {
     throw Error("--animation needs --frame-time or --frame");
   }
+  // The scene's own settings (extras "prism:render") for the options the
+  // command line did not give, and the camera's aspect ratio without --res.
+  const std::string scene_settings = apply_scene_settings(job, scene);
+  fit_to_camera_aspect(job, scene);
+  check_job(job);
+  if (L.spectral) {
+    L.spectral_bytes = SpectralFilm::bytes_for(s.width, s.height, L.bins.count);
+    if (double(L.spectral_bytes) > job.max_film_mb * 1048576.0)
+      throw Error("--spectral " + job.spectral + ": the spectral film of " + std::to_string(s.width) + "x" +
+                  std::to_string(s.height) + " pixels is above the limit of --max-film-memory");
+  }
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "prism: warning: %s\n", w.c_str());
+  if (!scene_settings.empty())
+    std::fprintf(stderr, "prism: %s: the scene's settings (prism:render): %s\n", job.scene_path.c_str(), scene_settings.c_str());
   const double load_seconds = seconds_since(t0);
 
   t0 = Clock::now();
