@@ -16,6 +16,7 @@
 #include "python/background.h"
 #include "python/cube.h"
 #include "python/module.h"
+#include "tools/cli_errors.h"
 #include "tools/fit_cli.h"
 #include "uplift/evaluation.h"
 #include "uplift/moment_cube.h"
@@ -26,14 +27,10 @@ namespace {
 // Parses argv with the options of `prism fit`; CLI11's own messages for
 // unknown options or bad values become prism.Error.
 std::shared_ptr<cli::FitCliOptions> parse_fit(std::vector<std::string> argv) {
-  CLI::App app{"prism fit"};
-  auto opt = cli::add_fit_options(&app, /*output_required=*/false);
-  std::reverse(argv.begin(), argv.end());
-  try {
-    app.parse(argv);
-  } catch (const CLI::ParseError& e) {
-    throw Error(e.what());
-  }
+  CLI::App app{"prism"};
+  auto opt = cli::add_fit_options(app.add_subcommand("fit"), /*output_required=*/false);
+  argv.insert(argv.begin(), {"prism", "fit"});
+  cli::parse_as_prism(app, argv);
   return opt;
 }
 

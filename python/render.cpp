@@ -16,6 +16,7 @@
 #include "python/module.h"
 #include "renderer/job/compare_job.h"
 #include "renderer/job/compare_sheet.h"
+#include "tools/cli_errors.h"
 #include "tools/render_cli.h"
 #include "uplift/illuminant.h"
 #include "uplift/rgb_space.h"
@@ -48,14 +49,10 @@ py::array_t<float> view(const py::object& owner, const float* data, std::vector<
 // Parses argv with the options of `prism render`; CLI11's messages for
 // unknown options or bad values become prism.Error.
 cli::RenderRequest parse_render(std::vector<std::string> argv) {
-  CLI::App app{"prism render"};
-  auto parsed = cli::add_render_options(&app, /*output_required=*/false);
-  std::reverse(argv.begin(), argv.end());
-  try {
-    app.parse(argv);
-  } catch (const CLI::ParseError& e) {
-    throw Error(e.what());
-  }
+  CLI::App app{"prism"};
+  auto parsed = cli::add_render_options(app.add_subcommand("render"), /*output_required=*/false);
+  argv.insert(argv.begin(), {"prism", "render"});
+  cli::parse_as_prism(app, argv);
   cli::RenderRequest r = parsed();
   r.job.settings.progress = false;  // no bar on stderr: progress= is the callback
   r.job.handle_signals = false;     // Ctrl-C reaches Python, which stops the job (background.cpp)

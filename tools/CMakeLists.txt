@@ -44,12 +44,12 @@ target_link_libraries(prism_builtin_cubes PUBLIC prism_uplift)
 # What the command line shares with the Python module (python/): the
 # options of `prism render` and `prism fit` with their conversion to jobs,
 # so that both accept the same options and give the same messages.
-add_library(prism_cli STATIC render_cli.cpp fit_cli.cpp wavelength_range.cpp)
+add_library(prism_cli STATIC render_cli.cpp fit_cli.cpp shared_options.cpp cli_errors.cpp wavelength_range.cpp)
 target_include_directories(prism_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(prism_cli PUBLIC prism_uplift prism_renderer CLI11::CLI11 PkgConfig::STB)
 
 file(GLOB PRISM_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(prism prism.cpp cpu_guard.cpp shared_options.cpp cli_errors.cpp ${PRISM_TOOL_SOURCES})
+add_executable(prism prism.cpp cpu_guard.cpp ${PRISM_TOOL_SOURCES})
 # The guard tests the CPU for a -march level that __builtin_cpu_supports
 # knows (x86-64-v2 ... v4); it is compiled without that level itself and
 # never merged into a unity unit with code that is.

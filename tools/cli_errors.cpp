@@ -1,6 +1,8 @@
 #include "tools/cli_errors.h"
 
 #include <CLI/CLI.hpp>
+
+#include "common/error.h"
 #include <algorithm>
 #include <cctype>
 #include <cstdlib>
@@ -138,6 +140,19 @@ std::string reword_parse_error(const CLI::ParseError& e, int argc, const char* c
   }
   std::replace(what.begin(), what.end(), '\n', ' ');
   return prefix + what;
+}
+
+void parse_as_prism(CLI::App& app, const std::vector<std::string>& argv) {
+  std::vector<const char*> args;
+  for (const std::string& a : argv) args.push_back(a.c_str());
+  const int argc = int(args.size());
+  const std::string bad = check_command_line(app, argc, args.data());
+  if (!bad.empty()) throw Error(bad);
+  try {
+    app.parse(argc, args.data());
+  } catch (const CLI::ParseError& e) {
+    throw Error(reword_parse_error(e, argc, args.data()));
+  }
 }
 
 }  // namespace prism::cli

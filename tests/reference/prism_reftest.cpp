@@ -504,7 +504,7 @@ struct Args {
   bool expect_fail = false, keep = false;
   unsigned long seed_base = 1;
   int trials = 10;
-  int analytic_spp = 4096, analytic_res = 32;
+  int analytic_spp = 16384, analytic_res = 16;
   std::vector<std::array<double, 3>> moved_lights;
 };
 
