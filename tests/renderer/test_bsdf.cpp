@@ -97,7 +97,9 @@ TEST_CASE("BSDF sampling matches its pdf (chi-square)") {
       }
     expected.back() = std::max(0.0, 1.0 - total) * n;
     // Pool bins with small expectations, as the test requires.
-    const auto [chi2, dof] = prism::test::pooled_chi_square(observed, expected);
+    const prism::test::ChiSquare cs = prism::test::pooled_chi_square(observed, expected);
+    const double chi2 = cs.chi2;
+    const int dof = cs.dof;
     INFO("roughness " << c.roughness << " metallic " << c.metallic << " chi2 " << chi2 << " dof " << dof
                       << " pdf mass " << total);
     CHECK(total <= 1.0 + 1e-2);

@@ -157,7 +157,8 @@ TEST_CASE("correlated channels: moment-minus-truth noise is far below that of in
   const Film truth = run("materials.gltf", {"truth", "builtin-moment-srgb", true}, 1);
   const Film same = run("texture.gltf", {"moment", "builtin-moment-srgb", false}, 1);
   const Film other = run("texture.gltf", {"moment", "builtin-moment-srgb", false}, 2);
-  const auto [px, py] = patch_pixel(21, 150, 100);
+  const std::pair<int, int> patch = patch_pixel(21, 150, 100);
+  const int px = patch.first, py = patch.second;
   auto diff_std = [&](const Film& a) {
     double s = 0, s2 = 0;
     int n = 0;

@@ -3,6 +3,7 @@
 // than selection by power.
 #include <doctest/doctest.h>
 
+#include <array>
 #include <random>
 
 #include "renderer/lights/light_bvh.h"
@@ -90,7 +91,9 @@ int check_selection(const LightBvh& bvh, size_t lights, std::mt19937& rng, int r
     }
     std::vector<double> expected(lights);
     for (size_t i = 0; i < expected.size(); ++i) expected[i] = pmf[i] * N;
-    const auto [chi2, dof] = test::pooled_chi_square(count, expected);
+    const test::ChiSquare cs = test::pooled_chi_square(count, expected);
+    const double chi2 = cs.chi2;
+    const int dof = cs.dof;
     INFO("chi2 " << chi2 << " dof " << dof);
     CHECK(chi2 < test::chi2_quantile(dof, 4.75));
     ++tested;
@@ -174,7 +177,9 @@ TEST_CASE("light BVH: selection probabilities sum to 1 and match the sampled fre
     }
     std::vector<double> expected(lights.size());
     for (size_t i = 0; i < expected.size(); ++i) expected[i] = pmf[i] * N;
-    const auto [chi2, dof] = test::pooled_chi_square(count, expected);
+    const test::ChiSquare cs = test::pooled_chi_square(count, expected);
+    const double chi2 = cs.chi2;
+    const int dof = cs.dof;
     INFO("chi2 " << chi2 << " dof " << dof);
     CHECK(chi2 < test::chi2_quantile(dof, 4.75));
     ++tested;
@@ -250,4 +255,170 @@ TEST_CASE("light BVH: less noise than selection by power on far-apart lights, sa
   const double ratio = var_ratio_sum / receivers;
   MESSAGE("many lights: mean variance BVH / power = " << ratio);
   CHECK(ratio < 0.5);
+}
+
+namespace {
+
+// A light for the brute-force check: a point light (omnidirectional) or a
+// small triangle of known vertices, and its LightBounds as LightSet builds
+// them (renderer/lights/light_set.cpp: a triangle's bounds hold its
+// vertices, w its normal, cos_theta_o 1, cos_theta_e 0).
+struct KnownLight {
+  bool point = false, two_sided = false;
+  Vec3f v[3];
+  Vec3f normal;
+};
+
+// Whether light l sends any light to a receiver at p with normal n (n = 0:
+// every direction), exactly: a point light when it is above the receiver's
+// tangent plane; a planar triangle when p is on its emitting side and some
+// vertex is above the tangent plane (the height over the plane is linear
+// on the triangle, so its maximum is at a vertex). A relative margin keeps
+// grazing configurations out of the comparison.
+bool contributes(const KnownLight& l, const Vec3f& p, const Vec3f& n) {
+  const float eps = 1e-3f;
+  auto above = [&](const Vec3f& q) {
+    const Vec3f d = q - p;
+    return dot(n, n) == 0 || dot(d, n) > eps * std::sqrt(dot(d, d));
+  };
+  if (l.point) return above(l.v[0]);
+  const Vec3f centroid = (l.v[0] + l.v[1] + l.v[2]) * (1.0f / 3.0f);
+  const Vec3f to_p = p - centroid;
+  const float side = dot(to_p, l.normal) / std::sqrt(dot(to_p, to_p));
+  if (!(l.two_sided ? std::abs(side) > eps : side > eps)) return false;
+  return above(l.v[0]) || above(l.v[1]) || above(l.v[2]);
+}
+
+}  // namespace
+
+TEST_CASE("light BVH: every light that reaches a receiver has a non-zero probability there (brute force)") {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<float> U(-1, 1), P(0.01f, 10);
+  std::vector<KnownLight> known;
+  std::vector<LightBounds> bounds;
+  std::vector<int> group;
+  for (int i = 0; i < 600; ++i) {
+    KnownLight k;
+    LightBounds b;
+    const Vec3f c{6 * U(rng), 3 * U(rng), 6 * U(rng)};
+    if (i < 40) {
+      k.point = true;
+      k.v[0] = c;
+      b.bounds.extend(c);
+      b.cos_theta_o = -1;
+      b.cos_theta_e = 0;
+      group.push_back(-1);
+    } else {
+      // Clusters of 20 triangles (a mesh each), sizes 1 cm to 40 cm.
+      const float size = 0.01f + 0.2f * (U(rng) + 1);
+      for (int j = 0; j < 3; ++j) k.v[j] = c + Vec3f{size * U(rng), size * U(rng), size * U(rng)};
+      const Vec3f cr = cross(k.v[1] - k.v[0], k.v[2] - k.v[0]);
+      if (!(dot(cr, cr) > 1e-12f)) continue;
+      k.normal = normalize(cr);
+      k.two_sided = i % 5 == 0;
+      for (const Vec3f& v : k.v) b.bounds.extend(v);
+      b.w = k.normal;
+      b.cos_theta_o = 1;
+      b.cos_theta_e = 0;
+      b.two_sided = k.two_sided;
+      group.push_back(i / 20);
+    }
+    b.phi = P(rng);
+    known.push_back(k);
+    bounds.push_back(b);
+  }
+  const LightBvh bvh(bounds, group);
+  int receivers = 0, pairs = 0, contributing = 0, missed = 0;
+  for (int r = 0; r < 400; ++r) {
+    // Inside and around the lights' box, some points far outside it.
+    const float s = r % 10 == 0 ? 6.0f : 1.3f;
+    const Vec3f p{s * 6 * U(rng), s * 3 * U(rng), s * 6 * U(rng)};
+    const Vec3f n = r % 7 == 0 ? Vec3f{0, 0, 0} : normalize({U(rng), U(rng), U(rng)});
+    ++receivers;
+    for (size_t i = 0; i < known.size(); ++i) {
+      ++pairs;
+      if (!contributes(known[i], p, n)) continue;
+      ++contributing;
+      if (!(bvh.pmf(p, n, int(i)) > 0)) {
+        if (missed < 5) MESSAGE("receiver " << r << " light " << i << ": contributes, pmf 0");
+        ++missed;
+      }
+    }
+  }
+  MESSAGE(receivers << " receivers x " << known.size() << " lights: " << contributing << " contributing pairs of "
+                    << pairs << ", " << missed << " with pmf 0");
+  CHECK(contributing > pairs / 4);
+  CHECK(missed == 0);
+}
+
+namespace {
+
+// ∫ cos θ dω over a planar polygon seen from p (normal n), the polygon
+// entirely above p's tangent plane: Lambert's formula, ½ Σ β_i (n · u_i)
+// over the edges, β_i the angle the edge subtends at p and u_i the unit
+// normal of the plane through p and the edge (Arvo 1995, eq. 5). In double,
+// with β from atan2: a far quad's edge subtends ~10⁻⁴ rad, which float's
+// acos of a dot product near 1 cannot resolve.
+double projected_solid_angle(const std::vector<Vec3f>& poly, const Vec3f& p, const Vec3f& n) {
+  using D3 = std::array<double, 3>;
+  auto sub = [](const Vec3f& a, const Vec3f& b) { return D3{double(a.x) - b.x, double(a.y) - b.y, double(a.z) - b.z}; };
+  auto dotd = [](const D3& a, const D3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  auto crossd = [](const D3& a, const D3& b) {
+    return D3{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  };
+  const D3 nd{n.x, n.y, n.z};
+  double sum = 0;
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const D3 a = sub(poly[i], p), b = sub(poly[(i + 1) % poly.size()], p), c = crossd(a, b);
+    const double lc = std::sqrt(dotd(c, c));
+    if (lc == 0) continue;
+    sum += std::atan2(lc, dotd(a, b)) * dotd(nd, c) / lc;
+  }
+  return std::abs(sum) / 2;
+}
+
+}  // namespace
+
+TEST_CASE("light BVH: the irradiance estimate matches quadrature within 1% at 2.5 x 10^5 samples") {
+  const Scene scene = many_lights();
+  test::SmoothUplifter up;  // white (1, 1, 1) uplifts to exactly 1
+  const Illuminant il = illuminant("D65");
+  const EmissionSpectrum emission(il);
+  const SpectralContext ctx{&up, &emission};
+  const LightSet bvh(scene, ctx, false, 0, nullptr, false, LightSelection::Bvh);
+  std::mt19937 rng(37);
+  std::uniform_real_distribution<float> U(0, 1);
+  const Vec3f n{0, 1, 0};
+  // 2.5·10⁵ samples: the estimate's σ is below 0.25% of the mean at every
+  // receiver (checked), so the 1% window is at least 4σ.
+  const int receivers = 8, N = 250000;
+  double worst = 0;
+  for (int r = 0; r < receivers; ++r) {
+    const Vec3f p{-9 + 18 * U(rng), 0, -9 + 18 * U(rng)};
+    // Quadrature: every quad's strength × its projected solid angle.
+    double want = 0;
+    for (size_t k = 0; k < scene.meshes.size(); ++k) {
+      const MeshPrimitive& q = scene.meshes[k].primitives[0];
+      want += double(scene.materials[k].emissive[0]) * projected_solid_angle(q.positions, p, n);
+    }
+    double mean = 0, m2 = 0;
+    for (int k = 0; k < N; ++k) {
+      const Wavelengths wl = Wavelengths::sample(U(rng));
+      Spectral E;
+      for (int j = 0; j < kSpectralSamples; ++j) E[j] = emission.at(wl.lambda[j]);
+      LightSample ls;
+      double y = 0;  // irradiance / E (no occluders)
+      if (bvh.sample(p, n, wl, E, U(rng), U(rng), U(rng), ls) && dot(ls.wi, n) > 0)
+        y = double((ls.Li[0] + ls.Li[1] + ls.Li[2] + ls.Li[3]) / (E[0] + E[1] + E[2] + E[3])) * dot(ls.wi, n) /
+            ls.pdf;
+      mean += y / N, m2 += y * y / N;
+    }
+    const double sigma = std::sqrt((m2 - mean * mean) / N);
+    INFO("receiver " << r << " at (" << p.x << ", " << p.z << "): estimate " << mean << " +- " << sigma
+                     << ", quadrature " << want);
+    CHECK(sigma < 0.0025 * want);  // the 1% window is at least 4 sigma wide
+    CHECK(std::abs(mean / want - 1) < 0.01);
+    worst = std::max(worst, std::abs(mean / want - 1));
+  }
+  MESSAGE("BVH irradiance against quadrature, 8 receivers x 2.5x10^5 samples: worst " << 100 * worst << "%");
 }

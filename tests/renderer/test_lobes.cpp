@@ -178,7 +178,9 @@ TEST_CASE("every new lobe's sampling matches its pdf (chi-square over the sphere
         total += mass;
       }
     expected.back() = std::max(0.0, 1.0 - total) * n;
-    const auto [chi2, dof] = prism::test::pooled_chi_square(observed, expected);
+    const prism::test::ChiSquare cs = prism::test::pooled_chi_square(observed, expected);
+    const double chi2 = cs.chi2;
+    const int dof = cs.dof;
     INFO(std::string(cfg.name) << ": chi2 " << chi2 << " dof " << dof << " pdf mass " << total);
     CHECK(total <= 1.0 + 1e-2);
     CHECK(chi2 < prism::test::chi2_quantile(dof, 4.0));
