@@ -4,6 +4,7 @@
 // reciprocity of the reflection lobes, Monte Carlo albedo <= 1.
 #include <doctest/doctest.h>
 
+#include <complex>
 #include <vector>
 
 #include "renderer/bsdf/gltf_bsdf.h"
@@ -137,6 +138,100 @@ TEST_CASE("thin film: Airy reflectance at normal and 45 degrees, 5 wavelengths, 
   // Zero thickness: the base's own Fresnel.
   for (float c : {1.0f, 0.7f, 0.3f})
     CHECK(thin_film_reflectance(c, 500, 1.4f, 0, 1.5f, 0) == doctest::Approx(fresnel_dielectric(c, 1.5f)).epsilon(1e-4).scale(0));
+}
+
+namespace {
+
+// Reflectance of one lossless film (index n2, thickness d nm) on a base of
+// complex index n3 = η + i k, from the outside (index 1), by the
+// characteristic-matrix method (Born & Wolf §1.6.2, eqs. 1.6 (35), (56);
+// time dependence e^{−iωt}, so absorption is +i k): a different route from
+// thin_film.cpp's summed Airy series, in double. Per polarisation the tilted
+// admittances are Y = n cos θ (s) and n / cos θ (p); the film's matrix is
+// [[cos δ, −i sin δ / Y2], [−i Y2 sin δ, cos δ]] with δ = 2π n2 d cos θ2 / λ, and
+// r = (Y1 B − C) / (Y1 B + C), (B, C) = M (1, Y3).
+double film_on_base_matrix(double cos1, double lambda, double n2, double d, std::complex<double> n3) {
+  using C = std::complex<double>;
+  const double s1sq = 1 - cos1 * cos1;
+  const double cos2 = std::sqrt(1 - s1sq / (n2 * n2));
+  const C cos3 = std::sqrt(C(1) - C(s1sq) / (n3 * n3));
+  const double delta = 2 * M_PI * n2 * d * cos2 / lambda;
+  double R = 0;
+  for (const bool s : {true, false}) {
+    const C y1 = s ? C(cos1) : C(1 / cos1), y2 = s ? C(n2 * cos2) : C(n2 / cos2), y3 = s ? n3 * cos3 : n3 / cos3;
+    const C i(0, 1);
+    const C m11 = std::cos(delta), m12 = -i * std::sin(delta) / y2, m21 = -i * y2 * std::sin(delta), m22 = std::cos(delta);
+    const C b = m11 + m12 * y3, c = m21 + m22 * y3;
+    R += 0.5 * std::norm((y1 * b - c) / (y1 * b + c));
+  }
+  return R;
+}
+
+}  // namespace
+
+TEST_CASE("thin film on a metal base: the complex-IOR Airy reflectance matches the characteristic-matrix method") {
+  // Per-wavelength η + i k of gold and of aluminium (rounded from the
+  // usual tables; any conductor serves: the two methods are compared).
+  struct Metal {
+    const char* name;
+    double lambda[5], eta[5], k[5];
+  };
+  const Metal metals[] = {
+      {"gold", {420, 480, 540, 600, 660}, {1.46, 1.24, 0.47, 0.25, 0.17}, {1.95, 1.80, 2.40, 3.00, 3.60}},
+      {"aluminium", {420, 480, 540, 600, 660}, {0.52, 0.68, 0.91, 1.20, 1.60}, {5.0, 5.7, 6.4, 7.2, 7.9}},
+  };
+  struct Film {
+    double n2, d;
+  };
+  int checked = 0;
+  double worst = 0;
+  for (const Metal& m : metals)
+    for (const Film f : {Film{1.33, 0}, Film{1.33, 250}, Film{1.8, 420}, Film{1.5, 800}})
+      for (double theta : {0.0, 35.0, 70.0})
+        for (int w = 0; w < 5; ++w) {
+          const double c1 = std::cos(theta * M_PI / 180);
+          const double want = film_on_base_matrix(c1, m.lambda[w], f.n2, f.d, {m.eta[w], m.k[w]});
+          const float got = thin_film_reflectance(float(c1), float(m.lambda[w]), float(f.n2), float(f.d), float(m.eta[w]),
+                                                  float(m.k[w]));
+          INFO(std::string(m.name) << " film " << f.n2 << " d " << f.d << " theta " << theta << " lambda " << m.lambda[w]);
+          CHECK(got == doctest::Approx(want).epsilon(0.003).scale(0));
+          worst = std::max(worst, std::abs(got / want - 1));
+          ++checked;
+        }
+  // d = 0 is the bare metal, whose Fresnel fresnel_conductor computes on its own.
+  for (const Metal& m : metals)
+    for (double theta : {0.0, 35.0, 70.0}) {
+      const double c1 = std::cos(theta * M_PI / 180);
+      CHECK(fresnel_conductor(float(c1), float(m.eta[2]), float(m.k[2])) ==
+            doctest::Approx(film_on_base_matrix(c1, m.lambda[2], 1.4, 0, {m.eta[2], m.k[2]})).epsilon(0.003).scale(0));
+    }
+  MESSAGE(checked << " film-on-metal reflectances against the matrix method: worst relative error " << worst);
+  // Through the BSDF: an iridescent prism:conductor metal at the smallest
+  // roughness (the microfacet lobe is then a near-mirror: v·h = cos θ, the
+  // masking term 1) weighs its sampled reflection by the film's reflectance
+  // on the metal, each lane at its own wavelength and η + i k.
+  for (const Metal& m : metals)
+    for (double theta : {0.0, 50.0}) {
+      BsdfParams p;
+      p.base = Spectral(1.0f), p.metallic = 1, p.roughness = 0;
+      p.conductor = true;
+      p.iridescence = 1, p.film_ior = 1.33f, p.film_thickness = 380;
+      for (int j = 0; j < kSpectralSamples; ++j) {
+        p.lambda[j] = float(m.lambda[j + 1]);
+        p.conductor_eta[j] = float(m.eta[j + 1]), p.conductor_k[j] = float(m.k[j + 1]);
+      }
+      const GltfBsdf b(p);
+      const float c1 = float(std::cos(theta * M_PI / 180));
+      const auto smp = b.sample(wo_of(c1), 0.0f, 0.5f, 0.5f);
+      INFO(std::string(m.name) << " theta " << theta);
+      REQUIRE(smp);
+      REQUIRE(smp->pdf > 0);
+      for (int j = 0; j < kSpectralSamples; ++j)
+        CHECK(smp->f[j] * smp->wi.z / (smp->delta ? 1.0f : smp->pdf) ==
+              doctest::Approx(film_on_base_matrix(c1, m.lambda[j + 1], 1.33, 380, {m.eta[j + 1], m.k[j + 1]}))
+                  .epsilon(0.01)
+                  .scale(0));
+    }
 }
 
 TEST_CASE("every new lobe's sampling matches its pdf (chi-square over the sphere)") {
