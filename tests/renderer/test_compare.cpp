@@ -122,11 +122,17 @@ TEST_CASE("ColorChecker booth under FL11: moment texture matches measured truth,
 TEST_CASE("a channel of a multi-channel pass agrees with its single-channel render within noise") {
   // Different sampling (proxy vs the channel's own BSDF), so the images
   // differ by noise only: a z-test on the mean difference of Y, with the
-  // standard error from the per-pixel differences.
-  const CompareResult multi = run_compare_job(
-      booth_job("texture.gltf", {{"moment", "builtin-moment-srgb", false}, {"sigmoid", "builtin-sigmoid-srgb", false}}, 8));
-  RenderJob single = booth_job("texture.gltf", {}, 8).base;
-  single.illuminant = "FL11";
+  // standard error from the per-pixel differences. Powered to see a 2%
+  // radiance bias: 4 standard errors are under 1% of the mean Y (checked),
+  // and the single-channel image × 1.02 and × 0.98 must fail the same test.
+  // D65 at 16 spp: under FL11 (its mercury lines) the standard error at 8 spp
+  // was 1.2% of Y, at D65 and 32 spp 0.09%.
+  CompareJob job =
+      booth_job("texture.gltf", {{"moment", "builtin-moment-srgb", false}, {"sigmoid", "builtin-sigmoid-srgb", false}}, 16);
+  job.illuminants = {"D65"};
+  const CompareResult multi = run_compare_job(job);
+  RenderJob single = booth_job("texture.gltf", {}, 16).base;
+  single.illuminant = "D65";
   single.output.clear();
   single.uplift = "moment";
   single.settings.seed = 12345;  // independent noise
@@ -134,16 +140,29 @@ TEST_CASE("a channel of a multi-channel pass agrees with its single-channel rend
   const Film& a = multi.films[0];
   const Film& b = one.film;
   REQUIRE(a.xyz.size() == b.xyz.size());
-  double sum = 0, sum2 = 0;
   const size_t n = a.xyz.size() / 3;
-  for (size_t i = 0; i < n; ++i) {
-    const double d = double(a.xyz[3 * i + 1]) - double(b.xyz[3 * i + 1]);
-    sum += d;
-    sum2 += d * d;
+  struct Z {
+    double mean_y, diff, se;
+  };
+  auto z_test = [&](double scale_b) {
+    double sum = 0, sum2 = 0, y = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const double d = double(a.xyz[3 * i + 1]) - scale_b * double(b.xyz[3 * i + 1]);
+      sum += d, sum2 += d * d, y += double(a.xyz[3 * i + 1]);
+    }
+    const double mean = sum / double(n);
+    return Z{y / double(n), mean, std::sqrt((sum2 / double(n) - mean * mean) / double(n))};
+  };
+  const Z z = z_test(1.0);
+  MESSAGE("mean Y " << z.mean_y << ", mean Y difference " << z.diff << ", standard error " << z.se << " ("
+                    << 100 * z.se / z.mean_y << "% of Y)");
+  CHECK(std::abs(z.diff) < 4 * z.se);
+  CHECK(4 * z.se < 0.01 * z.mean_y);
+  for (const double bias : {1.02, 0.98}) {
+    const Z zb = z_test(bias);
+    INFO("single-channel image x " << bias << ": difference " << zb.diff << ", " << std::abs(zb.diff) / zb.se << " se");
+    CHECK(std::abs(zb.diff) >= 4 * zb.se);
   }
-  const double mean = sum / n, se = std::sqrt((sum2 / n - mean * mean) / n);
-  MESSAGE("mean Y difference " << mean << ", standard error " << se);
-  CHECK(std::abs(mean) < 4 * se);
 }
 
 TEST_CASE("correlated channels: moment-minus-truth noise is far below that of independent renders") {
