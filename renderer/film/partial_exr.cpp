@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "renderer/base/exr_structure.h"
 #include "common/error.h"
 
 namespace prism::render {
@@ -165,6 +166,7 @@ PartialHeader parse_header(const Imf::Header& h, const std::string& path) {
 class SumReader {
  public:
   explicit SumReader(const std::string& path) : path_(path) {
+    check_exr_structure(path);
     guarded([&] {
       file_ = std::make_unique<Imf::InputFile>(path.c_str());
       const Imf::Header& h = file_->header();

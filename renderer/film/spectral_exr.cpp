@@ -18,6 +18,7 @@
 #include <map>
 #include <regex>
 
+#include "renderer/base/exr_structure.h"
 #include "renderer/film/image_io.h"
 #include "renderer/film/spectral_film.h"
 #include "common/error.h"
@@ -188,6 +189,7 @@ SpectralImage read_spectral_exr(const std::string& path, int y0, int rows) {
   if (const std::string u = unsorted_channels(path); !u.empty())
     throw Error(path + ": the channel list is not sorted by name (" + u +
                 "), which OpenEXR requires; its pixel data would be read into the wrong channels");
+  check_exr_structure(path);
   try {
     Imf::InputFile file(path.c_str());
     const Imf::Header& h = file.header();

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "renderer/base/exr_structure.h"
 #include "common/error.h"
 #include "uplift/spectra_csv.h"
 
@@ -37,6 +38,7 @@ void check_size(const std::string& path, long long w, long long h) {
 // Float R, G, B (or Y alone) through the general interface: the RGBA
 // interface would round to half, which overflows above 65504 (a sun).
 EnvironmentImage read_exr(const std::string& path) {
+  check_exr_structure(path);
   try {
     Imf::InputFile file(path.c_str());
     const Imath::Box2i dw = file.header().dataWindow();

@@ -74,6 +74,19 @@ def main():
     write("rgb_only.exr", exr(3, 2, rgb, value, LAYOUT))
     write("not_exr.exr", b"P3\n1 1\n255\n0 0 0\n")
     write("truncated.exr", exr(3, 2, S0, value, LAYOUT)[:-20])
+    # Memory bombs OpenEXR would allocate for before finding the file short
+    # (issue 28, found by tests/fuzz): a string attribute claiming 1.6 GB, a
+    # chunk claiming 1.6 GB of pixel data, a line offset table of 65536
+    # chunks in a file of a few hundred bytes.
+    good = exr(3, 2, rgb + S0, value, LAYOUT)
+    at = good.index(b"emissiveUnits\0string\0") + len(b"emissiveUnits\0string\0")
+    write("attribute_past_end.exr", good[:at] + struct.pack("<i", 1634231040) + good[at + 4:])
+    first_chunk = struct.unpack_from("<Q", good, len(good) - 2 * (8 + 3 * 4 * len(rgb + S0)) - 16)[0]
+    write("chunk_past_end.exr", good[:first_chunk + 4] + struct.pack("<i", 1634231040) + good[first_chunk + 8:])
+    box = struct.pack("<iiii", 0, 0, 2, 1)
+    tall = good.replace(b"dataWindow\0box2i\0" + struct.pack("<i", 16) + box,
+                        b"dataWindow\0box2i\0" + struct.pack("<i", 16) + struct.pack("<iiii", 0, 0, 2, 65535), 1)
+    write("offsets_past_end.exr", tall)
 
 
 if __name__ == "__main__":
