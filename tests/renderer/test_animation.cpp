@@ -4,10 +4,14 @@
 
 #include <cmath>
 
+#include "renderer/lights/light_set.h"
 #include "renderer/scene/animation.h"
+#include "renderer/scene/camera.h"
 #include "renderer/scene/ray_tracer.h"
 #include "renderer/gltf/loader.h"
 #include "common/error.h"
+#include "test_support.h"
+#include "uplift/illuminant.h"
 
 using namespace prism::render;
 
@@ -90,5 +94,71 @@ TEST_CASE("a posed scene moves its animated instance (never baked) by the channe
     // The instance's matrix is the channel's rotation.
     const Mat4 want = Mat4::rotation(q[0], q[1], q[2], q[3]);
     for (int k = 0; k < 16; ++k) CHECK(scene.instances[0].to_world.m[k] == doctest::Approx(want.m[k]).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("an animated point light and camera move along their lines: the light's irradiance and the camera's rays match the closed forms") {
+  // Node 0 places a 1 cd point light, node 1 a perspective camera; one
+  // animation moves the light LINEARly from (-1, 1, 0) at t = 0 to (1, 1, 0)
+  // at t = 2, and the camera from (0, 0.5, 5) to (0, 0.5, 1) (looking down
+  // -z). Posed at t, the light is at (t - 1, 1, 0): at the receiver
+  // (0, 0, 0) facing up, E = I cos θ / r² = 1 / r³ with r² = (t - 1)² + 1
+  // (times the unit-luminance E(λ), divided out below).
+  Scene s;
+  s.nodes.resize(2);
+  s.roots = {0, 1};
+  PunctualLight light;
+  light.node = 0;
+  s.lights.push_back(light);
+  CameraDesc cam;
+  cam.node = 1;
+  cam.placed = true;
+  cam.yfov = 0.7f;
+  s.cameras.push_back(cam);
+  Animation a;
+  a.name = "line";
+  a.channels.push_back(channel(AnimationChannel::Path::Translation, AnimationChannel::Interpolation::Linear, {0, 2},
+                               {-1, 1, 0, 1, 1, 0}));
+  AnimationChannel c = channel(AnimationChannel::Path::Translation, AnimationChannel::Interpolation::Linear, {0, 2},
+                               {0, 0.5f, 5, 0, 0.5f, 1});
+  c.node = 1;
+  a.channels.push_back(c);
+  a.start = 0, a.end = 2;
+  s.animations.push_back(a);
+  prism::test::SmoothUplifter up;
+  const prism::Illuminant il = prism::illuminant("D65");
+  const prism::EmissionSpectrum emission(il);
+  const SpectralContext ctx{&up, &emission};
+  for (double t : {0.0, 0.3, 1.0, 1.7, 2.0, 2.5}) {
+    pose_scene(s, 0, t);
+    const double tc = std::min(t, 2.0);  // after the last key: clamped
+    INFO("t = " << t);
+    CHECK(s.lights[0].position.x == doctest::Approx(tc - 1).epsilon(1e-6));
+    CHECK(s.lights[0].position.y == doctest::Approx(1).epsilon(1e-6));
+    CHECK(s.lights[0].position.z == doctest::Approx(0).epsilon(1e-6).scale(1));
+    // The light as the renderer samples it after a re-pose (the sequence
+    // rebuilds the lights per frame: run_render_sequence).
+    const LightSet lights(s, ctx, false, 0, nullptr, false, LightSelection::Bvh);
+    const Wavelengths wl = Wavelengths::sample(0.37f);
+    Spectral E;
+    for (int j = 0; j < kSpectralSamples; ++j) E[j] = emission.at(wl.lambda[j]);
+    LightSample ls;
+    const Vec3f n{0, 1, 0};
+    REQUIRE(lights.sample({0, 0, 0}, n, wl, E, 0.5f, 0.5f, 0.5f, ls));
+    const double irradiance = double((ls.Li[0] + ls.Li[1] + ls.Li[2] + ls.Li[3]) / (E[0] + E[1] + E[2] + E[3])) *
+                              dot(ls.wi, n) / ls.pdf;
+    const double r2 = (tc - 1) * (tc - 1) + 1;
+    CHECK(irradiance == doctest::Approx(1 / (r2 * std::sqrt(r2))).epsilon(1e-4));
+    // The camera: every ray starts at (0, 0.5, 5 - 2t), the centre one
+    // straight down -z, a corner one at the yfov's closed-form angle.
+    const Camera camera(s.cameras[0], 64, 64);
+    const Ray centre = camera.generate(32, 32), corner = camera.generate(32, 0);
+    CHECK(centre.o.x == doctest::Approx(0).scale(1));
+    CHECK(centre.o.y == doctest::Approx(0.5).epsilon(1e-6));
+    CHECK(centre.o.z == doctest::Approx(5 - 2 * tc).epsilon(1e-6));
+    CHECK(corner.o.z == doctest::Approx(5 - 2 * tc).epsilon(1e-6));
+    const Vec3f dc = normalize(centre.d), dk = normalize(corner.d);
+    CHECK(dc.z == doctest::Approx(-1).epsilon(1e-5));
+    CHECK(std::acos(double(dot(dc, dk))) == doctest::Approx(0.35).epsilon(1e-4));  // yfov / 2
   }
 }
