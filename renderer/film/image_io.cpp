@@ -110,8 +110,11 @@ std::string png_bytes(const std::string& path, int width, int height, const std:
   for (size_t y = 0; y < size_t(height); ++y) {
     unsigned char* out = &filtered[y * (stride + 1)];
     const unsigned char* row = &px[y * stride];
+    // The row above by its own pointer: row[i - stride] adds a wrapped
+    // size_t to the pointer (undefined; clang's UBSan stops there).
+    const unsigned char* above = y ? &px[(y - 1) * stride] : nullptr;
     out[0] = 2;  // Up
-    for (size_t i = 0; i < stride; ++i) out[1 + i] = static_cast<unsigned char>(row[i] - (y ? row[i - stride] : 0));
+    for (size_t i = 0; i < stride; ++i) out[1 + i] = static_cast<unsigned char>(row[i] - (above ? above[i] : 0));
   }
   uLongf size = compressBound(uLong(filtered.size()));
   std::vector<unsigned char> z(size);
