@@ -37,8 +37,9 @@ if [ -n "$missing" ]; then
 fi
 browser_pid=""
 if [ -n "$browser" ]; then
-  echo "Installing chromium in the background (log: chromium-install.log)"
-  apt-get install -y -qq --no-install-recommends chromium >chromium-install.log 2>&1 &
+  chromium_log="${TMPDIR:-/tmp}/prism-chromium-install.log"
+  echo "Installing chromium in the background (log: $chromium_log)"
+  apt-get install -y -qq --no-install-recommends chromium >"$chromium_log" 2>&1 &
   browser_pid=$!
 fi
 
@@ -56,8 +57,8 @@ cmake --build build -j "$JOBS"
 case "$mode" in
   test)
     if [ -n "$browser_pid" ] && ! wait "$browser_pid"; then
-      echo "tools/setup.sh: installing chromium failed (chromium-install.log):" >&2
-      tail -20 chromium-install.log >&2
+      echo "tools/setup.sh: installing chromium failed ($chromium_log):" >&2
+      tail -20 "$chromium_log" >&2
       exit 1
     fi
     (cd build && ctest --output-on-failure -j "$JOBS")
