@@ -49,6 +49,43 @@ TEST_CASE("each BSDF configuration conserves energy (MC albedo <= 1)") {
   }
 }
 
+TEST_CASE("each BSDF configuration's MC albedo equals its quadrature (two-sided)") {
+  // The albedo ∫ f cos θ dω by a deterministic midpoint rule over
+  // (cos θ, φ) in the upper hemisphere (eval() only; 1024 × 1024 cells),
+  // against the MC estimate through sample() (its weight f cos / pdf): the
+  // two agree within 4σ of the MC and the quadrature's own error, for
+  // lobes wide enough (roughness ≥ 0.3) for the grid to resolve them.
+  for (const Config& c : kConfigs) {
+    if (c.roughness < 0.3f) continue;
+    const GltfBsdf bsdf(Spectral(c.base), c.metallic, c.roughness, c.specular);
+    const Vec3f wo = wo_of(c.cos_o);
+    const int m = 1024;
+    double quad = 0;
+    for (int i = 0; i < m; ++i) {
+      const double mu = (i + 0.5) / m, st = std::sqrt(1 - mu * mu);
+      for (int k = 0; k < m; ++k) {
+        const double phi = 2 * M_PI * (k + 0.5) / m;
+        const Vec3f wi{float(st * std::cos(phi)), float(st * std::sin(phi)), float(mu)};
+        quad += double(bsdf.eval(wo, wi)[0]) * mu;
+      }
+    }
+    quad *= 2 * M_PI / (double(m) * m);  // dω = dμ dφ
+    PixelSampler rng(9, 0, 0);
+    const int n = 400000;
+    double sum = 0, sum2 = 0;
+    for (int i = 0; i < n; ++i) {
+      const auto s = bsdf.sample(wo, rng.next(), rng.next(), rng.next());
+      const double v = s && s->wi.z > 0 ? double(s->f[0]) * s->wi.z / s->pdf : 0.0;
+      sum += v, sum2 += v * v;
+    }
+    const double mean = sum / n, sigma = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);
+    INFO("base " << c.base << " metallic " << c.metallic << " roughness " << c.roughness << " cos_o " << c.cos_o
+                 << ": MC " << mean << " +- " << sigma << ", quadrature " << quad);
+    CHECK(std::abs(mean - quad) < 4 * sigma + 5e-4);
+    CHECK(sigma < 0.001);  // powered: the window is under 0.5% of the albedo
+  }
+}
+
 // Lobes narrow enough to fall inside one bin make the bin-integration of
 // the pdf inaccurate, so this test uses moderate roughness.
 const Config kChi2Configs[] = {
