@@ -115,8 +115,9 @@ void check_exr_structure(const std::string& path) {
   for (uint64_t c = 0; c < chunks; ++c) {
     if (pos + 8 * (c + 1) > b.size()) return;
     const uint64_t offset = le(b, pos + size_t(8 * c), 8);
-    if (offset == 0 || offset + 8 > file_size) continue;  // OpenEXR reconstructs missing offsets
-    if (offset + 8 > b.size()) continue;
+    // Compared without wrapping: a fuzzed offset can be near 2^64.
+    if (offset == 0 || file_size < 8 || offset > file_size - 8) continue;  // OpenEXR reconstructs bad offsets
+    if (offset > b.size() - 8) continue;
     const int64_t data = int32_t(uint32_t(le(b, size_t(offset) + 4, 4)));
     if (data < 0 || offset + 8 + uint64_t(data) > file_size)
       fail("chunk " + std::to_string(c) + " declares " + std::to_string(data) + " bytes of pixel data past the end");

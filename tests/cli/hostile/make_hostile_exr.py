@@ -87,6 +87,10 @@ def main():
     tall = good.replace(b"dataWindow\0box2i\0" + struct.pack("<i", 16) + box,
                         b"dataWindow\0box2i\0" + struct.pack("<i", 16) + struct.pack("<iiii", 0, 0, 2, 65535), 1)
     write("offsets_past_end.exr", tall)
+    # A line offset near 2^64: the structure check must not wrap (found by
+    # fuzz_env_map in that check itself; OpenEXR then refuses the file).
+    table = len(good) - 2 * (8 + 3 * 4 * len(rgb + S0)) - 16
+    write("offset_wraps.exr", good[:table] + struct.pack("<Q", 2**64 - 5) + good[table + 8:])
 
 
 if __name__ == "__main__":
