@@ -120,7 +120,17 @@ void MeshReader::primitive(const Json& p, const std::string& what, Mesh& mesh) {
     decoded = decode_draco(doc_, *draco, *attrs, indices, what);
   }
   auto attribute = [&](const char* name, std::initializer_list<const char*> types) -> Elements {
-    if (auto it = decoded.attributes.find(name); it != decoded.attributes.end()) return std::move(it->second);
+    if (auto it = decoded.attributes.find(name); it != decoded.attributes.end()) {
+      // The Draco output has the accessor's component count: check it as
+      // read_accessor checks a plain accessor's type (a VEC2 "POSITION"
+      // read 3 floats per vertex past the end; found by fuzz_gltf).
+      bool ok = false;
+      for (const char* t : types) ok |= it->second.components == (t[0] == 'S' ? 1 : t[3] - '0');
+      if (!ok)
+        doc_.fail(what + " " + name + " (KHR_draco_mesh_compression): " + std::to_string(it->second.components) +
+                  " components per element, which this attribute cannot have");
+      return std::move(it->second);
+    }
     const int acc = index_into(doc_, *attrs, name, "accessors", what + " attributes");
     if (acc < 0) return {};
     return read_accessor(doc_, acc, what + " " + name, types);

@@ -470,6 +470,11 @@ a.write_gltf(os.path.join(HERE, "gltf/instancing_count_mismatch.gltf"))
 js, binary = glb_parts(blobs.DRACO_CUBE_GLB)
 js["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"]["TEXCOORD_0"] = 9
 write("gltf/draco_missing_attribute.glb", glb_pack(js, binary))
+# Draco: POSITION's accessor declared VEC2 (the decoder then yields 2
+# floats per vertex; found by fuzz_gltf, issue 28)
+js, binary = glb_parts(blobs.DRACO_CUBE_GLB)
+js["accessors"][js["meshes"][0]["primitives"][0]["attributes"]["POSITION"]]["type"] = "VEC2"
+write("gltf/draco_position_vec2.glb", glb_pack(js, binary))
 js, binary = glb_parts(blobs.MESHOPT_CUBE_GLB)
 del js["bufferViews"][3]["extensions"]  # POSITION now reads buffer 1 directly: the fallback, no data
 write("gltf/meshopt_fallback_read.glb", glb_pack(js, binary))
