@@ -6,7 +6,6 @@
 #include "common/error.h"
 
 namespace prism {
-namespace {
 
 Mat3 matrix_from_primaries(const double p[3][2], const double w[2]) {
   // Columns: XYZ of each primary at Y = 1, scaled so that they sum to white.
@@ -18,6 +17,8 @@ Mat3 matrix_from_primaries(const double p[3][2], const double w[2]) {
   const Vec3 s = inverse(m) * xyY_to_xyz({w[0], w[1], 1.0});
   return m * diagonal(s);
 }
+
+namespace {
 
 RgbSpace make(RgbSpaceId id, const char* name, const char* white_name,
               std::array<double, 6> p, std::array<double, 2> w) {

@@ -25,6 +25,10 @@ struct RgbSpace {
   double encode(double v) const;
 };
 
+// The RGB -> XYZ matrix of primaries p (xy chromaticities) and white w:
+// columns the primaries' XYZ at Y = 1, scaled so that they sum to the white.
+Mat3 matrix_from_primaries(const double p[3][2], const double w[2]);
+
 const RgbSpace& rgb_space(RgbSpaceId id);
 // "srgb" or "wrgb" (case-insensitive); throws prism::Error otherwise.
 const RgbSpace& rgb_space(const std::string& name);

@@ -105,6 +105,8 @@ class PrismRenderEngine(bpy.types.RenderEngine):
                    "--max-depth", str(s.max_depth), "--threads", str(s.threads),
                    "--seed", str(s.seed + (scene.frame_current if s.seed_per_frame else 0)),
                    "--lighting-mode", s.lighting_mode]
+            if s.noise_threshold > 0:
+                cmd += ["--noise-threshold", repr(s.noise_threshold), "--min-spp", str(s.min_spp)]
             if s.keep_original_textures:
                 # The export then refers to the .blend's own image files
                 # where they are, outside the temporary folder.

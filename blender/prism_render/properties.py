@@ -1,7 +1,7 @@
 # The add-on's settings: the prism executable (preferences) and the render
 # settings of a scene (Render Properties), each one `prism render` option.
 import bpy
-from bpy.props import BoolProperty, EnumProperty, IntProperty, PointerProperty, StringProperty  # noqa: F401
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, PointerProperty, StringProperty  # noqa: F401
 
 ADDON = __package__
 
@@ -48,7 +48,13 @@ class PrismRenderSettings(bpy.types.PropertyGroup):
         description="How RGB becomes a spectrum (--uplift / --cube)")
     cube: StringProperty(name="Cube", subtype="FILE_PATH", description="cube file (--cube)")
     spp: IntProperty(name="Samples", default=64, min=1, max=1 << 20, description="samples per pixel (--spp)")
-    max_depth: IntProperty(name="Max depth", default=5, min=0, max=1000, description="bounces (--max-depth)")
+    noise_threshold: FloatProperty(
+        name="Noise threshold", default=0.0, min=0.0, max=1.0, precision=4,
+        description="adaptive sampling (--noise-threshold): a pixel stops when its relative standard error is below "
+                    "this; Samples is then the most. 0: off")
+    min_spp: IntProperty(name="Min samples", default=16, min=1, max=1 << 20,
+                         description="adaptive sampling: samples every pixel gets first (--min-spp)")
+    max_depth: IntProperty(name="Max depth", default=12, min=0, max=1000, description="bounces (--max-depth)")
     seed: IntProperty(name="Seed", default=0, min=0, description="random seed (--seed); animated: seed + frame if set")
     seed_per_frame: BoolProperty(name="Seed per frame", default=False, description="add the frame number to the seed")
     threads: IntProperty(name="Threads", default=0, min=0, max=1024, description="0: all cores (--threads)")
@@ -110,6 +116,9 @@ class PRISM_PT_render(bpy.types.Panel):
         if s.uplift == "cube":
             col.prop(s, "cube")
         col.prop(s, "spp")
+        col.prop(s, "noise_threshold")
+        if s.noise_threshold > 0:
+            col.prop(s, "min_spp")
         col.prop(s, "max_depth")
         col.prop(s, "seed")
         col.prop(s, "seed_per_frame")

@@ -13,17 +13,6 @@ using prism::operator*;
 
 namespace {
 
-// Columns: XYZ of each primary at Y = 1, scaled so that they sum to white.
-Mat3 matrix_from_primaries(const double p[3][2], const double w[2]) {
-  Mat3 m;
-  for (int c = 0; c < 3; ++c) {
-    const Vec3 xyz = xyY_to_xyz({p[c][0], p[c][1], 1.0});
-    for (int r = 0; r < 3; ++r) m[r][c] = xyz[r];
-  }
-  const Vec3 s = inverse(m) * xyY_to_xyz({w[0], w[1], 1.0});
-  return m * diagonal(s);
-}
-
 OutputSpace make(const char* name, double rx, double ry, double gx, double gy, double bx, double by, double wx,
                  double wy) {
   OutputSpace s{};
