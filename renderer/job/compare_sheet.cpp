@@ -16,6 +16,10 @@
 
 namespace prism::render {
 
+// prism::operator* (Mat3, Vec3 of uplift/) by name: in a unity unit the
+// renderer's own operator* (base/math.h) would hide it.
+using prism::operator*;
+
 std::vector<float> delta_e_map(const XyzImage& a, const XyzImage& b, const Vec3& white) {
   const size_t n = size_t(a.width) * a.height;
   std::vector<float> de(n);
