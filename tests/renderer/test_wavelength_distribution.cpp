@@ -99,7 +99,11 @@ TEST_CASE("light-driven wavelengths: every lane's histogram matches the reported
     for (int j = 0; j < kSpectralSamples; ++j) {
       std::vector<double> exp_n(expected);
       for (double& x : exp_n) x *= n;
-      const auto [chi2, dof] = test::pooled_chi_square(observed[size_t(j)], exp_n);
+      // Not a structured binding: clang 14 refuses them inside doctest's
+      // INFO, which captures by lambda.
+      const auto pooled = test::pooled_chi_square(observed[size_t(j)], exp_n);
+      const double chi2 = pooled.first;
+      const auto dof = pooled.second;
       INFO("lane " << j << ": chi2 " << chi2 << " dof " << dof);
       CHECK(dof > 100);
       CHECK(chi2 < test::chi2_quantile(dof, 4.0));
