@@ -102,8 +102,8 @@ TEST_CASE("light-driven wavelengths: every lane's histogram matches the reported
       // Not a structured binding: clang 14 refuses them inside doctest's
       // INFO, which captures by lambda.
       const auto pooled = test::pooled_chi_square(observed[size_t(j)], exp_n);
-      const double chi2 = pooled.first;
-      const auto dof = pooled.second;
+      const double chi2 = pooled.chi2;
+      const int dof = pooled.dof;
       INFO("lane " << j << ": chi2 " << chi2 << " dof " << dof);
       CHECK(dof > 100);
       CHECK(chi2 < test::chi2_quantile(dof, 4.0));
