@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/error.h"
@@ -27,6 +28,20 @@ int lines_per_chunk(int compression) {
     case 9: return 256;                // DWAB
     default: return 0;                 // unknown: OpenEXR refuses it
   }
+}
+
+// The bytes of a value of OpenEXR's fixed-size attribute types (0: sized
+// by its content, or a type this check does not know).
+int fixed_size(const std::string& type) {
+  static const std::pair<const char*, int> sizes[] = {
+      {"int", 4},        {"float", 4},     {"double", 8},     {"box2i", 16},      {"box2f", 16},
+      {"v2i", 8},        {"v2f", 8},       {"v2d", 16},       {"v3i", 12},        {"v3f", 12},
+      {"v3d", 24},       {"m33f", 36},     {"m33d", 72},      {"m44f", 64},       {"m44d", 128},
+      {"compression", 1}, {"lineOrder", 1}, {"envmap", 1},    {"deepImageState", 1}, {"chromaticities", 32},
+      {"rational", 8},   {"timecode", 8},  {"keycode", 28},   {"tiledesc", 9}};
+  for (const auto& [name, bytes] : sizes)
+    if (type == name) return bytes;
+  return 0;
 }
 
 // A name from the file as a message may show it: printable ASCII, at most
@@ -95,6 +110,12 @@ void check_exr_structure(const std::string& path) {
         pos = q + 1;
         continue;
       }
+      // OpenEXR reads a value of a fixed-size type by its type, not by the
+      // declared size, and would parse what follows from the wrong place
+      // (a fuzzed 'float' of 128 bytes became a 2 GB opaque attribute).
+      if (const int expected = fixed_size(type); expected > 0 && size != expected)
+        fail("header attribute '" + shown(name, 60) + "' (" + shown(type, 20) + ") declares " +
+             std::to_string(size) + " bytes, not " + std::to_string(expected));
       if (part == 0 && name == "dataWindow" && type == "box2i" && size == 16 && pos + 16 <= b.size())
         y_min = int32_t(uint32_t(le(b, pos + 4, 4))), y_max = int32_t(uint32_t(le(b, pos + 12, 4)));
       if (part == 0 && name == "compression" && type == "compression" && size == 1 && pos < b.size())

@@ -25,7 +25,7 @@ function(prism_fuzzer name)
   endif()
   file(MAKE_DIRECTORY ${work} ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
   add_test(NAME fuzz.${name}
-           COMMAND ${name} -max_total_time=${PRISM_FUZZ_SECONDS} -timeout=30 -rss_limit_mb=2048
+           COMMAND ${name} -seed=1 -max_total_time=${PRISM_FUZZ_SECONDS} -timeout=30 -rss_limit_mb=2048
                    -max_len=65536 -print_final_stats=1 ${dict}
                    -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/artifacts/${name}- ${work} ${seeds})
   set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 300
