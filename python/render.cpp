@@ -190,87 +190,37 @@ py::dict compare(const std::filesystem::path& scene_path, const py::handle& illu
   if (!req.frames.empty()) throw Error("compare: --frames is not an option of compare");
   const std::vector<std::string> ils = string_list(illuminants_in.is_none() ? py::str("D65,FL11,HP2") : illuminants_in);
   const std::vector<std::string> names = string_list(channels_in.is_none() ? py::str("truth,moment,sigmoid") : channels_in);
-  if (ils.empty()) throw Error("--illuminant: empty list");
-  if (names.empty()) throw Error("--channels: empty list");
-  for (const std::string& n : ils) illuminant(n);  // fail early on a bad name
   const std::string truth_scene = truth_in.is_none() ? "" : path_text(truth_in);
-  const std::string space = req.job.space;
-  // Channel names as prism compare reads them (tools/cmd_compare.cpp).
-  std::vector<render::ChannelSpec> channels;
-  for (const std::string& n : names) {
-    render::ChannelSpec c;
-    c.name = n;
-    if (n == "truth") {
-      c.truth = true;
-      c.cube = "builtin-moment-srgb";
-    } else if (n == "moment") {
-      if (space == "wrgb") throw Error("--channels: there is no built-in wRGB moment cube; give a cube file");
-      c.cube = "builtin-moment-srgb";
-    } else if (n == "sigmoid") {
-      c.cube = space == "wrgb" ? "builtin-sigmoid-wrgb" : "builtin-sigmoid-srgb";
-    } else {
-      c.cube = n;
-      c.name = file_label(n);
-    }
-    channels.push_back(c);
-  }
-  std::string reference = reference_in.is_none() ? "" : reference_in.cast<std::string>();
-  if (reference.empty())
-    reference = std::find(names.begin(), names.end(), "truth") != names.end() ? "truth" : channels[0].name;
-  size_t ref = channels.size();
-  for (size_t i = 0; i < channels.size(); ++i)
-    if (channels[i].name == reference) ref = i;
-  if (ref == channels.size()) throw Error("--reference: '" + reference + "' is not one of the channels");
-
-  render::CompareJob job;
-  job.base = req.job;
-  job.illuminants = ils;
-  std::vector<render::ChannelSpec> main_channels, truth_channels;
-  for (const auto& c : channels) (c.truth && !truth_scene.empty() ? truth_channels : main_channels).push_back(c);
-  const size_t ni = ils.size();
-  std::vector<render::Film> films(channels.size() * ni);
-  std::vector<render::SpectralFilm> spectra(req.job.spectral.empty() ? 0 : films.size());
-  std::vector<Vec3> whites;
-  render::RenderStats stats;
+  // prism compare's own job (renderer/job/compare_job.h): the channels by
+  // name, the reference, the truth pass, without writing a folder.
+  render::CompareOptions co;
+  co.base = req.job;
+  co.illuminants = co.channels = "";
+  for (const std::string& n : ils) co.illuminants += (co.illuminants.empty() ? "" : ",") + n;
+  for (const std::string& n : names) co.channels += (co.channels.empty() ? "" : ",") + n;
+  co.channels_given = !channels_in.is_none();
+  co.truth_scene = truth_scene;
+  co.reference = reference_in.is_none() ? "" : reference_in.cast<std::string>();
+  render::CompareRenders r;
   BackgroundJob bj;
-  bj.work = [&] {
-    auto place = [&](const render::CompareResult& r, const std::vector<render::ChannelSpec>& subset) {
-      for (size_t s = 0; s < subset.size(); ++s) {
-        size_t c = 0;
-        while (channels[c].name != subset[s].name) ++c;
-        for (size_t i = 0; i < ni; ++i) {
-          films[c * ni + i] = r.films[s * ni + i];
-          if (!spectra.empty()) spectra[c * ni + i] = r.spectral[s * ni + i];
-        }
-      }
-      whites = r.illuminant_white;
-      stats.seconds += r.stats.seconds, stats.rays += r.stats.rays, stats.samples += r.stats.samples;
-    };
-    if (!main_channels.empty()) {
-      job.channels = main_channels;
-      place(render::run_compare_job(job), main_channels);
-    }
-    if (!truth_channels.empty()) {
-      job.base.scene_path = truth_scene;
-      job.channels = truth_channels;
-      const render::CompareResult r = render::run_compare_job(job);
-      if (r.width != req.job.settings.width || r.height != req.job.settings.height)
-        throw Error(truth_scene + ": renders at a different size");
-      place(r, truth_channels);
-    }
-  };
+  bj.work = [&] { r = render::render_compare(co); };
   run_in_background(bj);
-
+  const std::vector<render::ChannelSpec>& channels = r.channels;
+  const std::vector<render::Film>& films = r.films;
+  const std::vector<render::SpectralFilm>& spectra = r.spectra;
+  const std::vector<Vec3>& whites = r.whites;
+  const size_t ni = r.illuminants.size(), ref = r.reference;
+  const std::string& reference = channels[ref].name;
   py::dict images, maps;
   py::list table;
   auto xyz_of = [&](size_t k) { return render::XyzImage{films[k].width, films[k].height, films[k].xyz}; };
   for (size_t i = 0; i < ni; ++i)
     for (size_t c = 0; c < channels.size(); ++c) {
-      render::RenderJob cj = req.job;
+      render::RenderJob cj = r.options.base;
       cj.illuminant = ils[i];
       cj.cube = channels[c].cube;
       cj.scene_path = channels[c].truth && !truth_scene.empty() ? truth_scene : scene;
-      Image im = make_image(cj, films[c * ni + i], req.job.settings.spp);
+      Image im = make_image(cj, films[c * ni + i], r.spp);
       im.label = channels[c].name + "-" + file_label(ils[i]);
       if (!spectra.empty()) im.has_spectral = true, im.spectral = spectra[c * ni + i];
       images[py::make_tuple(channels[c].name, ils[i])] = py::cast(std::move(im));
@@ -296,7 +246,7 @@ py::dict compare(const std::filesystem::path& scene_path, const py::handle& illu
   d["table"] = table;
   d["images"] = images;
   d["delta_e00"] = maps;
-  d["seconds"] = stats.seconds;
+  d["seconds"] = r.seconds;
   return d;
 }
 

@@ -250,7 +250,7 @@ void write_channel_exrs(const CompareOptions& o, const std::vector<ChannelSpec>&
 
 }  // namespace
 
-CompareOutcome run_compare(const CompareOptions& options) {
+CompareRenders render_compare(const CompareOptions& options) {
   CompareOptions o = options;
   // Without --space, a cube file's own space is the scene's (as for render).
   if (!o.base.given.count("space"))
@@ -291,7 +291,7 @@ CompareOutcome run_compare(const CompareOptions& options) {
       for (const auto& n : names)
         if (n != "truth") kept.push_back(n);
       if (kept.empty()) throw Error(why);
-      return run_compare([&] {
+      return render_compare([&] {
         CompareOptions without = o;
         without.channels.clear();
         for (const auto& n : kept) without.channels += (without.channels.empty() ? "" : ",") + n;
@@ -302,9 +302,11 @@ CompareOutcome run_compare(const CompareOptions& options) {
     }
   }
 
-  std::error_code ec;
-  std::filesystem::create_directories(o.output, ec);
-  if (ec) throw Error(o.output + ": cannot create the folder (" + ec.message() + ")");
+  if (!o.output.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.output, ec);
+    if (ec) throw Error(o.output + ": cannot create the folder (" + ec.message() + ")");
+  }
 
   CompareJob job;
   job.base = o.base;
@@ -361,9 +363,35 @@ CompareOutcome run_compare(const CompareOptions& options) {
     place(r, truth_channels);
   }
   signals.reset();
+  CompareRenders r;
+  r.options = o;
+  r.channels = channels;
+  r.illuminants = ils;
+  r.reference = ref;
+  r.films = std::move(films);
+  r.spectra = std::move(spectra);
+  r.whites = whites;
+  r.width = w, r.height = h, r.spp = spp;
+  r.stopped = stopped, r.out_of_time = out_of_time;
+  r.seconds = seconds;
+  return r;
+}
+
+CompareOutcome run_compare(const CompareOptions& options) {
+  const CompareRenders rendered = render_compare(options);
+  const CompareOptions& o = rendered.options;
+  const std::vector<ChannelSpec>& channels = rendered.channels;
+  const std::vector<std::string>& ils = rendered.illuminants;
+  const std::vector<Film>& films = rendered.films;
+  const std::vector<Vec3>& whites = rendered.whites;
+  const size_t ref = rendered.reference;
+  const std::string& reference = channels[ref].name;
+  const int w = rendered.width, h = rendered.height, spp = rendered.spp;
+  const bool stopped = rendered.stopped, out_of_time = rendered.out_of_time;
+  const double seconds = rendered.seconds;
 
   // Outputs: the EXRs, the table, the sheet, the page.
-  write_channel_exrs(o, channels, ils, films, spectra);
+  write_channel_exrs(o, channels, ils, films, rendered.spectra);
   const std::string title = file_label(o.base.scene_path) + (o.white_balance ? " (white balanced per illuminant)" : "");
   HtmlReport report;
   report.title = title;

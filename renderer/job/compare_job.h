@@ -72,6 +72,27 @@ struct CompareOptions {
   bool html = false;
 };
 
+// What run_compare renders before it writes anything (also what
+// prism.compare returns): the channels as parsed, the reference channel's
+// index, one film per channel × illuminant, each illuminant's white.
+struct CompareRenders {
+  CompareOptions options;  // as rendered: the cube space applied, an unmeasured truth channel left out
+  std::vector<ChannelSpec> channels;
+  std::vector<std::string> illuminants;
+  size_t reference = 0;
+  std::vector<Film> films;            // films[channel * illuminants.size() + illuminant]
+  std::vector<SpectralFilm> spectra;  // parallel to films when options.base.spectral is set
+  std::vector<Vec3> whites;           // XYZ of each illuminant's white (Y = 1)
+  int width = 0, height = 0, spp = 0;
+  bool stopped = false, out_of_time = false;
+  double seconds = 0;
+};
+
+// Checks the options, then renders every channel under every illuminant
+// (the truth scene as a second pass with the same paths). options.output,
+// when set, is created after the checks and before the first render.
+CompareRenders render_compare(const CompareOptions& options);
+
 struct CompareOutcome {
   int spp = 0;
   std::string table;    // the ΔE table as printed (one line per channel x illuminant, with a header)
