@@ -58,7 +58,9 @@ Vec3 xyz_to_xyY(const Vec3& c) {
 }
 
 Vec3 xyY_to_xyz(const Vec3& c) {
-  if (c[1] <= 0) return {0, 0, 0};
+  // y < 0 is a real (imaginary-primary) chromaticity, e.g. ACES AP0's blue;
+  // only y = 0 has no XYZ at finite Y.
+  if (!(c[1] != 0)) return {0, 0, 0};
   return {c[0] * c[2] / c[1], c[2], (1 - c[0] - c[1]) * c[2] / c[1]};
 }
 

@@ -28,18 +28,9 @@ namespace {
 // Bradford-adapted from D65 like OpenColorIO's own ACES transforms.
 Mat3 srgb_to_ap0() {
   const RgbSpace& srgb = rgb_space(RgbSpaceId::SRGB);
-  const double p[3][2] = {{0.7347, 0.2653}, {0.0, 1.0}, {0.0001, -0.0770}};
-  const Vec3 w = xyY_to_xyz({0.32168, 0.33767, 1.0});
-  Mat3 m;
-  // Columns (x, y, z) of each primary (AP0's blue has y < 0, so not at
-  // Y = 1), scaled so that they sum to white.
-  for (int c = 0; c < 3; ++c) {
-    const Vec3 xyz{p[c][0], p[c][1], 1 - p[c][0] - p[c][1]};
-    for (int r = 0; r < 3; ++r) m[r][c] = xyz[r];
-  }
-  const Vec3 s = inverse(m) * w;
-  const Mat3 ap0_to_xyz = m * diagonal(s);
-  return inverse(ap0_to_xyz) * bradford(srgb.white_xyz(), w) * srgb.rgb_to_xyz;
+  const double p[3][2] = {{0.7347, 0.2653}, {0.0, 1.0}, {0.0001, -0.0770}}, white[2] = {0.32168, 0.33767};
+  const Mat3 ap0_to_xyz = matrix_from_primaries(p, white);
+  return inverse(ap0_to_xyz) * bradford(srgb.white_xyz(), xyY_to_xyz({white[0], white[1], 1.0})) * srgb.rgb_to_xyz;
 }
 
 std::string build_view(OcioView::Impl& impl, const std::string& file, const OCIO::Config& cfg, const std::string& display,
