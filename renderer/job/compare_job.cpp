@@ -417,7 +417,7 @@ CompareOutcome run_compare(const CompareOptions& options) {
     const Vec3& white = whites[i];
     std::vector<SheetCell> row;
     for (size_t c = 0; c < channels.size(); ++c) {
-      row.push_back({display_srgb(image_of(films[c * ils.size() + i]), white, o.white_balance, scale, curve == ToneCurve::Aces), channels[c].name});
+      row.push_back({display_srgb(image_of(films[c * ils.size() + i]), white, o.white_balance, scale, curve), channels[c].name});
       if (o.html) report.srgb[i * channels.size() + c] = row.back().rgb;
     }
     for (size_t c = 0; c < channels.size(); ++c) {

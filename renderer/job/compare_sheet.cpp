@@ -11,6 +11,8 @@
 #include "renderer/film/tonemap.h"
 #include "uplift/colorimetry.h"
 #include "common/error.h"
+#include "renderer/film/tonemap_agx.h"
+#include "renderer/film/tonemap_pbr_neutral.h"
 #include "uplift/rgb_space.h"
 #include "uplift/spectra_csv.h"
 
@@ -43,7 +45,8 @@ DeltaEStats delta_e_stats(std::vector<float> m) {
   return s;
 }
 
-std::vector<unsigned char> display_srgb(const XyzImage& img, const Vec3& il_white, bool wb, double scale, bool aces) {
+std::vector<unsigned char> display_srgb(const XyzImage& img, const Vec3& il_white, bool wb, double scale,
+                                        ToneCurve curve) {
   const RgbSpace& srgb = rgb_space(RgbSpaceId::SRGB);
   const Mat3 adapt = wb ? bradford(il_white, srgb.white_xyz()) : Mat3{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
   const Mat3 m = srgb.xyz_to_rgb * adapt;
@@ -51,9 +54,18 @@ std::vector<unsigned char> display_srgb(const XyzImage& img, const Vec3& il_whit
   std::vector<unsigned char> out(3 * n);
   for (size_t i = 0; i < n; ++i) {
     const Vec3 rgb = m * Vec3{img.xyz[3 * i] * scale, img.xyz[3 * i + 1] * scale, img.xyz[3 * i + 2] * scale};
+    if (curve == ToneCurve::Agx || curve == ToneCurve::PbrNeutral) {
+      // The curves of the whole pixel, as the render's preview applies them.
+      const float x[3] = {float(rgb[0]), float(rgb[1]), float(rgb[2])};
+      float d[3];
+      (curve == ToneCurve::Agx ? agx_display : pbr_neutral_display)(x, d);
+      for (int k = 0; k < 3; ++k)
+        out[3 * i + k] = static_cast<unsigned char>(std::lround(255.0 * std::clamp(srgb.encode(d[k]), 0.0, 1.0)));
+      continue;
+    }
     for (int k = 0; k < 3; ++k) {
       double v = std::max(0.0, rgb[k]);
-      if (aces) v = aces_fit(float(v));
+      if (curve == ToneCurve::Aces) v = aces_fit(float(v));
       out[3 * i + k] = static_cast<unsigned char>(std::lround(255.0 * std::clamp(srgb.encode(v), 0.0, 1.0)));
     }
   }

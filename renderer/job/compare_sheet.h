@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "renderer/film/tonemap.h"
 #include "uplift/vec3.h"
 
 namespace prism::render {
@@ -25,10 +26,9 @@ DeltaEStats delta_e_stats(std::vector<float> map);
 
 // 8-bit sRGB of an XYZ image: Bradford from `illuminant_white` to D65 when
 // white balancing, scaled so that `white` (after adaptation) maps to 1;
-// aces: Narkowicz's ACES fit (film/tonemap.h) before the sRGB curve
-// instead of clipping.
+// curve: the preview's tone curve (film/tonemap.h) before the sRGB curve.
 std::vector<unsigned char> display_srgb(const XyzImage& img, const Vec3& illuminant_white, bool white_balance,
-                                        double exposure_scale, bool aces = false);
+                                        double exposure_scale, ToneCurve curve = ToneCurve::Clip);
 // ΔE map as colours: 0 black, through blue, green, yellow, to red at max_de.
 std::vector<unsigned char> colour_map(const std::vector<float>& de, double max_de);
 
