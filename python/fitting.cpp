@@ -4,12 +4,12 @@
 // same fitters; evaluate() is `prism eval`'s round trip (uplift/evaluation.h)
 // as arrays; read_spectra reads a spectra CSV.
 #include <CLI/CLI.hpp>
-#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 
 #include "common/error.h"
@@ -43,34 +43,30 @@ std::vector<std::string> fit_argv(const char* model, const py::kwargs& kw) {
 
 py::object progress_of(const py::kwargs& kw) { return kw.contains("progress") ? py::object(kw["progress"]) : py::none(); }
 
-std::shared_ptr<Cube> fit_sigmoid(const py::kwargs& kw) {
-  auto opt = parse_fit(fit_argv("sigmoid", kw));
-  const SigmoidFitOptions o = cli::sigmoid_fit_options(*opt);
-  std::string bytes, report;
+// Runs `fit` (cli::run_*_fit) on a worker thread with the GIL released and
+// progress= called with the fraction done; the cube, its report, and its
+// file when output= was given.
+std::shared_ptr<Cube> fitted_cube(const cli::FitCliOptions& opt, const py::kwargs& kw, const char* what,
+                                  const std::function<cli::FitResult(const cli::FitProgress&)>& fit) {
+  cli::FitResult result;
   std::atomic<double> fraction{0};
   BackgroundJob job;
   job.fraction = &fraction;
   job.progress = progress_of(kw);
-  job.work = [&] {
-    std::unique_ptr<tbb::global_control> threads;
-    if (opt->threads > 0)
-      threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(opt->threads));
-    SigmoidFitStats st;
-    const SigmoidCube cube = fit_sigmoid_cube(o, &st, [&](size_t d, size_t t) { fraction.store(t ? double(d) / t : 0); });
-    bytes = cube.encode();
-    char line[512];
-    std::snprintf(line, sizeof line,
-                  "sigmoid %s %d^3 under %s: %zu points in %.2f s wall, %.2f s CPU, %.2f us CPU per point\n"
-                  "gamut-mapped points: %zu (%.2f%%); worst in-gamut fit ΔE00 %.4g\n",
-                  opt->space.c_str(), o.res, cube.header().illuminant.c_str(), st.points, st.seconds, st.cpu_seconds,
-                  1e6 * st.cpu_seconds / st.points, st.gamut_mapped, 100.0 * st.gamut_mapped / st.points,
-                  st.worst_delta_e);
-    report = line;
-  };
+  job.work = [&] { result = fit([&](size_t d, size_t t) { fraction.store(t ? double(d) / t : 0); }); };
   run_in_background(job);
-  auto cube = Cube::from_bytes(std::move(bytes), "fitted sigmoid cube");
-  cube->report = report;
-  if (!opt->output.empty()) write_file_atomically(opt->output, cube->bytes);
+  auto cube = Cube::from_bytes(std::move(result.bytes), what);
+  cube->report = result.report;
+  if (!opt.output.empty()) write_file_atomically(opt.output, cube->bytes);
+  return cube;
+}
+
+std::shared_ptr<Cube> fit_sigmoid(const py::kwargs& kw) {
+  auto opt = parse_fit(fit_argv("sigmoid", kw));
+  const SigmoidFitOptions o = cli::sigmoid_fit_options(*opt);
+  auto cube = fitted_cube(*opt, kw, "fitted sigmoid cube",
+                          [&](const cli::FitProgress& p) { return cli::run_sigmoid_fit(*opt, o, p); });
+  cube->report += "\n";
   return cube;
 }
 
@@ -96,25 +92,8 @@ std::shared_ptr<Cube> fit_moment(const py::handle& wavelengths, const py::handle
   // Recorded in the cube's settings (constraints=...): the CSV path gives
   // the bytes `prism fit --constraints PATH` writes.
   if (!source.is_none()) o.constraints_source = path_text(source);
-  std::string bytes, report;
-  std::atomic<double> fraction{0};
-  BackgroundJob job;
-  job.fraction = &fraction;
-  job.progress = progress_of(kw);
-  job.work = [&] {
-    std::unique_ptr<tbb::global_control> threads;
-    if (opt->threads > 0)
-      threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(opt->threads));
-    MomentFitReport rep;
-    const MomentCube cube = fit_moment_cube(o, &rep, [&](size_t d, size_t t) { fraction.store(t ? double(d) / t : 0); });
-    bytes = cube.encode();
-    report = rep.summary();
-  };
-  run_in_background(job);
-  auto cube = Cube::from_bytes(std::move(bytes), "fitted moment cube");
-  cube->report = report;
-  if (!opt->output.empty()) write_file_atomically(opt->output, cube->bytes);
-  return cube;
+  return fitted_cube(*opt, kw, "fitted moment cube",
+                     [&](const cli::FitProgress& p) { return cli::run_moment_fit(*opt, o, p); });
 }
 
 std::shared_ptr<Cube> as_cube(const py::handle& h) {

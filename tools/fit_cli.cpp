@@ -1,9 +1,12 @@
 #include "tools/fit_cli.h"
 
 #include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
 #include <cstdio>
 
 #include "common/error.h"
+#include "uplift/moment_cube.h"
+#include "uplift/sigmoid_cube.h"
 #include "uplift/spectra_csv.h"
 
 namespace prism::cli {
@@ -119,6 +122,44 @@ MomentFitOptions moment_fit_options(const FitCliOptions& opt, const SpectraTable
   o.learned.reach = opt.learned_reach;
   o.learned_moments = opt.learned_moments;
   return o;
+}
+
+namespace {
+
+std::unique_ptr<tbb::global_control> thread_limit(int threads) {
+  if (threads <= 0) return nullptr;
+  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
+}
+
+}  // namespace
+
+FitResult run_sigmoid_fit(const FitCliOptions& opt, const SigmoidFitOptions& o, const FitProgress& progress) {
+  const auto limit = thread_limit(opt.threads);
+  SigmoidFitStats st;
+  const SigmoidCube cube = fit_sigmoid_cube(o, &st, progress);
+  FitResult r;
+  r.bytes = cube.encode();
+  r.loaded_bytes = cube.memory_bytes();
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "sigmoid %s %d^3 under %s: %zu points in %.2f s wall, %.2f s CPU, %.2f us CPU per point\n"
+                "gamut-mapped points: %zu (%.2f%%); worst in-gamut fit ΔE00 %.4g",
+                opt.space.c_str(), o.res, cube.header().illuminant.c_str(), st.points, st.seconds, st.cpu_seconds,
+                1e6 * st.cpu_seconds / st.points, st.gamut_mapped, 100.0 * st.gamut_mapped / st.points,
+                st.worst_delta_e);
+  r.report = line;
+  return r;
+}
+
+FitResult run_moment_fit(const FitCliOptions& opt, const MomentFitOptions& o, const FitProgress& progress) {
+  const auto limit = thread_limit(opt.threads);
+  MomentFitReport rep;
+  const MomentCube cube = fit_moment_cube(o, &rep, progress);
+  FitResult r;
+  r.bytes = cube.encode();
+  r.loaded_bytes = cube.memory_bytes();
+  r.report = rep.summary();
+  return r;
 }
 
 }  // namespace prism::cli

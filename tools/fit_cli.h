@@ -3,6 +3,7 @@
 // conversion to the fitters' options, in one unit shared by the `prism`
 // executable (cmd_fit.cpp) and the Python module (python/fitting.cpp), so
 // both take the same options with the same checks and messages.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -43,5 +44,19 @@ std::shared_ptr<FitCliOptions> add_fit_options(CLI::App* sub, bool output_requir
 // Python module); nullptr: read the --constraints CSV.
 SigmoidFitOptions sigmoid_fit_options(const FitCliOptions& opt);
 MomentFitOptions moment_fit_options(const FitCliOptions& opt, const SpectraTable* constraints = nullptr);
+
+// A fitted cube as `prism fit` reports it: the file's bytes, the bytes it
+// takes loaded, and the report (sigmoid: its two lines without the final
+// newline, to which the CLI adds "; wrote FILE"; moment: the fit report).
+struct FitResult {
+  std::string bytes, report;
+  size_t loaded_bytes = 0;
+};
+using FitProgress = std::function<void(size_t done, size_t total)>;
+
+// Fits on at most opt.threads threads (0: all cores), the executable and the
+// Python module alike.
+FitResult run_sigmoid_fit(const FitCliOptions& opt, const SigmoidFitOptions& o, const FitProgress& progress);
+FitResult run_moment_fit(const FitCliOptions& opt, const MomentFitOptions& o, const FitProgress& progress);
 
 }  // namespace prism::cli
