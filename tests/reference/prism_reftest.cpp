@@ -47,7 +47,7 @@
 // closed form of make_scenes.py's scene, L = q · cos θ / (π r²) with q the
 // RGB under D65 of the uplifted grey 0.8 (prism query, then prism
 // spectrum: the colorimetry, not the transport) and the light's 1 cd of
-// unit-luminance D65 (renderer/README.md, "Units and emission"); fail if
+// unit-luminance D65 (docs/conventions.md, "Units and emission"); fail if
 // any |L_pixel / L − 1| > 0.5%. Each --bite (scale:F, nocos:…) must fail it,
 // and so must the closed form for a light moved to --light X,Y,Z.
 // Render-time changes (--render-fault):
