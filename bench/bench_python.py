@@ -40,12 +40,13 @@ def query_bench(tmp):
     py = {"1": [], "all": []}
     pyout = {"1": [], "all": []}
     cpp = {"1": [], "all": []}
+    cppfresh = {"1": [], "all": []}
     result = np.full((rgb.shape[0], 95), 0.5, np.float32)  # out=: touched once (np.zeros would not), as the C++ output
     for _ in range(ROUNDS):
         out = subprocess.run([str(BUILD / "bin/bench_query"), "builtin-moment-srgb", str(raw), "1"],
                              capture_output=True, text=True, check=True).stdout
-        for t, s in re.findall(r"threads (\w+): ([\d.]+) s", out):
-            cpp[t].append(float(s))
+        for mode, t, s in re.findall(r"(warm|fresh) threads (\w+): ([\d.]+) s", out):
+            (cpp if mode == "warm" else cppfresh)[t].append(float(s))
         for t, threads in (("1", 1), ("all", 0)):
             t0 = time.perf_counter()
             cube.query(rgb, "360:830:5", threads=threads)
@@ -54,11 +55,16 @@ def query_bench(tmp):
             cube.query(rgb, "360:830:5", threads=threads, out=result)
             pyout[t].append(time.perf_counter() - t0)
     print("\nCube.query of 10^6 RGBs x 95 wavelengths (builtin-moment-srgb), median of %d rounds" % ROUNDS)
-    print("(C++: bench_query, output allocated and touched before timing; Python: a new result array, and out=)")
-    print("%-8s %14s %14s %8s %14s %8s" % ("threads", "C++ lookups/s", "Python new", "ratio", "Python out=", "ratio"))
+    print("(C++ warm: bench_query's output allocated and touched before timing; C++ fresh: allocated in the")
+    print(" timed region and first touched by the lookups. Python new: a new result array, against C++ warm")
+    print(" and against C++ fresh; Python out=: into a touched array, against C++ warm.)")
+    print("%-8s %12s %12s %12s %7s %7s %12s %7s" % ("threads", "C++ warm/s", "C++ fresh/s", "Python new", "/warm",
+                                                  "/fresh", "Python out=", "/warm"))
     for t in ("1", "all"):
-        c, p, q = statistics.median(cpp[t]), statistics.median(py[t]), statistics.median(pyout[t])
-        print("%-8s %14.4g %14.4g %8.3f %14.4g %8.3f" % (t, lookups / c, lookups / p, c / p, lookups / q, c / q))
+        c, cf = statistics.median(cpp[t]), statistics.median(cppfresh[t])
+        p, q = statistics.median(py[t]), statistics.median(pyout[t])
+        print("%-8s %12.4g %12.4g %12.4g %7.3f %7.3f %12.4g %7.3f" % (t, lookups / c, lookups / cf, lookups / p, c / p,
+                                                                     cf / p, lookups / q, c / q))
 
 
 def render_bench(tmp):
