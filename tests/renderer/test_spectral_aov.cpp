@@ -9,6 +9,7 @@
 #include "renderer/job/compare_job.h"
 #include "renderer/job/render_job.h"
 #include "renderer/film/spectral_exr.h"
+#include "renderer/base/wavelength_distribution.h"
 #include "test_support.h"
 #include "uplift/colorimetry.h"
 #include "common/error.h"
@@ -72,12 +73,23 @@ TEST_CASE("spectral film: bins, channel names and parsing follow the layout") {
   CHECK(!parse_spectral_channel("S0.550", stokes, nm));
 }
 
+// The white furnace returns the illuminant E(λ) on every path, so a bin's
+// noise is the wavelength sampling's alone, and it has a closed form from the
+// distribution the renderer draws with (p = WavelengthDistribution({E})): a
+// camera sample adds X = E(λ)/(4 p(λ) STEP) for the one lane that falls in
+// the bin (the 4 lanes are a quarter of the CDF apart and no bin holds a
+// quarter of the probability, so at most one does), hence
+//   E[X] = (1/STEP) ∫_bin E dλ,  E[X²] = (1/(4 STEP²)) ∫_bin E²/p dλ,
+// and the image mean over N camera samples has σ² = (E[X²] − E[X]²) / N.
+// That σ, not the image's own scatter, sets the window, so a change that adds
+// noise cannot widen it; the image's scatter is checked against it too.
 TEST_CASE("white furnace: each bin of the spectral EXR is the illuminant's unit-luminance SPD over the bin") {
   test::TempDir dir("spectral_furnace");
   test::SmoothUplifter up;
   RenderJob job = furnace_job(dir, kWhiteLambert, up);
   job.illuminant = "FL11";  // narrow lines: a bin shifted by one would miss them
   job.spectral = "380:780:10";
+  job.settings.width = 16, job.settings.height = 16, job.settings.spp = 16384;  // 4.2M camera samples
   const RenderOutcome out = run_render_job(job);
   CHECK(out.summary.find("spectral film 41 bins 380-780 nm") != std::string::npos);
   const SpectralImage im = read_spectral_exr(job.output);
@@ -89,23 +101,44 @@ TEST_CASE("white furnace: each bin of the spectral EXR is the illuminant's unit-
   REQUIRE(im.values.size() == out.spectral.data().size());
   CHECK(std::equal(im.values.begin(), im.values.end(), out.spectral.data().begin()));
   const EmissionSpectrum e(illuminant("FL11"));
-  const size_t np = size_t(im.width) * size_t(im.height);
-  int checked = 0;
-  for (size_t b = 0; b < im.wavelengths.size(); ++b) {
+  const WavelengthDistribution dist({&e});
+  const size_t np = size_t(im.width) * size_t(im.height), nb = im.wavelengths.size();
+  const double n = double(np) * double(job.settings.spp);
+  int powered = 0;
+  double powered_light = 0, light = 0;
+  for (size_t b = 0; b < nb; ++b) {
     double sum = 0, sq = 0;
     for (size_t p = 0; p < np; ++p) {
-      const double v = im.values[p * im.wavelengths.size() + b];
+      const double v = im.values[p * nb + b];
       sum += v, sq += v * v;
     }
     const double mean = sum / double(np), se = std::sqrt(std::max(0.0, sq / double(np) - mean * mean) / double(np));
+    // E[X] and E[X²] above by 0.01 nm steps over the bin.
+    double ex2 = 0;
+    for (int i = 0; i < 1000; ++i) {
+      const float l = float(im.wavelengths[b] - 5 + (i + 0.5) * 0.01);
+      const double el = e.at(l), pl = dist.pdf(l);
+      if (pl > 0) ex2 += el * el / pl * 0.01 / (4 * 10.0 * 10.0);
+    }
     const double want = bin_mean(e, im.wavelengths[b] - 5, im.wavelengths[b] + 5);
-    // Within noise: 5 standard errors of the image mean (per-pixel values
-    // vary only through the wavelength sampling: every path returns E).
-    CHECK_MESSAGE(std::abs(mean - want) <= 5 * se + 1e-6, "bin ", im.wavelengths[b], " nm: ", mean, " vs ", want,
-                  " (se ", se, ")");
-    checked += want > 0;
+    const double sigma = std::sqrt(std::max(0.0, ex2 - want * want) / n);
+    // 4σ per bin (41 bins: a 0.26% false-alarm rate for the family; the seed
+    // is fixed, so the verdict is too). A bias B fails with ≥ 95% odds
+    // where B > (4 + 1.645)σ; that is "powered for 2%".
+    const bool p2 = (4 + 1.645) * sigma <= 0.02 * want;
+    powered += p2;
+    powered_light += p2 ? want : 0, light += want;
+    MESSAGE("bin ", im.wavelengths[b], " nm: ", mean / want - 1, " rel. error, sigma ", sigma / want, " (image scatter ", se / want,
+            ")", std::string(p2 ? ", powered for 2%" : ""));
+    CHECK_MESSAGE(std::abs(mean - want) <= 4 * sigma, "bin ", im.wavelengths[b], " nm: ", mean, " vs ", want, " (sigma ", sigma, ")");
+    // The image's own scatter is the predicted one (256 pixels: ±25%).
+    CHECK_MESSAGE((se > 0.75 * sigma && se < 1.33 * sigma), "bin ", im.wavelengths[b], " nm: scatter ", se, " vs sigma ", sigma);
   }
-  CHECK(checked > 30);
+  // Powered for 2%: the 23 bins 420-640 nm, most of the light; the others
+  // (little light, few samples: σ 0.4-1.6%) to 4σ = 1.6-6.3%.
+  MESSAGE(powered, " bins powered for 2%, holding ", powered_light / light, " of the light");
+  CHECK(powered >= 23);
+  CHECK(powered_light >= 0.85 * light);  // 90.4%
 }
 
 TEST_CASE("spectral EXR: integrating the bins with the CIE 1931 CMFs gives the RGB EXR's XYZ") {
