@@ -76,6 +76,49 @@ TEST_CASE("two channels with the same uplifter give bitwise-identical images") {
   CHECK(r.films[0].xyz == r.films[1].xyz);
 }
 
+// Each channel of a pass weights the shared paths by its own cube: three
+// different cubes in one pass, each channel's films must be those of a pass
+// with that channel alone (same seed: the same paths and random numbers,
+// since no sampling decision reads a channel's reflectances), under two
+// illuminants. Two cubes wired to each other's channel, or a film written to
+// the wrong slot, give another channel's image.
+TEST_CASE("channels of different cubes: each channel's films equal its own single-channel pass") {
+  const std::vector<ChannelSpec> chans = {{"moment", "builtin-moment-srgb", false},
+                                          {"sigmoid", "builtin-sigmoid-srgb", false},
+                                          {"coarse", std::string(PRISM_SOURCE_DIR) + "/tests/cli/hostile/cube/good_sigmoid_srgb.cube", false}};
+  auto job = [&](std::vector<ChannelSpec> c) {
+    CompareJob j = booth_job("texture.gltf", std::move(c), 4);
+    j.base.settings.width = 60, j.base.settings.height = 40;
+    j.illuminants = {"D65", "FL11"};
+    return j;
+  };
+  const CompareResult all = run_compare_job(job(chans));
+  REQUIRE(all.films.size() == 6);
+  for (size_t c = 0; c < chans.size(); ++c) {
+    const CompareResult one = run_compare_job(job({chans[c]}));
+    REQUIRE(one.films.size() == 2);
+    for (size_t i = 0; i < 2; ++i) {
+      const std::vector<float>& a = all.films[c * 2 + i].xyz;
+      const std::vector<float>& b = one.films[i].xyz;
+      double worst = 0;
+      for (size_t k = 0; k < a.size(); ++k) worst = std::max(worst, double(std::abs(a[k] - b[k])) / std::max(1e-6, double(std::abs(b[k]))));
+      MESSAGE(chans[c].name, " illuminant ", i, ": worst relative difference ", worst);
+      CHECK_MESSAGE(a == b, "channel ", chans[c].name, ", illuminant ", i);
+    }
+  }
+  // The three cubes do give different images (else the check above could
+  // not tell them apart).
+  for (size_t c = 0; c < 3; ++c)
+    for (size_t d = c + 1; d < 3; ++d) {
+      double diff = 0, sum = 0;
+      const std::vector<float>& a = all.films[c * 2 + 1].xyz;
+      const std::vector<float>& b = all.films[d * 2 + 1].xyz;
+      for (size_t k = 0; k < a.size(); ++k) diff += std::abs(double(a[k]) - double(b[k])), sum += std::abs(double(b[k]));
+      MESSAGE("channels ", c, " and ", d, " under FL11: mean |difference| ", diff / sum, " of the mean");
+      CHECK(diff > 0.002 * sum);  // 0.38-0.59% measured
+    }
+}
+
 TEST_CASE("measured-spectrum materials: read from extras, refused outside the folder") {
   const MeasuredMaterials m = load_measured_materials(kBooth + "materials.gltf", false);
   CHECK(m.spectra.size() == 26);  // 24 patches + booth wall + chart surround
