@@ -1,5 +1,6 @@
 // Transmission through the integrator (issue 13): glass in the white
-// furnace (smooth: uniform within 1%; rough: its loss measured; dispersive:
+// furnace (smooth: uniform within 1%; rough: against a microfacet random walk
+// and the lobe against its closed form, both written here; dispersive:
 // still unbiased with the hero-only weights), Beer–Lambert absorption of a
 // slab per wavelength, and a prism's exit directions per wavelength
 // against Snell's law with the Abbe-number IOR. Scenes are synthetic glTF
@@ -8,6 +9,9 @@
 #include <doctest/doctest.h>
 
 #include <functional>
+
+#include "renderer/bsdf/dielectric.h"
+#include "renderer/base/sampler.h"
 
 #include "renderer/scene/camera.h"
 #include "renderer/scene/ray_tracer.h"
@@ -148,18 +152,239 @@ TEST_CASE("white furnace: a thin-walled smooth glass sphere (a bubble) and a dis
   }
 }
 
-TEST_CASE("white furnace: rough glass loses a measured fraction (single scattering microfacets)") {
+namespace {
+
+// The rough dielectric interface's closed form, written here from the
+// papers and not from renderer/bsdf/: GGX D (Walter et al. 2007, eq. 33),
+// Smith Λ of GGX, the height-correlated masking-shadowing
+// G2 = 1/(1 + Λ(wo) + Λ(wi)) (Heitz 2014), the exact unpolarised Fresnel
+// factor. Per microfacet normal h seen from wo, a share F(wo·h) reflects to
+// 2(wo·h)h − wo and 1 − F refracts (Snell); the ray leaves unmasked with
+// probability G2/G1(wo). The albedo of f|cos| over directions is then an
+// integral over h alone, with no Jacobian:
+//   A(wo) = ∫ D_wo(h) G2/G1 [F 1{reflected up} + (1 − F) 1{refracted down} / η²] dh,
+// D_wo(h) = G1(wo) (wo·h)+ D(h) / wo.z the visible normals, η = η below /
+// η above, and 1/η² the radiance a refraction carries (the smooth limit:
+// (1 − F)/η²). The h integral runs over ξ = ∫ D cos θ_h (GGX's CDF:
+// tan²θ_h = α² ξ/(1 − ξ)) substituted ξ = 1 − t² (smooth at grazing h),
+// and φ_h: D(h) dω_h = dξ dφ / (2π cos θ_h).
+struct RoughDielectric {
+  double alpha, eta;
+  double lambda(double cos_t) const {
+    const double t2 = (1 - cos_t * cos_t) / (cos_t * cos_t);
+    return 0.5 * (-1 + std::sqrt(1 + alpha * alpha * t2));
+  }
+  static double fresnel(double ci, double eta) {
+    const double s2t = (1 - ci * ci) / (eta * eta);
+    if (s2t >= 1) return 1;
+    const double ct = std::sqrt(1 - s2t);
+    const double rs = (ci - eta * ct) / (ci + eta * ct), rp = (eta * ci - ct) / (eta * ci + ct);
+    return 0.5 * (rs * rs + rp * rp);
+  }
+  // {reflected, transmitted} parts of A(wo), wo = (sin, 0, cos_o).
+  std::pair<double, double> albedo(double cos_o, int m) const {
+    const double so = std::sqrt(1 - cos_o * cos_o), lo = lambda(cos_o);
+    double r = 0, t = 0;
+    for (int i = 0; i < m; ++i) {
+      const double tt = (i + 0.5) / m, xi = 1 - tt * tt, dxi = 2 * tt / m;
+      const double tan2 = alpha * alpha * xi / (1 - xi), ch = 1 / std::sqrt(1 + tan2), sh = std::sqrt(1 - ch * ch);
+      for (int k = 0; k < m; ++k) {
+        const double phi = 2 * M_PI * (k + 0.5) / m;
+        const double hx = sh * std::cos(phi), hy = sh * std::sin(phi), hz = ch;
+        const double c = so * hx + cos_o * hz;  // wo·h
+        if (c <= 0) continue;
+        const double w = c / (cos_o * ch) * dxi / m;  // D_wo/G1 dω_h, the G1 cancelled by G2/G1
+        const double F = fresnel(c, eta);
+        const double rz = 2 * c * hz - cos_o;  // reflected
+        if (rz > 0) r += w * F / (1 + lo + lambda(rz));
+        const double s2t = (1 - c * c) / (eta * eta);
+        if (s2t < 1) {
+          const double ct = std::sqrt(1 - s2t);
+          const double tz = -cos_o / eta + hz * (c / eta - ct);  // refracted
+          if (tz < 0) t += w * (1 - F) / (1 + lo + lambda(-tz)) / (eta * eta);
+        }
+      }
+    }
+    return {r, t};
+  }
+};
+
+}  // namespace
+
+TEST_CASE("rough dielectric: the lobe's albedo (eval by quadrature, sample by MC) equals the Walter/Heitz closed form integrated here") {
+  // Both sides of the interface (η = 1.5 from outside, 1/1.5 from inside,
+  // where total internal reflection and the loss of single scattering are
+  // largest), roughness 0.3 and 0.6, three angles. eval() is integrated over
+  // the sphere of wi by a midpoint rule in (cos θ, φ), 512² per hemisphere;
+  // sample()'s weights f|cos|/pdf are averaged over 2·10⁵ draws.
+  for (const float rough : {0.3f, 0.6f})
+    for (const float eta : {1.5f, 1.0f / 1.5f})
+      for (const float cos_o : {0.95f, 0.6f, 0.25f}) {
+        const float alpha = rough * rough;
+        const GgxDistribution ggx = GgxDistribution::isotropic(alpha);
+        DielectricLobe::Params p;
+        p.eta = Spectral(eta);
+        const DielectricLobe lobe(p, ggx, false);
+        const Vec3f wo{std::sqrt(1 - cos_o * cos_o), 0, cos_o};
+        const float lo = ggx.lambda(wo);
+        const auto [want_r, want_t] = RoughDielectric{alpha, eta}.albedo(cos_o, 512);
+        const double want = want_r + want_t;
+        const int m = 512;
+        double quad_r = 0, quad_t = 0;
+        for (int i = 0; i < m; ++i) {
+          const double mu = (i + 0.5) / m, st = std::sqrt(1 - mu * mu);
+          for (int k = 0; k < m; ++k) {
+            const double phi = 2 * M_PI * (k + 0.5) / m;
+            const float x = float(st * std::cos(phi)), y = float(st * std::sin(phi));
+            quad_r += double(lobe.eval(wo, {x, y, float(mu)}, lo)[0]) * mu;
+            quad_t += double(lobe.eval(wo, {x, y, -float(mu)}, lo)[0]) * mu;
+          }
+        }
+        quad_r *= 2 * M_PI / (double(m) * m), quad_t *= 2 * M_PI / (double(m) * m);
+        PixelSampler rng(11, 0, 0);
+        const int n = 200000;
+        double sum = 0, sum2 = 0;
+        for (int i = 0; i < n; ++i) {
+          BsdfSample bs;
+          const float u0 = rng.next(), u1 = rng.next(), u2 = rng.next();
+          const double v = lobe.sample(wo, u0, u1, u2, lo, bs) ? double(bs.f[0]) * std::abs(bs.wi.z) / bs.pdf : 0.0;
+          sum += v, sum2 += v * v;
+        }
+        const double mc = sum / n, sigma = std::sqrt(std::max(0.0, sum2 / n - mc * mc) / n);
+        INFO("roughness " << rough << " eta " << eta << " cos_o " << cos_o << ": closed form R " << want_r << " T " << want_t
+                          << ", eval quadrature R " << quad_r << " T " << quad_t << ", sample MC " << mc << " +- " << sigma);
+        CHECK(std::abs(quad_r - want_r) < 0.002 * want + 1e-4);
+        CHECK(std::abs(quad_t - want_t) < 0.002 * want + 1e-4);
+        CHECK(std::abs(mc - want) < 4 * sigma + 5e-4);
+        CHECK(4 * sigma < 0.01 * want);  // powered for a 1% error
+      }
+}
+
+namespace {
+
+// The furnace of a rough glass unit sphere by a random walk written here:
+// the analytic sphere, the camera's own rays (uniform jitter in the pixel,
+// the film's box filter), and at each hit the microfacet model of
+// RoughDielectric in energy form: h drawn from the visible normals D_wo
+// (Heitz 2018's construction, written out), reflect with probability
+// F(wo·h), else refract, the weight G2/G1(wo) (unmasked); a ray that
+// leaves the sphere sees the environment (1), one that misses it too. Up to
+// `depth` interactions, as the renderer. In a closed sphere the radiance
+// factors 1/η² in and η² out cancel, so the energy walk is the radiance one.
+struct WalkResult {
+  double mean, se;
+};
+WalkResult rough_sphere_furnace(const Camera& cam, int size, int spp, double alpha, double eta_out, int depth,
+                                const std::function<bool(int, int)>& pixel_used) {
+  const RoughDielectric out{alpha, eta_out}, in{alpha, 1 / eta_out};
+  PixelSampler rng(21, 0, 0);
+  double sum = 0, sum2 = 0;
+  long n = 0;
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      if (!pixel_used(x, y)) continue;
+      for (int k = 0; k < spp; ++k, ++n) {
+        const Ray ray = cam.generate(float(x) + rng.next(), float(y) + rng.next());
+        double o[3] = {ray.o.x, ray.o.y, ray.o.z}, d[3] = {ray.d.x, ray.d.y, ray.d.z};
+        const double dl = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        for (double& v : d) v /= dl;
+        const double bq = o[0] * d[0] + o[1] * d[1] + o[2] * d[2], cq = o[0] * o[0] + o[1] * o[1] + o[2] * o[2] - 1;
+        if (bq * bq - cq <= 0 || -bq - std::sqrt(bq * bq - cq) <= 0) {
+          sum += 1, sum2 += 1;  // misses: the environment
+          continue;
+        }
+        double p[3], t = -bq - std::sqrt(bq * bq - cq), w = 1;
+        for (int i = 0; i < 3; ++i) p[i] = o[i] + t * d[i];
+        bool escaped = false;
+        for (int bounce = 0; bounce < depth && w > 0; ++bounce) {
+          // The local frame: n towards wo's side.
+          const double pd = p[0] * d[0] + p[1] * d[1] + p[2] * d[2];
+          const bool inside = pd > 0;
+          const RoughDielectric& m = inside ? in : out;
+          double nz[3] = {p[0], p[1], p[2]};
+          if (inside)
+            for (double& v : nz) v = -v;
+          double tx[3] = {1, 0, 0};
+          if (std::abs(nz[0]) > 0.9) tx[0] = 0, tx[1] = 1;
+          const double tn = tx[0] * nz[0] + tx[1] * nz[1] + tx[2] * nz[2];
+          for (int i = 0; i < 3; ++i) tx[i] -= tn * nz[i];
+          const double tl = std::sqrt(tx[0] * tx[0] + tx[1] * tx[1] + tx[2] * tx[2]);
+          for (double& v : tx) v /= tl;
+          const double ty[3] = {nz[1] * tx[2] - nz[2] * tx[1], nz[2] * tx[0] - nz[0] * tx[2], nz[0] * tx[1] - nz[1] * tx[0]};
+          const double wo[3] = {-(d[0] * tx[0] + d[1] * tx[1] + d[2] * tx[2]), -(d[0] * ty[0] + d[1] * ty[1] + d[2] * ty[2]),
+                                -(d[0] * nz[0] + d[1] * nz[1] + d[2] * nz[2])};
+          // A visible normal (Heitz 2018), written out in double.
+          const double a = m.alpha, u = rng.next();
+          double vh[3] = {a * wo[0], a * wo[1], wo[2]};
+          const double vl = std::sqrt(vh[0] * vh[0] + vh[1] * vh[1] + vh[2] * vh[2]);
+          for (double& v : vh) v /= vl;
+          const double lensq = vh[0] * vh[0] + vh[1] * vh[1];
+          const double t1[3] = {lensq > 0 ? -vh[1] / std::sqrt(lensq) : 1, lensq > 0 ? vh[0] / std::sqrt(lensq) : 0, 0};
+          const double t2[3] = {vh[1] * t1[2] - vh[2] * t1[1], vh[2] * t1[0] - vh[0] * t1[2], vh[0] * t1[1] - vh[1] * t1[0]};
+          const double rr = std::sqrt(rng.next()), ph = 2 * M_PI * rng.next(), q1 = rr * std::cos(ph);
+          const double sv = 0.5 * (1 + vh[2]), q2 = (1 - sv) * std::sqrt(1 - q1 * q1) + sv * rr * std::sin(ph);
+          const double q3 = std::sqrt(std::max(0.0, 1 - q1 * q1 - q2 * q2));
+          double h[3];
+          for (int i = 0; i < 3; ++i) h[i] = q1 * t1[i] + q2 * t2[i] + q3 * vh[i];
+          h[0] *= a, h[1] *= a, h[2] = std::max(1e-9, h[2]);
+          const double hl = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+          for (double& v : h) v /= hl;
+          const double c = wo[0] * h[0] + wo[1] * h[1] + wo[2] * h[2];
+          if (c <= 0) break;
+          const double F = RoughDielectric::fresnel(c, m.eta);
+          double wi[3];
+          if (u < F) {
+            for (int i = 0; i < 3; ++i) wi[i] = 2 * c * h[i] - wo[i];
+            if (wi[2] <= 0) break;
+          } else {
+            const double s2t = (1 - c * c) / (m.eta * m.eta), ct = std::sqrt(1 - s2t);
+            for (int i = 0; i < 3; ++i) wi[i] = -wo[i] / m.eta + h[i] * (c / m.eta - ct);
+            if (wi[2] >= 0) break;
+          }
+          w *= (1 + m.lambda(wo[2])) / (1 + m.lambda(wo[2]) + m.lambda(std::abs(wi[2])));  // G2/G1: unmasked
+          for (int i = 0; i < 3; ++i) d[i] = wi[0] * tx[i] + wi[1] * ty[i] + wi[2] * nz[i];
+          // Leaving the sphere: reflected outside or refracted from inside.
+          if ((u < F) != inside) {
+            escaped = true;
+            break;
+          }
+          const double tt = -2 * (p[0] * d[0] + p[1] * d[1] + p[2] * d[2]);
+          for (int i = 0; i < 3; ++i) p[i] += tt * d[i];
+          const double pl = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+          for (double& v : p) v /= pl;
+        }
+        if (escaped) sum += w, sum2 += w * w;
+      }
+    }
+  const double mean = sum / double(n);
+  return {mean, std::sqrt(std::max(0.0, sum2 / double(n) - mean * mean) / double(n))};
+}
+
+}  // namespace
+
+TEST_CASE("white furnace: a rough glass sphere loses what the closed-form microfacet walk written here loses") {
+  // Two-sided against rough_sphere_furnace (independent of renderer/bsdf,
+  // renderer/integrator and Embree): single-scattering GGX loses energy at
+  // every interaction, most from inside, where rough microfacets turn total
+  // internal reflection into loss.
   test::TempDir dir("rough_furnace");
   const std::string path = dir.write("s.gltf", test::gltf_json(test::uv_sphere(1, 128, 64), kPlain));
   for (float r : {0.3f, 0.6f}) {
     Rig rig(path, [r](Material& m) { m.transmission = 1, m.thin_walled = false, m.roughness = r; }, 32);
-    const FurnaceResult res = furnace(rig, 64, false);
-    MESSAGE("rough glass sphere, roughness " << r << ": furnace mean " << res.ratio << " (loss " << 1 - res.ratio << ")");
+    const FurnaceResult res = furnace(rig, 256, false);
+    const Camera cam(frame_bounds(rig.scene.bounds, 1.0f), 16, 16);
+    const WalkResult want = rough_sphere_furnace(cam, 16, 2048, double(r) * r, 1.5, 32, [&](int x, int y) {
+      Hit h;
+      return rig.tracer->intersect(cam.generate(float(x) + 0.5f, float(y) + 0.5f), h);
+    });
+    MESSAGE("rough glass sphere, roughness " << r << ": furnace mean " << res.ratio << ", closed-form walk " << want.mean
+                                              << " +- " << want.se);
     CHECK(res.ratio <= 1.01);  // never gains energy
-    // Measured (16×16 px, 64 spp): 0.956 at roughness 0.3, 0.700 at 0.6 —
-    // single-scattering GGX loses most from inside, where rough
-    // microfacets turn total internal reflection into absorption.
-    CHECK(res.ratio > (r < 0.5f ? 0.93 : 0.65));
+    // The render's noise is about the walk's at the same paths (128 spp:
+    // about 3 se of the walk's 1024), plus the mesh's facets: within 1%
+    // (measured: +0.1% at roughness 0.3, +0.45% at 0.6 with 512 spp).
+    CHECK(std::abs(res.ratio - want.mean) < 0.01);
+    CHECK(want.se < 0.0015);
   }
 }
 
