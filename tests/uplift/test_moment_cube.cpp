@@ -14,6 +14,7 @@
 #include "uplift/rgb_space.h"
 #include "uplift/lattice.h"
 #include "uplift/moment_fit.h"
+#include "object_colour_solid.h"
 
 using namespace prism;
 
@@ -144,14 +145,20 @@ TEST_CASE("moment cube files round-trip and reject damage") {
                        "m.cube: is a sigmoid cube, expected a moment cube", Error);
 }
 
-TEST_CASE("the wRGB moment cube gamut-maps out-of-gamut points to plausible spectra") {
+TEST_CASE("the wRGB moment cube gamut-maps out-of-gamut points to the paper's node clipping, computed here") {
   // Every lattice point outside the object-colour solid: its uplift is in
-  // [0, 1] and keeps the CIELAB hue of the requested RGB (under the fitting
-  // illuminant, D50) within 20 degrees wherever the request has a hue
-  // (chroma > 5). The uplift reproduces the mapped RGB exactly; the hue
-  // change is Algorithm 1's (node clipping moves the RGB straight towards
-  // the cube centre): measured mean 1.7, worst 18.7 degrees, at the wRGB red
-  // primary (1, 0, 0) -> (0.81, 0.19, 0.19), CIELAB hue 36.6 -> 17.9.
+  // [0, 1] and has the colour Algorithm 1 of the paper (Sec. 3.6.1) gives
+  // it: the segment from the cube centre to the request bisected depth =
+  // ceil(log2(res − 1)) times, the last point inside kept. Here the
+  // bisection is run on object_colour_solid.h's membership (a least squares
+  // on the box, not gamut.cpp's slabs), and the uplift must reproduce that
+  // point's CIELAB (under D50, the fitting illuminant) within ΔE00 1 and,
+  // where it has a hue (chroma > 5), its hue within 1 degree (measured: 0.43
+  // and 0.31; the moments of a mapped point are recalculated, not fitted to
+  // a 0.1 constraint). The hue change
+  // from the request itself is the clipping's, reported (measured: mean
+  // 1.7, worst 18.7 degrees, the wRGB red primary (1, 0, 0) -> (0.81, 0.19,
+  // 0.19), CIELAB hue 36.6 -> 17.9).
   MomentFitOptions o;
   o.res = 8;
   o.space = RgbSpaceId::WRGB;
@@ -161,10 +168,13 @@ TEST_CASE("the wRGB moment cube gamut-maps out-of-gamut points to plausible spec
   const Illuminant d50 = illuminant("D50");
   const ReflectanceGamut gamut(space, d50);
   const SpectrumToRgb to_rgb(space, d50);
+  const test::ObjectColourSolid solid(to_rgb);
   const Vec3& white = to_rgb.colorimeter().white();
   const Lattice lattice{8};
-  size_t outside = 0;
-  double worst_hue = 0, sum_hue = 0;
+  const int depth = int(std::ceil(std::log2(8.0 - 1)));
+  using Side = test::ObjectColourSolid::Side;
+  size_t outside = 0, undecided = 0;
+  double worst_hue = 0, sum_hue = 0, worst_de = 0, worst_dh = 0;
   size_t hued = 0;
   bool in_range = true;
   for (size_t i = 0; i < lattice.size(); ++i) {
@@ -173,22 +183,52 @@ TEST_CASE("the wRGB moment cube gamut-maps out-of-gamut points to plausible spec
     ++outside;
     const GridSpectrum s = uplift_on_grid(cube, rgb);
     for (double v : s) in_range = in_range && v >= 0.0 && v <= 1.0;
-    const Vec3 want = xyz_to_lab(to_rgb.rgb_to_xyz(rgb), white);
+    // Algorithm 1 on the independent membership.
+    Vec3 inner{0.5, 0.5, 0.5}, outer = rgb, mapped = inner;
+    bool decided = solid.side(rgb) == Side::Outside;
+    for (int d = 0; d <= depth && decided; ++d) {
+      const Vec3 mid{(inner[0] + outer[0]) / 2, (inner[1] + outer[1]) / 2, (inner[2] + outer[2]) / 2};
+      const Side side = solid.side(mid);
+      decided = side != Side::Undecided;
+      if (d < depth)
+        (side == Side::Inside ? inner : outer) = mid;
+      else
+        mapped = side == Side::Inside ? mid : inner;
+    }
+    if (!decided) {
+      ++undecided;
+      continue;
+    }
+    const Vec3 want = xyz_to_lab(to_rgb.rgb_to_xyz(mapped), white);
     const Vec3 got = xyz_to_lab(to_rgb.colorimeter().xyz(s), white);
-    if (std::hypot(want[1], want[2]) < 5) continue;
-    double dh = std::abs(std::atan2(want[2], want[1]) - std::atan2(got[2], got[1])) * 180 / M_PI;
-    dh = std::min(dh, 360 - dh);
+    const double de = ciede2000(want, got);
+    worst_de = std::max(worst_de, de);
+    CHECK_MESSAGE(de <= 1.0, "(", rgb[0], ", ", rgb[1], ", ", rgb[2], ") mapped to (", mapped[0], ", ", mapped[1], ", ", mapped[2],
+                  "): dE00 ", de);
+    const Vec3 asked = xyz_to_lab(to_rgb.rgb_to_xyz(rgb), white);
+    auto hue_diff = [](const Vec3& x, const Vec3& y) {
+      const double dh = std::abs(std::atan2(x[2], x[1]) - std::atan2(y[2], y[1])) * 180 / M_PI;
+      return std::min(dh, 360 - dh);
+    };
+    if (std::hypot(want[1], want[2]) > 5) {
+      const double dh = hue_diff(want, got);
+      worst_dh = std::max(worst_dh, dh);
+      CHECK_MESSAGE(dh <= 1.0, "(", rgb[0], ", ", rgb[1], ", ", rgb[2], "): hue ", dh, " degrees from the clipped point's");
+    }
+    if (std::hypot(asked[1], asked[2]) < 5) continue;
+    const double dh = hue_diff(asked, got);
     worst_hue = std::max(worst_hue, dh);
     sum_hue += dh;
     ++hued;
   }
-  MESSAGE("wRGB 8^3: " << rep.gamut_mapped << " of " << rep.points << " gamut-mapped; hue kept within "
-                       << worst_hue << " degrees (mean " << sum_hue / std::max<size_t>(hued, 1) << ", " << hued
-                       << " points with chroma > 5)");
+  MESSAGE("wRGB 8^3: " << rep.gamut_mapped << " of " << rep.points << " gamut-mapped; against the clipped point: worst dE00 "
+                       << worst_de << ", worst hue " << worst_dh << " degrees (" << undecided
+                       << " left undecided); hue from the request: worst " << worst_hue << ", mean "
+                       << sum_hue / std::max<size_t>(hued, 1) << " degrees over " << hued << " points with chroma > 5");
   CHECK(rep.gamut_mapped == outside);
   CHECK(outside > 0);
+  CHECK(undecided * 20 <= outside);
   CHECK(in_range);
-  CHECK(worst_hue <= 20.0);
 }
 
 TEST_CASE("a seeded constraint must own the voxel of its RGB") {

@@ -9,6 +9,7 @@
 #include "uplift/gamut.h"
 #include "uplift/lattice.h"
 #include "uplift/sigmoid_fit.h"
+#include "object_colour_solid.h"
 
 using namespace prism;
 
@@ -82,17 +83,50 @@ TEST_CASE("the same cube bytes from 1 and 2 threads") {
   CHECK(one == two);
 }
 
-TEST_CASE("the wRGB cube maps out-of-gamut points; the sRGB cube has none") {
+TEST_CASE("the wRGB cube maps exactly the lattice points outside the object-colour solid; the sRGB cube has none") {
+  // The reference count is object_colour_solid.h's (a box-constrained least
+  // squares and its dual certificate), not gamut.cpp's facet slabs: the
+  // fitter must map every point that solver proves outside and none it
+  // proves inside, per point (through ReflectanceGamut::contains, which the
+  // fitter asks) and in total.
   SigmoidFitStats s1, s2;
   SigmoidFitOptions o;
   o.res = 9;
   fit_sigmoid_cube(o, &s1);
   o.space = RgbSpaceId::WRGB;
   fit_sigmoid_cube(o, &s2);
-  MESSAGE("gamut-mapped: sRGB " << s1.gamut_mapped << ", wRGB " << s2.gamut_mapped << " of " << s2.points);
-  CHECK(s1.gamut_mapped == 0);
-  CHECK(s2.gamut_mapped > s2.points / 20);
-  CHECK(s2.gamut_mapped < s2.points / 2);
+  size_t outside[2] = {0, 0}, undecided[2] = {0, 0};
+  for (int sp = 0; sp < 2; ++sp) {
+    const RgbSpace& space = rgb_space(sp == 0 ? RgbSpaceId::SRGB : RgbSpaceId::WRGB);
+    const Illuminant il = illuminant(sp == 0 ? "D65" : "D50");
+    const test::ObjectColourSolid solid(SpectrumToRgb(space, il));
+    const ReflectanceGamut g(space, il);
+    const Lattice lattice{9};
+    for (size_t i = 0; i < lattice.size(); ++i) {
+      const Vec3 rgb = lattice.rgb(i);
+      const test::ObjectColourSolid::Side side = solid.side(rgb);
+      outside[sp] += side == test::ObjectColourSolid::Side::Outside;
+      undecided[sp] += side == test::ObjectColourSolid::Side::Undecided;
+      if (side == test::ObjectColourSolid::Side::Undecided)
+        MESSAGE("undecided: ", std::string(space.name), " (", rgb[0], ", ", rgb[1], ", ", rgb[2], "), contains ", g.contains(rgb));
+      if (side != test::ObjectColourSolid::Side::Undecided)
+        CHECK_MESSAGE(g.contains(rgb) == (side == test::ObjectColourSolid::Side::Inside), space.name, " (", rgb[0], ", ", rgb[1],
+                      ", ", rgb[2], ")");
+    }
+  }
+  MESSAGE("gamut-mapped: sRGB " << s1.gamut_mapped << ", wRGB " << s2.gamut_mapped << " of " << s2.points
+                                << "; outside by the least squares: sRGB " << outside[0] << " (+" << undecided[0]
+                                << " undecided), wRGB " << outside[1] << " (+" << undecided[1] << " undecided)");
+  CHECK(s1.gamut_mapped >= outside[0]);
+  CHECK(s1.gamut_mapped <= outside[0] + undecided[0]);
+  CHECK(s2.gamut_mapped >= outside[1]);
+  CHECK(s2.gamut_mapped <= outside[1] + undecided[1]);
+  CHECK(outside[1] > 0);
+  // Undecided (measured): black and white, vertices of the solid, in both
+  // spaces; in wRGB also (0, 0, 0.125) and (1, 1, 0.875), within 1e-5 of
+  // its surface. So the wRGB count is pinned to 254-258 (the fitter: 256).
+  CHECK(undecided[0] <= 2);
+  CHECK(undecided[1] <= 4);
   const ReflectanceGamut g(rgb_space(RgbSpaceId::WRGB), illuminant("D50"));
   const Vec3 m = g.map_into({0.0, 1.0, 0.0}, 4);
   CHECK(g.contains(m));
