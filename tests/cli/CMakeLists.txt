@@ -52,3 +52,12 @@ foreach(case unknown_command unknown_option parse_error_prefix version png_outpu
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/options.sh $<TARGET_FILE:prism> ${PROJECT_SOURCE_DIR} ${case})
   set_tests_properties(cli.options.${case} PROPERTIES LABELS cli TIMEOUT 60)
 endforeach()
+
+# Issue 28: the hostile suite's positive controls checked for their effect
+# (a chosen variant changes the image, out-of-gamut colours render as the
+# documented clamp, an env map lights the scene): effects.py, one case per test.
+foreach(case variant out_of_gamut env_map)
+  add_test(NAME cli.effects.${case}
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/effects.py $<TARGET_FILE:prism> ${HOSTILE_DIR} ${case})
+  set_tests_properties(cli.effects.${case} PROPERTIES LABELS "cli;hostile" TIMEOUT 60)
+endforeach()
