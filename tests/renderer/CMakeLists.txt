@@ -5,12 +5,13 @@ prism_test_executable(test_renderer ${PROJECT_SOURCE_DIR}/tests/test_main.cpp ${
 # Under the sanitizers, the statistical cases that take seconds there and
 # only repeat arithmetic that other cases run through the same code (the
 # lobes' chi-square and albedo sweeps, the ColorChecker booth render, the
-# multi-channel noise comparisons, the BSDF albedo quadrature and the light
-# BVH's irradiance against quadrature) stay in the release run: test_renderer
+# multi-channel noise comparisons, the BSDF albedo quadrature, the light
+# BVH's irradiance against quadrature, the rough dielectric lobe against its
+# closed form and the 4.2M-sample spectral furnace) stay in the release run: test_renderer
 # after test_uplift_adaptive_seeding was the ASan stage's longest chain.
 set(PRISM_RENDERER_EXCLUDE "")
 if(PRISM_SANITIZE)
-  set(PRISM_RENDERER_EXCLUDE "*ColorChecker booth under FL11*,every new lobe's sampling matches its pdf*,new lobes: MC albedo*,correlated channels:*,a channel of a multi-channel pass*,*MC albedo equals its quadrature*,light BVH: the irradiance estimate matches quadrature*")
+  set(PRISM_RENDERER_EXCLUDE "*ColorChecker booth under FL11*,every new lobe's sampling matches its pdf*,new lobes: MC albedo*,correlated channels:*,a channel of a multi-channel pass*,*MC albedo equals its quadrature*,light BVH: the irradiance estimate matches quadrature*,rough dielectric: the lobe's albedo*,white furnace: each bin of the spectral EXR*")
 endif()
 add_test(NAME test_renderer COMMAND test_renderer "--test-case-exclude=${PRISM_RENDERER_EXCLUDE}")
 set_tests_properties(test_renderer PROPERTIES LABELS unit)
