@@ -3,11 +3,13 @@
 // extensions, images (source, format, size, decoded bytes), lights,
 // cameras, variants, animations, and what was ignored and why.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
 #include "renderer/gltf/loader.h"
+#include "renderer/scene/animation.h"
 #include "renderer/scene/mesh_topology.h"
 #include "renderer/scene/measured_materials.h"
 #include "tools/commands.h"
@@ -27,6 +29,44 @@ std::string join(const std::vector<std::string>& v, const char* none = "none") {
   return s.empty() ? none : s;
 }
 
+// Which animations play (every one unless --animation names some), over
+// which times, what each animates (animated pointers listed), conflicts,
+// skins and morph targets.
+void print_animations(const render::Scene& s, const std::vector<std::string>& names) {
+  const std::vector<int> playing = render::choose_animations(s, names);
+  float lo = INFINITY, hi = -INFINITY;
+  for (int a : playing) lo = std::min(lo, s.animations[size_t(a)].start), hi = std::max(hi, s.animations[size_t(a)].end);
+  if (s.animations.empty()) std::printf("animations: none\n");
+  else
+    std::printf("animations (%zu; %s play on one timeline, %g-%g s, with --frame-time / --frame / --frames):\n",
+                s.animations.size(), names.empty() ? "all" : (std::to_string(playing.size()) + " chosen").c_str(),
+                double(lo), double(hi));
+  for (size_t a = 0; a < s.animations.size(); ++a) {
+    const render::Animation& an = s.animations[a];
+    const bool plays = std::find(playing.begin(), playing.end(), int(a)) != playing.end();
+    size_t nodes = 0, weights = 0;
+    std::vector<std::string> pointers;
+    for (const render::AnimationChannel& c : an.channels) {
+      if (c.path == render::AnimationChannel::Path::Pointer) pointers.push_back(c.target);
+      else if (c.path == render::AnimationChannel::Path::Weights) ++weights;
+      else ++nodes;
+    }
+    std::printf("  %zu '%s': %g-%g s, %zu channels (%zu node TRS, %zu morph weights, %zu pointers)%s\n", a,
+                an.name.c_str(), double(an.start), double(an.end), an.channels.size(), nodes, weights, pointers.size(),
+                plays ? "" : " (not played)");
+    for (const std::string& p : pointers) std::printf("    animated pointer %s\n", p.c_str());
+  }
+  for (const std::string& c : render::animation_conflicts(s, playing)) std::printf("  conflict: %s\n", c.c_str());
+  size_t skinned = 0, morphed = 0, per_frame = 0;
+  for (const render::Deformer& d : s.deformers) {
+    skinned += d.skin >= 0;
+    morphed += d.targets > 0;
+    per_frame += s.instances[size_t(d.instance)].deforms;
+  }
+  std::printf("skins: %zu (%zu skinned meshes), morph targets: %zu (%zu morphed meshes); %zu meshes deform per frame\n",
+              s.skins.size(), skinned, s.info.morph_targets, morphed, per_frame);
+}
+
 void textures_of(const render::Material& m, std::vector<std::string>& out) {
   for (const auto& [name, slot] : render::texture_slots(m))
     if (slot->valid())
@@ -35,7 +75,7 @@ void textures_of(const render::Material& m, std::vector<std::string>& out) {
                     (slot->transform.identity ? "" : " (transformed)"));
 }
 
-void print(const render::Scene& s, const render::MeasuredMaterials& measured) {
+void print(const render::Scene& s, const render::MeasuredMaterials& measured, const std::vector<std::string>& animations) {
   const render::SceneInfo& in = s.info;
   std::printf("%s\n", s.source.c_str());
   std::printf("  generator: %s\n", in.generator.empty() ? "(not stated)" : in.generator.c_str());
@@ -120,9 +160,7 @@ void print(const render::Scene& s, const render::MeasuredMaterials& measured) {
   }
   std::printf("variants: %s (applied: %s)\n", join(in.variants).c_str(),
               in.variant.empty() ? "none, default materials" : in.variant.c_str());
-  std::printf("animations: %s%s\n", join(in.animations).c_str(), in.animations.empty() ? "" : " (ignored)");
-  std::printf("skins: %zu%s, primitives with morph targets: %zu%s\n", in.skins, in.skins ? " (bind pose)" : "",
-              in.morph_targets, in.morph_targets ? " (base shape)" : "");
+  print_animations(s, animations);
   std::printf("ignored / warnings (%zu):\n", s.warnings.size());
   for (const std::string& w : s.warnings) std::printf("  %s\n", w.c_str());
 }
@@ -132,6 +170,7 @@ void print(const render::Scene& s, const render::MeasuredMaterials& measured) {
 void add_info_command(CLI::App& app) {
   struct Options {
     std::string scene, variant;
+    std::vector<std::string> animations;
     int scene_index = -1;
     bool allow_outside = false;
   };
@@ -141,13 +180,15 @@ void add_info_command(CLI::App& app) {
   sub->add_option("--scene", opt->scene_index, "glTF scene index (default: the file's default scene)");
   sub->add_option("--variant", opt->variant, "KHR_materials_variants variant to apply, by name");
   sub->add_flag("--allow-outside-uris", opt->allow_outside, "let the scene reference files outside its folder");
+  sub->add_option("--animation", opt->animations, "an animation to play, by name or index (repeatable; default: all)")
+      ->allow_extra_args(false);
   sub->callback([opt] {
     render::LoadOptions lo;
     lo.scene = opt->scene_index;
     lo.variant = opt->variant;
     lo.allow_outside_uris = opt->allow_outside;
     const render::Scene scene = render::load_gltf(opt->scene, lo);
-    print(scene, render::load_measured_materials(opt->scene, opt->allow_outside));
+    print(scene, render::load_measured_materials(opt->scene, opt->allow_outside), opt->animations);
   });
 }
 

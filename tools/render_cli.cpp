@@ -103,7 +103,9 @@ std::function<RenderRequest()> add_render_options(CLI::App* sub, bool output_req
   sub->add_option("--turntable-axis", *turntable_axis, "the orbit's axis: x | y | z or X,Y,Z (default y, glTF's up)")
       ->capture_default_str();
   sub->add_option("--animated-webp", *webp, "OUT.webp: also an animated WebP of the sequence's PNG previews (--fps)");
-  sub->add_option("--animation", job->animation, "the animation to play, by name or index (default: the first)");
+  sub->add_option("--animation", job->animations,
+                  "an animation to play, by name or index; repeatable (default: every animation, on one timeline)")
+      ->allow_extra_args(false);
   return [sub, job, shared, no_png, look_from, look_at, up, samples, frames, frame, fps,
           white_balance, wb_opt, focus_on, turntable, turntable_axis, webp, turntable_frame, ground, ground_opt] {
     RenderRequest request;

@@ -7,7 +7,9 @@
 #include "renderer/gltf/json_access.h"
 #include "renderer/gltf/materials.h"
 #include "renderer/gltf/nodes.h"
+#include "renderer/gltf/skins.h"
 #include "renderer/gltf/loader.h"
+#include "renderer/scene/animation.h"
 #include "renderer/scene/mesh_topology.h"
 
 namespace prism::render {
@@ -20,6 +22,7 @@ using gltf::Json;
 const char* const kSupported[] = {
     "KHR_texture_transform",      "KHR_lights_punctual",     "KHR_mesh_quantization", "EXT_meshopt_compression",
     "KHR_draco_mesh_compression", "EXT_texture_webp",        "KHR_materials_variants", "EXT_mesh_gpu_instancing",
+    "KHR_animation_pointer",      "KHR_node_visibility",
 };
 // Understood well enough to fall back: textures keep their core `source`.
 const char* const kFallbackOnly[] = {"KHR_texture_basisu", "EXT_texture_avif", "MSFT_texture_dds"};
@@ -123,8 +126,12 @@ Scene load_gltf(const std::string& path, const LoadOptions& options) {
   gltf::read_materials(*doc, textures, scene);
   textures.decode_all();
   gltf::MeshReader meshes(*doc, scene, variant);
+  gltf::read_skins(*doc, scene);
   gltf::read_nodes(*doc, meshes, options.scene, scene);
   gltf::read_animations(*doc, scene);
+  // Skins and morph weights at rest, and KHR_node_visibility.
+  const bool hidden = std::any_of(scene.nodes.begin(), scene.nodes.end(), [](const SceneNode& n) { return !n.visible; });
+  if (!scene.deformers.empty() || hidden) pose_rest(scene);
   mark_open_volumes(scene);
   mark_self_shadowing(scene);
 
@@ -134,7 +141,6 @@ Scene load_gltf(const std::string& path, const LoadOptions& options) {
       scene.bounds.extend(inst.to_world.point({k & 1 ? b.hi.x : b.lo.x, k & 2 ? b.hi.y : b.lo.y, k & 4 ? b.hi.z : b.lo.z}));
   }
   scene.info.files = doc->files_read;
-  if (scene.info.morph_targets) doc->warn("morph targets ignored (meshes render at their base shape)");
   if (scene.instances.empty()) scene.warnings.push_back(path + ": the scene contains no triangles");
   return scene;
 }

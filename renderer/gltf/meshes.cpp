@@ -92,7 +92,7 @@ int MeshReader::material_of(const Json& p, const std::string& what) const {
   return material;
 }
 
-void MeshReader::primitive(const Json& p, const std::string& what, Mesh& mesh) {
+void MeshReader::primitive(const Json& p, const std::string& what, Mesh& mesh, Deformable& def) {
   if (!p.is_object()) doc_.fail(what + " must be an object");
   const int64_t mode = integer(doc_, p, "mode", kTriangles, what);
   if (mode > kFan) doc_.fail(what + ": unknown mode " + std::to_string(mode));
@@ -106,7 +106,6 @@ void MeshReader::primitive(const Json& p, const std::string& what, Mesh& mesh) {
     doc_.warn(what + ": has no POSITION attribute (the spec: not rendered); skipped");
     return;
   }
-  if (member(p, "targets")) scene_.info.morph_targets += 1;
   MeshPrimitive out;
   out.material = material_of(p, what);
   const int indices = index_into(doc_, p, "indices", "accessors", what);
@@ -235,7 +234,96 @@ void MeshReader::primitive(const Json& p, const std::string& what, Mesh& mesh) {
     else if (out.tangents.empty())
       generate_tangents(out, set);
   }
+  PrimitiveRest rest;
+  if (!draco) deform_data(p, *attrs, what, out, rest, def);
+  else if (member(p, "targets") || member(*attrs, "JOINTS_0"))
+    doc_.warn(what + ": morph targets and skins of a Draco-compressed primitive are not read; rendered at rest");
+  def.rest.push_back(std::move(rest));
   mesh.primitives.push_back(std::move(out));
+}
+
+// Morph-target deltas (POSITION, NORMAL, TANGENT: VEC3 each) and skin
+// influences (every JOINTS_n / WEIGHTS_n set, weights normalised).
+void MeshReader::deform_data(const Json& p, const Json& attrs, const std::string& what, MeshPrimitive& out,
+                             PrimitiveRest& rest, Deformable& def) {
+  const size_t n = out.positions.size();
+  auto read_vec3 = [&](const Json& obj, const char* name, const std::string& w) -> std::vector<Vec3f> {
+    const int acc = index_into(doc_, obj, name, "accessors", w);
+    if (acc < 0) return {};
+    const Elements e = read_accessor(doc_, acc, w + " " + name, {"VEC3"});
+    if (e.count != n)
+      doc_.fail(w + " " + name + ": " + std::to_string(e.count) + " elements but POSITION has " + std::to_string(n));
+    std::vector<Vec3f> v(n);
+    for (size_t i = 0; i < n; ++i) {
+      v[i] = {e.values[3 * i], e.values[3 * i + 1], e.values[3 * i + 2]};
+      if (!finite(v[i])) doc_.fail(w + " " + name + ": contains a NaN or Inf");
+    }
+    return v;
+  };
+  if (const Json* targets = array_member(doc_, p, "targets", what)) {
+    scene_.info.morph_targets += targets->size();
+    for (size_t t = 0; t < targets->size(); ++t) {
+      const std::string tw = what + " target " + std::to_string(t);
+      const Json& tg = (*targets)[t];
+      if (!tg.is_object()) doc_.fail(tw + " must be an object");
+      PrimitiveRest::Target target;
+      target.positions = read_vec3(tg, "POSITION", tw);
+      if (!out.normals.empty()) target.normals = read_vec3(tg, "NORMAL", tw);
+      if (!out.tangents.empty()) target.tangents = read_vec3(tg, "TANGENT", tw);
+      rest.targets.push_back(std::move(target));
+    }
+    def.targets = std::max(def.targets, targets->size());
+  }
+  int sets = 0;
+  while (member(attrs, ("JOINTS_" + std::to_string(sets)).c_str()) && member(attrs, ("WEIGHTS_" + std::to_string(sets)).c_str()) &&
+         sets < 16)
+    ++sets;
+  if (!sets) return;
+  rest.influences = 4 * sets;
+  rest.joints.assign(n * size_t(rest.influences), 0);
+  rest.weights.assign(n * size_t(rest.influences), 0.0f);
+  for (int s = 0; s < sets; ++s) {
+    const std::string jn = "JOINTS_" + std::to_string(s), wn = "WEIGHTS_" + std::to_string(s);
+    const int ja = index_into(doc_, attrs, jn.c_str(), "accessors", what + " attributes");
+    const int wa = index_into(doc_, attrs, wn.c_str(), "accessors", what + " attributes");
+    const AccessorInfo ji = accessor_info(doc_, ja, what + " " + jn);
+    if (ji.component_type != kUnsignedByte && ji.component_type != kUnsignedShort)
+      doc_.fail(what + " " + jn + ": component type " + std::to_string(ji.component_type) +
+                " is not UNSIGNED_BYTE or UNSIGNED_SHORT");
+    if (ji.normalized) doc_.fail(what + " " + jn + ": joint indices must not be normalized");
+    const Elements j = read_accessor(doc_, ja, what + " " + jn, {"VEC4"});
+    const Elements w = read_accessor(doc_, wa, what + " " + wn, {"VEC4"});
+    if (j.count != n || w.count != n)
+      doc_.fail(what + " " + jn + "/" + wn + ": " + std::to_string(j.count) + " and " + std::to_string(w.count) +
+                " elements but POSITION has " + std::to_string(n));
+    for (size_t i = 0; i < n; ++i)
+      for (int k = 0; k < 4; ++k) {
+        const size_t dst = i * size_t(rest.influences) + size_t(4 * s + k);
+        const float jv = j.values[4 * i + size_t(k)], wv = w.values[4 * i + size_t(k)];
+        if (!std::isfinite(wv) || wv < 0) doc_.fail(what + " " + wn + ": vertex " + std::to_string(i) + " has a negative or non-finite weight");
+        rest.joints[dst] = uint16_t(jv);
+        rest.weights[dst] = wv;
+        if (wv > 0) def.max_joint = std::max(def.max_joint, uint16_t(jv));
+      }
+  }
+  // The spec asks for weights summing to 1; others are normalised here
+  // (all zero: the first joint alone), with one warning per primitive.
+  size_t off = 0;
+  for (size_t i = 0; i < n; ++i) {
+    float* wv = &rest.weights[i * size_t(rest.influences)];
+    double sum = 0;
+    for (int k = 0; k < rest.influences; ++k) sum += wv[k];
+    if (std::abs(sum - 1) <= 2e-3) continue;
+    ++off;
+    if (sum > 0)
+      for (int k = 0; k < rest.influences; ++k) wv[k] = float(wv[k] / sum);
+    else
+      wv[0] = 1;
+  }
+  if (off)
+    doc_.warn(what + ": the skin weights of " + std::to_string(off) + " of " + std::to_string(n) +
+              " vertices do not sum to 1; normalised");
+  def.joints = true;
 }
 
 int MeshReader::mesh(int index, const std::string& what) {
@@ -246,8 +334,23 @@ int MeshReader::mesh(int index, const std::string& what) {
   mesh.name = string(doc_, gm, "name", "", mwhat);
   const Json* prims = array_member(doc_, gm, "primitives", mwhat);
   if (!prims) doc_.fail(mwhat + ": has no primitives");
-  for (size_t i = 0; i < prims->size(); ++i) primitive((*prims)[i], mwhat + " primitive " + std::to_string(i), mesh);
+  Deformable def;
+  for (size_t i = 0; i < prims->size(); ++i) primitive((*prims)[i], mwhat + " primitive " + std::to_string(i), mesh, def);
   const int ours = mesh.primitives.empty() ? -1 : int(scene_.meshes.size());
+  if (ours >= 0 && (def.targets || def.joints)) {
+    // The rest attributes, kept beside the primitives that will be deformed.
+    for (size_t i = 0; i < mesh.primitives.size(); ++i) {
+      def.rest[i].positions = mesh.primitives[i].positions;
+      def.rest[i].normals = mesh.primitives[i].normals;
+      def.rest[i].tangents = mesh.primitives[i].tangents;
+    }
+    def.weights = std::vector<float>(def.targets, 0.0f);
+    if (member(gm, "weights")) {
+      const auto w = numbers(doc_, gm, "weights", def.targets, {}, mwhat);
+      for (size_t t = 0; t < def.targets; ++t) def.weights[t] = float(w[t]);
+    }
+    deformable_[ours] = std::move(def);
+  }
   if (ours >= 0) scene_.meshes.push_back(std::move(mesh));
   meshes_[index] = ours;
   return ours;

@@ -38,6 +38,7 @@ class NodeWalker {
   std::vector<bool> placed_;
   std::vector<PunctualLight> lights_;
   std::vector<size_t> unknown_lights_;  // of a type prism does not know: placed nowhere
+  std::vector<int> deformed_;           // meshes copied for a Deformer
 };
 
 // The thin lens of a camera's extras (scene.h, CameraDesc): bad values are
@@ -150,6 +151,11 @@ void NodeWalker::check_graph() {
           d_.fail(what + ": child " + printable(k.dump(), 20) + " does not exist");
         sn.children.push_back(k.get<int>());
       }
+    if (const Json* ext = object_member(d_, node, "extensions", what))
+      if (const Json* vis = member(*ext, "KHR_node_visibility")) {
+        if (!vis->is_object()) d_.fail(what + ": KHR_node_visibility must be an object");
+        sn.visible = boolean(d_, *vis, "visible", true, what + " KHR_node_visibility");
+      }
     sn.has_matrix = member(node, "matrix") != nullptr;
     if (sn.has_matrix) {
       sn.matrix = local(node, what);
@@ -236,11 +242,51 @@ void NodeWalker::visit(int index, const Mat4& parent, int depth) {
   const Json* ext = object_member(d_, n, "extensions", what);
   const int mesh_index = index_into(d_, n, "mesh", "meshes", what);
   if (mesh_index >= 0) {
-    if (member(n, "skin")) d_.warn(what + ": skin ignored (rendered at the bind pose)");
     const int mesh = meshes_.mesh(mesh_index, what);
     const Json* gpu = ext ? member(*ext, "EXT_mesh_gpu_instancing") : nullptr;
-    if (mesh >= 0 && gpu) instanced(*gpu, mesh, index, world, what);
-    else if (mesh >= 0) place(mesh, index, world, Mat4{});
+    const int skin = index_into(d_, n, "skin", "skins", what);
+    const MeshReader::Deformable* def = mesh >= 0 ? meshes_.deformable(mesh) : nullptr;
+    if (mesh >= 0 && def) {
+      SceneNode& sn = s_.nodes[size_t(index)];
+      sn.weights = def->weights;
+      const bool own = member(n, "weights") != nullptr;
+      if (own) {
+        const auto w = numbers(d_, n, "weights", def->targets, {}, what);
+        for (size_t t = 0; t < def->targets; ++t) sn.weights[t] = float(w[t]);
+      }
+      if (skin >= 0 && def->joints && size_t(def->max_joint) >= s_.skins[size_t(skin)].joints.size())
+        d_.fail(what + ": mesh " + std::to_string(mesh_index) + " names joint " + std::to_string(def->max_joint) +
+                " but skin " + std::to_string(skin) + " has " + std::to_string(s_.skins[size_t(skin)].joints.size()));
+      if (gpu && (def->targets || skin >= 0))
+        d_.warn(what + ": skins and morph targets of an EXT_mesh_gpu_instancing node are not applied (rest shape)");
+      if (!gpu && (def->targets || (skin >= 0 && def->joints))) {
+        // A private copy of the mesh, deformed for this node (deform.h).
+        Deformer d;
+        d.node = index;
+        d.mesh = int(s_.meshes.size());
+        d.skin = skin >= 0 && def->joints ? skin : -1;
+        d.rest = def->rest;
+        d.targets = def->targets;
+        d.gltf_mesh = mesh_index;
+        d.own_weights = own;
+        Mesh copy = s_.meshes[size_t(mesh)];
+        s_.meshes.push_back(std::move(copy));
+        place(d.mesh, index, world, Mat4{});
+        d.instance = int(s_.instances.size()) - 1;
+        s_.deformers.push_back(std::move(d));
+        deformed_.push_back(mesh);
+        gpu = nullptr;
+      } else if (gpu) {
+        instanced(*gpu, mesh, index, world, what);
+      } else {
+        place(mesh, index, world, Mat4{});
+      }
+    } else if (mesh >= 0 && gpu) {
+      instanced(*gpu, mesh, index, world, what);
+    } else if (mesh >= 0) {
+      if (skin >= 0) d_.warn(what + ": skin ignored (its mesh has no JOINTS_0 / WEIGHTS_0)");
+      place(mesh, index, world, Mat4{});
+    }
     // A shadow catcher node (docs/compositing.md): its mesh's materials catch.
     const Json* extras = member(n, "extras");
     if (mesh >= 0 && extras && extras->is_object() && boolean(d_, *extras, "prism:shadow_catcher", false, what + " extras"))
@@ -262,6 +308,7 @@ void NodeWalker::visit(int index, const Mat4& parent, int depth) {
     if (known) {
       PunctualLight L = lights_[size_t(li)];
       L.node = index;
+      L.source = int(li);
       L.position = world.point({0, 0, 0});
       L.direction = normalize(world.vector({0, 0, -1}));
       if (!finite(L.position) || !finite(L.direction)) d_.fail("light " + std::to_string(li) + ": not finite");
@@ -272,6 +319,13 @@ void NodeWalker::visit(int index, const Mat4& parent, int depth) {
 }
 
 void NodeWalker::finish() {
+  // A mesh every placement of which was deformed from a copy holds only
+  // the rest shape, which the deformers keep: free its vertices.
+  for (int m : deformed_) {
+    bool used = false;
+    for (const Instance& inst : s_.instances) used |= inst.mesh == m;
+    if (!used) s_.meshes[size_t(m)].primitives.clear();
+  }
   for (size_t i = 0; i < cameras_.size(); ++i) {
     // Keep indices stable: an unplaced camera sits at the origin.
     if (!placed_[i]) d_.warn("camera " + std::to_string(i) + " is not placed by any node of the scene; it sits at the origin");

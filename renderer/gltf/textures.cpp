@@ -125,11 +125,10 @@ TextureSlot TextureReader::slot(const Json& info, const std::string& what, bool 
       const double rot = number(doc_, *tt, "rotation", 0, xwhat);
       slot.texcoord = int(integer(doc_, *tt, "texCoord", slot.texcoord, xwhat));
       // M = T * R * S with R = [cos sin; -sin cos] (the extension's definition).
-      const float c = float(std::cos(rot)), s = float(std::sin(rot));
-      const float sx = float(scale[0]), sy = float(scale[1]);
-      slot.transform.m[0] = c * sx, slot.transform.m[1] = s * sy, slot.transform.m[2] = float(offset[0]);
-      slot.transform.m[3] = -s * sx, slot.transform.m[4] = c * sy, slot.transform.m[5] = float(offset[1]);
-      slot.transform.identity = false;
+      slot.transform.offset[0] = float(offset[0]), slot.transform.offset[1] = float(offset[1]);
+      slot.transform.scale[0] = float(scale[0]), slot.transform.scale[1] = float(scale[1]);
+      slot.transform.rotation = rot;
+      slot.transform.rebuild();
     }
   if (slot.texcoord >= kUvSets) {
     doc_.warn(what + ": TEXCOORD_" + std::to_string(slot.texcoord) + " is beyond the " + std::to_string(kUvSets) +

@@ -613,19 +613,22 @@ RenderOutcome run_render_sequence(const RenderJob& asked, const std::vector<Fram
   // lights but keeps their intensity.
   const std::string mode = lower(job.lighting_mode);
   for (PunctualLight& light : scene.lights) {
-    if (mode == "standard") light.intensity /= 683.0f;
-    else if (mode == "raw" && light.type != LightType::Directional) light.intensity /= 4.0f * kPi;
+    if (mode == "standard") light.intensity /= 683.0f, light.unit_scale /= 683.0f;
+    else if (mode == "raw" && light.type != LightType::Directional)
+      light.intensity /= 4.0f * kPi, light.unit_scale /= 4.0f * kPi;
   }
   // The frames to render: the job itself, or the sequence.
   std::vector<FrameRequest> todo = frames;
   if (todo.empty()) todo.push_back({job.frame_time, job.output});
   const bool animated = !std::isnan(todo[0].time);
-  int animation = 0;
+  std::vector<int> playing;
   if (animated) {
     if (scene.animations.empty()) throw Error(job.scene_path + ": --frame-time/--frame: the scene has no animations");
-    animation = job.animation.empty() ? 0 : find_animation(scene, job.animation);
-    pose_scene(scene, animation, todo[0].time);
-  } else if (!job.animation.empty()) {
+    playing = choose_animations(scene, job.animations);
+    for (const std::string& c : animation_conflicts(scene, playing))
+      scene.warnings.push_back(job.scene_path + ": " + c);
+    pose_scene(scene, playing, todo[0].time);
+  } else if (!job.animations.empty()) {
     throw Error("--animation needs --frame-time or --frame");
   }
   // The scene's own settings (extras "prism:render") for the options the
@@ -640,6 +643,20 @@ RenderOutcome run_render_sequence(const RenderJob& asked, const std::vector<Fram
                   std::to_string(s.height) + " pixels is above the limit of --max-film-memory");
   }
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "prism: warning: %s\n", w.c_str());
+  if (animated) {
+    // Which animations play, over which times (one line, once per run).
+    std::string list;
+    float lo = INFINITY, hi = -INFINITY;
+    for (int a : playing) {
+      const Animation& an = scene.animations[size_t(a)];
+      char b[64];
+      std::snprintf(b, sizeof b, " %.3g-%.3g s", double(an.start), double(an.end));
+      list += (list.empty() ? "" : ", ") + std::to_string(a) + " '" + an.name + "'" + b;
+      lo = std::min(lo, an.start), hi = std::max(hi, an.end);
+    }
+    std::fprintf(stderr, "prism: %s: playing %zu of %zu animations (%.3g-%.3g s): %s\n", job.scene_path.c_str(),
+                 playing.size(), scene.animations.size(), double(lo), double(hi), list.c_str());
+  }
   if (!scene_settings.empty())
     std::fprintf(stderr, "prism: %s: the scene's settings (prism:render): %s\n", job.scene_path.c_str(), scene_settings.c_str());
   const double load_seconds = seconds_since(t0);
@@ -660,7 +677,7 @@ RenderOutcome run_render_sequence(const RenderJob& asked, const std::vector<Fram
       // Only the pose changes: the meshes' BVHs are kept, the top level
       // is recommitted, lights and camera are rebuilt by render_frame.
       auto t = Clock::now();
-      pose_scene(scene, animation, todo[i].time);
+      pose_scene(scene, playing, todo[i].time);
       posed = seconds_since(t);
       t = Clock::now();
       tracer.update_transforms();

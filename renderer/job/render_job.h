@@ -125,10 +125,11 @@ struct RenderJob {
   // only samples [sample_begin, sample_end) of settings.spp are rendered and
   // OUT.exr is a partial render (exact sums + merge metadata, no PNG).
   int sample_begin = 0, sample_end = 0;
-  // Animation: pose the scene at frame_time seconds into `animation` (name
-  // or index; "" : the first); NaN: the rest pose.
+  // Animation: pose the scene at frame_time seconds into `animations`
+  // (names or indices, all on one timeline; empty: every animation of the
+  // file, renderer/scene/animation.h); NaN: the rest pose.
   double frame_time = NAN;
-  std::string animation;
+  std::vector<std::string> animations;
   // The options the command line gave, by their scene-setting key
   // ("max_depth", "spp", "res", ...): the scene's "prism:render" extras
   // (job/scene_settings.h) fill only the others. Without "res" the height
@@ -160,8 +161,8 @@ struct RenderOutcome {
 RenderOutcome run_render_job(const RenderJob& job);
 
 // A sequence (--frames): the scene, cube, environment and the meshes' BVHs
-// are loaded once; each frame is posed at its time (job.animation), the
-// top-level BVH, lights and camera follow, and the frame is written to its
+// are loaded once; each frame is posed at its time (job.animations), the
+// skinned and morphed meshes are refit, the top-level BVH, lights and camera follow, and the frame is written to its
 // output. `done` (may be empty) is called after every frame; the last
 // frame's outcome is returned. `frames` empty: the job itself, once.
 struct FrameRequest {

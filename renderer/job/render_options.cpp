@@ -66,7 +66,12 @@ std::string image_options(const RenderJob& j) {
   field(o, "exposure_fixed", j.exposure_fixed ? "1" : "0");
   field(o, "tonemap", j.tonemap);
   field(o, "frame_time", j.frame_time);
-  field(o, "animation", j.animation);
+  {
+    // The animations played ("" : all; the field's old single-name form).
+    std::string names;
+    for (const std::string& a : j.animations) names += (names.empty() ? "" : "\x1f") + a;
+    field(o, "animation", names);
+  }
   // Options added later are recorded only when given, so that partial
   // renders without them keep their bytes (and merge with older parts).
   if (!j.output_space.empty()) field(o, "output_space", j.output_space);

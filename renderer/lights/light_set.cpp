@@ -27,6 +27,7 @@ LightSet::LightSet(const Scene& scene, const SpectralContext& ctx, bool environm
   // spots too: conservative, the cone is in the bounds).
   for (size_t i = 0; i < scene.lights.size(); ++i) {
     const PunctualLight& L = scene.lights[i];
+    if (!L.visible) continue;  // KHR_node_visibility
     if (L.type == LightType::Directional) {
       directional_.push_back(int(i));
       continue;
@@ -54,7 +55,7 @@ LightSet::LightSet(const Scene& scene, const SpectralContext& ctx, bool environm
     const Instance& inst = scene.instances[ii];
     const Mesh& mesh = scene.meshes[size_t(inst.mesh)];
     tri_base_[ii].assign(mesh.primitives.size(), -1);
-    for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+    for (size_t pi = 0; pi < mesh.primitives.size() && inst.visible; ++pi) {
       const MeshPrimitive& prim = mesh.primitives[pi];
       const Material& mat = scene.material(prim.material);
       if (!mat.is_emissive()) continue;

@@ -93,7 +93,24 @@ struct RayTracer::Impl {
   std::vector<std::pair<int, int>> top_geoms;
   size_t instanced = 0;
 
+  std::vector<char> enabled;  // per top-level geometry (KHR_node_visibility)
+
   explicit Impl(const Scene& s) : scene(s) {}
+
+  // Geometries of hidden instances are disabled (only changes are applied).
+  void apply_visibility() {
+    enabled.resize(top_geoms.size(), 1);
+    for (size_t id = 0; id < top_geoms.size(); ++id) {
+      const int ii = top_geoms[id].first;
+      if (ii < 0) continue;
+      const char want = scene.instances[size_t(ii)].visible ? 1 : 0;
+      if (want == enabled[id]) continue;
+      RTCGeometry g = rtcGetGeometry(top, unsigned(id));
+      if (want) rtcEnableGeometry(g);
+      else rtcDisableGeometry(g);
+      enabled[id] = want;
+    }
+  }
   ~Impl() {
     if (top) rtcReleaseScene(top);
     for (RTCScene m : mesh_scenes)
@@ -101,8 +118,10 @@ struct RayTracer::Impl {
     if (device) rtcReleaseDevice(device);
   }
 
-  RTCGeometry triangles(const MeshPrimitive& p, const Mat4* to_world, bool mirrored) {
+  RTCGeometry triangles(const MeshPrimitive& p, const Mat4* to_world, bool mirrored, bool deforms = false) {
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    // A deforming mesh's BVH is refit per frame (its topology never changes).
+    if (deforms) rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_REFIT);
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                           3 * sizeof(float), p.positions.size()));
     for (size_t i = 0; i < p.positions.size(); ++i) {
@@ -150,7 +169,7 @@ RayTracer::RayTracer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) 
     // An instance whose BVH shadow rays may skip (Instance::shadow_bit) is
     // an Embree instance even if placed once: ray masks skip a whole
     // instance, but inside one BVH only its triangles one by one.
-    if (uses[size_t(inst.mesh)] == 1 && !inst.animated && inst.shadow_bit == 0) {
+    if (uses[size_t(inst.mesh)] == 1 && !inst.animated && !inst.deforms && inst.shadow_bit == 0) {
       // Placed once: bake into world space, one geometry per primitive.
       for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
         RTCGeometry g = I.triangles(mesh.primitives[pi], &inst.to_world, inst.mirrored);
@@ -166,7 +185,7 @@ RayTracer::RayTracer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) 
         rtcSetSceneBuildQuality(ms, RTC_BUILD_QUALITY_HIGH);
         for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
           // Object space: the ray is transformed into it, so no flip.
-          RTCGeometry g = I.triangles(mesh.primitives[pi], nullptr, false);
+          RTCGeometry g = I.triangles(mesh.primitives[pi], nullptr, false, inst.deforms);
           rtcAttachGeometryByID(ms, g, unsigned(pi));
           rtcReleaseGeometry(g);
         }
@@ -187,6 +206,7 @@ RayTracer::RayTracer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) 
       ++I.instanced;
     }
   }
+  I.apply_visibility();
   rtcCommitScene(I.top);
   if (const RTCError e = rtcGetDeviceError(I.device); e != RTC_ERROR_NONE)
     throw Error(scene.source + ": embree could not build the scene (error " + std::to_string(int(e)) + ")");
@@ -198,7 +218,21 @@ void RayTracer::update_transforms() {
     const auto [ii, prim] = I.top_geoms[id];
     if (prim >= 0 || ii < 0) continue;  // baked geometry never moves
     const Instance& inst = I.scene.instances[size_t(ii)];
-    if (!inst.animated) continue;
+    if (inst.deforms) {
+      // New vertices (deform.h), then a refit of the mesh's own BVH.
+      RTCScene ms = I.mesh_scenes[size_t(inst.mesh)];
+      const Mesh& mesh = I.scene.meshes[size_t(inst.mesh)];
+      for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+        RTCGeometry g = rtcGetGeometry(ms, unsigned(pi));
+        auto* v = static_cast<float*>(rtcGetGeometryBufferData(g, RTC_BUFFER_TYPE_VERTEX, 0));
+        const std::vector<Vec3f>& pos = mesh.primitives[pi].positions;
+        for (size_t k = 0; k < pos.size(); ++k) v[3 * k] = pos[k].x, v[3 * k + 1] = pos[k].y, v[3 * k + 2] = pos[k].z;
+        rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
+        rtcCommitGeometry(g);
+      }
+      rtcCommitScene(ms);
+    }
+    if (!inst.animated && !inst.deforms) continue;
     RTCGeometry g = rtcGetGeometry(I.top, unsigned(id));
     float xf[12];  // column-major 3x4
     for (int c = 0; c < 4; ++c)
@@ -206,7 +240,8 @@ void RayTracer::update_transforms() {
     rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xf);
     rtcCommitGeometry(g);
   }
-  rtcCommitScene(I.top);  // the top level only: the meshes' own BVHs stay
+  I.apply_visibility();
+  rtcCommitScene(I.top);  // the top level (and the deforming meshes' refits above); other BVHs stay
 }
 
 RayTracer::~RayTracer() = default;

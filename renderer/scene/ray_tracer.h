@@ -29,8 +29,10 @@ class RayTracer {
   bool occluded(const Ray& ray) const;  // anything in (tmin, tmax)?
 
   size_t embree_instances() const;  // how many meshes became instances
-  // After pose_scene(): re-reads the transforms of animated instances and
-  // rebuilds the top-level BVH only (the meshes' BVHs are kept).
+  // After pose_scene(): re-reads the transforms of animated instances,
+  // refits the BVHs of deforming meshes (skins, morph targets) from their
+  // new vertices, applies KHR_node_visibility and rebuilds the top-level
+  // BVH (every other mesh's BVH is kept).
   void update_transforms();
   // Raw access for the plain-Embree benchmark (an RTCScene).
   void* embree_scene() const;

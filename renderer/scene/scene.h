@@ -201,6 +201,11 @@ struct Instance {
   int node = -1;
   Mat4 local;
   bool animated = false;
+  // Its vertices change with the pose (a skin whose joints move, animated
+  // morph weights: renderer/scene/deform.h): its BVH is refit per frame.
+  bool deforms = false;
+  // KHR_node_visibility: false when the node or an ancestor is hidden.
+  bool visible = true;
   Mat4 to_world;
   Mat4 normal_to_world;  // inverse transpose
   bool mirrored = false;  // negative determinant: glTF reverses the winding
@@ -233,6 +238,11 @@ struct PunctualLight {
   float cos_inner = 1, cos_outer = 0.70710678f;
   float range = 0;  // point / spot cut-off distance; 0: infinite
   int node = -1;    // the glTF node that places it (for animation)
+  int source = -1;  // its index in the file's KHR_lights_punctual list (animation pointers)
+  // The factor the lighting mode applied to the file's intensity
+  // (render_job.cpp), so an animated intensity keeps it.
+  float unit_scale = 1;
+  bool visible = true;  // KHR_node_visibility of its node
 };
 
 // KHR_lights_punctual's recommended range window, max(min(1 - (d/r)^4, 1), 0)
@@ -272,6 +282,42 @@ struct SceneNode {
   bool has_matrix = false;  // a matrix node (animation cannot target it, the spec's rule)
   Mat4 matrix;
   std::vector<int> children;
+  bool visible = true;         // KHR_node_visibility (hides the node and its descendants)
+  std::vector<float> weights;  // morph weights (the node's, else its mesh's; empty: none)
+};
+
+// A glTF skin: joints (node indices) and their inverse bind matrices.
+// A skinned vertex is sum_j w_j * world(joint_j) * inverse_bind_j * v
+// (glTF 2.0 §3.7.3); the node's own transform is ignored.
+struct Skin {
+  std::string name;
+  std::vector<int> joints;
+  std::vector<Mat4> inverse_bind;  // one per joint (identity when absent)
+};
+
+// The rest data of one primitive that deforms (renderer/scene/deform.h):
+// base attributes, morph-target deltas and skin influences. Its
+// MeshPrimitive holds the deformed attributes of the current pose.
+struct PrimitiveRest {
+  std::vector<Vec3f> positions, normals;
+  std::vector<Vec4f> tangents;
+  struct Target {
+    std::vector<Vec3f> positions, normals, tangents;  // deltas; empty: none
+  };
+  std::vector<Target> targets;
+  int influences = 0;              // joints per vertex (4 per JOINTS_n set)
+  std::vector<uint16_t> joints;    // influences per vertex, into Skin::joints
+  std::vector<float> weights;      // the same, normalised to sum 1
+};
+
+// A mesh deformed for one node: a private copy of the mesh (Instance
+// `instance` places it), its rest data and its skin (-1: morphs only).
+struct Deformer {
+  int node = -1, instance = -1, mesh = -1, skin = -1;
+  int gltf_mesh = -1;       // the file's mesh (for /meshes/N/weights)
+  bool own_weights = false;  // the node has its own weights (else the mesh's)
+  std::vector<PrimitiveRest> rest;  // parallel to the mesh's primitives
+  size_t targets = 0;               // morph targets of the mesh
 };
 
 // One glTF animation channel with its sampler, on TRS paths (morph
@@ -280,12 +326,20 @@ struct SceneNode {
 // numbers per key, three times that for CUBICSPLINE (in-tangent, value,
 // out-tangent, as the spec stores them).
 struct AnimationChannel {
-  enum class Path : uint8_t { Translation, Rotation, Scale };
+  // Weights: the node's morph weights; Pointer: a KHR_animation_pointer
+  // target (renderer/scene/animation_pointer.h), `pointer` its index in the
+  // table and `node` the index the pointer names (material, light, ...).
+  enum class Path : uint8_t { Translation, Rotation, Scale, Weights, Pointer };
   enum class Interpolation : uint8_t { Linear, Step, CubicSpline };
   int node = -1;
   Path path = Path::Translation;
   Interpolation interpolation = Interpolation::Linear;
+  int components = 0;        // numbers per key value (0: 3, or 4 for rotation)
+  bool quaternion = false;   // slerp and renormalise (rotations)
+  int pointer = -1;
+  std::string target;        // the JSON pointer it animates (for messages and `prism info`)
   std::vector<float> times, values;
+  int width() const { return components > 0 ? components : path == Path::Rotation ? 4 : 3; }
 };
 
 struct Animation {
@@ -339,6 +393,8 @@ struct Scene {
   std::vector<SceneNode> nodes;     // every glTF node (the graph for animation)
   std::vector<int> roots;           // the chosen scene's root nodes
   std::vector<Animation> animations;
+  std::vector<Skin> skins;
+  std::vector<Deformer> deformers;
   std::vector<std::string> warnings;
   Bounds3f bounds;  // world space
 

@@ -6,6 +6,7 @@
 // yields linear values and filtering happens in linear RGB. Textures add a glTF sampler (wrap modes, nearest / bilinear) and the
 // KHR_texture_transform of the material slot that uses them.
 #include <climits>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -73,6 +74,16 @@ struct TextureTransform {
   // uv' = M * (u, v, 1), M = T * R * S as KHR_texture_transform defines.
   float m[6] = {1, 0, 0, 0, 1, 0};  // rows: (m0 m1 m2), (m3 m4 m5)
   bool identity = true;
+  // The extension's own values (animation pointers set one and rebuild M).
+  float offset[2] = {0, 0}, scale[2] = {1, 1};
+  double rotation = 0;
+  // M from offset, rotation and scale (R = [cos sin; -sin cos]).
+  void rebuild() {
+    const float c = float(std::cos(rotation)), s = float(std::sin(rotation));
+    m[0] = c * scale[0], m[1] = s * scale[1], m[2] = offset[0];
+    m[3] = -s * scale[0], m[4] = c * scale[1], m[5] = offset[1];
+    identity = false;
+  }
   Vec2f apply(Vec2f uv) const {
     if (identity) return uv;
     return {m[0] * uv.x + m[1] * uv.y + m[2], m[3] * uv.x + m[4] * uv.y + m[5]};
