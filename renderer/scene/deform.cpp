@@ -31,8 +31,8 @@ struct Affine34 {
     const float c20 = b * f - c * e, c21 = c * d - a * f, c22 = a * e - b * d;
     const float det = a * c00 + b * c01 + c * c02;
     const float s = det < 0 ? -1.0f : 1.0f;
-    return Vec3f{c00 * n.x + c10 * n.y + c20 * n.z, c01 * n.x + c11 * n.y + c21 * n.z,
-                 c02 * n.x + c12 * n.y + c22 * n.z} * s;
+    return Vec3f{c00 * n.x + c01 * n.y + c02 * n.z, c10 * n.x + c11 * n.y + c12 * n.z,
+                 c20 * n.x + c21 * n.y + c22 * n.z} * s;
   }
 };
 

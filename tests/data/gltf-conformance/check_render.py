@@ -100,11 +100,24 @@ def parse(path):
     return cases
 
 
+def render_options(suffix):
+    """FILE@VARIANT: --variant VARIANT; FILE@t=S[,anim=NAME...]: --frame-time S
+    and --animation NAME (in the order given)."""
+    if "=" not in suffix:
+        return ["--variant", suffix] if suffix else []
+    extra = []
+    for item in suffix.split(","):
+        key, _, value = item.partition("=")
+        extra += {"t": ["--frame-time"], "anim": ["--animation"]}[key] + [value]
+    return extra
+
+
 def render(prism, name, out_dir):
-    """name: a corpus file, or FILE@VARIANT (rendered with --variant VARIANT)."""
+    """name: a corpus file, or FILE@VARIANT, or FILE@t=SECONDS[,anim=NAME...] (render_options)."""
     file, _, variant = name.partition("@")
-    exr = os.path.join(out_dir, os.path.splitext(file)[0] + (("_" + variant.replace(" ", "_")) if variant else "") + ".exr")
-    extra = ["--variant", variant] if variant else []
+    tag = re.sub(r"[^A-Za-z0-9.]+", "_", variant)
+    exr = os.path.join(out_dir, os.path.splitext(file)[0] + (("_" + tag) if variant else "") + ".exr")
+    extra = render_options(variant)
     try:
         r = subprocess.run([prism, "render", os.path.join(HERE, file), "-o", exr, "--res", "%dx%d" % (RES, RES),
                             "--spp", str(SPP), "--exposure-fixed"] + extra, capture_output=True, text=True, timeout=120)

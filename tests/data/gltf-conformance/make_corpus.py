@@ -18,12 +18,13 @@ sys.dont_write_bytecode = True  # no __pycache__ beside the committed files
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
-import corpus_core, corpus_ext, corpus_scene, gltf_builder  # noqa: E402
+import corpus_anim, corpus_core, corpus_ext, corpus_scene, gltf_builder  # noqa: E402
 
 if __name__ == "__main__":
     corpus_core.make(HERE)
     corpus_scene.make(HERE)
     corpus_ext.make(HERE)
+    corpus_anim.make(HERE)
     names = gltf_builder.WRITTEN
     assert len(names) == len(set(names)), "two cases write the same file"
     print("wrote %d files in %s" % (len(names), HERE))
