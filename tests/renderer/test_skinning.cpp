@@ -218,7 +218,7 @@ TEST_CASE("a skinned render agrees with the same mesh posed by hand") {
   INFO("skinned vs by hand " << same << ", straight vs by hand " << other);
   // The same seed through the same triangles up to float rounding (one is
   // an Embree instance, the other baked).
-  CHECK(same < 0.01);
+  CHECK(same < 1e-3);
   CHECK(other > 0.3);  // the comparison can fail
 }
 
