@@ -101,8 +101,13 @@ void print(const render::Scene& s, const render::MeasuredMaterials& measured, co
     for (const render::MeshPrimitive& p : s.meshes[i].primitives) ++prims, mesh_tris[i] += p.triangle_count();
   for (size_t t : mesh_tris) tris += t;
   for (const render::Instance& inst : s.instances) placed_tris += mesh_tris[size_t(inst.mesh)];
-  std::printf("  nodes %zu, glTF meshes %zu (%zu with triangles, %zu primitives, %zu triangles)\n", in.nodes,
-              in.gltf_meshes, s.meshes.size(), prims, tris);
+  // Scene meshes: one per glTF mesh with triangles, plus a private copy per
+  // skinned or morphed node (a source mesh no other node places is emptied).
+  size_t with_triangles = 0;
+  for (const render::Mesh& m : s.meshes) with_triangles += !m.primitives.empty();
+  std::printf("  nodes %zu, glTF meshes %zu (%zu scene meshes with triangles, %zu of them deformed per node; %zu primitives, "
+              "%zu triangles)\n",
+              in.nodes, in.gltf_meshes, with_triangles, s.deformers.size(), prims, tris);
   std::printf("  instances %zu (%zu triangles placed; %zu node(s) with EXT_mesh_gpu_instancing), geometry %s\n",
               s.instances.size(), placed_tris, in.gpu_instanced_nodes, mib(s.geometry_bytes()).c_str());
   size_t skipped = 0;

@@ -12,7 +12,7 @@ namespace prism::render::gltf {
 
 namespace {
 
-size_t light_count(Document& doc) {
+size_t punctual_light_count(Document& doc) {
   const Json* ext = object_member(doc, doc.json, "extensions", "the root");
   const Json* kl = ext ? member(*ext, "KHR_lights_punctual") : nullptr;
   const Json* list = kl && kl->is_object() ? member(*kl, "lights") : nullptr;
@@ -71,7 +71,7 @@ void read_animations(Document& doc, Scene& scene) {
           case PointerTarget::Collection::Mesh: count = doc.array("meshes").size(); break;
           case PointerTarget::Collection::Material: count = scene.materials.size(); break;
           case PointerTarget::Collection::Camera: count = scene.cameras.size(); break;
-          case PointerTarget::Collection::Light: count = light_count(doc); break;
+          case PointerTarget::Collection::Light: count = punctual_light_count(doc); break;
         }
         if (index < 0 || size_t(index) >= count) {
           doc.warn(cwhat + ": pointer " + printable(out.target, 80) + " names nothing in the file; channel ignored");

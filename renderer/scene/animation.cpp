@@ -95,7 +95,7 @@ namespace {
 
 // The property a channel sets, as a JSON pointer (channels built by hand
 // may leave `target` empty).
-std::string property_of(const AnimationChannel& c) {
+std::string animated_property_of(const AnimationChannel& c) {
   if (!c.target.empty()) return c.target;
   static const char* const names[] = {"translation", "rotation", "scale", "weights", "pointer"};
   return "/nodes/" + std::to_string(c.node) + "/" + names[int(c.path)];
@@ -123,7 +123,7 @@ std::vector<std::string> animation_conflicts(const Scene& scene, const std::vect
   for (int a : playing) {
     std::set<std::string> mine;
     for (const AnimationChannel& c : scene.animations[size_t(a)].channels) {
-      const std::string t = property_of(c);
+      const std::string t = animated_property_of(c);
       auto it = owner.find(t);
       if (it == owner.end()) {
         mine.insert(t);
@@ -150,7 +150,7 @@ namespace {
 
 // World transforms of the posed graph; instances, cameras and lights
 // re-placed, visibility, deformation and bounds.
-void place_posed(Scene& scene, const std::vector<SceneNode>& posed) {
+void place_posed_nodes(Scene& scene, const std::vector<SceneNode>& posed) {
   // World transforms from the roots down (iteratively: graphs can be deep).
   std::vector<Mat4> world(posed.size());
   std::vector<bool> done(posed.size(), false), visible(posed.size(), true);
@@ -202,7 +202,7 @@ void pose_scene(Scene& scene, const std::vector<int>& playing, double seconds) {
     if (a < 0 || size_t(a) >= scene.animations.size()) throw Error(scene.source + ": no such animation");
     std::set<std::string> mine;
     for (const AnimationChannel& c : scene.animations[size_t(a)].channels) {
-      const std::string t = property_of(c);
+      const std::string t = animated_property_of(c);
       if (taken.count(t)) continue;
       mine.insert(t);
       v.assign(size_t(std::max(4, c.width())), 0.0);
@@ -218,11 +218,11 @@ void pose_scene(Scene& scene, const std::vector<int>& playing, double seconds) {
     }
     taken.insert(mine.begin(), mine.end());
   }
-  place_posed(scene, posed);
+  place_posed_nodes(scene, posed);
 }
 
 void pose_scene(Scene& scene, int index, double seconds) { pose_scene(scene, std::vector<int>{index}, seconds); }
 
-void pose_rest(Scene& scene) { place_posed(scene, scene.nodes); }
+void pose_rest(Scene& scene) { place_posed_nodes(scene, scene.nodes); }
 
 }  // namespace prism::render

@@ -6,9 +6,11 @@
 #include <cstring>
 
 namespace prism::render {
-namespace {
+// A named namespace, not an anonymous one: the sanitizer stage builds the
+// library as unity units, where file-local names of two sources meet.
+namespace pointer_setters {
 
-using C = PointerTarget::Collection;
+using Coll = PointerTarget::Collection;
 
 // Values are clamped to the property's range before they are set (the
 // extension's rule), here the ranges the material readers accept.
@@ -133,64 +135,65 @@ void mesh_weights(PoseState& s, int i, const double* v, int n) {
 #define MAT(path) "/materials/{}/" path
 #define EXT(name, path) "/materials/{}/extensions/" name "/" path
 #define TT(slot_path, slot)                                                                               \
-  {slot_path "/extensions/KHR_texture_transform/offset", C::Material, 2, false, false, tt_offset<slot>},   \
-      {slot_path "/extensions/KHR_texture_transform/rotation", C::Material, 1, false, false, tt_rotation<slot>}, \
-      {slot_path "/extensions/KHR_texture_transform/scale", C::Material, 2, false, false, tt_scale<slot>}
+  {slot_path "/extensions/KHR_texture_transform/offset", Coll::Material, 2, false, false, tt_offset<slot>},   \
+      {slot_path "/extensions/KHR_texture_transform/rotation", Coll::Material, 1, false, false, tt_rotation<slot>}, \
+      {slot_path "/extensions/KHR_texture_transform/scale", Coll::Material, 2, false, false, tt_scale<slot>}
 
-}  // namespace
+}  // namespace pointer_setters
 
 const std::vector<PointerTarget>& pointer_targets() {
+  using namespace pointer_setters;
   // The texture slots by their index in texture_slots() (scene.h), each at
   // its place in the material's JSON.
   static const std::vector<PointerTarget> table = {
-      {"/nodes/{}/translation", C::Node, 3, false, true, node_translation},
-      {"/nodes/{}/rotation", C::Node, 4, true, true, node_rotation},
-      {"/nodes/{}/scale", C::Node, 3, false, true, node_scale},
-      {"/nodes/{}/weights", C::Node, 0, false, true, node_weights},
-      {"/nodes/{}/extensions/KHR_node_visibility/visible", C::Node, 1, false, true, node_visible},
-      {"/meshes/{}/weights", C::Mesh, 0, false, true, mesh_weights},
-      {MAT("pbrMetallicRoughness/baseColorFactor"), C::Material, 4, false, false, base_colour},
-      {MAT("pbrMetallicRoughness/metallicFactor"), C::Material, 1, false, false, unit_factor<&Material::metallic>},
-      {MAT("pbrMetallicRoughness/roughnessFactor"), C::Material, 1, false, false, unit_factor<&Material::roughness>},
-      {MAT("emissiveFactor"), C::Material, 3, false, false, emissive_factor},
-      {MAT("alphaCutoff"), C::Material, 1, false, false, positive_factor<&Material::alpha_cutoff>},
-      {MAT("normalTexture/scale"), C::Material, 1, false, false, any_factor<&Material::normal_scale>},
-      {EXT("KHR_materials_emissive_strength", "emissiveStrength"), C::Material, 1, false, false, emissive_strength},
-      {EXT("KHR_materials_ior", "ior"), C::Material, 1, false, false, ior},
-      {EXT("KHR_materials_specular", "specularFactor"), C::Material, 1, false, false, unit_factor<&Material::specular>},
-      {EXT("KHR_materials_specular", "specularColorFactor"), C::Material, 3, false, false,
+      {"/nodes/{}/translation", Coll::Node, 3, false, true, node_translation},
+      {"/nodes/{}/rotation", Coll::Node, 4, true, true, node_rotation},
+      {"/nodes/{}/scale", Coll::Node, 3, false, true, node_scale},
+      {"/nodes/{}/weights", Coll::Node, 0, false, true, node_weights},
+      {"/nodes/{}/extensions/KHR_node_visibility/visible", Coll::Node, 1, false, true, node_visible},
+      {"/meshes/{}/weights", Coll::Mesh, 0, false, true, mesh_weights},
+      {MAT("pbrMetallicRoughness/baseColorFactor"), Coll::Material, 4, false, false, base_colour},
+      {MAT("pbrMetallicRoughness/metallicFactor"), Coll::Material, 1, false, false, unit_factor<&Material::metallic>},
+      {MAT("pbrMetallicRoughness/roughnessFactor"), Coll::Material, 1, false, false, unit_factor<&Material::roughness>},
+      {MAT("emissiveFactor"), Coll::Material, 3, false, false, emissive_factor},
+      {MAT("alphaCutoff"), Coll::Material, 1, false, false, positive_factor<&Material::alpha_cutoff>},
+      {MAT("normalTexture/scale"), Coll::Material, 1, false, false, any_factor<&Material::normal_scale>},
+      {EXT("KHR_materials_emissive_strength", "emissiveStrength"), Coll::Material, 1, false, false, emissive_strength},
+      {EXT("KHR_materials_ior", "ior"), Coll::Material, 1, false, false, ior},
+      {EXT("KHR_materials_specular", "specularFactor"), Coll::Material, 1, false, false, unit_factor<&Material::specular>},
+      {EXT("KHR_materials_specular", "specularColorFactor"), Coll::Material, 3, false, false,
        [](PoseState& s, int i, const double* v, int) {
          for (int c = 0; c < 3; ++c) s.scene.materials[size_t(i)].specular_color[c] = nonneg(v[c]);
        }},
-      {EXT("KHR_materials_transmission", "transmissionFactor"), C::Material, 1, false, false,
+      {EXT("KHR_materials_transmission", "transmissionFactor"), Coll::Material, 1, false, false,
        unit_factor<&Material::transmission>},
-      {EXT("KHR_materials_volume", "thicknessFactor"), C::Material, 1, false, false, positive_factor<&Material::thickness>},
-      {EXT("KHR_materials_volume", "attenuationDistance"), C::Material, 1, false, false, attenuation_distance},
-      {EXT("KHR_materials_volume", "attenuationColor"), C::Material, 3, false, false, colour3<&Material::attenuation_color>},
-      {EXT("KHR_materials_dispersion", "dispersion"), C::Material, 1, false, false, positive_factor<&Material::dispersion>},
-      {EXT("KHR_materials_iridescence", "iridescenceFactor"), C::Material, 1, false, false,
+      {EXT("KHR_materials_volume", "thicknessFactor"), Coll::Material, 1, false, false, positive_factor<&Material::thickness>},
+      {EXT("KHR_materials_volume", "attenuationDistance"), Coll::Material, 1, false, false, attenuation_distance},
+      {EXT("KHR_materials_volume", "attenuationColor"), Coll::Material, 3, false, false, colour3<&Material::attenuation_color>},
+      {EXT("KHR_materials_dispersion", "dispersion"), Coll::Material, 1, false, false, positive_factor<&Material::dispersion>},
+      {EXT("KHR_materials_iridescence", "iridescenceFactor"), Coll::Material, 1, false, false,
        unit_factor<&Material::iridescence>},
-      {EXT("KHR_materials_iridescence", "iridescenceIor"), C::Material, 1, false, false,
+      {EXT("KHR_materials_iridescence", "iridescenceIor"), Coll::Material, 1, false, false,
        positive_factor<&Material::iridescence_ior>},
-      {EXT("KHR_materials_iridescence", "iridescenceThicknessMinimum"), C::Material, 1, false, false,
+      {EXT("KHR_materials_iridescence", "iridescenceThicknessMinimum"), Coll::Material, 1, false, false,
        positive_factor<&Material::iridescence_thickness_min>},
-      {EXT("KHR_materials_iridescence", "iridescenceThicknessMaximum"), C::Material, 1, false, false,
+      {EXT("KHR_materials_iridescence", "iridescenceThicknessMaximum"), Coll::Material, 1, false, false,
        positive_factor<&Material::iridescence_thickness_max>},
-      {EXT("KHR_materials_clearcoat", "clearcoatFactor"), C::Material, 1, false, false, unit_factor<&Material::clearcoat>},
-      {EXT("KHR_materials_clearcoat", "clearcoatRoughnessFactor"), C::Material, 1, false, false,
+      {EXT("KHR_materials_clearcoat", "clearcoatFactor"), Coll::Material, 1, false, false, unit_factor<&Material::clearcoat>},
+      {EXT("KHR_materials_clearcoat", "clearcoatRoughnessFactor"), Coll::Material, 1, false, false,
        unit_factor<&Material::clearcoat_roughness>},
-      {EXT("KHR_materials_clearcoat", "clearcoatNormalTexture/scale"), C::Material, 1, false, false,
+      {EXT("KHR_materials_clearcoat", "clearcoatNormalTexture/scale"), Coll::Material, 1, false, false,
        any_factor<&Material::clearcoat_normal_scale>},
-      {EXT("KHR_materials_sheen", "sheenColorFactor"), C::Material, 3, false, false, colour3<&Material::sheen_color>},
-      {EXT("KHR_materials_sheen", "sheenRoughnessFactor"), C::Material, 1, false, false,
+      {EXT("KHR_materials_sheen", "sheenColorFactor"), Coll::Material, 3, false, false, colour3<&Material::sheen_color>},
+      {EXT("KHR_materials_sheen", "sheenRoughnessFactor"), Coll::Material, 1, false, false,
        unit_factor<&Material::sheen_roughness>},
-      {EXT("KHR_materials_anisotropy", "anisotropyStrength"), C::Material, 1, false, false,
+      {EXT("KHR_materials_anisotropy", "anisotropyStrength"), Coll::Material, 1, false, false,
        unit_factor<&Material::anisotropy_strength>},
-      {EXT("KHR_materials_anisotropy", "anisotropyRotation"), C::Material, 1, false, false,
+      {EXT("KHR_materials_anisotropy", "anisotropyRotation"), Coll::Material, 1, false, false,
        any_factor<&Material::anisotropy_rotation>},
-      {EXT("KHR_materials_diffuse_transmission", "diffuseTransmissionFactor"), C::Material, 1, false, false,
+      {EXT("KHR_materials_diffuse_transmission", "diffuseTransmissionFactor"), Coll::Material, 1, false, false,
        unit_factor<&Material::diffuse_transmission>},
-      {EXT("KHR_materials_diffuse_transmission", "diffuseTransmissionColorFactor"), C::Material, 3, false, false,
+      {EXT("KHR_materials_diffuse_transmission", "diffuseTransmissionColorFactor"), Coll::Material, 3, false, false,
        colour3<&Material::diffuse_transmission_color>},
       TT(MAT("pbrMetallicRoughness/baseColorTexture"), 0),
       TT(MAT("pbrMetallicRoughness/metallicRoughnessTexture"), 1),
@@ -210,19 +213,22 @@ const std::vector<PointerTarget>& pointer_targets() {
       TT(EXT("KHR_materials_anisotropy", "anisotropyTexture"), 15),
       TT(EXT("KHR_materials_diffuse_transmission", "diffuseTransmissionTexture"), 16),
       TT(EXT("KHR_materials_diffuse_transmission", "diffuseTransmissionColorTexture"), 17),
-      {"/extensions/KHR_lights_punctual/lights/{}/color", C::Light, 3, false, false, light_colour},
-      {"/extensions/KHR_lights_punctual/lights/{}/intensity", C::Light, 1, false, false, light_intensity},
-      {"/extensions/KHR_lights_punctual/lights/{}/range", C::Light, 1, false, false, light_range},
-      {"/extensions/KHR_lights_punctual/lights/{}/spot/innerConeAngle", C::Light, 1, false, false, light_inner},
-      {"/extensions/KHR_lights_punctual/lights/{}/spot/outerConeAngle", C::Light, 1, false, false, light_outer},
-      {"/cameras/{}/perspective/yfov", C::Camera, 1, false, false, camera_yfov},
-      {"/cameras/{}/perspective/znear", C::Camera, 1, false, false, camera_znear},
-      {"/cameras/{}/orthographic/xmag", C::Camera, 1, false, false, camera_xmag},
-      {"/cameras/{}/orthographic/ymag", C::Camera, 1, false, false, camera_ymag},
-      {"/cameras/{}/orthographic/znear", C::Camera, 1, false, false, camera_znear},
+      {"/extensions/KHR_lights_punctual/lights/{}/color", Coll::Light, 3, false, false, light_colour},
+      {"/extensions/KHR_lights_punctual/lights/{}/intensity", Coll::Light, 1, false, false, light_intensity},
+      {"/extensions/KHR_lights_punctual/lights/{}/range", Coll::Light, 1, false, false, light_range},
+      {"/extensions/KHR_lights_punctual/lights/{}/spot/innerConeAngle", Coll::Light, 1, false, false, light_inner},
+      {"/extensions/KHR_lights_punctual/lights/{}/spot/outerConeAngle", Coll::Light, 1, false, false, light_outer},
+      {"/cameras/{}/perspective/yfov", Coll::Camera, 1, false, false, camera_yfov},
+      {"/cameras/{}/perspective/znear", Coll::Camera, 1, false, false, camera_znear},
+      {"/cameras/{}/orthographic/xmag", Coll::Camera, 1, false, false, camera_xmag},
+      {"/cameras/{}/orthographic/ymag", Coll::Camera, 1, false, false, camera_ymag},
+      {"/cameras/{}/orthographic/znear", Coll::Camera, 1, false, false, camera_znear},
   };
   return table;
 }
+#undef MAT
+#undef EXT
+#undef TT
 
 int match_pointer(const std::string& pointer, int& index) {
   const std::vector<PointerTarget>& t = pointer_targets();

@@ -3,7 +3,7 @@
 #include <cmath>
 
 namespace prism::render {
-namespace {
+namespace deform_detail {  // named: unity builds merge anonymous namespaces
 
 // A 3x4 affine matrix in float, row-major: what a vertex is blended with.
 struct Affine34 {
@@ -41,7 +41,10 @@ Vec3f unit_or(Vec3f v, Vec3f fallback) {
   return l > 0 && std::isfinite(l) ? v / l : fallback;
 }
 
-}  // namespace
+}  // namespace deform_detail
+
+using deform_detail::Affine34;
+using deform_detail::unit_or;
 
 void deform_meshes(Scene& scene, const std::vector<Mat4>& world, const std::vector<SceneNode>& nodes) {
   std::vector<Affine34> joint;

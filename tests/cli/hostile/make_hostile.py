@@ -574,3 +574,44 @@ del g["buffers"][0]["uri"]
 oor_gltf("gltf/oor_translation.glb", g, "1e309", binary=data)
 
 print("wrote", HERE)
+
+
+# --- skins, morph targets, animation (issue 33) -----------------------------------------
+def skinned_gltf(joints=(0, 0, 0, 0) * 3, joint_type=5121, weights=(1.0, 0, 0, 0) * 3, skin_joints=(1,),
+                 ibm_count=None, target_count=None):
+    """The good triangle skinned to node 1 (identity bind), or damaged as asked."""
+    g, data = triangle_gltf(nodes=[{"mesh": 0, "skin": 0}, {"translation": [0, 0, 0]}])
+    data = bytearray(data)
+    g["scenes"][0]["nodes"] = [0, 1]
+
+    def add(blob, ctype, atype, count):
+        while len(data) % 4:
+            data.append(0)
+        g["bufferViews"].append({"buffer": 0, "byteOffset": len(data), "byteLength": len(blob)})
+        data.extend(blob)
+        g["accessors"].append({"bufferView": len(g["bufferViews"]) - 1, "componentType": ctype, "count": count,
+                               "type": atype})
+        return len(g["accessors"]) - 1
+    jfmt = {5121: "B", 5123: "H", 5126: "f"}[joint_type]
+    j = add(struct.pack("<%d%s" % (len(joints), jfmt), *joints), joint_type, "VEC4", 3)
+    w = add(struct.pack("<%df" % len(weights), *weights), 5126, "VEC4", 3)
+    ident = [1.0, 0, 0, 0, 0, 1.0, 0, 0, 0, 0, 1.0, 0, 0, 0, 0, 1.0]
+    n_ibm = len(skin_joints) if ibm_count is None else ibm_count
+    ibm = add(struct.pack("<%df" % (16 * n_ibm), *(ident * n_ibm)), 5126, "MAT4", n_ibm)
+    prim = g["meshes"][0]["primitives"][0]
+    prim["attributes"].update({"JOINTS_0": j, "WEIGHTS_0": w})
+    if target_count is not None:
+        prim["targets"] = [{"POSITION": add(struct.pack("<%df" % (3 * target_count), *([0.0] * 3 * target_count)),
+                                            5126, "VEC3", target_count)}]
+    g["skins"] = [{"joints": list(skin_joints), "inverseBindMatrices": ibm}]
+    g["buffers"][0] = {"uri": b64(bytes(data)), "byteLength": len(data)}
+    return g
+
+
+gltf("gltf/skin_good.gltf", skinned_gltf())
+gltf("gltf/skin_joint_not_a_node.gltf", skinned_gltf(skin_joints=(7,)))
+gltf("gltf/skin_joints_float.gltf", skinned_gltf(joint_type=5126))
+gltf("gltf/skin_joint_beyond_skin.gltf", skinned_gltf(joints=(3, 0, 0, 0) * 3))
+gltf("gltf/skin_too_few_inverse_binds.gltf", skinned_gltf(skin_joints=(1, 0), ibm_count=1))
+gltf("gltf/skin_negative_weight.gltf", skinned_gltf(weights=(1.0, 0, 0, 0, -1.0, 0, 0, 0, 1.0, 0, 0, 0)))
+gltf("gltf/morph_target_count_mismatch.gltf", skinned_gltf(target_count=2))
