@@ -87,7 +87,7 @@ std::function<RenderRequest()> add_render_options(CLI::App* sub, bool output_req
   sub->add_option("--samples", *samples,
                   "A:B: render only samples [A, B) of --spp into a partial EXR for `prism merge` (exact: the merge "
                   "equals the whole render bit for bit)");
-  sub->add_option("--frame-time", job->frame_time, "pose the scene's animation at SECONDS");
+  sub->add_option("--frame-time", job->frame_time, "pose the scene at SECONDS into its animations (every one, or those of --animation)");
   sub->add_option("--frame", *frame, "pose the animation at frame N / --fps");
   sub->add_option("--fps", *fps, "frames per second for --frame / --frames")->capture_default_str();
   sub->add_option("--frames", *frames, "A:B: render frames A..B-1 to OUT.####.exr (and .png)");

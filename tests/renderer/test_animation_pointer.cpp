@@ -9,6 +9,7 @@
 
 #include "common/error.h"
 #include "gltf_writer.h"
+#include "renderer/film/partial_exr.h"
 #include "renderer/gltf/loader.h"
 #include "renderer/job/render_job.h"
 #include "renderer/scene/animation.h"
@@ -223,4 +224,39 @@ TEST_CASE("every animation plays on one timeline; --animation picks a subset; co
   CHECK_THROWS_AS(choose_animations(s, {"Walk"}), prism::Error);
   // Duplicates are dropped, order kept.
   CHECK(choose_animations(s, {"1", "LightAction", "0"}) == std::vector<int>{1, 0});
+}
+
+TEST_CASE("a farm frame of every animation: sample ranges merge to the whole frame; another --animation set records other options") {
+  prism::test::TempDir dir("two_actions_split");
+  prism::test::SmoothUplifter up;
+  RenderJob job;
+  job.scene_path = dir.write("two.gltf", two_actions_gltf());
+  job.settings.width = 24, job.settings.height = 16;
+  job.settings.spp = 6;
+  job.settings.threads = 2;
+  job.uplifter_override = &up;
+  job.png = false;
+  job.frame_time = 0.75;
+  job.output = (dir.path / "whole.exr").string();
+  const Film whole = run_render_job(job).film;
+  std::vector<std::string> parts;
+  for (auto [a, b] : {std::pair{0, 2}, {2, 6}}) {
+    RenderJob part = job;
+    part.sample_begin = a, part.sample_end = b;
+    part.output = (dir.path / ("part" + std::to_string(a) + ".exr")).string();
+    run_render_job(part);
+    parts.push_back(part.output);
+  }
+  CHECK(merge_partials(parts, 2).xyz == whole.xyz);
+  // A part that played only the light's animation is another image: its
+  // recorded options differ, which `prism merge` refuses (tools/cmd_merge.cpp).
+  RenderJob other = job;
+  other.animations = {"LightAction"};
+  other.sample_begin = 2, other.sample_end = 6;
+  other.output = (dir.path / "other.exr").string();
+  run_render_job(other);
+  const std::string all = read_partial_header(parts[0]).options, light = read_partial_header(other.output).options;
+  CHECK(all.find("animation=;") != std::string::npos);
+  CHECK(light.find("animation=LightAction;") != std::string::npos);
+  CHECK(all != light);
 }
