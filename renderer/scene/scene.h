@@ -412,6 +412,13 @@ struct Scene {
         n += p.positions.size() * sizeof(Vec3f) + p.normals.size() * sizeof(Vec3f) +
              p.tangents.size() * sizeof(Vec4f) + (p.uv[0].size() + p.uv[1].size() + p.uv[2].size() + p.uv[3].size()) * sizeof(Vec2f) +
              p.colors.size() * sizeof(Vec4f) + p.indices.size() * sizeof(uint32_t);
+    for (const Deformer& d : deformers)  // the rest data skinning and morphs start from
+      for (const PrimitiveRest& r : d.rest) {
+        n += r.positions.size() * sizeof(Vec3f) + r.normals.size() * sizeof(Vec3f) + r.tangents.size() * sizeof(Vec4f) +
+             r.joints.size() * sizeof(uint16_t) + r.weights.size() * sizeof(float);
+        for (const PrimitiveRest::Target& t : r.targets)
+          n += (t.positions.size() + t.normals.size() + t.tangents.size()) * sizeof(Vec3f);
+      }
     return n;
   }
 

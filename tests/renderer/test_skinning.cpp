@@ -27,7 +27,7 @@ constexpr float kRadius = 0.2f;
 float upper_weight(float y) { return std::clamp((y - 0.75f) / 0.5f, 0.0f, 1.0f); }
 
 struct Cylinder {
-  std::vector<float> pos, nrm;
+  std::vector<float> pos, nrm, tan;
   std::vector<uint32_t> idx;
   std::vector<uint8_t> joints;
   std::vector<float> weights;
@@ -41,6 +41,7 @@ Cylinder cylinder(float weight_scale = 1) {
       const float phi = 2 * float(M_PI) * float(s) / kSegments, y = 0.25f * float(k);
       c.pos.insert(c.pos.end(), {kRadius * std::cos(phi), y, kRadius * std::sin(phi)});
       c.nrm.insert(c.nrm.end(), {std::cos(phi), 0, std::sin(phi)});
+      c.tan.insert(c.tan.end(), {-std::sin(phi), 0, std::cos(phi), -1});
       const float w = upper_weight(y);
       c.joints.insert(c.joints.end(), {0, 1, 0, 0});
       c.weights.insert(c.weights.end(), {(1 - w) * weight_scale, w * weight_scale, 0, 0});
@@ -75,7 +76,7 @@ std::string skinned_gltf(float weight_scale = 1) {
   const Cylinder c = cylinder(weight_scale);
   GltfWriter g;
   const int pos = g.floats(c.pos, "VEC3", true), nrm = g.floats(c.nrm, "VEC3"), idx = g.uints(c.idx);
-  const int jnt = g.ubytes(c.joints, "VEC4"), wgt = g.floats(c.weights, "VEC4");
+  const int jnt = g.ubytes(c.joints, "VEC4"), wgt = g.floats(c.weights, "VEC4"), tan = g.floats(c.tan, "VEC4");
   const int ibm = g.floats({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1,  //
                             1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -1, 0, 1},
                            "MAT4");
@@ -87,7 +88,7 @@ std::string skinned_gltf(float weight_scale = 1) {
                 R"({"camera":0,"translation":[0,1,5]},{"extensions":{"KHR_lights_punctual":{"light":0}}}],)"
                 R"("skins":[{"joints":[1,2],"inverseBindMatrices":)" + n(ibm) + "}]," +
                 R"("meshes":[{"primitives":[{"attributes":{"POSITION":)" + n(pos) + R"(,"NORMAL":)" + n(nrm) +
-                R"(,"JOINTS_0":)" + n(jnt) + R"(,"WEIGHTS_0":)" + n(wgt) + R"(},"indices":)" + n(idx) +
+                R"(,"TANGENT":)" + n(tan) + R"(,"JOINTS_0":)" + n(jnt) + R"(,"WEIGHTS_0":)" + n(wgt) + R"(},"indices":)" + n(idx) +
                 R"(,"material":0}]}],)"
                 R"("animations":[{"name":"bend","samplers":[{"input":)" + n(times) + R"(,"output":)" + n(rot) +
                 R"(}],"channels":[{"sampler":0,"target":{"node":2,"path":"rotation"}}]}])");
@@ -110,15 +111,20 @@ std::string posed_by_hand_gltf() {
     const double mx = a * nx - b * ny, my = b * nx + a * ny, mz = (a * a + b * b) * nz;
     const double l = std::sqrt(mx * mx + my * my + mz * mz);
     c.nrm[3 * v] = float(mx / l), c.nrm[3 * v + 1] = float(my / l), c.nrm[3 * v + 2] = float(mz / l);
+    // Tangents: A itself, renormalised, w kept.
+    const double tx = c.tan[4 * v], ty = c.tan[4 * v + 1], tz = c.tan[4 * v + 2];
+    const double ux = a * tx - b * ty, uy = b * tx + a * ty, uz = tz, ul = std::sqrt(ux * ux + uy * uy + uz * uz);
+    c.tan[4 * v] = float(ux / ul), c.tan[4 * v + 1] = float(uy / ul), c.tan[4 * v + 2] = float(uz / ul);
   }
   GltfWriter g;
   const int pos = g.floats(c.pos, "VEC3", true), nrm = g.floats(c.nrm, "VEC3"), idx = g.uints(c.idx);
+  const int tan = g.floats(c.tan, "VEC4");
   auto n = [](int i) { return std::to_string(i); };
   return g.json(std::string(kShot) + R"("scene":0,"scenes":[{"nodes":[0,1,2]}],)"
                 R"("nodes":[{"mesh":0},{"camera":0,"translation":[0,1,5]},)"
                 R"({"extensions":{"KHR_lights_punctual":{"light":0}}}],)"
                 R"("meshes":[{"primitives":[{"attributes":{"POSITION":)" + n(pos) + R"(,"NORMAL":)" + n(nrm) +
-                R"(},"indices":)" + n(idx) + R"(,"material":0}]}])");
+                R"(,"TANGENT":)" + n(tan) + R"(},"indices":)" + n(idx) + R"(,"material":0}]}])");
 }
 
 Film render(const std::string& path, double time, const prism::Uplifter& up, const std::string& out) {
@@ -143,7 +149,7 @@ double relative_difference(const Film& a, const Film& b) {
 
 }  // namespace
 
-TEST_CASE("a two-bone cylinder bent 90 degrees has its vertices and normals where the joint matrices say") {
+TEST_CASE("a two-bone cylinder bent 90 degrees has its vertices, normals and tangents where the joint matrices say") {
   prism::test::TempDir dir("skin");
   Scene scene = load_gltf(dir.write("skinned.gltf", skinned_gltf()));
   REQUIRE(scene.deformers.size() == 1);
@@ -159,20 +165,25 @@ TEST_CASE("a two-bone cylinder bent 90 degrees has its vertices and normals wher
     const Mat4& xf = scene.instances[size_t(d.instance)].to_world;
     for (int k = 0; k < 16; ++k) CHECK(xf.m[k] == (k % 5 == 0 ? 1.0 : 0.0));
     const MeshPrimitive& p = scene.meshes[size_t(d.mesh)].primitives[0];
-    double worst = 0, worst_normal = 0;
+    double worst = 0, worst_normal = 0, worst_tangent = 0;
     for (size_t v = 0; v < p.positions.size(); ++v) {
       const Vec3f r{rest.pos[3 * v], rest.pos[3 * v + 1], rest.pos[3 * v + 2]};
       const float w = upper_weight(r.y);
       const Vec3f want = bent(r, w, theta);
       worst = std::max(worst, double(length(p.positions[v] - want)));
-      if (w == 0 || w == 1) {  // rigid rings: the normal turns with its joint
+      if (w == 0 || w == 1) {  // rigid rings: normal and tangent turn with their joint, w kept
         const double a = w * theta;
         const Vec3f n{float(std::cos(a) * rest.nrm[3 * v]), float(std::sin(a) * rest.nrm[3 * v]), rest.nrm[3 * v + 2]};
         worst_normal = std::max(worst_normal, double(length(p.normals[v] - n)));
+        const Vec3f tv{float(std::cos(a) * rest.tan[4 * v]), float(std::sin(a) * rest.tan[4 * v]), rest.tan[4 * v + 2]};
+        const Vec4f& got = p.tangents[v];
+        worst_tangent = std::max(worst_tangent, double(length(Vec3f{got.x, got.y, got.z} - tv)));
+        CHECK(got.w == -1);
       }
     }
     CHECK(worst < 1e-5);
     CHECK(worst_normal < 1e-5);
+    CHECK(worst_tangent < 1e-5);
   }
   // The top ring at 90 degrees: (x, 2, z) -> (-1, 1 + x, z).
   const MeshPrimitive& p = scene.meshes[size_t(d.mesh)].primitives[0];
@@ -230,8 +241,10 @@ std::string morph_gltf(const std::string& mesh_weights, const std::string& node_
   GltfWriter g;
   const int pos = g.floats({-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0}, "VEC3", true);
   const int nrm = g.floats({0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1}, "VEC3");
+  const int tan = g.floats({1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1}, "VEC4");
   const int idx = g.uints({0, 1, 2, 0, 2, 3});
   const int t0 = g.floats({0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0}, "VEC3", true);
+  const int dt0 = g.floats({0, 0, 0, 0, 0, 0, 0, 0, -0.5f, 0, 0, 0}, "VEC3");
   const int n0 = g.floats({0, 0, 0, 0, 0, 0, 0.5f, 0, 0, 0, 0, 0}, "VEC3");
   const int t1 = g.floats({0, 0, -1, 0, 0, 0, 0, 0, 0, 0, 0, 0}, "VEC3", true);
   const int times = g.floats({0, 1}, "SCALAR", true, 1), w = g.floats({0, 0, 1, 0.5f}, "SCALAR");
@@ -240,7 +253,8 @@ std::string morph_gltf(const std::string& mesh_weights, const std::string& node_
                 R"("cameras":[{"type":"perspective","perspective":{"yfov":0.8,"aspectRatio":1,"znear":0.01}}],)"
                 R"("nodes":[{"mesh":0)" + node_weights + R"(},{"camera":0,"translation":[0.3,0.2,5]}],)"
                 R"("meshes":[{"primitives":[{"attributes":{"POSITION":)" + n(pos) + R"(,"NORMAL":)" + n(nrm) +
-                R"(},"indices":)" + n(idx) + R"(,"targets":[{"POSITION":)" + n(t0) + R"(,"NORMAL":)" + n(n0) +
+                R"(,"TANGENT":)" + n(tan) + R"(},"indices":)" + n(idx) + R"(,"targets":[{"POSITION":)" + n(t0) +
+                R"(,"NORMAL":)" + n(n0) + R"(,"TANGENT":)" + n(dt0) +
                 R"(},{"POSITION":)" + n(t1) + R"(}]}])" + mesh_weights + R"(}],)"
                 R"("animations":[{"samplers":[{"input":)" + n(times) + R"(,"output":)" + n(w) +
                 R"(}],"channels":[{"sampler":0,"target":{"node":0,"path":"weights"}}]}])");
@@ -248,7 +262,7 @@ std::string morph_gltf(const std::string& mesh_weights, const std::string& node_
 
 }  // namespace
 
-TEST_CASE("morph targets: positions and normals at weights 0, 0.5 and 1; default weights of the mesh and the node") {
+TEST_CASE("morph targets: positions, normals and tangents at weights 0, 0.5 and 1; default weights of the mesh and the node") {
   prism::test::TempDir dir("morph");
   Scene s = load_gltf(dir.write("morph.gltf", morph_gltf(R"(,"weights":[0.5,0])", "")));
   REQUIRE(s.deformers.size() == 1);
@@ -267,6 +281,10 @@ TEST_CASE("morph targets: positions and normals at weights 0, 0.5 and 1; default
     const double l = std::sqrt(1 + 0.25 * t * t);
     CHECK(p.normals[2].x == doctest::Approx(0.5 * t / l));
     CHECK(p.normals[2].z == doctest::Approx(1 / l));
+    // The tangent: normalize((1, 0, 0) + t (0, 0, -0.5)), handedness kept.
+    CHECK(p.tangents[2].x == doctest::Approx(1 / l));
+    CHECK(p.tangents[2].z == doctest::Approx(-0.5 * t / l));
+    CHECK(p.tangents[2].w == 1);
   }
   // The node's own weights replace the mesh's.
   Scene own = load_gltf(dir.write("own.gltf", morph_gltf(R"(,"weights":[0.5,0])", R"(,"weights":[0.25,1])")));
