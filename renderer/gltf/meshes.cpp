@@ -318,7 +318,7 @@ void MeshReader::deform_data(const Json& p, const Json& attrs, const std::string
     if (sum > 0)
       for (int k = 0; k < rest.influences; ++k) wv[k] = float(wv[k] / sum);
     else
-      wv[0] = 1;
+      wv[0] = 1, def.max_joint = std::max(def.max_joint, rest.joints[i * size_t(rest.influences)]);
   }
   if (off)
     doc_.warn(what + ": the skin weights of " + std::to_string(off) + " of " + std::to_string(n) +

@@ -207,12 +207,13 @@ void pose_scene(Scene& scene, const std::vector<int>& playing, double seconds) {
       mine.insert(t);
       v.assign(size_t(std::max(4, c.width())), 0.0);
       sample_channel(c, seconds, v.data());
-      SceneNode& n = posed[size_t(std::max(0, c.node))];
+      // (A pointer channel's index names a material, light, ...: not a node.)
+      auto node = [&]() -> SceneNode& { return posed[size_t(c.node)]; };
       switch (c.path) {
-        case AnimationChannel::Path::Translation: std::copy(v.begin(), v.begin() + 3, n.translation); break;
-        case AnimationChannel::Path::Rotation: std::copy(v.begin(), v.begin() + 4, n.rotation); break;
-        case AnimationChannel::Path::Scale: std::copy(v.begin(), v.begin() + 3, n.scale); break;
-        case AnimationChannel::Path::Weights: n.weights.assign(v.begin(), v.begin() + c.width()); break;
+        case AnimationChannel::Path::Translation: std::copy(v.begin(), v.begin() + 3, node().translation); break;
+        case AnimationChannel::Path::Rotation: std::copy(v.begin(), v.begin() + 4, node().rotation); break;
+        case AnimationChannel::Path::Scale: std::copy(v.begin(), v.begin() + 3, node().scale); break;
+        case AnimationChannel::Path::Weights: node().weights.assign(v.begin(), v.begin() + c.width()); break;
         case AnimationChannel::Path::Pointer: pointer_targets()[size_t(c.pointer)].set(state, c.node, v.data(), c.width()); break;
       }
     }

@@ -83,7 +83,7 @@ void deform_meshes(Scene& scene, const std::vector<Mat4>& world, const std::vect
             const uint16_t* jv = &r.joints[v * size_t(r.influences)];
             const float* wv = &r.weights[v * size_t(r.influences)];
             for (int k = 0; k < r.influences; ++k) {
-              if (wv[k] == 0) continue;
+              if (wv[k] == 0 || jv[k] >= joint.size()) continue;  // the loader checks weighted ones
               const Affine34& J = joint[jv[k]];
               for (int e = 0; e < 12; ++e) m.r[e] += wv[k] * J.r[e];
             }
