@@ -134,6 +134,13 @@ Scene load_gltf(const std::string& path, const LoadOptions& options) {
   if (!scene.deformers.empty() || hidden) pose_rest(scene);
   mark_open_volumes(scene);
   mark_self_shadowing(scene);
+  // A mesh that deforms per frame may stop being planar or convex: its
+  // shadow rays never skip it.
+  for (const Deformer& d : scene.deformers)
+    if (scene.instances[size_t(d.instance)].deforms) {
+      scene.meshes[size_t(d.mesh)].self_shadow = SelfShadow::Possible;
+      scene.instances[size_t(d.instance)].shadow_bit = 0;
+    }
 
   for (const Instance& inst : scene.instances) {
     const Bounds3f& b = scene.meshes[size_t(inst.mesh)].bounds;

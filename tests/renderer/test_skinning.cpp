@@ -317,3 +317,38 @@ TEST_CASE("animated morph weights through a sequence: each frame equals its own 
   CHECK(films[0].xyz != films[1].xyz);
   CHECK(films[1].xyz != films[2].xyz);
 }
+
+TEST_CASE("a large emitter that deforms per frame is never skipped by its own shadow rays") {
+  // A convex emissive sphere would get a shadow-ray mask bit (mesh_topology.h);
+  // skinned to a moving joint it may stop being convex, so it must not.
+  const prism::test::TestMesh m = prism::test::uv_sphere(1, 64, 40);  // 5120 triangles: above kMinShadowSkipTriangles
+  const size_t nv = m.positions.size() / 3;
+  GltfWriter g;
+  const int pos = g.floats(m.positions, "VEC3", true), nrm = g.floats(m.normals, "VEC3"), idx = g.uints(m.indices);
+  const int jnt = g.ubytes(std::vector<uint8_t>(4 * nv, 0), "VEC4");
+  std::vector<float> w(4 * nv, 0.0f);
+  for (size_t v = 0; v < nv; ++v) w[4 * v] = 1;
+  const int wgt = g.floats(w, "VEC4");
+  const int times = g.floats({0, 1}, "SCALAR", true, 1), tr = g.floats({0, 0, 0, 0, 1, 0}, "VEC3");
+  auto n = [](int i) { return std::to_string(i); };
+  auto gltf = [&](bool animated) {
+    return g.json(R"("scene":0,"scenes":[{"nodes":[0,1]}],"nodes":[{"mesh":0,"skin":0},{}],"skins":[{"joints":[1]}],)"
+                  R"("materials":[{"emissiveFactor":[1,1,1]}],)"
+                  R"("meshes":[{"primitives":[{"attributes":{"POSITION":)" + n(pos) + R"(,"NORMAL":)" + n(nrm) +
+                  R"(,"JOINTS_0":)" + n(jnt) + R"(,"WEIGHTS_0":)" + n(wgt) + R"(},"indices":)" + n(idx) +
+                  R"(,"material":0}]}])" +
+                  (animated ? R"(,"animations":[{"samplers":[{"input":)" + n(times) + R"(,"output":)" + n(tr) +
+                                  R"(}],"channels":[{"sampler":0,"target":{"node":1,"path":"translation"}}]}])"
+                            : std::string()));
+  };
+  prism::test::TempDir dir("skin_emitter");
+  const Scene still = load_gltf(dir.write("still.gltf", gltf(false)));
+  const Scene moving = load_gltf(dir.write("moving.gltf", gltf(true)));
+  REQUIRE(still.deformers.size() == 1);
+  REQUIRE(moving.deformers.size() == 1);
+  // The control: the same sphere with a still skin keeps its bit.
+  CHECK(still.instances[size_t(still.deformers[0].instance)].shadow_bit != 0);
+  CHECK(moving.instances[size_t(moving.deformers[0].instance)].deforms);
+  CHECK(moving.instances[size_t(moving.deformers[0].instance)].shadow_bit == 0);
+  CHECK(moving.meshes[size_t(moving.deformers[0].mesh)].self_shadow == SelfShadow::Possible);
+}
