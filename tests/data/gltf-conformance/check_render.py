@@ -148,10 +148,22 @@ def parse(path):
     return cases
 
 
+def render_options(suffix):
+    """FILE@VARIANT: --variant VARIANT; FILE@t=S[,anim=NAME...]: --frame-time S
+    and --animation NAME (in the order given)."""
+    if "=" not in suffix:
+        return ["--variant", suffix] if suffix else []
+    extra = []
+    for item in suffix.split(","):
+        key, _, value = item.partition("=")
+        extra += {"t": ["--frame-time"], "anim": ["--animation"]}[key] + [value]
+    return extra
+
+
 def render(prism, name, out_dir, strip=(), seed=0):
-    """name: a corpus file, FILE@VARIANT (rendered with --variant VARIANT) or
-    FILE#MOD,... (a copy changed by MODIFIERS); strip: extensions to remove
-    (the base of an extension probe); seed: --seed."""
+    """name: a corpus file, FILE@VARIANT (--variant VARIANT), FILE@t=SECONDS[,anim=NAME...]
+    (render_options) or FILE#MOD,... (a copy changed by MODIFIERS; before any @);
+    strip: extensions to remove (the base of an extension probe); seed: --seed."""
     file, _, variant = name.partition("@")
     file, _, mods = file.partition("#")
     tag = re.sub(r"[^A-Za-z0-9]+", "_", name + ("-" + "-".join(strip) if strip else "") + "-%d" % seed)
@@ -164,7 +176,7 @@ def render(prism, name, out_dir, strip=(), seed=0):
         strip_extensions(d, strip)
         path = os.path.join(out_dir, tag + ".gltf")  # the corpus files hold their data in data URIs
         json.dump(d, open(path, "w"))
-    extra = ["--variant", variant] if variant else []
+    extra = render_options(variant)
     try:
         r = subprocess.run([prism, "render", path, "-o", exr, "--res", "%dx%d" % (RES, RES),
                             "--spp", str(SPP), "--exposure-fixed", "--seed", str(seed)] + extra, capture_output=True, text=True, timeout=120)
