@@ -6,6 +6,32 @@
 #include "renderer/gltf/json_access.h"
 
 namespace prism::render::gltf {
+namespace {
+
+// Why a channel's keys cannot be played ("" when they can). An input
+// accessor without bufferView is all zeros (the validator accepts it): every
+// key at t = 0, so the channel holds its last key, as a viewer evaluating at
+// or after the last key shows it; the keys collapse to that one. Otherwise
+// times must be finite, non-negative and strictly increasing.
+std::string check_keys(const AccessorInfo& input, AnimationChannel& ch) {
+  const size_t n = ch.times.size();
+  if (n == 0) return "no keys";
+  const size_t per_key = ch.values.size() / n;
+  bool all_zero = true;
+  for (float t : ch.times) all_zero &= t == 0.0f;
+  if (all_zero && input.buffer_view < 0 && n > 1) {
+    ch.values.erase(ch.values.begin(), ch.values.end() - std::ptrdiff_t(per_key));
+    ch.times.assign(1, 0.0f);
+  }
+  for (size_t k = 0; k < ch.times.size(); ++k)
+    if (!std::isfinite(ch.times[k]) || ch.times[k] < 0 || (k && !(ch.times[k] > ch.times[k - 1])))
+      return "input key " + std::to_string(k) + " is not a finite time after the previous one";
+  for (float v : ch.values)
+    if (!std::isfinite(v)) return "output holds a NaN or Inf";
+  return "";
+}
+
+}  // namespace
 
 void read_animations(Document& doc, Scene& scene) {
   const Json& list = doc.array("animations");
@@ -20,6 +46,8 @@ void read_animations(Document& doc, Scene& scene) {
     const Json* channels = array_member(doc, ga, "channels", what);
     if (!samplers || !channels) doc.fail(what + ": needs samplers and channels");
     anim.start = INFINITY, anim.end = -INFINITY;
+    bool skipped = false;
+    std::vector<int> anim_moves;  // nodes this animation moves
     for (size_t c = 0; c < channels->size(); ++c) {
       const std::string cwhat = what + " channel " + std::to_string(c);
       const Json& ch = (*channels)[c];
@@ -67,19 +95,23 @@ void read_animations(Document& doc, Scene& scene) {
       if (values.count != times.count * per_key)
         doc.fail(swhat + ": " + std::to_string(values.count) + " output values for " + std::to_string(times.count) +
                  " keys (" + interp + " needs " + std::to_string(times.count * per_key) + ")");
-      for (size_t k = 0; k < times.count; ++k) {
-        if (!std::isfinite(times.values[k]) || times.values[k] < 0 || (k && !(times.values[k] > times.values[k - 1])))
-          doc.fail(swhat + " input: key " + std::to_string(k) + " is not a finite time after the previous one");
-      }
-      for (float v : values.values)
-        if (!std::isfinite(v)) doc.fail(swhat + " output: contains a NaN or Inf");
       out.times = times.values;
       out.values = values.values;
+      // Bad keys spoil only this animation (docs/gltf-loader.md, "Conformance").
+      const std::string bad = check_keys(accessor_info(doc, in, swhat + " input"), out);
+      if (!bad.empty()) {
+        doc.warn(swhat + ": " + bad + "; animation " + std::to_string(a) + " skipped (it renders at rest)");
+        skipped = true;
+        break;
+      }
       anim.start = std::min(anim.start, out.times.front());
       anim.end = std::max(anim.end, out.times.back());
-      moves[size_t(node)] = true;
+      anim_moves.push_back(node);
       anim.channels.push_back(std::move(out));
     }
+    if (skipped) anim.channels.clear();  // kept by name and index, so --animation still finds it
+    else
+      for (int n : anim_moves) moves[size_t(n)] = true;
     if (anim.channels.empty()) anim.start = anim.end = 0;
     scene.animations.push_back(std::move(anim));
   }

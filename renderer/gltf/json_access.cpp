@@ -1,6 +1,7 @@
 #include "renderer/gltf/json_access.h"
 
 #include <cmath>
+#include <cstdio>
 
 namespace prism::render::gltf {
 
@@ -24,9 +25,11 @@ int64_t integer(const Document& d, const Json& o, const char* key, int64_t fallb
     if (u > uint64_t(INT64_MAX)) d.fail(what + ": " + key + " " + std::to_string(u) + " is too large");
     return int64_t(u);
   }
+  // Integral floats (`1.0`) arrive as integers (json_parse.cpp).
   if (v->is_number_float()) {
-    const double x = v->get<double>();
-    if (std::isfinite(x) && x >= 0 && x == std::floor(x) && x < 9.2e18) return int64_t(x);
+    char shown[32];
+    std::snprintf(shown, sizeof shown, "%.10g", v->get<double>());
+    d.fail(what + ": " + key + " " + shown + " is not an integer (an index or count must be a whole number)");
   }
   if (v->is_number_integer()) d.fail(what + ": " + key + " " + std::to_string(v->get<int64_t>()) + " is negative");
   d.fail(what + ": " + key + " must be a non-negative integer");

@@ -1,5 +1,6 @@
 #include "renderer/gltf/json_parse.h"
 
+#include <cmath>
 #include <vector>
 
 #include "common/error.h"
@@ -43,7 +44,17 @@ class LocatingDomParser : public nlohmann::detail::json_sax_dom_parser<Json> {
   bool boolean(bool v) { return value(Base::boolean(v)); }
   bool number_integer(number_integer_t v) { return value(Base::number_integer(v)); }
   bool number_unsigned(number_unsigned_t v) { return value(Base::number_unsigned(v)); }
-  bool number_float(number_float_t v, const string_t& s) { return value(Base::number_float(v, s)); }
+  // JSON Schema (the draft glTF's schema uses) counts a number with a zero
+  // fractional part as an integer: `1.0` is a valid index. Such numbers are
+  // stored as integers, so every integer getter accepts them and every
+  // number getter still reads them (docs/gltf-loader.md, "Conformance").
+  bool number_float(number_float_t v, const string_t& s) {
+    if (std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 9.2e18) {
+      if (v >= 0) return value(Base::number_unsigned(number_unsigned_t(v)));
+      return value(Base::number_integer(number_integer_t(v)));
+    }
+    return value(Base::number_float(v, s));
+  }
   bool string(string_t& v) { return value(Base::string(v)); }
   bool binary(binary_t& v) { return value(Base::binary(v)); }
   bool start_object(std::size_t n) {

@@ -16,13 +16,10 @@ bool starts_with_ci(const std::string& s, const char* prefix) {
 }
 
 // %XX decoding, as URIs are written (RFC 3986).
+int hex_value(char c);
+
 std::string url_decode(const std::string& s) {
-  auto hex = [](char c) -> int {
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-    return -1;
-  };
+  const auto hex = hex_value;
   std::string out;
   for (size_t i = 0; i < s.size(); ++i) {
     if (s[i] == '%' && i + 2 < s.size() && hex(s[i + 1]) >= 0 && hex(s[i + 2]) >= 0) {
@@ -77,10 +74,21 @@ int base64_value(unsigned char c) {
   return -1;
 }
 
-// The payload of a base64 data URI: [from, end) holding base64 digits,
-// then optional '=' padding; anything else is an error.
+int hex_value(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+// The payload of a data URI (RFC 2397: "data:[<mediatype>][;base64],<data>"):
+// [from, from + digits) after the comma. With ";base64" the digits are base64
+// (optional '=' padding); without it the payload is the bytes themselves,
+// %XX-escaped where needed (RFC 3986 percent-encoding). Anything else is an
+// error. `bytes`: the decoded size.
 struct Payload {
-  size_t from = 0, digits = 0;
+  size_t from = 0, digits = 0, bytes = 0;
+  bool base64 = true;
 };
 Payload payload(const std::string& uri, const std::string& what) {
   const size_t comma = uri.find(',');
@@ -88,10 +96,23 @@ Payload payload(const std::string& uri, const std::string& what) {
   std::string header = uri.substr(5, comma - 5);
   for (char& c : header) c = char(std::tolower(static_cast<unsigned char>(c)));
   const size_t semi = header.rfind(";base64");
-  if (semi == std::string::npos || semi + 7 != header.size())
-    throw Error(what + ": unsupported " + describe_uri(uri) + ": data URIs must be base64");
   Payload p;
   p.from = comma + 1;
+  p.base64 = semi != std::string::npos && semi + 7 == header.size();
+  if (!p.base64) {
+    size_t escapes = 0;
+    for (size_t i = p.from; i < uri.size(); ++i) {
+      if (uri[i] != '%') continue;
+      if (i + 2 >= uri.size() || hex_value(uri[i + 1]) < 0 || hex_value(uri[i + 2]) < 0)
+        throw Error(what + ": " + describe_uri(uri) + " has a malformed percent escape (character " +
+                    std::to_string(i - p.from) + " of the payload; '%' must be followed by two hex digits)");
+      ++escapes;
+      i += 2;
+    }
+    p.digits = uri.size() - p.from;
+    p.bytes = p.digits - 2 * escapes;
+    return p;
+  }
   size_t i = p.from;
   while (i < uri.size() && base64_value(static_cast<unsigned char>(uri[i])) >= 0) ++i;
   p.digits = i - p.from;
@@ -100,6 +121,7 @@ Payload payload(const std::string& uri, const std::string& what) {
   if (i != uri.size() || pad > 2 || p.digits % 4 == 1)
     throw Error(what + ": " + describe_uri(uri) + " is not valid base64 (character " + std::to_string(i - p.from) +
                 " of the payload)");
+  p.bytes = p.digits / 4 * 3 + (p.digits % 4 ? p.digits % 4 - 1 : 0);
   return p;
 }
 
@@ -139,10 +161,7 @@ std::string describe_uri(const std::string& uri) {
   return out;
 }
 
-size_t data_uri_size(const std::string& uri, const std::string& what) {
-  const Payload p = payload(uri, what);
-  return p.digits / 4 * 3 + (p.digits % 4 ? p.digits % 4 - 1 : 0);
-}
+size_t data_uri_size(const std::string& uri, const std::string& what) { return payload(uri, what).bytes; }
 
 DataUri decode_data_uri(const std::string& uri, const std::string& what) {
   const Payload p = payload(uri, what);
@@ -150,7 +169,18 @@ DataUri decode_data_uri(const std::string& uri, const std::string& what) {
   const size_t semi = uri.find(';');
   out.media_type = uri.substr(5, std::min(semi, uri.find(',')) - 5);
   for (char& c : out.media_type) c = char(std::tolower(static_cast<unsigned char>(c)));
-  out.bytes.reserve(data_uri_size(uri, what));
+  out.bytes.reserve(p.bytes);
+  if (!p.base64) {
+    for (size_t i = p.from; i < uri.size(); ++i) {
+      if (uri[i] == '%') {  // checked by payload(): two hex digits follow
+        out.bytes.push_back(uint8_t(hex_value(uri[i + 1]) * 16 + hex_value(uri[i + 2])));
+        i += 2;
+      } else {
+        out.bytes.push_back(uint8_t(uri[i]));
+      }
+    }
+    return out;
+  }
   uint32_t acc = 0;
   int bits = 0;
   for (size_t i = p.from; i < p.from + p.digits; ++i) {

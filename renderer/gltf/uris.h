@@ -1,6 +1,6 @@
 #pragma once
 // URIs of buffers and images: which files they may reach, how they appear
-// in error lines, and data URIs (RFC 2397, base64 only, as glTF requires).
+// in error lines, and data URIs (RFC 2397: base64, or percent-encoded bytes).
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -24,9 +24,11 @@ std::string describe_uri(const std::string& uri);
 bool is_data_uri(const std::string& uri);
 
 // A data URI split into media type and decoded bytes. Throws prism::Error
-// "<what>: unsupported data URI ..." unless it is base64 of a media type
-// glTF uses (application/octet-stream, application/gltf-buffer, image/png,
-// image/jpeg, image/webp, image/ktx2, ...). what: "<file>: buffer 3".
+// "<what>: ..." when its payload is neither valid base64 (";base64") nor
+// valid percent-encoding (no ";base64", RFC 2397's default). The media type
+// is checked by read_uri (document.h) against those glTF uses
+// (application/octet-stream, application/gltf-buffer, image/png, ...).
+// what: "<file>: buffer 3".
 struct DataUri {
   std::string media_type;
   std::vector<uint8_t> bytes;

@@ -246,10 +246,44 @@ gltf("gltf/buffer_data_uri_short_large.gltf", g)
 g, data = triangle_gltf()
 g["buffers"][0]["byteLength"] = len(data) - 8
 gltf("gltf/buffer_data_uri_longer.gltf", g)
-# a data URI that is not base64: refused with one line naming the buffer (never read as a file)
+# a percent-encoded data URI (RFC 2397 without ;base64, valid since issue 33)
+# of the wrong size: one line naming the buffer and both sizes (never read as a file)
 g, data = triangle_gltf()
 g["buffers"][0]["uri"] = "data:application/octet-stream," + "%00" * 2000
 gltf("gltf/buffer_data_uri_not_base64.gltf", g)
+# issue 33: the invalid neighbours of what the loader now reads leniently
+g, data = triangle_gltf()
+g["buffers"][0]["uri"] = "data:application/octet-stream," + "%00" * 40 + "%0G" + "%00" * 7
+gltf("gltf/data_uri_bad_percent.gltf", g)
+g, data = triangle_gltf()
+g["meshes"][0]["primitives"][0]["indices"] = 1.5
+gltf("gltf/index_not_integer.gltf", g)
+g, data = triangle_gltf()
+g["nodes"][0]["mesh"] = -1.0
+gltf("gltf/index_negative_float.gltf", g)
+g, data = triangle_gltf()
+g["meshes"][0]["primitives"][0]["indices"] = 1.0  # the schema's integer written as 1.0: valid
+g["accessors"][0]["count"] = 3.0
+gltf("gltf/integers_as_floats.gltf", g)
+# two animations; the first's key times go back (0, 1, 0.5): it is skipped with
+# a warning, the second plays (the render does not need the broken one)
+times = struct.pack("<3f", 0.0, 1.0, 0.5) + struct.pack("<2f", 0.0, 1.0)
+moves = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 0, 0) + struct.pack("<6f", 0, 0, 0, 0, 1, 0)
+g, data = triangle_gltf()
+base = len(data)
+data = data + times + moves
+g["buffers"][0] = {"uri": b64(data), "byteLength": len(data)}
+g["bufferViews"] += [{"buffer": 0, "byteOffset": base, "byteLength": 12}, {"buffer": 0, "byteOffset": base + 12, "byteLength": 8},
+                     {"buffer": 0, "byteOffset": base + 20, "byteLength": 36}, {"buffer": 0, "byteOffset": base + 56, "byteLength": 24}]
+g["accessors"] += [{"bufferView": 2, "componentType": 5126, "count": 3, "type": "SCALAR", "min": [0], "max": [1]},
+                   {"bufferView": 3, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [1]},
+                   {"bufferView": 4, "componentType": 5126, "count": 3, "type": "VEC3"},
+                   {"bufferView": 5, "componentType": 5126, "count": 2, "type": "VEC3"}]
+g["animations"] = [{"name": "backwards", "samplers": [{"input": 2, "output": 4}],
+                    "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]},
+                   {"name": "good", "samplers": [{"input": 3, "output": 5}],
+                    "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]}]
+gltf("gltf/animation_times_not_increasing.gltf", g)
 g, data = triangle_gltf()
 g["meshes"][0]["primitives"][0]["indices"] = 9
 gltf("gltf/accessor_index_out_of_range.gltf", g)

@@ -8,7 +8,7 @@ the same picture as another file of the corpus. Python standard library only.
 
 Prints one line per file (ok / FAIL with the failed probes) and exits 1 if a
 file fails or is refused. A probes.txt entry FILE@NAME renders FILE with
---variant NAME (KHR_materials_variants). Renders are 64x64 at 16 spp (about 0.05 s each).
+--variant NAME (KHR_materials_variants), FILE#t=T with --frame-time T. Renders are 64x64 at 16 spp (about 0.05 s each).
 Probe coordinates are fractions of the image, x to the right, y down; with
 the standard camera a world point (wx, wy, 0) is at ((wx + 2) / 4, (2 - wy) / 4).
 """
@@ -101,10 +101,13 @@ def parse(path):
 
 
 def render(prism, name, out_dir):
-    """name: a corpus file, or FILE@VARIANT (rendered with --variant VARIANT)."""
+    """name: a corpus file, FILE@VARIANT (rendered with --variant VARIANT) or
+    FILE#t=T (rendered with --frame-time T)."""
     file, _, variant = name.partition("@")
-    exr = os.path.join(out_dir, os.path.splitext(file)[0] + (("_" + variant.replace(" ", "_")) if variant else "") + ".exr")
-    extra = ["--variant", variant] if variant else []
+    file, _, time = file.partition("#t=")
+    tag = (("_" + variant.replace(" ", "_")) if variant else "") + (("_t" + time) if time else "")
+    exr = os.path.join(out_dir, os.path.splitext(file)[0] + tag + ".exr")
+    extra = (["--variant", variant] if variant else []) + (["--frame-time", time] if time else [])
     try:
         r = subprocess.run([prism, "render", os.path.join(HERE, file), "-o", exr, "--res", "%dx%d" % (RES, RES),
                             "--spp", str(SPP), "--exposure-fixed"] + extra, capture_output=True, text=True, timeout=120)
@@ -149,7 +152,7 @@ def main():
         sys.exit(__doc__)
     prism, only = sys.argv[1], set(sys.argv[2:])
     cases = parse(os.path.join(HERE, "probes.txt"))
-    listed = {n.partition("@")[0] for n, _ in cases}
+    listed = {n.partition("@")[0].partition("#")[0] for n, _ in cases}
     corpus = {f for f in os.listdir(HERE) if f.endswith((".gltf", ".glb"))}
     bad, checked = 0, 0
     for f in sorted(corpus - listed):

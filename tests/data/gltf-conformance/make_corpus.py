@@ -8,7 +8,8 @@ it re-creates the committed files byte for byte. Every file is checked valid
 Run: python3 tests/data/gltf-conformance/make_corpus.py
 The cases live in corpus_core.py (accessors, strides, geometry, core
 materials), corpus_scene.py (buffers, URIs, GLB, scenes, nodes, cameras,
-skins, animation, lights, unknown values) and corpus_ext.py (extensions);
+skins, animation, lights, unknown values), corpus_ext.py (extensions) and
+corpus_lenient.py (valid files an over-strict reader refuses, issue 33);
 gltf_builder.py writes the files.
 """
 import os, sys
@@ -18,12 +19,13 @@ sys.dont_write_bytecode = True  # no __pycache__ beside the committed files
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
-import corpus_core, corpus_ext, corpus_scene, gltf_builder  # noqa: E402
+import corpus_core, corpus_ext, corpus_lenient, corpus_scene, gltf_builder  # noqa: E402
 
 if __name__ == "__main__":
     corpus_core.make(HERE)
     corpus_scene.make(HERE)
     corpus_ext.make(HERE)
+    corpus_lenient.make(HERE)
     names = gltf_builder.WRITTEN
     assert len(names) == len(set(names)), "two cases write the same file"
     print("wrote %d files in %s" % (len(names), HERE))
