@@ -9,6 +9,7 @@
 
 #include "renderer/gltf/loader.h"
 #include "renderer/scene/mesh_topology.h"
+#include "renderer/job/blender_export.h"
 #include "renderer/scene/measured_materials.h"
 #include "tools/commands.h"
 
@@ -123,6 +124,10 @@ void print(const render::Scene& s, const render::MeasuredMaterials& measured) {
   std::printf("animations: %s%s\n", join(in.animations).c_str(), in.animations.empty() ? "" : " (ignored)");
   std::printf("skins: %zu%s, primitives with morph targets: %zu%s\n", in.skins, in.skins ? " (bind pose)" : "",
               in.morph_targets, in.morph_targets ? " (base shape)" : "");
+  // How prism render reads the file by default (renderer/job/blender_export.h).
+  const std::string lamps = render::lighting_mode_note("auto", s), glass = render::closed_glass_note(in);
+  if (!lamps.empty()) std::printf("render: %s\n", lamps.c_str());
+  if (!glass.empty()) std::printf("render: %s\n", glass.c_str());
   std::printf("ignored / warnings (%zu):\n", s.warnings.size());
   for (const std::string& w : s.warnings) std::printf("  %s\n", w.c_str());
 }

@@ -23,8 +23,13 @@ std::function<RenderRequest()> add_render_options(CLI::App* sub, bool output_req
       ->required(output_required);
   const auto shared = add_shared_render_options(sub, *job);
   sub->add_option("--lighting-mode", job->lighting_mode,
-                  "photometric | standard | unitless | raw: the glTF's lamp units (photometric: as glTF defines "
-                  "them; the others: Blender exporter's Lighting Mode, to keep Cycles' lamp/world balance)")
+                  "auto | photometric | standard | unitless | raw: the glTF's lamp units (photometric: as glTF "
+                  "defines them; the others: Blender exporter's Lighting Mode, to keep Cycles' lamp/world balance; "
+                  "auto: standard for files Blender's exporter wrote, else photometric)")
+      ->capture_default_str();
+  sub->add_option("--closed-transmission", job->closed_transmission,
+                  "thin | solid: transmissive materials without KHR_materials_volume on closed meshes: thin walled "
+                  "(the spec) or solid glass bounded by the mesh, with the material's IOR (as Cycles renders them)")
       ->capture_default_str();
   sub->add_option("--look-from", *look_from, "a look-at camera at X,Y,Z (world space) instead of the scene's cameras");
   sub->add_option("--look-at", *look_at, "the point X,Y,Z the --look-from camera looks at (default: the scene's centre)");

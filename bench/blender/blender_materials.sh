@@ -23,9 +23,11 @@ depth=16
 threads=${THREADS:-2}
 mkdir -p "$out"
 
-# name | glTF | from | at | yfov | extra keys for blender_materials.py
+# name | glTF | from | at | yfov | extra keys for blender_materials.py [| prism render options]
 scenes="\
 blender-glass|scenes/materials/blender-glass/blender-glass.gltf|0,1.3,3.8|0,0.45,0|0.55|
+blender-glass-solid|scenes/materials/blender-glass/blender-glass.gltf|0,1.3,3.8|0,0.45,0|0.55||--closed-transmission solid
+blender-glass-solid-microfacet-vndf|scenes/materials/blender-glass/blender-glass.gltf|0,1.3,3.8|0,0.45,0|0.55|opaque=microfacet coat=spec diffuse_weight=vndf|--closed-transmission solid
 blender-glass-volume|scenes/materials/blender-glass/blender-glass-volume.gltf|0,1.3,3.8|0,0.45,0|0.55|
 blender-glass-volume-lambert|scenes/materials/blender-glass/blender-glass-volume.gltf|0,1.3,3.8|0,0.45,0|0.55|opaque=spec
 blender-glass-volume-spec|scenes/materials/blender-glass/blender-glass-volume.gltf|0,1.3,3.8|0,0.45,0|0.55|opaque=spec coat=spec
@@ -58,7 +60,7 @@ velvet-microfacet-vndf|scenes/materials/velvet.gltf|0,0.7,2.0|0,0.2,0|0.6|opaque
 "
 
 printf '| scene | Cycles keys | mean ΔE00 | p95 | max | Cycles s | prism s |\n| --- | --- | --- | --- | --- | --- | --- |\n'
-echo "$scenes" | while IFS='|' read -r name gltf from at yfov keys; do
+echo "$scenes" | while IFS='|' read -r name gltf from at yfov keys popts; do
   [ -n "$name" ] || continue
   if [ -n "${ONLY:-}" ]; then case " $ONLY " in *" $name "*) ;; *) continue ;; esac; fi
   t0=$(date +%s.%N)
@@ -67,16 +69,17 @@ echo "$scenes" | while IFS='|' read -r name gltf from at yfov keys; do
     "$out/$name-cycles.exr" res="$res" spp="$spp" depth="$depth" from="$from" at="$at" yfov="$yfov" threads="$threads" \
     $keys > "$out/$name-cycles.log" 2>&1
   t1=$(date +%s.%N)
-  prism_exr="$out/$(echo "$gltf" | tr / _)-prism.exr"
-  if [ ! -f "$prism_exr" ]; then  # one prism render per glTF (the Cycles variants share it)
+  prism_exr="$out/$(echo "$gltf$popts" | tr '/ ' '__')-prism.exr"
+  if [ ! -f "$prism_exr" ]; then  # one prism render per glTF and options (the Cycles variants share it)
+    # shellcheck disable=SC2086
     nice "$prism" render "$gltf" -o "$prism_exr" --look-from "$from" --look-at "$at" --yfov "$yfov" \
-      --res "$res" --spp "$spp" --max-depth "$depth" --threads "$threads" --exposure-fixed > "$out/$name-prism.log" 2>&1
+      --res "$res" --spp "$spp" --max-depth "$depth" --threads "$threads" --exposure-fixed $popts > "$out/$name-prism.log" 2>&1
   fi
   t2=$(date +%s.%N)
   d=$("$prism" diff "$prism_exr" "$out/$name-cycles.exr")
   mean=$(echo "$d" | sed -n 's/.*mean \([0-9.]*\).*/\1/p')
   p95=$(echo "$d" | sed -n 's/.*p95 \([0-9.]*\).*/\1/p')
   max=$(echo "$d" | sed -n 's/.*max \([0-9.]*\).*/\1/p')
-  printf '| %s | %s | %s | %s | %s | %.0f | %.0f |\n' "$name" "${keys:--}" "$mean" "$p95" "$max" \
+  printf '| %s | %s | %s | %s | %s | %.0f | %.0f |\n' "$name" "${keys:--}${popts:+ (prism $popts)}" "$mean" "$p95" "$max" \
     "$(echo "$t1 - $t0" | bc)" "$(echo "$t2 - $t1" | bc)"
 done

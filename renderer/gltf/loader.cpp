@@ -8,6 +8,7 @@
 #include "renderer/gltf/materials.h"
 #include "renderer/gltf/nodes.h"
 #include "renderer/gltf/loader.h"
+#include "renderer/scene/closed_transmission.h"
 #include "renderer/scene/mesh_topology.h"
 
 namespace prism::render {
@@ -122,9 +123,14 @@ Scene load_gltf(const std::string& path, const LoadOptions& options) {
   gltf::TextureReader textures(*doc, scene, options.space);
   gltf::read_materials(*doc, textures, scene);
   textures.decode_all();
+  gltf::finish_materials(scene);
   gltf::MeshReader meshes(*doc, scene, variant);
   gltf::read_nodes(*doc, meshes, options.scene, scene);
   gltf::read_animations(*doc, scene);
+  const std::vector<ThinOnClosed> thin_glass = thin_transmission_on_closed_meshes(scene);
+  scene.info.thin_glass_on_closed = describe(scene, thin_glass);
+  scene.info.closed_transmission_solid = options.closed_transmission_solid && !thin_glass.empty();
+  if (options.closed_transmission_solid) make_closed_transmission_solid(scene, thin_glass);
   mark_open_volumes(scene);
   mark_self_shadowing(scene);
 

@@ -25,6 +25,10 @@ struct LoadOptions {
   // KHR_materials_variants: the variant to apply by name ("" : the default
   // materials); an unknown name is an error listing the file's variants.
   std::string variant;
+  // Transmissive materials without KHR_materials_volume on closed meshes:
+  // thin walled as the spec reads them (false), or solid glass bounded by
+  // the mesh, as Cycles renders them (true; renderer/scene/closed_transmission.h).
+  bool closed_transmission_solid = false;
 };
 
 Scene load_gltf(const std::string& path, const LoadOptions& options = {});

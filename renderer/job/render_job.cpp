@@ -1,5 +1,6 @@
 #include "renderer/job/render_job.h"
 #include "renderer/job/render_options.h"
+#include "renderer/job/blender_export.h"
 #include "renderer/job/scene_settings.h"
 
 #include <sys/resource.h>
@@ -334,8 +335,10 @@ void check_job(const RenderJob& job) {
   }
   parse_light_selection(job.light_sampler);
   const std::string mode = lower(job.lighting_mode);
-  if (mode != "photometric" && mode != "standard" && mode != "unitless" && mode != "raw")
-    throw Error("--lighting-mode: '" + job.lighting_mode + "' is not one of photometric, standard, unitless, raw");
+  if (mode != "auto" && mode != "photometric" && mode != "standard" && mode != "unitless" && mode != "raw")
+    throw Error("--lighting-mode: '" + job.lighting_mode + "' is not one of auto, photometric, standard, unitless, raw");
+  if (job.closed_transmission != "thin" && job.closed_transmission != "solid")
+    throw Error("--closed-transmission: '" + job.closed_transmission + "' is not one of thin, solid");
   if (job.look_from_set && job.camera >= 0) throw Error("--camera and --look-from exclude each other");
   if (job.look_at_set && !job.look_from_set) throw Error("--look-at needs --look-from");
   if (!(job.yfov >= 0 && job.yfov < 3.14159f)) throw Error("--yfov: must be in (0, pi) radians");
@@ -405,6 +408,7 @@ struct LoadedJob {
   size_t spectral_bytes = 0;
   AovSet aovs;
   bool catcher = false;  // a material is a shadow catcher: the film has alpha
+  std::string notes;     // what the summary says about the scene's reading (blender_export.h)
 };
 
 // One frame of a loaded job (job.frame_time already posed): lights, the
@@ -543,13 +547,13 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
   const double secs = std::max(out.stats.seconds, 1e-9);
   std::snprintf(line, sizeof line,
                 "rendered %dx%d at %d spp%s%s in %.2f s: %.3g Msamples/s, %.3g Mrays/s, peak memory %.0f MB "
-                "(textures %.0f MB + geometry %.1f MB)%s, load %.2f s, BVH %.2f s, %s, %s%s%s",
+                "(textures %.0f MB + geometry %.1f MB)%s, load %.2f s, BVH %.2f s, %s, %s",
                 s.width, s.height, report.spp, adaptive.c_str(), report.out_of_time ? " (time limit)" : out.stopped ? " (stopped)" : "", out.stats.seconds, double(out.stats.samples) / secs / 1e6,
                 double(out.stats.rays) / secs / 1e6, double(peak_memory_bytes()) / 1048576.0,
                 double(out.texture_bytes) / 1048576.0, double(out.geometry_bytes) / 1048576.0, extra.c_str(), out.load_seconds,
                 out.build_seconds, L.il->name.c_str(),
-                L.up->describe().c_str(), written.empty() ? "" : " -> ", written.c_str());
-  out.summary = line;
+                L.up->describe().c_str());
+  out.summary = line + L.notes + (written.empty() ? "" : " -> " + written);
   return out;
 }
 
@@ -601,7 +605,13 @@ RenderOutcome run_render_sequence(const RenderJob& asked, const std::vector<Fram
   lo.allow_outside_uris = job.allow_outside_uris;
   lo.variant = job.variant;
   lo.space = &space;
+  lo.closed_transmission_solid = job.closed_transmission == "solid";
   Scene scene = load_gltf(job.scene_path, lo);
+  // Blender's files: its lamp balance unless --lighting-mode says otherwise,
+  // and its closed glass named (blender_export.h).
+  for (const std::string& n : {lighting_mode_note(job.lighting_mode, scene), closed_glass_note(scene.info)})
+    if (!n.empty()) L.notes += "; " + n;
+  job.lighting_mode = resolve_lighting_mode(job.lighting_mode, scene.info);
   L.scene = &scene;
   if (job.ground) add_ground(scene, job.ground_height);
   L.catcher = std::any_of(scene.materials.begin(), scene.materials.end(), [](const Material& m) { return m.shadow_catcher; });

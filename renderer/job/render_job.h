@@ -98,7 +98,13 @@ struct RenderJob {
   // units as they are) or the lighting mode of the Blender exporter that
   // wrote the file: standard (cd, lux × 683: lamps ÷ 683), unitless (× 1),
   // raw (Blender watts: point and spot ÷ 4π).
-  std::string lighting_mode = "photometric";
+  // auto: standard for files Blender's glTF exporter wrote, else
+  // photometric (renderer/job/blender_export.h); resolved after loading.
+  std::string lighting_mode = "auto";
+  // Transmissive materials without KHR_materials_volume on closed meshes:
+  // thin (the spec's reading) or solid (glass bounded by the mesh, as
+  // Cycles renders it; renderer/scene/closed_transmission.h).
+  std::string closed_transmission = "thin";
   // Time budget in seconds (0: none): whole passes until it is spent, at
   // most settings.spp samples. checkpoint: seconds between atomic rewrites
   // of the EXR and PNG while rendering (0: none).

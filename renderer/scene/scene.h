@@ -49,6 +49,11 @@ struct Material {
   bool shadow_catcher = false;
   // KHR_materials_ior.
   float ior = 1.5f;
+  // KHR_materials_pbrSpecularGlossiness, converted at load to the fields
+  // above (gltf/material_extensions/khr_materials_pbrSpecularGlossiness.md):
+  // the glossinessFactor while its texture awaits the per-texel conversion
+  // into metallic_roughness_texture G (−1: nothing pending).
+  float glossiness_pending = -1;
   // KHR_materials_specular: specularFactor × texture.A scales the
   // dielectric Fresnel (0: pure Lambertian); colour × texture.RGB (colour
   // texture) tints F0.
@@ -323,6 +328,11 @@ struct SceneInfo {
   std::vector<std::string> variants;  // KHR_materials_variants names
   std::string variant;                // the one applied ("" : the default materials)
   std::vector<std::string> animations;
+  // Thin-walled transmissive materials on closed meshes
+  // (closed_transmission.h), described for prism info and the summary;
+  // closed_transmission_solid: rendered as solid glass (LoadOptions).
+  std::string thin_glass_on_closed;
+  bool closed_transmission_solid = false;
   std::vector<std::string> files;  // every file the loader read, the glTF first (scene hash)
   size_t nodes = 0, gltf_meshes = 0, skins = 0, morph_targets = 0, gpu_instanced_nodes = 0;
 };

@@ -1,0 +1,44 @@
+#include "renderer/job/blender_export.h"
+
+#include <cctype>
+
+namespace prism::render {
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+}  // namespace
+
+bool written_by_blender(const SceneInfo& info) {
+  // io_scene_gltf2 writes "Khronos glTF Blender I/O v4.1.62" (all versions
+  // since 2.80); older add-on forks wrote "Khronos Blender glTF 2.0 I/O".
+  return info.generator.rfind("Khronos glTF Blender I/O", 0) == 0 ||
+         info.generator.rfind("Khronos Blender glTF 2.0 I/O", 0) == 0;
+}
+
+std::string resolve_lighting_mode(const std::string& asked, const SceneInfo& info) {
+  const std::string mode = lower(asked);
+  if (mode != "auto" && !mode.empty()) return mode;
+  return written_by_blender(info) ? "standard" : "photometric";
+}
+
+std::string lighting_mode_note(const std::string& asked, const Scene& scene) {
+  const std::string mode = lower(asked);
+  if ((mode != "auto" && !mode.empty()) || !written_by_blender(scene.info) || scene.lights.empty()) return "";
+  return "lamps in Blender's Standard lighting mode (written by Blender's glTF exporter; --lighting-mode "
+         "photometric reads them as glTF units)";
+}
+
+std::string closed_glass_note(const SceneInfo& info) {
+  if (info.thin_glass_on_closed.empty()) return "";
+  if (info.closed_transmission_solid)
+    return "rendered as solid glass (--closed-transmission solid): " + info.thin_glass_on_closed;
+  return "thin-walled glass on closed meshes (transmission without KHR_materials_volume; --closed-transmission "
+         "solid renders it as Cycles does): " +
+         info.thin_glass_on_closed;
+}
+
+}  // namespace prism::render
