@@ -1,5 +1,7 @@
 #include "renderer/gltf/materials.h"
 
+#include <algorithm>
+
 #include "renderer/gltf/json_access.h"
 #include "renderer/gltf/material_extensions/registry.h"
 #include "renderer/scene/optics_catalogue.h"
@@ -18,10 +20,19 @@ class JsonExtension final : public ExtensionObject {
   }
   void color(const char* key, float out[3]) const override {
     if (!has(key)) return;
-    const auto v = numbers(doc_, o_, key, 3, {}, what_);
+    const auto v = gltf::numbers(doc_, o_, key, 3, {}, what_);
     for (int c = 0; c < 3; ++c) {
       if (v[size_t(c)] < 0) doc_.fail(what_ + ": " + key + " has a negative component");
       out[c] = float(v[size_t(c)]);
+    }
+  }
+  void numbers(const char* key, size_t n, float* out, float lo, float hi) const override {
+    if (!has(key)) return;
+    const auto v = gltf::numbers(doc_, o_, key, n, {}, what_);
+    for (size_t c = 0; c < n; ++c) {
+      if (v[c] < lo || v[c] > hi)
+        doc_.fail(what_ + ": " + key + " has a component outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      out[c] = float(v[c]);
     }
   }
   TextureSlot texture(const char* key, bool colour) const override {
@@ -99,6 +110,13 @@ void read_prism_extras(const Document& doc, const Json& gm, const std::string& w
 }
 
 }  // namespace
+
+void finish_materials(Scene& scene) {
+  for (Material& m : scene.materials)
+    for (const MaterialExtension& unit : material_extensions())
+      if (unit.finish && std::find(m.extensions.begin(), m.extensions.end(), unit.name) != m.extensions.end())
+        unit.finish(scene, m);
+}
 
 bool is_material_extension(const std::string& name) {
   for (const MaterialExtension& e : material_extensions())

@@ -5,6 +5,8 @@
 namespace prism::render::gltf {
 
 void read_khr_materials_emissive_strength(const ExtensionObject&, Material&);
+void read_khr_materials_pbr_specular_glossiness(const ExtensionObject&, Material&);
+void finish_khr_materials_pbr_specular_glossiness(Scene&, Material&);
 void read_khr_materials_unlit(const ExtensionObject&, Material&);
 void read_khr_materials_ior(const ExtensionObject&, Material&);
 void read_khr_materials_specular(const ExtensionObject&, Material&);
@@ -20,6 +22,9 @@ void read_khr_materials_diffuse_transmission(const ExtensionObject&, Material&);
 const std::vector<MaterialExtension>& material_extensions() {
   static const std::vector<MaterialExtension> table = {
       {"KHR_materials_emissive_strength", read_khr_materials_emissive_strength},
+      // archived, converted to metal/rough + specular + ior (first: the others refine that)
+      {"KHR_materials_pbrSpecularGlossiness", read_khr_materials_pbr_specular_glossiness,
+       finish_khr_materials_pbr_specular_glossiness},
       {"KHR_materials_unlit", read_khr_materials_unlit},
       {"KHR_materials_ior", read_khr_materials_ior},
       {"KHR_materials_specular", read_khr_materials_specular},

@@ -19,6 +19,8 @@ class ExtensionObject {
   virtual float number(const char* key, float fallback, float lo, float hi) const = 0;
   // Three non-negative numbers into out (left unchanged when absent).
   virtual void color(const char* key, float out[3]) const = 0;
+  // n finite numbers in [lo, hi] into out (left unchanged when absent).
+  virtual void numbers(const char* key, size_t n, float* out, float lo, float hi) const = 0;
   // A textureInfo (invalid slot when absent). colour: decoded with the
   // colour transfer function (RGB colour textures), else as data.
   virtual TextureSlot texture(const char* key, bool colour) const = 0;
@@ -28,10 +30,15 @@ class ExtensionObject {
 };
 
 using MaterialExtensionReader = void (*)(const ExtensionObject&, Material&);
+// Optional second step, after every image is decoded: what a unit can only
+// do on texels (a per-texel conversion into a new image appended to
+// Scene::images). Called for each material that has the extension.
+using MaterialExtensionFinish = void (*)(Scene&, Material&);
 
 struct MaterialExtension {
   const char* name;
   MaterialExtensionReader read;
+  MaterialExtensionFinish finish = nullptr;
 };
 
 // Every material extension prism applies, in the order they are applied

@@ -83,6 +83,7 @@ CLASSES = {
     "white": lambda r, g, b: min(r, g, b) >= 200,
     "grey": lambda r, g, b: max(r, g, b) - min(r, g, b) <= 30 and 60 <= (r + g + b) / 3 <= 230,
     "magenta": lambda r, g, b: r >= 120 and b >= 120 and g <= 0.5 * min(r, b),
+    "orange": lambda r, g, b: r >= 120 and 0.55 * r <= g <= 0.95 * r and b <= 0.7 * g,
 }
 
 

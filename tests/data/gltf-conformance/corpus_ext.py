@@ -6,7 +6,7 @@ make_corpus.py runs this."""
 import base64, json, math, struct
 
 from gltf_builder import (Asset, BYTE, UBYTE, SHORT, USHORT, FLOAT, OCTET, QUAD_POS, QUAD_UV, QUAD_IDX,
-                          solid_png, quadrant_png, checker_png, write)
+                          solid_png, quadrant_png, checker_png, png, write)
 from corpus_core import QUADRANTS, normal_map, quad_scene, sun, textured
 import blobs
 
@@ -343,11 +343,67 @@ CASES += [
         "diffuseTransmissionColorFactor": [1.0, 0.5, 0.5], "diffuseTransmissionColorTexture": tex(a, (255, 128, 0))},
         behind=True),
     lambda d: material_case(d, "emissive_strength", "KHR_materials_emissive_strength", {"emissiveStrength": 5.0}),
-    # archived, still in old files; used (not required), so ignored with a warning
+    # archived, still in old files; used (not required); converted to metal/rough + specular + ior
     lambda d: material_case(d, "pbr_specular_glossiness", "KHR_materials_pbrSpecularGlossiness", lambda a: {
         "diffuseFactor": [1.0, 0.5, 0.0, 1.0], "diffuseTexture": tex(a, (255, 255, 255)),
         "specularFactor": [0.2, 0.2, 0.2], "glossinessFactor": 0.5}),
 ]
+
+
+# Spec-gloss with both textures, and its hand-converted metal/rough twin
+# (roughness texture G = 255 (1 - glossiness x A), specular colour = the
+# spec-gloss RGB, ior 0 so that F0 = specular colour): the two must render alike.
+SG_DIFFUSE = checker_png((255, 255, 255), (150, 150, 150))
+SG_RGB = [(255, 200, 120), (120, 200, 255)]
+SG_ALPHA = [255, 64]
+SG_GLOSS = 0.8
+
+
+def _sg_texture(rgba):
+    return png(4, 4, [rgba(x, y) for y in range(4) for x in range(4)])
+
+
+def _sg_lamp(a):
+    """A point lamp beside the camera: its highlight on the quad shows the roughness."""
+    a.use_extension("KHR_lights_punctual")
+    a.g["extensions"] = {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 30.0}]}}
+    return a.node(translation=[-0.875, 0.875, 3.0], extensions={"KHR_lights_punctual": {"light": 0}})
+
+
+def _sg_pixel(x, y):
+    k = (x + y) % 2
+    return SG_RGB[k] + (SG_ALPHA[(x // 2 + y // 2) % 2],)
+
+
+@case
+def material_pbr_specular_glossiness_textured(d):
+    a = Asset()
+    a.use_extension("KHR_materials_pbrSpecularGlossiness")
+    m = a.material({"pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.8, 0.8, 1.0], "metallicFactor": 0.0},
+                    "extensions": {"KHR_materials_pbrSpecularGlossiness": {
+                        "diffuseFactor": [1.0, 0.6, 0.2, 1.0], "diffuseTexture": {"index": a.texture(SG_DIFFUSE)},
+                        "specularFactor": [0.5, 0.5, 0.5], "glossinessFactor": SG_GLOSS,
+                        "specularGlossinessTexture": {"index": a.texture(_sg_texture(_sg_pixel))}}}})
+    a.scene([a.node(mesh=a.quad(m)), _sg_lamp(a)])
+    a.write_gltf(d + "/material_pbr_specular_glossiness_textured.gltf")
+
+
+@case
+def material_pbr_specular_glossiness_twin(d):
+    a = Asset()
+    a.use_extension("KHR_materials_specular")
+    a.use_extension("KHR_materials_ior")
+    rough = lambda x, y: (0, int(round(255 * (1 - SG_GLOSS * _sg_pixel(x, y)[3] / 255.0))), 0)  # noqa: E731
+    m = a.material({"pbrMetallicRoughness": {
+        "baseColorFactor": [1.0, 0.6, 0.2, 1.0], "baseColorTexture": {"index": a.texture(SG_DIFFUSE)},
+        "metallicFactor": 0.0, "roughnessFactor": 1.0,
+        "metallicRoughnessTexture": {"index": a.texture(_sg_texture(rough))}},
+        "extensions": {"KHR_materials_specular": {
+            "specularColorFactor": [0.5, 0.5, 0.5],
+            "specularColorTexture": {"index": a.texture(_sg_texture(lambda x, y: _sg_pixel(x, y)[:3]))}},
+            "KHR_materials_ior": {"ior": 0.0}}})
+    a.scene([a.node(mesh=a.quad(m)), _sg_lamp(a)])
+    a.write_gltf(d + "/material_pbr_specular_glossiness_twin.gltf")
 
 
 def make(d):
