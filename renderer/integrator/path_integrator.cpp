@@ -80,6 +80,35 @@ inline Spectral transmittance(const Spectral& sigma, float t) {
 // At most this many false interfaces (medium.h) in a row, against loops.
 constexpr int kMaxNullCrossings = 32;
 
+// At most this many scattering events in media per path (a dense,
+// non-absorbing medium ends there; docs/materials.md, "Subsurface scattering").
+constexpr int kMaxWalk = 4096;
+
+// One free flight in a scattering medium (random_walk.h) from the ray's
+// origin to the surface t away: on a scattering event the ray restarts at
+// the event in a Henyey–Greenstein direction and `walk` counts it (true);
+// Russian roulette on the throughput after 8 events; -1 in `walk` ends the
+// path (roulette, or the cap). Out of line: only paths inside scattering media.
+[[gnu::noinline]] bool walk_step(const Medium& md, int C, float t, PixelSampler& sampler, Ray& ray, Spectral* beta,
+                                 int& walk) {
+  const float u_lane = sampler.next(), u_dist = sampler.next(), u0 = sampler.next(), u1 = sampler.next();
+  float ts = 0;
+  if (!sample_free_flight(md.scatter, C, t, u_lane, u_dist, beta, &ts)) return false;
+  if (++walk > kMaxWalk) return walk = -1, false;
+  float largest = 0;
+  for (int c = 0; c < C; ++c) largest = std::max(largest, beta[c].max());
+  if (walk > 8) {
+    const float q = std::min(0.99f, largest);
+    if (!(sampler.next() < q)) return walk = -1, false;
+    for (int c = 0; c < C; ++c) beta[c] *= 1.0f / q;
+  }
+  ray.o = ray.o + ray.d * ts;
+  ray.d = sample_hg(ray.d, md.scatter.g, u0, u1);
+  ray.tmin = 0;
+  ray.tmax = INFINITY;
+  return true;
+}
+
 }  // namespace
 
 template <int MC, int MK, bool Transmissive>
@@ -107,6 +136,9 @@ template <int MC, int MK, bool Transmissive>
   bool see_through = true;
   if (alpha) *alpha = AlphaSample{};
   PathMedia media;
+  // Scattering events inside media so far (they count apart from
+  // --max-depth's surface events; the walk has its own cap).
+  int walk = 0;
   Vec3f prev_p, prev_n;
   // Channel c's BSDF at the current vertex: channel 0's is the shading
   // point's own (no copy); the others are built into `own`.
@@ -120,7 +152,18 @@ template <int MC, int MK, bool Transmissive>
     if constexpr (Transmissive) {
       if (const Medium* md = media.top(); md && md->absorbing) {
         const float t = found ? hit.t : INFINITY;
-        for (int c = 0; c < C; ++c) beta[c] *= transmittance(md->sigma_a[c], t);
+        if (md->scattering) {
+          // A step of the random walk (shading/random_walk.h): scattered
+          // before the surface, the path continues from there; else it
+          // reaches the surface with its weight.
+          if (walk_step(*md, C, t, sampler, ray, beta, walk)) {
+            prev_no_mis = true, from_camera = false, see_through = false;
+            continue;
+          }
+          if (walk < 0) break;
+        } else {
+          for (int c = 0; c < C; ++c) beta[c] *= transmittance(md->sigma_a[c], t);
+        }
       }
     }
     if (!found) {
@@ -152,7 +195,7 @@ template <int MC, int MK, bool Transmissive>
           L[c * K + k] += beta[c] * Le * w;
         }
     };
-    if (depth >= max_depth_) {
+    if (depth - walk >= max_depth_) {
       // The last vertex: only its emission counts, so no shading frame,
       // BSDF or base-colour uplift (the same emission shade() computes).
       const SurfacePoint sp = surface_point(scene_, hit.instance, hit.primitive, hit.triangle, hit.u, hit.v, false);
@@ -312,6 +355,7 @@ template <int MC, int MK, bool Transmissive>
         m.material = mid;
         m.ior = material_ior(mat, wl);
         for (int c = 0; c < C; ++c) m.absorbing |= medium_absorption(mat, channels_[size_t(c)].ctx, wl, m.sigma_a[c]);
+        if (mat.volume_scatter && m.absorbing) enter_scattering(mat, wl, C, m);
         if (!media.stack) media.stack.emplace();
         media.stack->push(m);
       } else if (media.stack) {
@@ -322,7 +366,7 @@ template <int MC, int MK, bool Transmissive>
         eta_scale *= e * e;
       }
     }
-    if (depth >= 3) {
+    if (depth - walk >= 3) {
       const float q = std::min(0.95f, Transmissive ? largest * eta_scale : largest);
       if (sampler.next() >= q) break;
       for (int c = 0; c < C; ++c) beta[c] *= 1.0f / q;
@@ -348,6 +392,20 @@ template <int MC, int MK, bool Transmissive>
 [[gnu::noinline]] void MultiChannelPathIntegrator::trace_out_of_line(Ray ray, const Wavelengths& wl, PixelSampler& sampler,
                                                               uint64_t& rays, Spectral* L, AlphaSample* alpha) const {
   trace<MC, MK, Transmissive>(ray, wl, sampler, rays, L, alpha);
+}
+
+[[gnu::noinline]] void MultiChannelPathIntegrator::enter_scattering(const Material& mat, const Wavelengths& wl, int C,
+                                                                    Medium& m) const {
+  m.scatter.sigma_t_mean = Spectral(0);
+  m.scatter.g = mat.scatter_anisotropy;
+  bool any = false;
+  for (int c = 0; c < C; ++c) {
+    m.scatter.sigma_t[c] = m.sigma_a[c];
+    m.scatter.sigma_s[c] = Spectral(0);
+    any |= medium_scattering(mat, channels_[size_t(c)].ctx, wl, m.sigma_a[c], m.scatter.sigma_s[c]);
+    m.scatter.sigma_t_mean += m.sigma_a[c] * (1.0f / float(C));
+  }
+  m.scattering = any;
 }
 
 // A shadow catcher seen by the camera (docs/compositing.md, "Shadow

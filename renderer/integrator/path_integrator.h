@@ -22,6 +22,8 @@
 
 namespace prism::render {
 
+struct Medium;
+
 // Several uplift channels and illuminants on one set of paths (issue 7).
 // All channels follow the same paths with the same random numbers: lobe
 // choice and its pdf come from a proxy BSDF whose base colour is the RGB's
@@ -92,6 +94,9 @@ class MultiChannelPathIntegrator {
                          AlphaSample* alpha = nullptr) const;
   void catcher_light(const SurfacePoint& sp, const Vec3f& n, const LightSet::Choice& light, const Wavelengths& wl,
                      const Spectral& E, float u1, float u2, uint64_t& rays, AlphaSample& alpha) const;
+  // A medium being entered also scatters (KHR_materials_volume_scatter):
+  // its σ_s per channel and the free-flight mixture (shading/random_walk.h).
+  void enter_scattering(const Material& mat, const Wavelengths& wl, int channels, Medium& m) const;
   const Scene& scene_;
   const RayTracer& tracer_;
   std::vector<Channel> channels_;

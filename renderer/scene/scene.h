@@ -73,6 +73,13 @@ struct Material {
   TextureSlot thickness_texture;  // G
   float attenuation_distance = INFINITY;
   float attenuation_color[3] = {1, 1, 1};
+  // KHR_materials_volume_scatter (renderer/shading/random_walk.h): the
+  // medium also scatters. Its extinction is KHR_materials_volume's
+  // σ_t(λ) = −ln c(λ) / distance; the single-scatter albedo comes from the
+  // uplifted multiscatter colour; Henyey–Greenstein with g = anisotropy.
+  bool volume_scatter = false;
+  float multiscatter_color[3] = {0, 0, 0};
+  float scatter_anisotropy = 0;
   // KHR_materials_dispersion: 20 / Abbe number (0: none).
   float dispersion = 0;
   // KHR_materials_iridescence (thicknesses in nm).

@@ -22,7 +22,13 @@
 // convention: glass→liquid interfaces then come out right from either
 // side. Exactly coincident surfaces give a glass→air→liquid pair instead
 // (a vanishing air gap; only total internal reflection differs).
+//
+// A scattering medium (KHR_materials_volume_scatter, random_walk.h) keeps
+// its extinction σ_t = σ_a + σ_s in sigma_a (what a shadow ray through it
+// loses) and its scattering in `scatter`; the integrator then samples free
+// flights along a segment instead of applying Beer–Lambert.
 #include "renderer/base/spectral.h"
+#include "renderer/shading/random_walk.h"
 
 namespace prism::render {
 
@@ -30,8 +36,10 @@ struct Medium {
   static constexpr int kMaxChannels = 8;
   int material = -1;
   Spectral ior{1};
-  bool absorbing = false;
-  Spectral sigma_a[kMaxChannels];  // per uplift channel
+  bool absorbing = false;          // sigma_a > 0 somewhere
+  Spectral sigma_a[kMaxChannels];  // per uplift channel (the extinction when scattering)
+  bool scattering = false;
+  ScatteringMedium scatter;
 };
 
 class MediumStack {

@@ -6,6 +6,7 @@
 #include "renderer/shading/shading_inputs.h"
 
 #include "renderer/scene/optics_catalogue.h"
+#include "renderer/shading/random_walk.h"
 #include "uplift/uplifter.h"
 
 namespace prism::render {
@@ -44,6 +45,21 @@ bool medium_absorption(const Material& m, const SpectralContext& ctx, const Wave
   const Spectral T = uplift_reflectance(*ctx.uplifter, rgb, wl);
   for (int j = 0; j < kSpectralSamples; ++j) sigma_a[j] = -std::log(std::clamp(T[j], 1e-6f, 1.0f)) / d;
   return true;
+}
+
+bool medium_scattering(const Material& m, const SpectralContext& ctx, const Wavelengths& wl, const Spectral& sigma_t,
+                       Spectral& sigma_s) {
+  if (!m.volume_scatter) return false;
+  const float* c = m.multiscatter_color;
+  if (!(c[0] > 0 || c[1] > 0 || c[2] > 0)) return false;
+  const float rgb[3] = {std::clamp(c[0], 0.0f, 1.0f), std::clamp(c[1], 0.0f, 1.0f), std::clamp(c[2], 0.0f, 1.0f)};
+  const Spectral A = uplift_reflectance(*ctx.uplifter, rgb, wl);
+  bool any = false;
+  for (int j = 0; j < kSpectralSamples; ++j) {
+    sigma_s[j] = single_scatter_albedo(A[j], m.scatter_anisotropy) * sigma_t[j];
+    any |= sigma_s[j] > 0;
+  }
+  return any;
 }
 
 void read_extensions(const Scene& scene, const Material& m, const SurfacePoint& sp, float side,

@@ -54,6 +54,11 @@ inline bool bounds_volume(const SurfacePoint& sp) {
 // σ_a(λ) = −ln c(λ) / attenuationDistance with c the uplifted attenuation
 // colour (KHR_materials_volume); false when the medium does not absorb.
 bool medium_absorption(const Material& m, const SpectralContext& ctx, const Wavelengths& wl, Spectral& sigma_a);
+// KHR_materials_volume_scatter: σ_s(λ) = ρ(λ) σ_t(λ), ρ the single-scatter
+// albedo of the uplifted multiscatter colour (random_walk.h), σ_t the
+// extinction medium_absorption gave. False when nothing scatters.
+bool medium_scattering(const Material& m, const SpectralContext& ctx, const Wavelengths& wl, const Spectral& sigma_t,
+                       Spectral& sigma_s);
 
 // Fills the extension inputs of `in` from the material and its textures
 // (tex: the point's texture memo); anisotropy turns `frame` so its s axis

@@ -12,6 +12,7 @@ void read_khr_materials_ior(const ExtensionObject&, Material&);
 void read_khr_materials_specular(const ExtensionObject&, Material&);
 void read_khr_materials_transmission(const ExtensionObject&, Material&);
 void read_khr_materials_volume(const ExtensionObject&, Material&);
+void read_khr_materials_volume_scatter(const ExtensionObject&, Material&);
 void read_khr_materials_dispersion(const ExtensionObject&, Material&);
 void read_khr_materials_iridescence(const ExtensionObject&, Material&);
 void read_khr_materials_clearcoat(const ExtensionObject&, Material&);
@@ -30,6 +31,7 @@ const std::vector<MaterialExtension>& material_extensions() {
       {"KHR_materials_specular", read_khr_materials_specular},
       {"KHR_materials_transmission", read_khr_materials_transmission},
       {"KHR_materials_volume", read_khr_materials_volume},
+      {"KHR_materials_volume_scatter", read_khr_materials_volume_scatter},
       {"KHR_materials_dispersion", read_khr_materials_dispersion},
       {"KHR_materials_iridescence", read_khr_materials_iridescence},
       {"KHR_materials_clearcoat", read_khr_materials_clearcoat},
