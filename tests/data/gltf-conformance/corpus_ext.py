@@ -343,6 +343,13 @@ CASES += [
         "diffuseTransmissionColorFactor": [1.0, 0.5, 0.5], "diffuseTransmissionColorTexture": tex(a, (255, 128, 0))},
         behind=True),
     lambda d: material_case(d, "emissive_strength", "KHR_materials_emissive_strength", {"emissiveStrength": 5.0}),
+    # draft (PR #2453): a scattering medium in the cube, orange multi-scatter albedo, grey extinction
+    lambda d: material_case(d, "volume_scatter",
+                            ["KHR_materials_transmission", "KHR_materials_volume", "KHR_materials_volume_scatter"],
+                            [{"transmissionFactor": 1.0},
+                             {"thicknessFactor": 1.0, "attenuationDistance": 0.2, "attenuationColor": [0.5, 0.5, 0.5]},
+                             {"multiscatterColor": [1.0, 0.5, 0.1], "scatterAnisotropy": 0.3}],
+                            cube=True),
     # archived, still in old files; used (not required); converted to metal/rough + specular + ior
     lambda d: material_case(d, "pbr_specular_glossiness", "KHR_materials_pbrSpecularGlossiness", lambda a: {
         "diffuseFactor": [1.0, 0.5, 0.0, 1.0], "diffuseTexture": tex(a, (255, 255, 255)),
