@@ -284,6 +284,15 @@ g["animations"] = [{"name": "backwards", "samplers": [{"input": 2, "output": 4}]
                    {"name": "good", "samplers": [{"input": 3, "output": 5}],
                     "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]}]
 gltf("gltf/animation_times_not_increasing.gltf", g)
+# material extensions of issue 33 with values outside their ranges: one line each
+g, data = triangle_gltf(extra={"extensionsUsed": ["KHR_materials_pbrSpecularGlossiness"]})
+g["materials"] = [{"extensions": {"KHR_materials_pbrSpecularGlossiness": {"diffuseFactor": [1, 2, 0, 1]}}}]
+g["meshes"][0]["primitives"][0]["material"] = 0
+gltf("gltf/spec_gloss_bad_diffuse.gltf", g)
+g, data = triangle_gltf(extra={"extensionsUsed": ["KHR_materials_volume_scatter"]})
+g["materials"] = [{"extensions": {"KHR_materials_volume_scatter": {"scatterAnisotropy": 1.0}}}]
+g["meshes"][0]["primitives"][0]["material"] = 0
+gltf("gltf/volume_scatter_bad_anisotropy.gltf", g)
 g, data = triangle_gltf()
 g["meshes"][0]["primitives"][0]["indices"] = 9
 gltf("gltf/accessor_index_out_of_range.gltf", g)
