@@ -11,6 +11,7 @@
 #include "renderer/gltf/loader.h"
 #include "renderer/scene/animation.h"
 #include "renderer/scene/mesh_topology.h"
+#include "renderer/job/blender_export.h"
 #include "renderer/scene/measured_materials.h"
 #include "tools/commands.h"
 
@@ -166,6 +167,10 @@ void print(const render::Scene& s, const render::MeasuredMaterials& measured, co
   std::printf("variants: %s (applied: %s)\n", join(in.variants).c_str(),
               in.variant.empty() ? "none, default materials" : in.variant.c_str());
   print_animations(s, animations);
+  // How prism render reads the file by default (renderer/job/blender_export.h).
+  const std::string lamps = render::lighting_mode_note("auto", s), glass = render::closed_glass_note(in);
+  if (!lamps.empty()) std::printf("render: %s\n", lamps.c_str());
+  if (!glass.empty()) std::printf("render: %s\n", glass.c_str());
   std::printf("ignored / warnings (%zu):\n", s.warnings.size());
   for (const std::string& w : s.warnings) std::printf("  %s\n", w.c_str());
 }

@@ -10,6 +10,7 @@
 #include "renderer/gltf/skins.h"
 #include "renderer/gltf/loader.h"
 #include "renderer/scene/animation.h"
+#include "renderer/scene/closed_transmission.h"
 #include "renderer/scene/mesh_topology.h"
 
 namespace prism::render {
@@ -125,6 +126,7 @@ Scene load_gltf(const std::string& path, const LoadOptions& options) {
   gltf::TextureReader textures(*doc, scene, options.space);
   gltf::read_materials(*doc, textures, scene);
   textures.decode_all();
+  gltf::finish_materials(scene);
   gltf::MeshReader meshes(*doc, scene, variant);
   gltf::read_skins(*doc, scene);
   gltf::read_nodes(*doc, meshes, options.scene, scene);
@@ -132,6 +134,10 @@ Scene load_gltf(const std::string& path, const LoadOptions& options) {
   // Skins and morph weights at rest, and KHR_node_visibility.
   const bool hidden = std::any_of(scene.nodes.begin(), scene.nodes.end(), [](const SceneNode& n) { return !n.visible; });
   if (!scene.deformers.empty() || hidden) pose_rest(scene);
+  const std::vector<ThinOnClosed> thin_glass = thin_transmission_on_closed_meshes(scene);
+  scene.info.thin_glass_on_closed = describe(scene, thin_glass);
+  scene.info.closed_transmission_solid = options.closed_transmission_solid && !thin_glass.empty();
+  if (options.closed_transmission_solid) make_closed_transmission_solid(scene, thin_glass);
   mark_open_volumes(scene);
   mark_self_shadowing(scene);
   // A mesh that deforms per frame may stop being planar or convex: its

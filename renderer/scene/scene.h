@@ -49,6 +49,11 @@ struct Material {
   bool shadow_catcher = false;
   // KHR_materials_ior.
   float ior = 1.5f;
+  // KHR_materials_pbrSpecularGlossiness, converted at load to the fields
+  // above (gltf/material_extensions/khr_materials_pbrSpecularGlossiness.md):
+  // the glossinessFactor while its texture awaits the per-texel conversion
+  // into metallic_roughness_texture G (−1: nothing pending).
+  float glossiness_pending = -1;
   // KHR_materials_specular: specularFactor × texture.A scales the
   // dielectric Fresnel (0: pure Lambertian); colour × texture.RGB (colour
   // texture) tints F0.
@@ -68,6 +73,13 @@ struct Material {
   TextureSlot thickness_texture;  // G
   float attenuation_distance = INFINITY;
   float attenuation_color[3] = {1, 1, 1};
+  // KHR_materials_volume_scatter (renderer/shading/random_walk.h): the
+  // medium also scatters. Its extinction is KHR_materials_volume's
+  // σ_t(λ) = −ln c(λ) / distance; the single-scatter albedo comes from the
+  // uplifted multiscatter colour; Henyey–Greenstein with g = anisotropy.
+  bool volume_scatter = false;
+  float multiscatter_color[3] = {0, 0, 0};
+  float scatter_anisotropy = 0;
   // KHR_materials_dispersion: 20 / Abbe number (0: none).
   float dispersion = 0;
   // KHR_materials_iridescence (thicknesses in nm).
@@ -377,6 +389,11 @@ struct SceneInfo {
   std::vector<std::string> variants;  // KHR_materials_variants names
   std::string variant;                // the one applied ("" : the default materials)
   std::vector<std::string> animations;
+  // Thin-walled transmissive materials on closed meshes
+  // (closed_transmission.h), described for prism info and the summary;
+  // closed_transmission_solid: rendered as solid glass (LoadOptions).
+  std::string thin_glass_on_closed;
+  bool closed_transmission_solid = false;
   std::vector<std::string> files;  // every file the loader read, the glTF first (scene hash)
   size_t nodes = 0, gltf_meshes = 0, skins = 0, morph_targets = 0, gpu_instanced_nodes = 0;
 };

@@ -10,7 +10,8 @@ extension stripped from its materials, made here). Python standard library only.
 
 Prints one line per file (ok / FAIL with the failed probes) and exits 1 if a
 file fails or is refused. A probes.txt entry FILE@NAME renders FILE with
---variant NAME (KHR_materials_variants); FILE#MOD,... renders a copy of FILE
+--variant NAME (KHR_materials_variants), FILE@t=S[,anim=NAME...] at --frame-time S
+(and --animation NAME); FILE#MOD,... renders a copy of FILE
 changed by the named modifiers (MODIFIERS; the base gets them too). Renders are 64x64 at 16 spp (about 0.05 s each).
 Probe coordinates are fractions of the image, x to the right, y down; with
 the standard camera a world point (wx, wy, 0) is at ((wx + 2) / 4, (2 - wy) / 4).
@@ -131,6 +132,7 @@ CLASSES = {
     "white": lambda r, g, b: min(r, g, b) >= 200,
     "grey": lambda r, g, b: max(r, g, b) - min(r, g, b) <= 30 and 60 <= (r + g + b) / 3 <= 230,
     "magenta": lambda r, g, b: r >= 120 and b >= 120 and g <= 0.5 * min(r, b),
+    "orange": lambda r, g, b: r >= 120 and 0.55 * r <= g <= 0.95 * r and b <= 0.7 * g,
 }
 
 
@@ -311,7 +313,7 @@ def main():
         sys.exit(__doc__)
     prism, only = sys.argv[1], set(sys.argv[2:])
     cases = parse(os.path.join(HERE, "probes.txt"))
-    listed = {n.partition("@")[0] for n, _ in cases}
+    listed = {n.partition("@")[0].partition("#")[0] for n, _ in cases}
     corpus = {f for f in os.listdir(HERE) if f.endswith((".gltf", ".glb"))}
     bad, checked = 0, 0
     for f in sorted(corpus - listed):
