@@ -189,7 +189,7 @@ struct SphereRig {
 };
 
 // The mean over the sphere's pixels of Y against the environment's Y.
-double sphere_furnace(bool scatter, const float multiscatter[3], int spp) {
+double sphere_furnace(bool scatter, const float multiscatter[3], int spp, bool diffuse = false) {
   test::TempDir dir("volume_scatter_furnace");
   const std::string path = dir.write(
       "s.gltf", test::gltf_json(test::uv_sphere(1, 96, 48),
@@ -197,7 +197,8 @@ double sphere_furnace(bool scatter, const float multiscatter[3], int spp) {
   SphereRig rig;
   rig.scene = load_gltf(path);
   for (Material& m : rig.scene.materials) {
-    m.transmission = 1, m.thin_walled = false, m.roughness = 0, m.ior = 1.33f;
+    m.transmission = diffuse ? 0.0f : 1.0f, m.thin_walled = false, m.roughness = 0, m.ior = 1.33f;
+    if (diffuse) m.diffuse_transmission = 1, m.metallic = 0, m.roughness = 0.5f;  // KHR_materials_diffuse_transmission entry
     m.attenuation_distance = 0.5f;
     const float c[3] = {0.2f, 0.45f, 0.8f};  // extinction differs per wavelength
     for (int k = 0; k < 3; ++k) m.attenuation_color[k] = c[k], m.multiscatter_color[k] = multiscatter[k];
@@ -245,4 +246,11 @@ TEST_CASE("path tracer furnace: a non-absorbing scattering sphere behind a diele
   const double a = sphere_furnace(false, white, 64);
   MESSAGE("the same extinction absorbing only: " << a);
   CHECK(a < 0.7);
+  // Entered through KHR_materials_diffuse_transmission instead (the
+  // boundary of the Cycles peer): its lobes keep energy only approximately
+  // (the diffuse weight 1 - F(wo) averaged), so the bound is looser.
+  const double dt = sphere_furnace(true, white, 128, true);
+  MESSAGE("the same medium behind diffuse transmission: " << dt);
+  CHECK(dt > 0.9);
+  CHECK(dt < 1.02);
 }
