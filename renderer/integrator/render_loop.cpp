@@ -11,9 +11,13 @@
 
 #include "renderer/base/deferred.h"
 #include "renderer/integrator/adaptive_sampling.h"
+#include "renderer/integrator/bdpt_integrator.h"
 #include "renderer/integrator/pass_schedule.h"
 #include "common/progress.h"
 #include "common/hot_text.h"
+#include "common/error.h"
+#include "renderer/film/splat_film.h"
+#include <type_traits>
 
 namespace prism::render {
 
@@ -49,19 +53,26 @@ std::vector<Film> films_of(const std::vector<SampleSum>& sum, int n, int width, 
   return films;
 }
 
-// One pixel's samples [k0, k1) of a pass.
+// One pixel's samples [k0, k1) of a pass (Integrator: MultiChannelPathIntegrator
+// or BdptIntegrator, whose light tracing splats into `splats`).
+template <class Integrator>
 struct PixelJob {
-  const MultiChannelPathIntegrator& integrator;
+  const Integrator& integrator;
   const Camera& camera;
   const CmfTable& cmf;
   uint64_t seed;
   int x, y;
   uint64_t pixel;
   int k0, k1;
+  SplatBuffer* splats = nullptr;
 };
 
+template <class Integrator>
+constexpr bool kBidirectional = std::is_same_v<Integrator, BdptIntegrator>;
+
 // A sample's camera ray and wavelengths (sampler dimension block 0).
-inline Ray camera_sample(const PixelJob& j, PixelSampler& sampler, Wavelengths& wl) {
+template <class I>
+inline Ray camera_sample(const PixelJob<I>& j, PixelSampler& sampler, Wavelengths& wl) {
   sampler.start_dimension(kCameraDims);
   const float jx = sampler.next(), jy = sampler.next(), ul = sampler.next();
   wl = j.integrator.wavelengths().sample(ul);
@@ -79,8 +90,8 @@ inline Ray camera_sample(const PixelJob& j, PixelSampler& sampler, Wavelengths& 
 // pass loop 8.4 KB of code beside the path vertex's; this one is 3.1 KB,
 // in the hot text).
 // Adaptive: also Σ X², Σ Y², Σ Z² into sq[0..2] (adaptive_sampling.h).
-template <bool Adaptive>
-[[gnu::noinline]] PRISM_HOT void one_film_samples(const PixelJob& j, uint64_t& rays, SampleSum* acc,
+template <class I, bool Adaptive>
+[[gnu::noinline]] PRISM_HOT void one_film_samples(const PixelJob<I>& j, uint64_t& rays, SampleSum* acc,
                                                   SampleSum* sq = nullptr) {
   SampleSum s0[3] = {0, 0, 0}, q[3] = {0, 0, 0};
   for (int k = j.k0; k < j.k1; ++k) {
@@ -88,7 +99,10 @@ template <bool Adaptive>
     Wavelengths wl;
     const Ray ray = camera_sample(j, sampler, wl);
     Spectral L;
-    j.integrator.radiance(ray, wl, sampler, rays, &L);
+    if constexpr (kBidirectional<I>)
+      j.integrator.radiance(ray, wl, sampler, rays, &L, *j.splats);
+    else
+      j.integrator.radiance(ray, wl, sampler, rays, &L);
     const Vec3 xyz = xyz_of_sample(L, wl, j.cmf);
     for (int c = 0; c < 3; ++c) s0[c] += to_fixed(xyz[size_t(c)]);
     if constexpr (Adaptive)
@@ -110,7 +124,7 @@ struct PixelScratch {
 // Every film (channel × illuminant) and the optional spectral films. The
 // pixel's sums of the pass are added to `acc` once (the same integers:
 // integer addition is associative).
-[[gnu::noinline]] void all_film_samples(const PixelJob& j, int n, std::vector<SpectralFilm>* spectral,
+[[gnu::noinline]] void all_film_samples(const PixelJob<MultiChannelPathIntegrator>& j, int n, std::vector<SpectralFilm>* spectral,
                                         PixelScratch& sc, uint64_t& rays, SampleSum* acc, SampleSum* coverage,
                                         SampleSum* catcher, SampleSum* sq) {
   SampleSum covered = 0, caught[3] = {0, 0, 0};
@@ -150,10 +164,12 @@ struct PixelScratch {
     for (int i = 0; i < n; ++i) (*spectral)[size_t(i)].accumulate(j.x, j.y, &sc.bins[size_t(i) * nb]);
 }
 
-}  // namespace
-
-std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, const Camera& camera, const RenderSettings& s,
-                                const PassControl& control, RenderStats& stats, PassReport& report) {
+// render_passes for either integrator; splats: BdptIntegrator's (one film, no
+// alpha, spectral films or adaptive sampling).
+template <class Integrator>
+std::vector<Film> render_passes_of(const Integrator& integrator, const Camera& camera, const RenderSettings& s,
+                                   const PassControl& control, RenderStats& stats, PassReport& report,
+                                   SplatFilm* splats) {
   using clock = std::chrono::steady_clock;
   const int n = integrator.channels() * integrator.illuminants();
   constexpr int kTile = 16;
@@ -237,9 +253,11 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
           SampleSum* acc = &sum[size_t(pixel) * size_t(n) * 3];
           uint32_t& count = adapt->counts()[size_t(pixel)];
           const int a0 = int(count), a1 = std::min(a0 + samples, s.spp);
-          const PixelJob job{integrator, camera, cmf, s.seed, x, y, pixel, a0, a1};
-          if (n == 1 && !control.alpha)
-            one_film_samples<true>(job, local_rays, acc, adapt->squares(size_t(pixel)));
+          const PixelJob<Integrator> job{integrator, camera, cmf, s.seed, x, y, pixel, a0, a1};
+          if constexpr (kBidirectional<Integrator>)
+            throw std::logic_error("render_passes: bdpt is not adaptive");
+          else if (n == 1 && !control.alpha)
+            one_film_samples<Integrator, true>(job, local_rays, acc, adapt->squares(size_t(pixel)));
           else
             all_film_samples(job, n, nullptr, *scratch, local_rays, acc,
                              control.alpha ? &coverage[size_t(pixel)] : nullptr,
@@ -251,6 +269,7 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
     } else
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
       PixelScratch scratch(n, nb);
+      SplatBuffer* splat_buffer = splats ? &splats->local() : nullptr;
       for (int t = r.begin(); t != r.end(); ++t) {
         uint64_t local_rays = 0;
         const int x0 = (t % tiles_x) * kTile, y0 = (t / tiles_x) * kTile;
@@ -261,9 +280,11 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
             // The pixel's running sums are read and written once per pass:
             // ask for their cache line now, the samples take far longer.
             __builtin_prefetch(acc, 1);
-            const PixelJob job{integrator, camera, cmf, s.seed, x, y, pixel, k0, k1};
-            if (n == 1 && !nb && !control.alpha)
-              one_film_samples<false>(job, local_rays, acc);
+            const PixelJob<Integrator> job{integrator, camera, cmf, s.seed, x, y, pixel, k0, k1, splat_buffer};
+            if constexpr (kBidirectional<Integrator>)
+              one_film_samples<Integrator, false>(job, local_rays, acc);
+            else if (n == 1 && !nb && !control.alpha)
+              one_film_samples<Integrator, false>(job, local_rays, acc);
             else
               all_film_samples(job, n, control.spectral, scratch, local_rays, acc,
                                control.alpha ? &coverage[size_t(pixel)] : nullptr,
@@ -275,6 +296,9 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
         if (control.fraction && !timed) control.fraction->store(double(d) / double(std::max<int64_t>(passes * tiles, 1)));
       }
     });
+    // Light tracing's splats of the pass into the exact sums (integers: the
+    // order of the threads' buffers does not matter).
+    if (splats) splats->flush_into(sum, n);
     const double pass_seconds = since(pass_start);
     spp_done = k1;
     schedule.seconds_per_sample = pass_seconds / samples;
@@ -340,6 +364,23 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
       for (SampleSums& ss : *control.sums) ss.alpha = coverage, ss.catcher = catcher;
   }
   return films;
+}
+
+}  // namespace
+
+std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, const Camera& camera, const RenderSettings& s,
+                                const PassControl& control, RenderStats& stats, PassReport& report) {
+  return render_passes_of(integrator, camera, s, control, stats, report, nullptr);
+}
+
+std::vector<Film> render_passes(const BdptIntegrator& integrator, const Camera& camera, const RenderSettings& s,
+                                const PassControl& control, RenderStats& stats, PassReport& report) {
+  // One line each for what light tracing's splats do not feed (docs/bdpt.md).
+  if (s.noise_threshold > 0) throw Error("--integrator bdpt: adaptive sampling (--noise-threshold) is not supported");
+  if (control.spectral) throw Error("--integrator bdpt: spectral films (--spectral) are not supported");
+  if (control.alpha) throw Error("--integrator bdpt: film alpha is not supported");
+  SplatFilm splats(s.width, s.height);
+  return render_passes_of(integrator, camera, s, control, stats, report, &splats);
 }
 
 std::vector<Film> render_images(const MultiChannelPathIntegrator& integrator, const Camera& camera, const RenderSettings& s,

@@ -89,6 +89,13 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
                                 const RenderSettings& settings, const PassControl& control, RenderStats& stats,
                                 PassReport& report);
 
+// The same with bidirectional path tracing (bdpt_integrator.h): one film;
+// throws prism::Error (one line) for adaptive sampling, spectral films or alpha.
+class BdptIntegrator;
+std::vector<Film> render_passes(const BdptIntegrator& integrator, const Camera& camera,
+                                const RenderSettings& settings, const PassControl& control, RenderStats& stats,
+                                PassReport& report);
+
 // Renders the whole image into a Film (XYZ): render_passes() without a time limit or checkpoints.
 Film render_image(const PathIntegrator& integrator, const Camera& camera, const RenderSettings& settings,
                   RenderStats& stats, SpectralFilm* spectral = nullptr);

@@ -1,0 +1,634 @@
+#include "renderer/integrator/bdpt_integrator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "renderer/base/deferred.h"
+#include "renderer/film/film.h"
+#include "renderer/shading/material.h"
+#include "renderer/shading/medium.h"
+#include "renderer/shading/shading_inputs.h"
+
+namespace prism::render {
+
+namespace {
+
+// As path_integrator.cpp: a scale-aware offset along the geometric normal.
+inline Vec3f offset_origin(const Vec3f& p, const Vec3f& ng, const Vec3f& dir) {
+  const float m = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z), 1.0f});
+  const float eps = 2e-5f * m;
+  return p + ng * (dot(ng, dir) >= 0 ? eps : -eps);
+}
+
+inline Spectral beer_lambert(const Spectral& sigma, float t) {
+  Spectral T;
+  for (int j = 0; j < kSpectralSamples; ++j) T[j] = sigma[j] > 0 ? std::exp(-sigma[j] * t) : 1.0f;
+  return T;
+}
+
+inline Spectral hero_lane(const Spectral& f) { return Spectral(f[0], 0, 0, 0); }
+
+constexpr int kMaxNullCrossings = 32;
+constexpr uint32_t kCameraBlock = 1, kLightBlock = 1000, kConnectBlock = 2000;
+
+}  // namespace
+
+struct BdptIntegrator::Vertex {
+  enum Type : uint8_t { kCamera, kLight, kSurface } type = kSurface;
+  Vec3f p;
+  Vec3f ng;  // surface: geometric normal on the side of wo; triangle light: its front normal; else 0
+  Spectral beta{0};
+  float pdf_fwd = 0, pdf_rev = 0;
+  bool delta = false;        // its sampled scattering was a delta event
+  bool disp_next = false;    // the edge to the next vertex of its subpath crosses a dispersive transmission
+  bool hero = false;         // lanes 1-3 of beta dropped (a dispersive refraction before it)
+  // Lights (type kLight: a light subpath's start, an s = 1 sample, an escaped camera ray).
+  BdptLights::Ref light;
+  BdptLights::Point lp;
+  float light_pmf = 0;
+  // Surfaces.
+  Hit hit;
+  SurfacePoint sp;
+  Deferred<ShadingPoint> sh;          // shaded from wo's side
+  mutable Deferred<ShadingPoint> flip;  // shaded from the other side (built when needed)
+  Vec3f wo;                           // unit, towards the previous vertex of its subpath
+  bool has_eta = false, volume = false;
+  Spectral eta{1};
+  Spectral sigma_wo{0}, sigma_far{0};  // absorption on wo's side and beyond the surface
+  bool emitter = false;                // emits towards wo (camera subpaths)
+  float emitter_pmf = 0;
+  const Wavelengths* wl = nullptr;  // the sample's (for shading the other side)
+
+  bool infinite() const { return type == kLight && lp.infinite; }
+  bool on_surface() const { return type == kSurface || (type == kLight && light.kind == BdptLights::kTriangle); }
+  // The surface normal used for area conversions (0: a point or direction).
+  Vec3f normal() const { return type == kSurface ? ng : lp.n; }
+  // Whether a connection may end here: not on a delta direction (a
+  // surface whose BSDF is all delta gives the connection 0 by its value).
+  bool connectible() const { return type != kLight || !lp.delta_direction; }
+  // Direction towards v from here (infinite vertices: along their direction).
+  Vec3f towards(const Vertex& v) const {
+    if (v.infinite()) return -v.lp.d;
+    if (infinite()) return lp.d;
+    return normalize(v.p - p);
+  }
+};
+
+struct BdptIntegrator::Walk {
+  std::vector<Vertex> camera, light;
+};
+
+BdptIntegrator::BdptIntegrator(const Scene& scene, const RayTracer& tracer, const LightSet& lights,
+                               const SpectralContext& ctx, const EnvironmentMap* env_map, const CameraImportance& camera,
+                               int max_depth)
+    : scene_(scene), tracer_(tracer), lights_(lights), ctx_(ctx), emitters_(scene, lights, ctx, env_map),
+      camera_(camera), wavelengths_(std::vector<const EmissionSpectrum*>{ctx.emission}), max_depth_(max_depth) {}
+
+namespace {
+
+using Vertex = BdptIntegrator::Vertex;
+
+void clear(Vertex& v) {
+  v.type = Vertex::kSurface;
+  v.p = v.ng = v.wo = Vec3f{0, 0, 0};
+  v.beta = Spectral(0);
+  v.pdf_fwd = v.pdf_rev = 0;
+  v.delta = v.disp_next = v.hero = false;
+  v.light = BdptLights::Ref{};
+  v.lp = BdptLights::Point{};
+  v.light_pmf = 0;
+  v.sh.reset();
+  v.flip.reset();
+  v.has_eta = v.volume = false;
+  v.eta = Spectral(1);
+  v.sigma_wo = v.sigma_far = Spectral(0);
+  v.emitter = false;
+  v.emitter_pmf = 0;
+  v.wl = nullptr;
+}
+
+// Veach's shading-normal correction of adjoint transport (Veach 1997, 5.3;
+// pbrt's CorrectShadingNormal): |wo·ns| |wi·ng| / (|wo·ng| |wi·ns|).
+float shading_correction(const Vertex& v, const Vec3f& wo, const Vec3f& wi) {
+  const Vec3f ns = v.sh->frame.n;
+  const float den = std::abs(dot(wo, v.ng)) * std::abs(dot(wi, ns));
+  if (!(den > 0)) return 0;
+  return std::abs(dot(wo, ns)) * std::abs(dot(wi, v.ng)) / den;
+}
+
+inline float ratio(float num, float den) { return den > 0 ? num / den : 0.0f; }
+
+}  // namespace
+
+const ShadingPoint& BdptIntegrator::side_of(const Vertex& v, const Vec3f& w) const {
+  if (dot(w, v.ng) >= 0) return *v.sh;
+  if (!v.flip) {
+    // The other side: its frame, and the relative IOR seen from there
+    // (a volume's inverts; a thin wall's is the same from both sides).
+    Spectral eta = v.eta;
+    if (v.volume)
+      for (int j = 0; j < kSpectralSamples; ++j) eta[j] = 1.0f / eta[j];
+    v.flip.emplace(shade(scene_, ctx_, v.sp, -v.wo, *v.wl, Spectral(0), v.has_eta ? &eta : nullptr));
+  }
+  return *v.flip;
+}
+
+Spectral BdptIntegrator::eval(const Vertex& v, const Vec3f& w_out, const Vec3f& w_in) const {
+  const ShadingPoint& s = side_of(v, w_out);
+  const Vec3f lo = s.frame.to_local(w_out), li = s.frame.to_local(w_in);
+  const bool crosses = dot(w_in, s.ng) < 0;
+  if (!(lo.z > 0) || crosses != (li.z < 0) || li.z == 0) return Spectral(0);
+  return s.bsdf.eval(lo, li);
+}
+
+float BdptIntegrator::pdf(const Vertex& v, const Vec3f& w_from, const Vec3f& w_to) const {
+  const ShadingPoint& s = side_of(v, w_from);
+  const Vec3f lo = s.frame.to_local(w_from), li = s.frame.to_local(w_to);
+  const bool crosses = dot(w_to, s.ng) < 0;
+  if (!(lo.z > 0) || crosses != (li.z < 0) || li.z == 0) return 0;
+  return s.bsdf.pdf(lo, li);
+}
+
+namespace {
+
+// A solid-angle pdf at `from` as an area pdf at `next` (infinite: unchanged).
+float to_area(float pdf, const Vertex& from, const Vertex& next) {
+  if (next.infinite()) return pdf;
+  const Vec3f d = next.p - from.p;
+  const float d2 = dot(d, d);
+  if (!(d2 > 0)) return 0;
+  if (next.on_surface()) pdf *= std::abs(dot(next.normal(), d)) / std::sqrt(d2);
+  return pdf / d2;
+}
+
+}  // namespace
+
+float BdptIntegrator::pdf_light(const Vertex& v, const Vertex& next) const {
+  const Vec3f w = v.towards(next);
+  if (v.infinite()) {
+    float pdf = 1.0f / (kPi * emitters_.scene_radius() * emitters_.scene_radius());
+    if (next.on_surface()) pdf *= std::abs(dot(next.normal(), w));
+    return pdf;
+  }
+  float pdf_dir = 0;
+  if (v.type == Vertex::kSurface) {
+    // An emitter the camera subpath hit: cosine-weighted about its front normal.
+    const float c = dot(v.sp.ng, w);
+    const bool two = v.sp.material->double_sided;
+    pdf_dir = c <= 0 && !two ? 0.0f : std::abs(c) * kInvPi * (two ? 0.5f : 1.0f);
+  } else {
+    pdf_dir = emitters_.pdf_direction(v.light, v.lp, w);
+  }
+  return to_area(pdf_dir, v, next);
+}
+
+float BdptIntegrator::pdf_light_origin(const Vertex& v) const {
+  if (v.type == Vertex::kSurface) return v.sp.area > 0 ? v.emitter_pmf / v.sp.area : 0.0f;
+  switch (v.light.kind) {
+    case BdptLights::kEnvironment:
+      return emitters_.pmf_environment() * emitters_.environment_pdf(-v.lp.d);
+    case BdptLights::kTriangle:
+      return v.light_pmf * v.lp.pdf_pos;
+    default:
+      return v.light_pmf;  // delta positions or directions
+  }
+}
+
+float BdptIntegrator::pdf_area(const Vertex& v, const Vertex* prev, const Vertex& next) const {
+  if (v.type == Vertex::kCamera) return to_area(camera_.pdf_direction(v.towards(next)), v, next);
+  if (v.type == Vertex::kLight) return pdf_light(v, next);
+  const Vec3f w_prev = prev ? v.towards(*prev) : v.wo;
+  return to_area(pdf(v, w_prev, v.towards(next)), v, next);
+}
+
+Spectral BdptIntegrator::transmittance(const Vertex& v, const Vec3f& w, float distance) const {
+  if (v.type != Vertex::kSurface) return Spectral(1);
+  const Spectral& sigma = dot(w, v.ng) >= 0 ? v.sigma_wo : v.sigma_far;
+  if (sigma.is_black()) return Spectral(1);
+  if (std::isinf(distance)) return Spectral(0);
+  return beer_lambert(sigma, distance);
+}
+
+bool BdptIntegrator::visible(const Vertex& a, const Vertex& b, uint64_t& rays) const {
+  Ray r;
+  r.d = a.towards(b);
+  r.o = a.type == Vertex::kSurface ? offset_origin(a.p, a.ng, r.d) : a.p;
+  r.tmin = 0;
+  if (b.infinite()) {
+    r.tmax = INFINITY;
+  } else {
+    const float d = length(b.p - r.o);
+    r.tmax = d * (1.0f - 1e-4f);
+  }
+  ++rays;
+  return !tracer_.occluded(r);
+}
+
+int BdptIntegrator::random_walk(Ray ray, Spectral beta, float pdf_dir, bool from_infinite, Vertex* path,
+                                int max_vertices, bool adjoint, const Wavelengths& wl, const Spectral& E,
+                                PixelSampler& sampler, uint32_t block, uint64_t& rays) const {
+  int n = 1;
+  bool hero = false;
+  int nulls = 0, bounce = 0;
+  Deferred<MediumStack> media;  // medium.h, engaged at the first medium entered
+  auto top = [&]() -> const Medium* { return media ? media->top() : nullptr; };
+  while (n < max_vertices) {
+    sampler.start_dimension(block + uint32_t(bounce));
+    Hit hit;
+    ++rays;
+    const bool found = tracer_.intersect(ray, hit);
+    if (const Medium* md = top(); md && md->absorbing) beta *= beer_lambert(md->sigma_a[0], found ? hit.t : INFINITY);
+    Vertex& prev = path[n - 1];
+    if (!found) {
+      // A camera subpath that escapes ends on the environment (unless the
+      // camera ray itself escapes under --env-hidden).
+      if (!adjoint && emitters_.has_environment() && (n > 1 || lights_.environment_visible())) {
+        Vertex& v = path[n];
+        clear(v);
+        v.type = Vertex::kLight;
+        v.light = {BdptLights::kEnvironment, 0};
+        v.lp.infinite = true;
+        v.lp.d = -ray.d;
+        v.lp.Le = emitters_.environment(ray.d, wl, E);
+        v.light_pmf = emitters_.pmf_environment();
+        v.beta = beta;
+        v.hero = hero;
+        v.pdf_fwd = prev.delta ? 1.0f : pdf_dir;
+        v.wl = &wl;
+        ++n;
+      }
+      break;
+    }
+    const SurfacePoint sp = surface_point(scene_, hit.instance, hit.primitive, hit.triangle, hit.u, hit.v);
+    const Material& mat = *sp.material;
+    const bool volume = bounds_volume(sp);
+    const int mid = int(sp.material - scene_.materials.data());
+    const bool front = dot(sp.ng, -ray.d) >= 0;
+    Spectral eta_rel(1);
+    bool has_eta = false;
+    if (mat.transmits()) {
+      if (volume && !front && media && media->find(mid) >= 0 && media->top()->material != mid) {
+        // A false interface (medium.h): pass through.
+        media->remove(mid);
+        if (++nulls > kMaxNullCrossings) break;
+        ray.o = offset_origin(sp.p, sp.ng, ray.d);
+        ray.tmin = 0;
+        ray.tmax = INFINITY;
+        continue;
+      }
+      const Spectral nm = material_ior(mat, wl);
+      const Spectral o = !volume || front ? (media ? media->ior() : Spectral(1))
+                                          : (media ? media->ior_outside(mid) : Spectral(1));
+      for (int j = 0; j < kSpectralSamples; ++j) eta_rel[j] = !volume || front ? nm[j] / o[j] : o[j] / nm[j];
+      has_eta = true;
+    }
+    nulls = 0;
+    Vertex& v = path[n];
+    clear(v);
+    v.type = Vertex::kSurface;
+    v.hit = hit;
+    v.sp = sp;
+    v.p = sp.p;
+    v.wo = -ray.d;
+    v.wl = &wl;
+    v.volume = volume;
+    v.has_eta = has_eta;
+    v.eta = eta_rel;
+    if (const Medium* md = top(); md && md->absorbing) v.sigma_wo = md->sigma_a[0];
+    if (!volume) {
+      v.sigma_far = v.sigma_wo;
+    } else if (front) {
+      Spectral s;
+      if (medium_absorption(mat, ctx_, wl, s)) v.sigma_far = s;
+    } else if (media) {
+      if (const Medium* out = media->outside(mid); out && out->absorbing) v.sigma_far = out->sigma_a[0];
+    }
+    v.sh.emplace(shade(scene_, ctx_, sp, v.wo, wl, E, has_eta ? &eta_rel : nullptr));
+    v.ng = v.sh->ng;
+    v.beta = beta;
+    v.hero = hero;
+    if (prev.delta) {
+      v.pdf_fwd = 1;
+    } else if (from_infinite && n == 1) {
+      v.pdf_fwd = pdf_dir * std::abs(dot(v.ng, ray.d));  // the disk's density, projected
+    } else {
+      v.pdf_fwd = to_area(pdf_dir, prev, v);
+    }
+    if (!adjoint && !v.sh->emitted.is_black()) {
+      v.emitter = true;
+      v.emitter_pmf = emitters_.pmf_triangle(hit.instance, hit.primitive, hit.triangle);
+    }
+    ++n;
+    if (n >= max_vertices) break;
+
+    // Scattering: the BSDF samples from wo's side.
+    const float u0 = sampler.next(), u1 = sampler.next(), u2 = sampler.next();
+    const GltfBsdf& bsdf = v.sh->bsdf;
+    const auto bs = bsdf.sample(v.sh->frame.to_local(v.wo), u0, u1, u2);
+    if (!bs || !(bs->pdf > 0)) break;
+    const Vec3f wi = v.sh->frame.to_world(bs->wi);
+    const bool crosses = dot(wi, v.ng) < 0;
+    if (crosses != (bs->wi.z < 0) || (crosses && !bsdf.has_transmission())) break;
+    Spectral f;
+    if (!adjoint) {
+      f = bs->f;
+    } else if (bs->delta) {
+      // Smooth reflection is symmetric; a smooth refraction's radiance
+      // carries 1/η², importance does not (Veach 5.2).
+      f = bs->f;
+      if (crosses && v.volume)
+        for (int j = 0; j < kSpectralSamples; ++j) f[j] *= eta_rel[j] * eta_rel[j];
+    } else {
+      f = eval(v, wi, v.wo);  // the adjoint BSDF: f*(wo, wi) = f(wi, wo)
+    }
+    v.disp_next = crosses && bsdf.dispersive_transmission();
+    if (bs->dispersive && !hero) {
+      f = hero_lane(f);
+      hero = true;
+    } else if (hero) {
+      f = hero_lane(f);
+    }
+    beta *= f * (std::abs(bs->wi.z) / bs->pdf);
+    if (adjoint) beta *= shading_correction(v, v.wo, wi);
+    v.delta = bs->delta;
+    // The previous vertex's reverse pdf: sampled from here towards it.
+    if (bs->delta) {
+      prev.pdf_rev = 1;
+    } else {
+      const float rev = pdf(v, wi, v.wo);
+      prev.pdf_rev = prev.type == Vertex::kLight && prev.lp.infinite ? rev : to_area(rev, v, prev);
+    }
+    if (beta.is_black() || !std::isfinite(beta[0])) break;
+    if (crosses && volume) {
+      if (front) {
+        Medium m;
+        m.material = mid;
+        m.ior = material_ior(mat, wl);
+        m.absorbing = medium_absorption(mat, ctx_, wl, m.sigma_a[0]);
+        if (!media) media.emplace();
+        media->push(m);
+      } else if (media) {
+        media->remove(mid);
+      }
+    }
+    if (bounce >= 3) {
+      const float q = std::min(0.95f, beta.max());
+      if (sampler.next() >= q) break;
+      beta *= 1.0f / q;
+    }
+    pdf_dir = bs->pdf;
+    ray.o = offset_origin(sp.p, v.ng, wi);
+    ray.d = wi;
+    ray.tmin = 0;
+    ray.tmax = INFINITY;
+    ++bounce;
+  }
+  return n;
+}
+
+Spectral BdptIntegrator::connect(Vertex* light, int s, Vertex* camera, int t, const Wavelengths& wl, const Spectral& E,
+                                 PixelSampler& sampler, uint64_t& rays, Vertex& sampled, float& px, float& py) const {
+  Vertex& pt = camera[t - 1];
+  if (s == 0) {
+    if (pt.type == Vertex::kLight) return pt.beta * pt.lp.Le;
+    if (pt.type == Vertex::kSurface && pt.emitter) return pt.beta * pt.sh->emitted;
+    return Spectral(0);
+  }
+  if (pt.type == Vertex::kLight) return Spectral(0);
+  if (t == 1) {
+    // Light tracing: the light vertex seen by the pinhole.
+    const Vertex& qs = light[s - 1];
+    if (qs.type != Vertex::kSurface || !qs.connectible()) return Spectral(0);
+    CameraImportance::Connection c;
+    if (!camera_.sample_Wi(qs.p, c)) return Spectral(0);
+    const Vec3f w = c.wi;
+    if (dot(w, qs.ng) < 0 && qs.sh->bsdf.dispersive_transmission()) return Spectral(0);
+    clear(sampled);
+    sampled.type = Vertex::kCamera;
+    sampled.p = camera_.origin();
+    sampled.beta = Spectral(c.We / c.pdf);
+    Spectral L = qs.beta * eval(qs, w, qs.wo) * (shading_correction(qs, qs.wo, w) * std::abs(dot(w, qs.sh->frame.n))) *
+                 sampled.beta;
+    if (L.is_black()) return L;
+    L *= transmittance(qs, w, c.distance);
+    if (L.is_black() || !visible(qs, sampled, rays)) return Spectral(0);
+    px = c.px, py = c.py;
+    return L;
+  }
+  if (s == 1) {
+    // A point on a light for the camera vertex (next-event estimation).
+    if (pt.type != Vertex::kSurface || !pt.connectible()) return Spectral(0);
+    sampler.start_dimension(kConnectBlock + uint32_t(t));
+    const float u0 = sampler.next(), u1 = sampler.next(), u2 = sampler.next();
+    BdptLights::Ref r;
+    float pmf = 0;
+    if (!emitters_.choose(u0, r, pmf)) return Spectral(0);
+    clear(sampled);
+    sampled.type = Vertex::kLight;
+    sampled.light = r;
+    sampled.light_pmf = pmf;
+    sampled.wl = &wl;
+    BdptLights::Point& lp = sampled.lp;
+    if (!emitters_.sample_point(r, u1, u2, wl, E, lp)) return Spectral(0);
+    Vec3f w;
+    float dist = INFINITY;
+    switch (r.kind) {
+      case BdptLights::kTriangle: {
+        const Vec3f d = lp.p - pt.p;
+        dist = length(d);
+        if (!(dist > 0)) return Spectral(0);
+        w = d / dist;
+        const float cos_l = std::abs(dot(lp.n, w));
+        const float pdf_solid = pmf * lp.pdf_pos * dist * dist / cos_l;
+        if (!(pdf_solid > 0) || !std::isfinite(pdf_solid)) return Spectral(0);
+        sampled.beta = emitters_.triangle_Le(lp, -w, wl, E) / pdf_solid;
+        break;
+      }
+      case BdptLights::kPunctual: {
+        const Vec3f d = lp.p - pt.p;
+        dist = length(d);
+        if (!(dist > 0)) return Spectral(0);
+        w = d / dist;
+        sampled.beta = emitters_.punctual_Le(r, -w, dist, wl, E) / (pmf * dist * dist);
+        break;
+      }
+      case BdptLights::kDirectional:
+        w = -lp.d;
+        sampled.beta = lp.Le / pmf;
+        break;
+      case BdptLights::kEnvironment: {
+        float pdf_env = 0;
+        w = emitters_.sample_environment(u1, u2, pdf_env);
+        if (!(pdf_env > 0)) return Spectral(0);
+        lp.d = -w;
+        lp.Le = emitters_.environment(w, wl, E);
+        sampled.beta = lp.Le / (pmf * pdf_env);
+        break;
+      }
+      default:
+        return Spectral(0);
+    }
+    sampled.p = lp.p;
+    sampled.pdf_fwd = pdf_light_origin(sampled);
+    if (dot(w, pt.ng) < 0 && pt.sh->bsdf.dispersive_transmission()) return Spectral(0);
+    Spectral L = pt.beta * eval(pt, pt.wo, w) * sampled.beta * std::abs(dot(w, pt.sh->frame.n));
+    if (L.is_black()) return L;
+    L *= transmittance(pt, w, dist);
+    if (L.is_black() || !visible(pt, sampled, rays)) return Spectral(0);
+    return L;
+  }
+  const Vertex& qs = light[s - 1];
+  if (pt.type != Vertex::kSurface || qs.type != Vertex::kSurface || !pt.connectible() || !qs.connectible())
+    return Spectral(0);
+  const Vec3f d = qs.p - pt.p;
+  const float dist = length(d);
+  if (!(dist > 0)) return Spectral(0);
+  const Vec3f w = d / dist;
+  if ((dot(w, pt.ng) < 0 && pt.sh->bsdf.dispersive_transmission()) ||
+      (dot(-w, qs.ng) < 0 && qs.sh->bsdf.dispersive_transmission()))
+    return Spectral(0);
+  const Spectral fc = eval(pt, pt.wo, w);
+  if (fc.is_black()) return fc;
+  const Spectral fl = eval(qs, -w, qs.wo) * shading_correction(qs, qs.wo, -w);
+  const float G = std::abs(dot(w, pt.sh->frame.n)) * std::abs(dot(w, qs.sh->frame.n)) / (dist * dist);
+  Spectral L = pt.beta * fc * fl * qs.beta * G;
+  if (L.is_black()) return L;
+  L *= transmittance(pt, w, dist);
+  if (L.is_black() || !visible(pt, qs, rays)) return Spectral(0);
+  return L;
+}
+
+float BdptIntegrator::mis_weight(Vertex* light, int s, Vertex* camera, int t, Vertex& sampled) const {
+  if (s + t == 2) return 1;
+  constexpr int kMax = 256;
+  if (s > kMax || t > kMax) return 0;
+  // The vertices of this strategy: the sampled one replaces the light
+  // subpath's start (s = 1) or the camera (t = 1).
+  auto cam = [&](int i) -> const Vertex& { return t == 1 && i == 0 ? sampled : camera[i]; };
+  auto lit = [&](int i) -> const Vertex& { return s == 1 && i == 0 ? sampled : light[i]; };
+  float cf[kMax], cr[kMax], lf[kMax], lr[kMax];
+  bool cd[kMax], cx[kMax], ld[kMax], lx[kMax];
+  for (int i = 0; i < t; ++i) {
+    const Vertex& v = cam(i);
+    cf[i] = v.pdf_fwd, cr[i] = v.pdf_rev, cd[i] = v.delta, cx[i] = v.disp_next;
+  }
+  for (int i = 0; i < s; ++i) {
+    const Vertex& v = lit(i);
+    lf[i] = v.pdf_fwd, lr[i] = v.pdf_rev, ld[i] = v.delta, lx[i] = v.disp_next;
+  }
+  const Vertex& pt = cam(t - 1);
+  const Vertex* ptm = t > 1 ? &cam(t - 2) : nullptr;
+  const Vertex* qs = s > 0 ? &lit(s - 1) : nullptr;
+  const Vertex* qsm = s > 1 ? &lit(s - 2) : nullptr;
+  // The pdfs this connection changes (pbrt-v4's ScopedAssignments).
+  if (qs) lr[s - 1] = pdf_area(pt, ptm, *qs);
+  cr[t - 1] = qs ? pdf_area(*qs, qsm, pt) : pdf_light_origin(pt);
+  if (ptm) cr[t - 2] = qs ? pdf_area(pt, qs, *ptm) : pdf_light(pt, *ptm);
+  if (qsm) lr[s - 2] = pdf_area(*qs, &pt, *qsm);
+  cd[t - 1] = false;
+  if (qs) ld[s - 1] = false;
+  const bool delta_light = lit(0).type == Vertex::kLight && emitters_.is_delta(lit(0).light);
+  // Power heuristic: Σ (p_i / p_s)² over the other strategies.
+  float sum = 0, ri = 1;
+  for (int i = t - 1; i > 0; --i) {
+    ri *= ratio(cr[i], cf[i]);
+    if (!cd[i] && !cd[i - 1] && !cx[i - 1]) sum += ri * ri;
+  }
+  ri = 1;
+  for (int i = s - 1; i >= 0; --i) {
+    ri *= ratio(lr[i], lf[i]);
+    const bool delta_before = i > 0 ? ld[i - 1] : delta_light;
+    if (!ld[i] && !delta_before && (i == 0 || !lx[i - 1])) sum += ri * ri;
+  }
+  const float w = 1.0f / (1.0f + sum);
+  return std::isfinite(w) ? w : 0.0f;
+}
+
+void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L,
+                              SplatBuffer& splats) const {
+  thread_local Walk walk;
+  const int max_camera = max_depth_ + 2, max_light = max_depth_ + 1;
+  if (int(walk.camera.size()) < max_camera) walk.camera.resize(size_t(max_camera));
+  if (int(walk.light.size()) < max_light) walk.light.resize(size_t(max_light));
+  Vertex* cam = walk.camera.data();
+  Vertex* lit = walk.light.data();
+  const Spectral E = unit_emission(ctx_, wl);
+  L[0] = Spectral(0);
+
+  // The camera subpath.
+  clear(cam[0]);
+  cam[0].type = Vertex::kCamera;
+  cam[0].p = ray.o;
+  cam[0].beta = Spectral(1);
+  const int nc = random_walk(ray, Spectral(1), camera_.pdf_direction(ray.d), false, cam, max_camera, false, wl, E,
+                             sampler, kCameraBlock, rays);
+
+  // The light subpath.
+  int nl = 0;
+  {
+    sampler.start_dimension(kLightBlock - 1);
+    float u[6];
+    for (float& x : u) x = sampler.next();
+    BdptLights::Ref r;
+    float pmf = 0;
+    Vertex& l0 = lit[0];
+    clear(l0);
+    Vec3f dir;
+    float pdf_dir = 0;
+    if (emitters_.choose(u[0], r, pmf) && emitters_.sample_Le(r, u[1], u[2], u[3], u[4], u[5], wl, E, l0.lp, dir, pdf_dir)) {
+      l0.type = Vertex::kLight;
+      l0.light = r;
+      l0.light_pmf = pmf;
+      l0.p = l0.lp.p;
+      l0.wl = &wl;
+      l0.pdf_fwd = r.kind == BdptLights::kEnvironment ? pmf * pdf_dir : pdf_light_origin(l0);
+      const float cos_l = r.kind == BdptLights::kTriangle ? std::abs(dot(l0.lp.n, dir)) : 1.0f;
+      const float pdf = pmf * l0.lp.pdf_pos * pdf_dir;
+      l0.beta = l0.lp.Le / (pmf * l0.lp.pdf_pos);
+      nl = 1;
+      if (pdf > 0 && std::isfinite(pdf)) {
+        Ray lr;
+        lr.o = r.kind == BdptLights::kTriangle ? offset_origin(l0.p, l0.lp.n, dir) : l0.p;
+        lr.d = dir;
+        const bool inf = l0.lp.infinite;
+        nl = random_walk(lr, l0.lp.Le * (cos_l / pdf), inf ? l0.lp.pdf_pos : pdf_dir, inf, lit, max_light, true, wl, E,
+                         sampler, kLightBlock, rays);
+        if (r.kind == BdptLights::kPunctual && nl > 1) {
+          // KHR_lights_punctual's range window, at the first hit's distance.
+          const float win = light_range_window(length(lit[1].p - l0.p), scene_.lights[size_t(r.index)].range);
+          for (int i = 1; i < nl; ++i) lit[i].beta *= win;
+        }
+      }
+    }
+  }
+
+  // Every strategy.
+  const CmfTable& cmf = CmfTable::get();
+  Vertex sampled;
+  for (int t = 1; t <= nc; ++t)
+    for (int s = 0; s <= nl; ++s) {
+      const int depth = s + t - 2;
+      if ((s == 1 && t == 1) || depth < 0 || depth > max_depth_) continue;
+      const bool only = only_s_ >= 0;
+      if (only && (s != only_s_ || t != only_t_)) continue;
+      float px = 0, py = 0;
+      Spectral c = connect(lit, s, cam, t, wl, E, sampler, rays, sampled, px, py);
+      if (c.is_black()) continue;
+      if (!only) c *= mis_weight(lit, s, cam, t, sampled);
+      // A path with a dispersive refraction keeps lane 0, 4× (see the header).
+      if (cam[t - 1].hero || (s > 1 && lit[s - 1].hero)) c = hero_lane(c) * 4.0f;
+      bool finite = true;
+      for (int j = 0; j < kSpectralSamples; ++j) finite = finite && std::isfinite(c[j]);
+      if (!finite) continue;
+      if (t == 1) {
+        const Vec3 xyz = xyz_of_sample(c, wl, cmf);
+        const double v[3] = {xyz[0], xyz[1], xyz[2]};
+        splats.add(px, py, v);
+      } else {
+        L[0] += c;
+      }
+    }
+}
+
+}  // namespace prism::render

@@ -1,0 +1,91 @@
+#pragma once
+// Bidirectional path tracing (Veach 1997, ch. 10; pbrt-v4's BDPTIntegrator
+// is the anchor for its structure): a camera subpath and a light subpath
+// per camera sample, every connection strategy (s light vertices, t camera
+// vertices) combined by multiple importance sampling with the power
+// heuristic, the weights from the chain of forward and reverse area pdfs
+// stored at each vertex (delta vertices remapped so that strategies
+// connecting at them drop out). docs/bdpt.md has the conventions.
+//
+// Both subpaths carry the camera sample's 4 hero wavelengths. A dispersive
+// refraction on either subpath ends the secondary wavelengths, as in the
+// path tracer (path_integrator.cpp): the subpath keeps lane 0 only, and a
+// path that has one is counted 4× in lane 0 once (the balance heuristic
+// over the lanes). Connections never cross a dispersive transmission (its
+// value depends on λ through the direction); MIS leaves those strategies
+// out.
+//
+// Light tracing (t = 1) adds to the pixel the light vertex projects to:
+// those splats go to a SplatBuffer (../film/splat_film.h) that the render
+// loop adds into the film's exact sums, so images stay bitwise
+// reproducible. One uplift channel, one illuminant; pinhole cameras.
+//
+// Determinism: all random numbers from the sample's PixelSampler, in
+// fixed dimension blocks (camera bounce k: 1 + k, light subpath: 1000 + k,
+// the s = 1 connection to camera vertex t: 2000 + t).
+#include <cstdint>
+
+#include "renderer/base/sampler.h"
+#include "renderer/base/wavelength_distribution.h"
+#include "renderer/film/splat_film.h"
+#include "renderer/integrator/bdpt_lights.h"
+#include "renderer/scene/camera_importance.h"
+#include "renderer/scene/ray_tracer.h"
+
+namespace prism::render {
+
+class BdptIntegrator {
+ public:
+  // camera: the render's camera (supported() must hold); env_map: the
+  // lights' environment map, or null. The scene's materials must not
+  // change afterwards.
+  BdptIntegrator(const Scene& scene, const RayTracer& tracer, const LightSet& lights, const SpectralContext& ctx,
+                 const EnvironmentMap* env_map, const CameraImportance& camera, int max_depth);
+
+  int channels() const { return 1; }
+  int illuminants() const { return 1; }
+  const WavelengthDistribution& wavelengths() const { return wavelengths_; }
+  // The estimate of the strategies with t ≥ 2 along camera ray `ray` (into
+  // L[0]); the light-tracing strategies (t = 1) into `splats`.
+  void radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L,
+                SplatBuffer& splats) const;
+
+  // Tests: only strategy (s, t), with MIS weight 1 (s = -1: all, weighted).
+  void only_strategy(int s, int t) {
+    only_s_ = s;
+    only_t_ = t;
+  }
+
+  struct Vertex;
+
+ private:
+  struct Walk;
+  int random_walk(Ray ray, Spectral beta, float pdf_dir, bool from_infinite, Vertex* path, int max_vertices,
+                  bool adjoint, const Wavelengths& wl, const Spectral& E, PixelSampler& sampler, uint32_t block,
+                  uint64_t& rays) const;
+  // Strategy (s, t): its unweighted contribution; t = 1 also its pixel.
+  Spectral connect(Vertex* light, int s, Vertex* camera, int t, const Wavelengths& wl, const Spectral& E,
+                   PixelSampler& sampler, uint64_t& rays, Vertex& sampled, float& px, float& py) const;
+  float mis_weight(Vertex* light, int s, Vertex* camera, int t, Vertex& sampled) const;
+  Spectral eval(const Vertex& v, const Vec3f& w_out, const Vec3f& w_in) const;  // radiance BSDF
+  float pdf(const Vertex& v, const Vec3f& w_from, const Vec3f& w_to) const;     // sampling pdf, solid angle
+  const struct ShadingPoint& side_of(const Vertex& v, const Vec3f& w) const;
+  // The area pdf of `next` sampled from `v` (previous vertex `prev`, or null).
+  float pdf_area(const Vertex& v, const Vertex* prev, const Vertex& next) const;
+  float pdf_light(const Vertex& v, const Vertex& next) const;
+  float pdf_light_origin(const Vertex& v) const;
+  bool visible(const Vertex& a, const Vertex& b, uint64_t& rays) const;
+  Spectral transmittance(const Vertex& v, const Vec3f& w, float distance) const;
+
+  const Scene& scene_;
+  const RayTracer& tracer_;
+  const LightSet& lights_;
+  SpectralContext ctx_;
+  BdptLights emitters_;
+  CameraImportance camera_;
+  WavelengthDistribution wavelengths_;
+  int max_depth_;
+  int only_s_ = -1, only_t_ = -1;
+};
+
+}  // namespace prism::render

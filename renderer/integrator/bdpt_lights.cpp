@@ -1,0 +1,269 @@
+#include "renderer/integrator/bdpt_lights.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "renderer/bsdf/microfacet.h"
+#include "renderer/lights/environment_map.h"
+
+namespace prism::render {
+
+namespace {
+
+Vec3f uniform_sphere(float u1, float u2) {
+  const float z = 1.0f - 2.0f * u1, r = std::sqrt(std::max(0.0f, 1.0f - z * z)), phi = 2.0f * kPi * u2;
+  return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+// A uniform point of the unit disk (polar; the density is all that matters).
+void uniform_disk(float u1, float u2, float& x, float& y) {
+  const float r = std::sqrt(u1), phi = 2.0f * kPi * u2;
+  x = r * std::cos(phi), y = r * std::sin(phi);
+}
+
+float spot_falloff(const PunctualLight& L, const Vec3f& w) {
+  if (L.type != LightType::Spot) return 1.0f;
+  // KHR_lights_punctual's smooth falloff, as LightSet::sample_punctual.
+  const float cd = dot(normalize(L.direction), w);
+  const float scale = 1.0f / std::max(1e-3f, L.cos_inner - L.cos_outer);
+  const float a = std::clamp((cd - L.cos_outer) * scale, 0.0f, 1.0f);
+  return a * a;
+}
+
+}  // namespace
+
+BdptLights::BdptLights(const Scene& scene, const LightSet& lights, const SpectralContext& ctx,
+                       const EnvironmentMap* env_map)
+    : scene_(scene), lights_(lights), ctx_(ctx), env_map_(env_map) {
+  std::vector<double> power;
+  for (size_t i = 0; i < scene.lights.size(); ++i) {
+    const PunctualLight& L = scene.lights[i];
+    if (L.type == LightType::Directional) {
+      directional_.push_back(int(i));
+      continue;
+    }
+    const float m = std::max({L.color[0], L.color[1], L.color[2]});
+    punctual_.push_back(int(i));
+    power.push_back(4.0 * kPi * std::max(0.0f, L.intensity) * std::max(0.0f, m));
+  }
+  tri_base_.resize(scene.instances.size());
+  for (size_t ii = 0; ii < scene.instances.size(); ++ii) {
+    const Mesh& mesh = scene.meshes[size_t(scene.instances[ii].mesh)];
+    tri_base_[ii].assign(mesh.primitives.size(), -1);
+    for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+      const MeshPrimitive& prim = mesh.primitives[pi];
+      const Material& mat = scene.material(prim.material);
+      if (!mat.is_emissive()) continue;
+      tri_base_[ii][pi] = int(tris_.size());
+      for (uint32_t t = 0; t < prim.triangle_count(); ++t) {
+        // LightSet's power estimate: area × mean luminance of 4 points × π (× 2).
+        double lum = 0;
+        float area = 0;
+        const float corners[4][2] = {{0, 0}, {1, 0}, {0, 1}, {1.0f / 3, 1.0f / 3}};
+        for (const auto& c : corners) {
+          const SurfacePoint sp = surface_point(scene, int(ii), int(pi), t, c[0], c[1], false);
+          float e[3];
+          emissive_rgb(scene, sp, e);
+          lum += 0.25 * double(rgb_luminance(e));
+          area = sp.area;
+        }
+        const double w = std::isfinite(area) ? double(area) * std::max(0.0, lum) * kPi * (mat.double_sided ? 2 : 1) : 0.0;
+        tris_.push_back({int(ii), int(pi), t, mat.double_sided});
+        power.push_back(w);
+      }
+    }
+  }
+  double total = 0;
+  for (double p : power) cdf_.push_back(total += (p > 0 && std::isfinite(p) ? p : 0.0));
+  pmf_.resize(power.size());
+  for (size_t i = 0; i < power.size(); ++i) pmf_[i] = total > 0 ? float((cdf_[i] - (i ? cdf_[i - 1] : 0.0)) / total) : 0;
+  infinite_ = int(lights.has_environment()) + int(directional_.size());
+  const int shares = infinite_ + int(total > 0);
+  if (shares) {
+    const float share = 1.0f / float(shares);
+    p_env_ = lights.has_environment() ? share : 0;
+    p_directional_ = directional_.empty() ? 0 : share;
+    p_bvh_ = total > 0 ? share : 0;
+  }
+  const Bounds3f& b = scene.bounds;
+  if (!b.empty()) {
+    center_ = b.center();
+    radius_ = std::max(1e-3f, 0.5f * length(b.diagonal()));
+  }
+}
+
+bool BdptLights::choose(float u, Ref& ref, float& pmf) const {
+  if (u < p_env_) {
+    ref = {kEnvironment, 0};
+    pmf = p_env_;
+    return true;
+  }
+  u -= p_env_;
+  const float p_dir_all = p_directional_ * float(directional_.size());
+  if (u < p_dir_all) {
+    ref = {kDirectional, directional_[std::min(directional_.size() - 1, size_t(u / p_directional_))]};
+    pmf = p_directional_;
+    return true;
+  }
+  if (!(p_bvh_ > 0)) return false;
+  const double target = double(std::min((u - p_dir_all) / p_bvh_, 0x1.fffffep-1f)) * cdf_.back();
+  size_t j = size_t(std::upper_bound(cdf_.begin(), cdf_.end(), target) - cdf_.begin());
+  j = std::min(j, cdf_.size() - 1);
+  pmf = p_bvh_ * pmf_[j];
+  if (j < punctual_.size())
+    ref = {kPunctual, punctual_[j]};
+  else
+    ref = {kTriangle, int(j - punctual_.size())};
+  return pmf > 0;
+}
+
+float BdptLights::pmf_triangle(int instance, int primitive, uint32_t tri) const {
+  if (instance < 0 || size_t(instance) >= tri_base_.size()) return 0;
+  const int base = tri_base_[size_t(instance)][size_t(primitive)];
+  if (base < 0) return 0;
+  return p_bvh_ * pmf_[punctual_.size() + size_t(base) + tri];
+}
+
+float BdptLights::environment_pdf(const Vec3f& d) const {
+  return env_map_ ? env_map_->pdf(d) : 1.0f / (4.0f * kPi);
+}
+
+Vec3f BdptLights::sample_environment(float u1, float u2, float& pdf) const {
+  if (env_map_) return env_map_->sample(u1, u2, pdf);
+  pdf = 1.0f / (4.0f * kPi);
+  return uniform_sphere(u1, u2);
+}
+
+bool BdptLights::sample_point(const Ref& r, float u1, float u2, const Wavelengths& wl, const Spectral& E,
+                              Point& out) const {
+  out = Point{};
+  switch (r.kind) {
+    case kTriangle: {
+      const Tri& t = tris_[size_t(r.index)];
+      const float su = std::sqrt(u1);
+      const SurfacePoint sp = surface_point(scene_, t.instance, t.primitive, t.tri, 1.0f - su, u2 * su, false);
+      if (!(sp.area > 0)) return false;
+      out.p = sp.p;
+      out.n = sp.ng;
+      out.pdf_pos = 1.0f / sp.area;
+      out.double_sided = t.double_sided;
+      out.instance = t.instance, out.primitive = t.primitive;
+      float rgb[3];
+      emissive_rgb(scene_, sp, rgb);
+      out.Le = emitted_spectrum(ctx_, rgb, 1.0f, wl, E);  // the same on both faces
+      return !out.Le.is_black();
+    }
+    case kPunctual: {
+      const PunctualLight& L = scene_.lights[size_t(r.index)];
+      out.p = L.position;
+      out.pdf_pos = 1;
+      out.delta_position = true;
+      out.Le = emitted_spectrum(ctx_, L.color, L.intensity, wl, E);
+      return !out.Le.is_black();
+    }
+    case kDirectional: {
+      const PunctualLight& L = scene_.lights[size_t(r.index)];
+      out.infinite = out.delta_direction = true;
+      out.d = normalize(L.direction);
+      out.pdf_pos = 1.0f / (kPi * radius_ * radius_);
+      out.Le = emitted_spectrum(ctx_, L.color, L.intensity, wl, E);
+      return !out.Le.is_black();
+    }
+    case kEnvironment: {
+      out.infinite = true;
+      out.pdf_pos = 1.0f / (kPi * radius_ * radius_);
+      return true;  // the direction is the caller's
+    }
+    default:
+      return false;
+  }
+}
+
+Spectral BdptLights::triangle_Le(const Point& pt, const Vec3f& w, const Wavelengths&, const Spectral&) const {
+  if (dot(pt.n, w) <= 0 && !pt.double_sided) return Spectral(0);
+  return pt.Le;
+}
+
+Spectral BdptLights::punctual_Le(const Ref& r, const Vec3f& w, float dist, const Wavelengths& wl,
+                                 const Spectral& E) const {
+  const PunctualLight& L = scene_.lights[size_t(r.index)];
+  const float f = spot_falloff(L, w) * light_range_window(dist, L.range);
+  if (!(f > 0)) return Spectral(0);
+  return emitted_spectrum(ctx_, L.color, L.intensity, wl, E) * f;
+}
+
+float BdptLights::pdf_direction(const Ref& r, const Point& pt, const Vec3f& w) const {
+  switch (r.kind) {
+    case kTriangle: {
+      const float c = dot(pt.n, w);
+      if (c <= 0 && !pt.double_sided) return 0;
+      return std::abs(c) * kInvPi * (pt.double_sided ? 0.5f : 1.0f);
+    }
+    case kPunctual: {
+      const PunctualLight& L = scene_.lights[size_t(r.index)];
+      if (L.type != LightType::Spot) return 1.0f / (4.0f * kPi);
+      const float co = std::clamp(L.cos_outer, -1.0f, 1.0f);
+      if (dot(normalize(L.direction), w) < co) return 0;
+      return 1.0f / (2.0f * kPi * std::max(1e-7f, 1.0f - co));
+    }
+    case kDirectional:
+      return 1;
+    case kEnvironment:
+      return environment_pdf(-w);
+    default:
+      return 0;
+  }
+}
+
+bool BdptLights::sample_Le(const Ref& r, float u1, float u2, float u3, float u4, float u5, const Wavelengths& wl,
+                           const Spectral& E, Point& pt, Vec3f& dir, float& pdf_dir) const {
+  if (!sample_point(r, u1, u2, wl, E, pt)) return false;
+  switch (r.kind) {
+    case kTriangle: {
+      Vec3f local = sample_cosine_hemisphere(u3, u4);
+      Vec3f n = pt.n;
+      if (pt.double_sided && u5 < 0.5f) n = -n;
+      dir = Frame::from_normal(n).to_world(local);
+      pdf_dir = pdf_direction(r, pt, dir);
+      return pdf_dir > 0;
+    }
+    case kPunctual: {
+      const PunctualLight& L = scene_.lights[size_t(r.index)];
+      if (L.type == LightType::Spot) {
+        const float co = std::clamp(L.cos_outer, -1.0f, 1.0f);
+        const float z = 1.0f - u3 * (1.0f - co), s = std::sqrt(std::max(0.0f, 1.0f - z * z)), phi = 2.0f * kPi * u4;
+        dir = Frame::from_normal(normalize(L.direction)).to_world({s * std::cos(phi), s * std::sin(phi), z});
+      } else {
+        dir = uniform_sphere(u3, u4);
+      }
+      pdf_dir = pdf_direction(r, pt, dir);
+      pt.Le *= spot_falloff(L, dir);
+      return pdf_dir > 0 && !pt.Le.is_black();
+    }
+    case kDirectional:
+    case kEnvironment: {
+      if (r.kind == kEnvironment) {
+        float pdf = 0;
+        const Vec3f to_light = sample_environment(u3, u4, pdf);
+        if (!(pdf > 0)) return false;
+        pt.d = -to_light;
+        pt.Le = environment(to_light, wl, E);
+        pdf_dir = pdf;
+        if (pt.Le.is_black()) return false;
+      } else {
+        pdf_dir = 1;
+      }
+      // The disk of the bounding sphere facing the light, a radius behind it.
+      float x, y;
+      uniform_disk(u1, u2, x, y);
+      const Frame f = Frame::from_normal(pt.d);
+      pt.p = center_ + (f.s * x + f.t * y) * radius_ - pt.d * radius_;
+      dir = pt.d;
+      return true;
+    }
+    default:
+      return false;
+  }
+}
+
+}  // namespace prism::render

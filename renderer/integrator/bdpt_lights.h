@@ -1,0 +1,108 @@
+#pragma once
+// The lights as the origins of light subpaths (bidirectional path tracing,
+// bdpt_integrator.h): pbrt-v4's Light::SampleLe / PDF_Le for prism's lights.
+//
+// One selection pmf serves every strategy that starts a path on a light:
+// the light subpath's first vertex, the s = 1 connection (next-event
+// estimation inside BDPT) and the reverse pdf of an emitter a camera
+// subpath hits, so the MIS weights of all strategies are computed from the
+// same numbers (any consistent choice keeps the estimator unbiased; this
+// one is LightSet's shares without its spatial BVH, which needs a
+// receiver): the infinite lights (environment, each directional light)
+// 1 / (infinite + 1) each, the rest (point and spot lights, emissive
+// triangles) share the remaining part by power, with LightSet's power
+// estimates (4π I max(colour); area × luminance × π, × 2 double-sided).
+//
+// Emission sampling: a triangle uniformly by area, then cosine-weighted
+// about its normal (a double-sided one picks its side with probability
+// 1/2); a point light uniformly over the sphere, a spot light uniformly in
+// its outer cone; the environment and directional lights a direction (the
+// map's distribution, or uniform over the sphere for the uniform sky) and
+// a point on the disk of the scene's bounding sphere facing it (pbrt's
+// convention for infinite lights: their vertex pdf is the direction's, the
+// next vertex's the disk's 1/(πR²) projected).
+//
+// Lights are assumed outside every medium, like the camera.
+#include <vector>
+
+#include "renderer/lights/light_set.h"
+
+namespace prism::render {
+
+class EnvironmentMap;
+
+class BdptLights {
+ public:
+  enum Kind : uint8_t { kNone, kEnvironment, kDirectional, kPunctual, kTriangle };
+  struct Ref {
+    Kind kind = kNone;
+    int index = 0;  // kDirectional / kPunctual: scene light; kTriangle: into tris_
+  };
+  BdptLights(const Scene& scene, const LightSet& lights, const SpectralContext& ctx, const EnvironmentMap* env_map);
+
+  bool empty() const { return p_bvh_ == 0 && infinite_ == 0; }
+  // A light by u: its reference and pmf (false: none).
+  bool choose(float u, Ref& ref, float& pmf) const;
+  float pmf_environment() const { return p_env_; }
+  // The pmf of the emissive triangle a ray hit (0: not a light here).
+  float pmf_triangle(int instance, int primitive, uint32_t tri) const;
+  bool is_delta(const Ref& r) const { return r.kind == kDirectional || r.kind == kPunctual; }
+
+  // The environment: radiance along d towards -d (LightSet::environment),
+  // and the direction density of light subpaths / connections.
+  bool has_environment() const { return p_env_ > 0; }
+  Spectral environment(const Vec3f& d, const Wavelengths& wl, const Spectral& E) const {
+    return lights_.environment(d, wl, E);
+  }
+  float environment_pdf(const Vec3f& d) const;
+  Vec3f sample_environment(float u1, float u2, float& pdf) const;
+  Vec3f scene_center() const { return center_; }
+  float scene_radius() const { return radius_; }
+
+  // A point on a light for a connection (s = 1) or a light subpath's start.
+  struct Point {
+    Vec3f p, n;          // n: surface lights' normal (front face), else 0
+    Vec3f d;             // infinite lights: the direction the light travels (-towards the light)
+    Spectral Le;         // radiance (triangle, environment), intensity (punctual), irradiance (directional)
+    float pdf_pos = 0;   // area density (triangle), 1 (punctual), disk density (infinite)
+    bool infinite = false, delta_position = false, delta_direction = false;
+    bool double_sided = false;
+    int instance = -1, primitive = -1;  // triangle lights
+  };
+  // The light's point for a receiver (s = 1): triangles by area (u1, u2).
+  bool sample_point(const Ref& r, float u1, float u2, const Wavelengths& wl, const Spectral& E, Point& out) const;
+  // Emitted towards unit w from a triangle point (0 behind a single-sided one).
+  Spectral triangle_Le(const Point& pt, const Vec3f& w, const Wavelengths& wl, const Spectral& E) const;
+  // Punctual emission towards unit w (leaving the light) at distance dist:
+  // intensity × the spot falloff × the range window.
+  Spectral punctual_Le(const Ref& r, const Vec3f& w, float dist, const Wavelengths& wl, const Spectral& E) const;
+  // Direction density of light subpaths leaving the point along unit w
+  // (solid angle; 1 for a delta direction).
+  float pdf_direction(const Ref& r, const Point& pt, const Vec3f& w) const;
+  // A light subpath's first ray: point (u1, u2), direction (u3, u4, u5);
+  // Le already as it leaves (spot falloff in it), pdf_dir its density.
+  bool sample_Le(const Ref& r, float u1, float u2, float u3, float u4, float u5, const Wavelengths& wl,
+                 const Spectral& E, Point& pt, Vec3f& dir, float& pdf_dir) const;
+
+ private:
+  struct Tri {
+    int instance, primitive;
+    uint32_t tri;
+    bool double_sided;
+  };
+  const Scene& scene_;
+  const LightSet& lights_;
+  SpectralContext ctx_;
+  const EnvironmentMap* env_map_;
+  float p_env_ = 0, p_directional_ = 0, p_bvh_ = 0;
+  int infinite_ = 0;
+  std::vector<int> directional_, punctual_;
+  std::vector<Tri> tris_;
+  std::vector<double> cdf_;   // over punctual_ then tris_, inclusive
+  std::vector<float> pmf_;    // the same lights' power pmf
+  std::vector<std::vector<int>> tri_base_;  // (instance, primitive) -> first index into tris_, or -1
+  Vec3f center_;
+  float radius_ = 1;
+};
+
+}  // namespace prism::render
