@@ -51,7 +51,13 @@ struct BdptIntegrator::Vertex {
   Hit hit;
   SurfacePoint sp;
   Deferred<ShadingPoint> sh;          // shaded from wo's side
-  mutable Deferred<ShadingPoint> flip;  // shaded from the other side (built when needed)
+  // shade() gives a point a frame that depends on the side of wo and on
+  // whether the normal-mapped normal faces wo (else the geometric one):
+  // key() of a direction. A BSDF "from direction w" is the one shade()
+  // builds for wo = w: sh for wo's key, the others built when needed.
+  Vec3f mapped;  // the normal-mapped (or interpolated) normal of the front face
+  int key = 0;
+  mutable Deferred<ShadingPoint> other[4];
   Vec3f wo;                           // unit, towards the previous vertex of its subpath
   bool has_eta = false, volume = false;
   Spectral eta{1};
@@ -99,7 +105,8 @@ void clear(Vertex& v) {
   v.lp = BdptLights::Point{};
   v.light_pmf = 0;
   v.sh.reset();
-  v.flip.reset();
+  for (auto& o : v.other) o.reset();
+  v.key = 0;
   v.has_eta = v.volume = false;
   v.eta = Spectral(1);
   v.sigma_wo = v.sigma_far = Spectral(0);
@@ -110,11 +117,32 @@ void clear(Vertex& v) {
 
 // Veach's shading-normal correction of adjoint transport (Veach 1997, 5.3;
 // pbrt's CorrectShadingNormal): |wo·ns| |wi·ng| / (|wo·ng| |wi·ns|).
-float shading_correction(const Vertex& v, const Vec3f& wo, const Vec3f& wi) {
-  const Vec3f ns = v.sh->frame.n;
-  const float den = std::abs(dot(wo, v.ng)) * std::abs(dot(wi, ns));
+float shading_correction(const Vec3f& ns, const Vec3f& ng, const Vec3f& wo, const Vec3f& wi) {
+  const float den = std::abs(dot(wo, ng)) * std::abs(dot(wi, ns));
   if (!(den > 0)) return 0;
-  return std::abs(dot(wo, ns)) * std::abs(dot(wi, v.ng)) / den;
+  return std::abs(dot(wo, ns)) * std::abs(dot(wi, ng)) / den;
+}
+
+// shade()'s normal before its fallback (material.cpp): the normal map in
+// the interpolated normal's tangent frame, else the interpolated normal.
+Vec3f mapped_normal(const Scene& scene, const SurfacePoint& sp) {
+  const Material& m = *sp.material;
+  if (m.normal_texture.valid() && sp.tangent.w != 0) {
+    const Vec4f t = sample_texture(scene.images[size_t(m.normal_texture.image)], m.normal_texture,
+                                   sp.uv[m.normal_texture.texcoord]);
+    const Vec3f tn{(2 * t.x - 1) * m.normal_scale, (2 * t.y - 1) * m.normal_scale, 2 * t.z - 1};
+    const Frame tbn0 = Frame::from_normal_tangent(sp.ns, {sp.tangent.x, sp.tangent.y, sp.tangent.z});
+    const Vec3f b = tbn0.t * sp.tangent.w;
+    const Vec3f mapped = normalize(tbn0.s * tn.x + b * tn.y + tbn0.n * tn.z);
+    if (finite(mapped)) return mapped;
+  }
+  return sp.ns;
+}
+
+int frame_key(const Vertex& v, const Vec3f& w) {
+  const bool front = dot(v.sp.ng, w) >= 0;
+  const float side = front ? 1.0f : -1.0f;
+  return (front ? 0 : 2) + (dot(v.mapped * side, w) <= 1e-4f ? 1 : 0);
 }
 
 inline float ratio(float num, float den) { return den > 0 ? num / den : 0.0f; }
@@ -122,16 +150,29 @@ inline float ratio(float num, float den) { return den > 0 ? num / den : 0.0f; }
 }  // namespace
 
 const ShadingPoint& BdptIntegrator::side_of(const Vertex& v, const Vec3f& w) const {
-  if (dot(w, v.ng) >= 0) return *v.sh;
-  if (!v.flip) {
-    // The other side: its frame, and the relative IOR seen from there
-    // (a volume's inverts; a thin wall's is the same from both sides).
+  const int k = frame_key(v, w);
+  if (k == v.key) return *v.sh;
+  if (!v.other[k]) {
+    // The relative IOR seen from w's side: a volume's inverts on the other
+    // side, a thin wall's is the same from both.
     Spectral eta = v.eta;
-    if (v.volume)
+    if (v.volume && (k & 2) != (v.key & 2))
       for (int j = 0; j < kSpectralSamples; ++j) eta[j] = 1.0f / eta[j];
-    v.flip.emplace(shade(scene_, ctx_, v.sp, -v.wo, *v.wl, Spectral(0), v.has_eta ? &eta : nullptr));
+    v.other[k].emplace(shade(scene_, ctx_, v.sp, w, *v.wl, Spectral(0), v.has_eta ? &eta : nullptr));
   }
-  return *v.flip;
+  return *v.other[k];
+}
+
+Spectral BdptIntegrator::light_factor(const Vertex& v, const Vec3f& w_out) const {
+  // f̂ · |w_out·ng|: the adjoint BSDF f*(wo, w_out) = f(w_out, wo) from
+  // w_out's frame, its shading cosine, and Veach's correction.
+  const ShadingPoint& s = side_of(v, w_out);
+  const Vec3f lo = s.frame.to_local(w_out), li = s.frame.to_local(v.wo);
+  const bool crosses = dot(v.wo, s.ng) < 0;
+  if (!(lo.z > 0) || crosses != (li.z < 0) || li.z == 0) return Spectral(0);
+  const float den = std::abs(dot(v.wo, v.ng));
+  if (!(den > 0)) return Spectral(0);
+  return s.bsdf.eval(lo, li) * (std::abs(li.z) * std::abs(dot(w_out, v.ng)) / den);
 }
 
 Spectral BdptIntegrator::eval(const Vertex& v, const Vec3f& w_out, const Vec3f& w_in) const {
@@ -306,6 +347,8 @@ int BdptIntegrator::random_walk(Ray ray, Spectral beta, float pdf_dir, bool from
     }
     v.sh.emplace(shade(scene_, ctx_, sp, v.wo, wl, E, has_eta ? &eta_rel : nullptr));
     v.ng = v.sh->ng;
+    v.mapped = mapped_normal(scene_, sp);
+    v.key = frame_key(v, v.wo);
     v.beta = beta;
     v.hero = hero;
     if (prev.delta) {
@@ -330,27 +373,28 @@ int BdptIntegrator::random_walk(Ray ray, Spectral beta, float pdf_dir, bool from
     const Vec3f wi = v.sh->frame.to_world(bs->wi);
     const bool crosses = dot(wi, v.ng) < 0;
     if (crosses != (bs->wi.z < 0) || (crosses && !bsdf.has_transmission())) break;
-    Spectral f;
+    // The throughput's factor f·|cos|/pdf (importance: the adjoint BSDF).
+    Spectral factor;
     if (!adjoint) {
-      f = bs->f;
+      factor = bs->f * (std::abs(bs->wi.z) / bs->pdf);
     } else if (bs->delta) {
       // Smooth reflection is symmetric; a smooth refraction's radiance
-      // carries 1/η², importance does not (Veach 5.2).
-      f = bs->f;
+      // carries 1/η², importance does not (Veach 1997, 5.2).
+      Spectral f = bs->f;
       if (crosses && v.volume)
         for (int j = 0; j < kSpectralSamples; ++j) f[j] *= eta_rel[j] * eta_rel[j];
+      factor = f * (std::abs(bs->wi.z) * shading_correction(v.sh->frame.n, v.ng, v.wo, wi) / bs->pdf);
     } else {
-      f = eval(v, wi, v.wo);  // the adjoint BSDF: f*(wo, wi) = f(wi, wo)
+      factor = light_factor(v, wi) * (1.0f / bs->pdf);  // f*(wo, wi) = f(wi, wo) (Veach 1997, 3.7.6)
     }
     v.disp_next = crosses && bsdf.dispersive_transmission();
     if (bs->dispersive && !hero) {
-      f = hero_lane(f);
+      factor = hero_lane(factor);
       hero = true;
     } else if (hero) {
-      f = hero_lane(f);
+      factor = hero_lane(factor);
     }
-    beta *= f * (std::abs(bs->wi.z) / bs->pdf);
-    if (adjoint) beta *= shading_correction(v, v.wo, wi);
+    beta *= factor;
     v.delta = bs->delta;
     // The previous vertex's reverse pdf: sampled from here towards it.
     if (bs->delta) {
@@ -408,8 +452,7 @@ Spectral BdptIntegrator::connect(Vertex* light, int s, Vertex* camera, int t, co
     sampled.type = Vertex::kCamera;
     sampled.p = camera_.origin();
     sampled.beta = Spectral(c.We / c.pdf);
-    Spectral L = qs.beta * eval(qs, w, qs.wo) * (shading_correction(qs, qs.wo, w) * std::abs(dot(w, qs.sh->frame.n))) *
-                 sampled.beta;
+    Spectral L = qs.beta * light_factor(qs, w) * sampled.beta;
     if (L.is_black()) return L;
     L *= transmittance(qs, w, c.distance);
     if (L.is_black() || !visible(qs, sampled, rays)) return Spectral(0);
@@ -490,8 +533,8 @@ Spectral BdptIntegrator::connect(Vertex* light, int s, Vertex* camera, int t, co
     return Spectral(0);
   const Spectral fc = eval(pt, pt.wo, w);
   if (fc.is_black()) return fc;
-  const Spectral fl = eval(qs, -w, qs.wo) * shading_correction(qs, qs.wo, -w);
-  const float G = std::abs(dot(w, pt.sh->frame.n)) * std::abs(dot(w, qs.sh->frame.n)) / (dist * dist);
+  const Spectral fl = light_factor(qs, -w);  // with its cosine at qs
+  const float G = std::abs(dot(w, pt.sh->frame.n)) / (dist * dist);
   Spectral L = pt.beta * fc * fl * qs.beta * G;
   if (L.is_black()) return L;
   L *= transmittance(pt, w, dist);

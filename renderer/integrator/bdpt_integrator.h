@@ -69,7 +69,8 @@ class BdptIntegrator {
   float mis_weight(Vertex* light, int s, Vertex* camera, int t, Vertex& sampled) const;
   Spectral eval(const Vertex& v, const Vec3f& w_out, const Vec3f& w_in) const;  // radiance BSDF
   float pdf(const Vertex& v, const Vec3f& w_from, const Vec3f& w_to) const;     // sampling pdf, solid angle
-  const struct ShadingPoint& side_of(const Vertex& v, const Vec3f& w) const;
+  const struct ShadingPoint& side_of(const Vertex& v, const Vec3f& w) const;  // the BSDF from w's frame
+  Spectral light_factor(const Vertex& v, const Vec3f& w_out) const;          // light vertex towards w_out
   // The area pdf of `next` sampled from `v` (previous vertex `prev`, or null).
   float pdf_area(const Vertex& v, const Vertex* prev, const Vertex& next) const;
   float pdf_light(const Vertex& v, const Vertex& next) const;
