@@ -48,6 +48,10 @@ std::shared_ptr<SharedRenderOptions> add_shared_render_options(CLI::App* sub, re
   sub->add_option("--light-sampler", job.light_sampler,
                   "bvh | power: choose lights by spatial importance (light BVH) or by power alone")
       ->capture_default_str();
+  sub->add_option("--integrator", job.integrator,
+                  "path | bdpt: unidirectional path tracing, or bidirectional path tracing for caustics and small "
+                  "lamps behind glass (docs/bdpt.md)")
+      ->capture_default_str();
   sub->add_option("--exposure", job.exposure, "exposure of the previews in stops (render: added to auto-exposure)")
       ->capture_default_str();
   sub->add_option("--tonemap", job.tonemap, "tone curve of the previews: clip | aces | agx | pbr-neutral")->capture_default_str();

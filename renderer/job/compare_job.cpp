@@ -9,6 +9,7 @@
 
 #include "renderer/film/image_io.h"
 #include "renderer/film/spectral_exr.h"
+#include "renderer/integrator/bdpt_integrator.h"
 #include "renderer/job/compare_html.h"
 #include "renderer/job/compare_sheet.h"
 #include "renderer/job/interrupt.h"
@@ -59,6 +60,12 @@ CompareResult run_compare_job(const CompareJob& job) {
   if (!std::isfinite(b.env_strength) || b.env_strength < 0) throw Error("--env-strength: must be >= 0");
   if (!std::isfinite(b.env_rotate)) throw Error("--env-rotate: must be a finite angle in degrees");
   const LightSelection selection = parse_light_selection(b.light_sampler);
+  if (b.integrator != "path" && b.integrator != "bdpt")
+    throw Error("--integrator: '" + b.integrator + "' is not one of path, bdpt");
+  const bool bidirectional = b.integrator == "bdpt";
+  if (bidirectional && (job.channels.size() > 1 || job.illuminants.size() > 1))
+    throw Error("compare --integrator bdpt: one channel and one illuminant per run (bdpt has no multi-channel form)");
+  if (bidirectional && !b.spectral.empty()) throw Error("compare --integrator bdpt: --spectral is not supported");
 
   // Colour set-up first: a bad cube or illuminant should not cost a load.
   std::vector<std::unique_ptr<Uplifter>> ups;
@@ -126,7 +133,14 @@ CompareResult run_compare_job(const CompareJob& job) {
   control.stop = job.stop;
   control.spectral = b.spectral.empty() ? nullptr : &out.spectral;
   PassReport report;
-  out.films = render_passes(integrator, camera, s, control, out.stats, report);
+  if (bidirectional) {
+    const CameraImportance importance(choose_camera(b, scene), s.width, s.height);
+    if (!importance.supported()) throw Error("--integrator bdpt: only perspective pinhole cameras");
+    const BdptIntegrator bdpt(scene, tracer, *lights[0], chans[0].ctx, env_map.get(), importance, s.max_depth);
+    out.films = render_passes(bdpt, camera, s, control, out.stats, report);
+  } else {
+    out.films = render_passes(integrator, camera, s, control, out.stats, report);
+  }
   out.spp = report.spp;
   out.stopped = report.stopped;
   out.out_of_time = report.out_of_time;

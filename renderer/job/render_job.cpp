@@ -20,6 +20,7 @@
 #include "renderer/film/ocio_view.h"
 #include "renderer/film/output_space.h"
 #include "renderer/job/interrupt.h"
+#include "renderer/integrator/bdpt_integrator.h"
 #include "renderer/integrator/coverage.h"
 #include "renderer/integrator/render_loop.h"
 #include "renderer/film/spectral_exr.h"
@@ -182,6 +183,7 @@ std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, 
   if (out_space) records.push_back({"prism:output_space", out_space->name});
   if (!records.empty()) records.push_back({"prism:illuminant", job.illuminant});
   if (alpha) records.push_back({"prism:alpha", "coverage; RGB premultiplied; glass transparent by its transmittance"});
+  if (job.integrator == "bdpt") records.push_back({"prism:integrator", "bdpt"});
   // The PNG preview (always display-referred sRGB) is tone-mapped and
   // encoded on its own thread while the EXR is written, and written only
   // after the EXR was (no preview without its image).
@@ -333,6 +335,15 @@ void check_job(const RenderJob& job) {
     illuminant(job.white_balance_from);  // a bad name is refused before any work
   }
   parse_light_selection(job.light_sampler);
+  if (job.integrator != "path" && job.integrator != "bdpt")
+    throw Error("--integrator: '" + job.integrator + "' is not one of path, bdpt");
+  if (job.integrator == "bdpt") {
+    // What light tracing's splats do not feed yet (docs/bdpt.md), one line each.
+    if (s.noise_threshold > 0) throw Error("--integrator bdpt: --noise-threshold (adaptive sampling) is not supported");
+    if (!job.spectral.empty()) throw Error("--integrator bdpt: --spectral films are not supported");
+    if (job.transparent) throw Error("--integrator bdpt: --transparent (film alpha) is not supported");
+    if (job.f_number > 0) throw Error("--integrator bdpt: depth of field (--aperture) is not supported, only pinholes");
+  }
   const std::string mode = lower(job.lighting_mode);
   if (mode != "photometric" && mode != "standard" && mode != "unitless" && mode != "raw")
     throw Error("--lighting-mode: '" + job.lighting_mode + "' is not one of photometric, standard, unitless, raw");
@@ -434,6 +445,14 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
   const LightSet lights(scene, L.ctx, env, job.env_strength, L.env_map, job.env_hidden || job.transparent || L.catcher,
                         parse_light_selection(job.light_sampler));
   const PathIntegrator integrator(scene, *L.tracer, lights, L.ctx, s.max_depth);
+  std::unique_ptr<BdptIntegrator> bdpt;
+  if (job.integrator == "bdpt") {
+    if (L.catcher) throw Error(job.scene_path + ": --integrator bdpt does not render shadow catchers");
+    const CameraImportance importance(camera_desc, s.width, s.height, camera.lens());
+    if (!importance.supported())
+      throw Error("--integrator bdpt: only perspective pinhole cameras (no orthographic camera, no depth of field)");
+    bdpt = std::make_unique<BdptIntegrator>(scene, *L.tracer, lights, L.ctx, L.env_map, importance, s.max_depth);
+  }
   out.build_seconds = build_seconds + seconds_since(t0);
   if (spectral) out.spectral = SpectralFilm(s.width, s.height, L.bins);
   std::string written;
@@ -468,13 +487,17 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
     control.spectral = &spectral_films;
   }
   PassReport report;
+  auto passes = [&](const RenderSettings& rs) {
+    return bdpt ? render_passes(*bdpt, camera, rs, control, out.stats, report)
+                : render_passes(integrator.multi(), camera, rs, control, out.stats, report);
+  };
   if (partial) {
     RenderSettings range = s;
     range.first_sample = job.sample_begin;
     range.spp = job.sample_end;
     std::vector<SampleSums> sums;
     control.sums = &sums;
-    out.film = std::move(render_passes(integrator.multi(), camera, range, control, out.stats, report)[0]);
+    out.film = std::move(passes(range)[0]);
     if (report.stopped)
       throw Error("--samples " + std::to_string(job.sample_begin) + ":" + std::to_string(job.sample_end) +
                   ": stopped before the range was rendered; no partial EXR written");
@@ -497,7 +520,7 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
     out.summary = line;
     return out;
   }
-  out.film = std::move(render_passes(integrator.multi(), camera, s, control, out.stats, report)[0]);
+  out.film = std::move(passes(s)[0]);
   out.spp = report.spp;
   out.last_pass_seconds = report.last_pass_seconds;
   if (spectral) out.spectral = std::move(spectral_films[0]);

@@ -93,6 +93,7 @@ struct RenderJob {
   float env_rotate = 0;
   bool env_hidden = false;
   std::string light_sampler = "bvh";  // bvh | power (many-light selection)
+  std::string integrator = "path";    // path | bdpt (--integrator; docs/bdpt.md)
   // How KHR_lights_punctual intensities relate to emission and the
   // environment (docs/lighting.md, "Light units"): photometric (glTF's
   // units as they are) or the lighting mode of the Blender exporter that

@@ -78,6 +78,7 @@ std::string image_options(const RenderJob& j) {
   if (!std::isnan(j.aperture_rotation)) field(o, "aperture_rotation", j.aperture_rotation);
   if (j.sensor_height > 0) field(o, "sensor_height", j.sensor_height);
   if (j.transparent) field(o, "transparent", "1");
+  if (j.integrator != "path") field(o, "integrator", j.integrator);
   if (j.ground) field(o, "ground", j.ground_height);
   if (!j.ocio_config.empty()) field(o, "ocio", j.ocio_config + "|" + j.ocio_display + "|" + j.ocio_view);
   if (j.orbit != 0) field(o, "orbit", std::to_string(j.orbit) + "@" + vec(j.orbit_axis));
