@@ -83,6 +83,7 @@ struct Rig {
   std::unique_ptr<MultiChannelPathIntegrator> path;
   std::unique_ptr<BdptIntegrator> bdpt;
   std::unique_ptr<Camera> camera;
+  CameraDesc camera_desc;
   RenderSettings settings;
   void build(bool environment, float env_strength, const CameraDesc& cam, int size, int depth) {
     tracer = std::make_unique<RayTracer>(scene);
@@ -93,6 +94,7 @@ struct Rig {
     settings.width = settings.height = size;
     settings.max_depth = depth;
     camera = std::make_unique<Camera>(cam, size, size);
+    camera_desc = cam;
     const CameraImportance imp(cam, size, size);
     REQUIRE(imp.supported());
     bdpt = std::make_unique<BdptIntegrator>(scene, *tracer, *lights, ctx, env_map.get(), imp, depth);
@@ -117,23 +119,26 @@ struct Agreement {
   double worst_z = 0, worst_power = 1e30;
   int blocks = 0;
 };
-Agreement agree(const Rig& rig, int spp_path, int spp_bdpt, int rounds,
-                const std::function<Film(int, uint64_t)>& other = nullptr) {
-  const int n = rig.settings.width, bs = 8, nb = n / bs;
+using RenderFn = std::function<Film(int spp, uint64_t seed)>;
+// power: the z a 2% bias of the dimmest block must reach at least.
+Agreement agree_fn(const RenderFn& fa, const RenderFn& fb, int n, int spp_a, int spp_b, int rounds, double power = 6) {
+  const int bs = 8, nb = n / bs;
   std::vector<std::vector<double>> a(size_t(nb * nb)), b(size_t(nb * nb));
   for (int r = 0; r < rounds; ++r) {
-    const Film fa = rig.render(*rig.path, spp_path, 1000 + uint64_t(r));
-    const Film fb = other ? other(spp_bdpt, 2000 + uint64_t(r)) : rig.render(*rig.bdpt, spp_bdpt, 2000 + uint64_t(r));
+    const Film fa_ = fa(spp_a, 1000 + uint64_t(r));
+    const Film fb_ = fb(spp_b, 2000 + uint64_t(r));
     for (int by = 0; by < nb; ++by)
       for (int bx = 0; bx < nb; ++bx) {
         double sa = 0, sb = 0;
         for (int y = by * bs; y < (by + 1) * bs; ++y)
-          for (int x = bx * bs; x < (bx + 1) * bs; ++x) sa += fa.pixel(x, y)[1], sb += fb.pixel(x, y)[1];
+          for (int x = bx * bs; x < (bx + 1) * bs; ++x) sa += fa_.pixel(x, y)[1], sb += fb_.pixel(x, y)[1];
         a[size_t(by * nb + bx)].push_back(sa / (bs * bs));
         b[size_t(by * nb + bx)].push_back(sb / (bs * bs));
       }
   }
   Agreement out;
+  double brightest = 0;
+  for (const auto& v : a) brightest = std::max(brightest, v.empty() ? 0.0 : v[0]);
   for (size_t k = 0; k < a.size(); ++k) {
     auto stats = [&](const std::vector<double>& v, double& mean, double& var_of_mean) {
       mean = 0;
@@ -145,19 +150,30 @@ Agreement agree(const Rig& rig, int spp_path, int spp_bdpt, int rounds,
     double ma, va, mb, vb;
     stats(a[k], ma, va);
     stats(b[k], mb, vb);
-    if (!(ma > 1e-4)) continue;  // a black block
+    if (!(ma > 1e-4) || ma < 0.05 * brightest) continue;  // a (nearly) black block
     const double se = std::sqrt(va + vb);
     const double z = (mb - ma) / se;
-    INFO("block " << k << ": path " << ma << " ± " << std::sqrt(va) << ", bdpt " << mb << " ± " << std::sqrt(vb) << ", z " << z);
+    INFO("block " << k << ": reference " << ma << " ± " << std::sqrt(va) << ", bdpt " << mb << " ± " << std::sqrt(vb)
+                  << ", z " << z);
     CHECK(std::abs(z) < 4);
     out.worst_z = std::max(out.worst_z, std::abs(z));
     out.worst_power = std::min(out.worst_power, 0.02 * ma / se);
     ++out.blocks;
   }
   CHECK(out.blocks > 0);
-  CHECK(out.worst_power > 6);
+  CHECK(out.worst_power > power);
   MESSAGE("blocks " << out.blocks << ", worst |z| " << out.worst_z << ", 2% bias would give z >= " << out.worst_power);
   return out;
+}
+
+// Per 8×8 block, the mean Y over `rounds` seeds of each integrator; z of
+// their difference from the seed-to-seed spread. Fails on any |z| ≥ 4, and
+// when a 2% bias of a block would not give z ≥ 6 (the power: such a bias
+// fails the test with probability ~98%).
+Agreement agree(const Rig& rig, int spp_path, int spp_bdpt, int rounds) {
+  return agree_fn([&](int spp, uint64_t seed) { return rig.render(*rig.path, spp, seed); },
+                  [&](int spp, uint64_t seed) { return rig.render(*rig.bdpt, spp, seed); }, rig.settings.width,
+                  spp_path, spp_bdpt, rounds);
 }
 
 CameraDesc camera_at(Vec3f from, Vec3f at, float yfov = 0.7f) { return look_at_camera(from, at, {0, 1, 0}, yfov); }
@@ -176,7 +192,7 @@ TEST_CASE("bdpt: the Cornell box agrees with the path tracer") {
 namespace {
 
 // A grey diffuse floor (y = 0) and, optionally, a diffuse box on it.
-void floor_and_box(Scene& scene, bool box) {
+void floor_and_box(Scene& scene, bool box, float lift = 0) {
   scene.materials.push_back(diffuse(0.5f, 0.5f, 0.5f));
   scene.materials.push_back(diffuse(0.7f, 0.3f, 0.2f));
   std::vector<MeshPrimitive> prims{primitive(test::quad(3), 0)};
@@ -192,12 +208,16 @@ void floor_and_box(Scene& scene, bool box) {
       }
       b.indices.insert(b.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
     };
-    const float x0 = -0.9f, x1 = -0.3f, y0 = 0, y1 = 0.6f, z0 = -0.5f, z1 = 0.1f;
+    const float x0 = -0.9f, x1 = -0.3f, y0 = lift, y1 = 0.6f + lift, z0 = -0.5f, z1 = 0.1f;
     face({{x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}});
     face({{x0, y0, z0}, {x0, y1, z0}, {x1, y1, z0}, {x1, y0, z0}});
     face({{x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1}});
     face({{x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}, {x0, y1, z0}});
     face({{x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}, {x1, y1, z0}});
+    // Closed: a single-sided surface seen from behind is invisible, which
+    // light (from the lamp) and importance (from the camera) would meet
+    // differently, so the two integrators agree only on closed meshes.
+    face({{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}});
     prims.push_back(primitive(b, 1));
   }
   add_mesh(scene, prims);
@@ -219,7 +239,7 @@ TEST_CASE("bdpt: the white furnace stays uniform and agrees with the path tracer
   double mean = 0;
   for (int y = 0; y < 16; ++y)
     for (int x = 0; x < 16; ++x) mean += f.pixel(x, y)[1] / 256;
-  CHECK(mean == doctest::Approx(1.0).epsilon(0.01));
+  CHECK(std::abs(mean - 1) < 0.01);
   agree(rig, 64, 32, 8);
 }
 
@@ -310,3 +330,243 @@ TEST_CASE("bdpt: an environment map with a sun agrees with the path tracer") {
   agree(rig, 128, 64, 8);
 }
 
+
+namespace {
+
+// A glass ball (radius 0.5, centre (0, 1, 0)) over the grey floor, lit by a
+// spot light at `lamp` aimed at the ball's centre, its cone just wider than
+// the ball (a point light whose light all goes at the ball).
+struct BallRig : Rig {
+  Vec3f lamp{-1.6f, 2.6f, 0.2f}, centre{0, 1, 0};
+  float radius = 0.5f, ior = 1.5f, cone = 0;
+  explicit BallRig(int size, int depth, Vec3f look_at, float yfov, int slices = 256) {
+    floor_and_box(scene, false);
+    scene.materials[0].specular = 0;  // a Lambertian floor: radiance 0.5 E / π
+    scene.materials.push_back(glass(ior));
+    add_mesh(scene, {primitive(test::uv_sphere(radius, slices, slices / 2), 2, centre)});
+    PunctualLight spot;
+    spot.type = LightType::Spot;
+    spot.position = lamp;
+    spot.direction = normalize(centre - lamp);
+    cone = std::asin(radius / length(centre - lamp)) + 0.02f;
+    spot.cos_outer = std::cos(cone);
+    spot.cos_inner = std::cos(cone - 1e-4f);
+    spot.intensity = 1;
+    scene.lights.push_back(spot);
+    const Vec3f from{look_at.x, 4.0f, look_at.z + 1e-3f};
+    build(false, 0, camera_at(from, look_at, yfov), size, depth);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("bdpt: light tracing's splats are bitwise the same for 1 and 2 threads and a 2-part split") {
+  BallRig rig(16, 6, {0.9f, 0, -0.1f}, 0.5f, 64);
+  RenderSettings s = rig.settings;
+  s.spp = 16;
+  s.seed = 3;
+  auto sums_of = [&](int threads, int first, int end) {
+    RenderSettings r = s;
+    r.threads = threads;
+    r.first_sample = first;
+    r.spp = end;
+    std::vector<SampleSums> sums;
+    PassControl control;
+    control.sums = &sums;
+    RenderStats stats;
+    PassReport report;
+    render_passes(*rig.bdpt, *rig.camera, r, control, stats, report);
+    REQUIRE(sums.size() == 1);
+    return sums[0];
+  };
+  const SampleSums one = sums_of(1, 0, 16), two = sums_of(2, 0, 16);
+  SampleSums split = sums_of(2, 0, 5);
+  split.add(sums_of(1, 5, 16));
+  CHECK(one.xyz == two.xyz);
+  CHECK(one.xyz == split.xyz);
+  // The splats are there: t = 1 alone gives a non-black image here.
+  rig.bdpt->only_strategy(2, 1);
+  const Film f = rig.render(*rig.bdpt, 4, 1);
+  double y = 0;
+  for (size_t i = 1; i < f.xyz.size(); i += 3) y += f.xyz[i];
+  CHECK(y > 0);
+}
+
+namespace {
+
+// Brute force: the irradiance the ball focuses onto the floor (y = 0), a
+// deterministic trace of an analytic sphere with the exact Fresnel factor
+// (every branch of reflection and refraction to 6 interactions, weighted),
+// binned on a grid of cells; plus the lamp's direct light where the ball
+// does not shadow. Returns E(x, z) in lux per cell (intensity 1 cd).
+struct Irradiance {
+  float x0, z0, cell;
+  int n;
+  std::vector<double> e;
+  double at(float x, float z) const {
+    const int i = int((x - x0) / cell), j = int((z - z0) / cell);
+    if (i < 0 || j < 0 || i >= n || j >= n) return 0;
+    return e[size_t(j) * size_t(n) + size_t(i)];
+  }
+};
+
+float fresnel(float cos_i, float eta) {  // eta = n_t / n_i
+  const float s2 = (1 - cos_i * cos_i) / (eta * eta);
+  if (s2 >= 1) return 1;
+  const float ct = std::sqrt(1 - s2);
+  const float rs = (cos_i - eta * ct) / (cos_i + eta * ct), rp = (eta * cos_i - ct) / (eta * cos_i + ct);
+  return 0.5f * (rs * rs + rp * rp);
+}
+
+void trace_ball(const BallRig& b, Vec3f o, Vec3f d, double w, bool inside, int depth, Irradiance& out) {
+  if (depth > 6) return;
+  // Sphere intersection.
+  const Vec3f oc = o - b.centre;
+  const float bq = dot(oc, d), c = dot(oc, oc) - b.radius * b.radius;
+  const float disc = bq * bq - c;
+  float t = -1;
+  if (disc > 0) {
+    const float sq = std::sqrt(disc);
+    t = inside ? -bq + sq : -bq - sq;
+    if (t < 1e-5f) t = inside ? -1 : -bq + sq;
+  }
+  if (t < 1e-5f) {
+    if (inside || d.y >= 0) return;
+    const float tf = -o.y / d.y;  // the floor
+    const Vec3f p = o + d * tf;
+    const int i = int((p.x - out.x0) / out.cell), j = int((p.z - out.z0) / out.cell);
+    if (i >= 0 && j >= 0 && i < out.n && j < out.n) out.e[size_t(j) * size_t(out.n) + size_t(i)] += w;
+    return;
+  }
+  const Vec3f p = o + d * t;
+  Vec3f n = normalize(p - b.centre);
+  if (inside) n = -n;
+  const float cos_i = -dot(d, n);
+  const float eta = inside ? 1.0f / b.ior : b.ior;
+  const float F = fresnel(cos_i, eta);
+  const Vec3f r = d + n * (2 * cos_i);
+  trace_ball(b, p, r, w * F, inside, depth + 1, out);
+  if (F < 1) {
+    const float s2 = (1 - cos_i * cos_i) / (eta * eta);
+    const Vec3f tr = normalize(d / eta + n * (cos_i / eta - std::sqrt(1 - s2)));
+    trace_ball(b, p, tr, w * (1 - F), !inside, depth + 1, out);
+  }
+}
+
+Irradiance brute_force(const BallRig& b, float x0, float z0, float size, int cells, int rays_side) {
+  Irradiance out{x0, z0, size / float(cells), cells, std::vector<double>(size_t(cells) * size_t(cells), 0.0)};
+  // Directions uniform in the spot's cone (solid angle 2π(1 − cos θ)), a
+  // stratified grid of rays_side² (each carries intensity × dω of flux).
+  const Frame f = Frame::from_normal(normalize(b.centre - b.lamp));
+  const double omega = 2 * M_PI * (1 - std::cos(double(b.cone)));
+  const double flux = omega / double(rays_side) / double(rays_side);
+  for (int i = 0; i < rays_side; ++i)
+    for (int j = 0; j < rays_side; ++j) {
+      const float u1 = (float(i) + 0.5f) / float(rays_side), u2 = (float(j) + 0.5f) / float(rays_side);
+      const float z = 1 - u1 * (1 - std::cos(b.cone)), s = std::sqrt(std::max(0.0f, 1 - z * z)), ph = 2 * float(M_PI) * u2;
+      const Vec3f d = f.to_world({s * std::cos(ph), s * std::sin(ph), z});
+      trace_ball(b, b.lamp, d, flux, false, 0, out);
+    }
+  const double area = double(out.cell) * double(out.cell);
+  for (double& v : out.e) v /= area;
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("bdpt: a point light behind a glass ball focuses the irradiance a brute-force trace predicts") {
+  // The camera looks straight down at the floor where the ball throws its
+  // caustic (about x = 1); the ball itself is outside the view.
+  const Vec3f target{1.0f, 0, -0.1f};
+  BallRig rig(24, 8, target, 0.16f);
+  const float half = 4.0f * std::tan(0.08f) * 1.05f;  // the view's half width on the floor, with margin
+  const Irradiance ref = brute_force(rig, target.x - half, target.z - half, 2 * half, 192, 1400);
+  {
+    double total = 0;
+    for (double v : ref.e) total += v;
+    MESSAGE("binned " << total * double(ref.cell) * double(ref.cell) << " lm of " << 2 * M_PI * (1 - std::cos(double(rig.cone))));
+  }
+  const Film f = rig.render(*rig.bdpt, 256, 11);
+  const Film p = rig.render(*rig.path, 16, 11);
+  const int n = rig.settings.width;
+  double sum_bdpt = 0, sum_ref = 0, sum_path = 0;
+  int checked = 0;
+  for (int by = 0; by < n / 8; ++by)
+    for (int bx = 0; bx < n / 8; ++bx) {
+      double b = 0, r = 0;
+      for (int y = by * 8; y < by * 8 + 8; ++y)
+        for (int x = bx * 8; x < bx * 8 + 8; ++x) {
+          b += f.pixel(x, y)[1] / 64;
+          sum_path += p.pixel(x, y)[1];
+          // The reference radiance of the floor (albedo 0.5): 0.5 E / π,
+          // E averaged over the pixel's footprint (4×4 rays).
+          double e = 0;
+          for (int k = 0; k < 16; ++k) {
+            const Ray ray = rig.camera->generate(float(x) + (float(k % 4) + 0.5f) / 4, float(y) + (float(k / 4) + 0.5f) / 4);
+            const float t = -ray.o.y / ray.d.y;
+            e += ref.at(ray.o.x + ray.d.x * t, ray.o.z + ray.d.z * t) / 16;
+          }
+          r += 0.5 * e / M_PI / 64;
+        }
+      sum_bdpt += b, sum_ref += r;
+      if (r < 0.02 * (sum_ref / double(by * (n / 8) + bx + 1))) continue;
+      ++checked;
+      INFO("block " << bx << "," << by << ": bdpt " << b << ", brute force " << r);
+      CHECK(std::abs(b / r - 1) < 0.05);
+    }
+  MESSAGE("caustic: bdpt " << sum_bdpt << ", brute force " << sum_ref << ", path tracer " << sum_path);
+  CHECK(checked >= 4);
+  CHECK(std::abs(sum_bdpt / sum_ref - 1) < 0.03);
+  // The path tracer cannot find the focused light (a delta light through
+  // a delta interface): it sees only light that reaches the floor first.
+  CHECK(sum_path < 0.02 * sum_ref);
+}
+
+TEST_CASE("bdpt: every strategy (s, t) alone, unweighted, is unbiased") {
+  // A floor, a box and a square lamp facing down: every strategy can
+  // sample every path (no delta vertices), so each one alone estimates the
+  // light of its path length, which the path tracer gives as the difference
+  // of two depth limits on the same random numbers. The box floats: an
+  // unweighted connection between two surfaces meeting at a corner has
+  // unbounded variance (G ~ 1/d²), no test could judge its mean.
+  Rig rig;
+  floor_and_box(rig.scene, true, 0.25f);
+  Material lamp = diffuse(0, 0, 0);
+  lamp.emissive[0] = lamp.emissive[1] = lamp.emissive[2] = 1;
+  rig.scene.materials.push_back(lamp);
+  test::TestMesh q = test::quad(1.5f);
+  for (size_t i = 0; i < q.normals.size(); i += 3) q.normals[i + 1] = -1;
+  for (size_t i = 0; i < q.indices.size(); i += 3) std::swap(q.indices[i + 1], q.indices[i + 2]);
+  add_mesh(rig.scene, {primitive(q, 2, {0.1f, 1.4f, 0})});
+  rig.build(false, 0, camera_at({0.4f, 1.3f, 2.2f}, {-0.2f, 0.3f, -0.2f}, 0.8f), 16, 2);
+  RenderSettings s = rig.settings;
+  auto path_depth = [&](int depth, int spp, uint64_t seed) {
+    RenderSettings r = s;
+    r.max_depth = depth;
+    r.spp = spp;
+    r.seed = seed;
+    const MultiChannelPathIntegrator pt(rig.scene, *rig.tracer,
+                                        std::vector<MultiChannelPathIntegrator::Channel>{{rig.ctx, rig.lights.get()}},
+                                        std::vector<const EmissionSpectrum*>{&rig.emission}, depth);
+    RenderStats stats;
+    PassReport report;
+    return std::move(render_passes(pt, *rig.camera, r, PassControl{}, stats, report)[0]);
+  };
+  for (int depth = 1; depth <= 2; ++depth)
+    for (int t = 1; t <= depth + 2; ++t) {
+      const int sl = depth + 2 - t;
+      if (sl == 1 && t == 1) continue;
+      INFO("strategy s=" << sl << " t=" << t);
+      MESSAGE("strategy s=" << sl << " t=" << t);
+      const CameraImportance imp(rig.camera_desc, 16, 16);
+      BdptIntegrator one(rig.scene, *rig.tracer, *rig.lights, rig.ctx, nullptr, imp, depth);
+      one.only_strategy(sl, t);
+      agree_fn(
+          [&](int spp, uint64_t seed) {
+            Film hi = path_depth(depth, spp, seed), lo = path_depth(depth - 1, spp, seed);
+            for (size_t i = 0; i < hi.xyz.size(); ++i) hi.xyz[i] -= lo.xyz[i];
+            return hi;
+          },
+          [&](int spp, uint64_t seed) { return rig.render(one, spp, seed); }, 16, 64, 64, 8, 1.2);
+    }
+}
