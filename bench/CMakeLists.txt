@@ -20,6 +20,9 @@ target_compile_definitions(bench_render PRIVATE
 # Rays/s, noise and the dispersion cost on a glass-heavy scene.
 add_executable(bench_glass bench_glass.cpp)
 target_link_libraries(bench_glass PRIVATE prism_builtin_cubes prism_renderer prism_uplift TBB::tbb)
+# Equal-time relative RMSE of bdpt against path on a glass-ball caustic.
+add_executable(bench_bdpt_caustic bench_bdpt_caustic.cpp)
+target_link_libraries(bench_bdpt_caustic PRIVATE prism_builtin_cubes prism_renderer prism_uplift TBB::tbb)
 # Mean CIEDE2000 of two EXRs over 4x4 blocks (the Cycles peers in bench/blender/).
 add_executable(bench_compare_alpha compare_alpha.cpp)
 target_link_libraries(bench_compare_alpha PRIVATE OpenEXR::OpenEXR Imath::Imath)
