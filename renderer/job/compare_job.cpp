@@ -288,6 +288,8 @@ CompareRenders render_compare(const CompareOptions& options) {
   for (size_t i = 0; i < channels.size(); ++i)
     if (channels[i].name == reference) ref = i;
   if (ref == channels.size()) throw Error("--reference: '" + reference + "' is not one of the channels");
+  if (o.base.integrator == "bdpt" && (channels.size() > 1 || ils.size() > 1))  // before the folder is made
+    throw Error("compare --integrator bdpt: one channel and one illuminant per run (bdpt has no multi-channel form)");
 
   // A truth channel is only truth where the scene has measured materials
   // (extras "prism:reflectance"); elsewhere it is the moment channel and

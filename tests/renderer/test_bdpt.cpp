@@ -582,29 +582,3 @@ TEST_CASE("bdpt: every strategy (s, t) alone, unweighted, is unbiased") {
           depth == 1 ? 256 : 192, 8, depth == 1 ? 6 : 0.8, 16);
     }
 }
-
-namespace {
-
-test::TestMesh closed_box(Vec3f lo, Vec3f hi) {
-  test::TestMesh b;
-  auto face = [&](std::initializer_list<Vec3f> poly) {
-    const std::vector<Vec3f> p(poly);
-    const Vec3f n = normalize(cross(p[1] - p[0], p[2] - p[0]));
-    const uint32_t base = uint32_t(b.positions.size() / 3);
-    for (const Vec3f& v : p) {
-      b.positions.insert(b.positions.end(), {v.x, v.y, v.z});
-      b.normals.insert(b.normals.end(), {n.x, n.y, n.z});
-    }
-    b.indices.insert(b.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
-  };
-  const float x0 = lo.x, y0 = lo.y, z0 = lo.z, x1 = hi.x, y1 = hi.y, z1 = hi.z;
-  face({{x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}});
-  face({{x0, y0, z0}, {x0, y1, z0}, {x1, y1, z0}, {x1, y0, z0}});
-  face({{x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1}});
-  face({{x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}, {x0, y1, z0}});
-  face({{x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}, {x1, y1, z0}});
-  face({{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}});
-  return b;
-}
-
-}  // namespace
