@@ -582,3 +582,50 @@ TEST_CASE("bdpt: every strategy (s, t) alone, unweighted, is unbiased") {
           depth == 1 ? 256 : 192, 8, depth == 1 ? 6 : 0.8, 16);
     }
 }
+
+namespace {
+
+test::TestMesh closed_box(Vec3f lo, Vec3f hi) {
+  test::TestMesh b;
+  auto face = [&](std::initializer_list<Vec3f> poly) {
+    const std::vector<Vec3f> p(poly);
+    const Vec3f n = normalize(cross(p[1] - p[0], p[2] - p[0]));
+    const uint32_t base = uint32_t(b.positions.size() / 3);
+    for (const Vec3f& v : p) {
+      b.positions.insert(b.positions.end(), {v.x, v.y, v.z});
+      b.normals.insert(b.normals.end(), {n.x, n.y, n.z});
+    }
+    b.indices.insert(b.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+  };
+  const float x0 = lo.x, y0 = lo.y, z0 = lo.z, x1 = hi.x, y1 = hi.y, z1 = hi.z;
+  face({{x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}});
+  face({{x0, y0, z0}, {x0, y1, z0}, {x1, y1, z0}, {x1, y0, z0}});
+  face({{x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1}});
+  face({{x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}, {x0, y1, z0}});
+  face({{x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}, {x1, y1, z0}});
+  face({{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}});
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("bdpt: white furnace with white diffuse boxes inside a glass block") {
+  // Lossless everything under a uniform sky: the radiance inside the glass
+  // is n² that outside, the boxes reflect it and the camera sees the sky's
+  // radiance everywhere (depth 60: Russian roulette, not the limit, ends
+  // the paths trapped by total internal reflection).
+  Rig rig;
+  Material white = diffuse(1, 1, 1);
+  white.specular = 0;
+  rig.scene.materials = {glass(1.5f), white};
+  add_mesh(rig.scene, {primitive(closed_box({-0.6f, -0.6f, -0.6f}, {0.6f, 0.6f, 0.6f}), 0),
+                       primitive(closed_box({-0.45f, -0.5f, -0.45f}, {0.45f, -0.4f, 0.45f}), 1),
+                       primitive(closed_box({-0.2f, -0.4f, -0.2f}, {0.15f, 0.0f, 0.15f}), 1)});
+  rig.build(true, 1.0f, camera_at({0.8f, 1.2f, 2.2f}, {0, -0.2f, 0}, 0.45f), 16, 60);
+  const Film f = rig.render(*rig.bdpt, 64, 5);
+  double mean = 0;
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) mean += f.pixel(x, y)[1] / 256;
+  MESSAGE("furnace mean " << mean);
+  CHECK(std::abs(mean - 1) < 0.02);
+}
