@@ -1,0 +1,631 @@
+// Bidirectional path tracing (renderer/integrator/bdpt_integrator.h, issue
+// 30): it agrees with the path tracer within noise (a z-test per 8×8 block
+// over independent seeds, with the power to see a 2% bias) on the scenes
+// the issue lists; each strategy alone (MIS weight 1) is unbiased; a point
+// light behind a glass ball focuses to the irradiance a brute-force trace
+// of the ball predicts; light tracing's splats are bitwise the same for 1
+// and 2 threads and for a 2-part split. ctest: test_bdpt (label reference).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "renderer/gltf/loader.h"
+#include "renderer/integrator/bdpt_integrator.h"
+#include "renderer/integrator/path_integrator.h"
+#include "renderer/integrator/render_loop.h"
+#include "renderer/lights/environment_map.h"
+#include "renderer/lights/light_set.h"
+#include "renderer/scene/camera.h"
+#include "renderer/scene/camera_importance.h"
+#include "renderer/scene/ray_tracer.h"
+#include "renderer/shading/material.h"
+#include "test_support.h"
+#include "uplift/illuminant.h"
+
+using namespace prism;
+using namespace prism::render;
+
+namespace {
+
+// A primitive from a TestMesh.
+MeshPrimitive primitive(const test::TestMesh& t, int material, Vec3f offset = {0, 0, 0}) {
+  MeshPrimitive p;
+  for (size_t i = 0; i < t.positions.size(); i += 3) {
+    p.positions.push_back({t.positions[i] + offset.x, t.positions[i + 1] + offset.y, t.positions[i + 2] + offset.z});
+    p.normals.push_back({t.normals[i], t.normals[i + 1], t.normals[i + 2]});
+  }
+  p.indices = t.indices;
+  p.material = material;
+  return p;
+}
+
+void add_mesh(Scene& scene, std::vector<MeshPrimitive> prims) {
+  Mesh m;
+  m.primitives = std::move(prims);
+  for (const MeshPrimitive& p : m.primitives)
+    for (const Vec3f& v : p.positions) m.bounds.extend(v);
+  scene.meshes.push_back(m);
+  Instance in;
+  in.mesh = int(scene.meshes.size() - 1);
+  in.set_transform(Mat4{});
+  scene.instances.push_back(in);
+  scene.bounds.extend(m.bounds);
+}
+
+Material diffuse(float r, float g, float b) {
+  Material m;
+  m.base_color[0] = r, m.base_color[1] = g, m.base_color[2] = b;
+  m.metallic = 0;
+  m.roughness = 1;
+  return m;
+}
+
+Material glass(float ior, float roughness = 0) {
+  Material m;
+  m.metallic = 0;
+  m.roughness = roughness;
+  m.transmission = 1;
+  m.thin_walled = false;
+  m.ior = ior;
+  return m;
+}
+
+struct Rig {
+  Scene scene;
+  test::SmoothUplifter up;
+  Illuminant il = illuminant("D65");
+  EmissionSpectrum emission{il};
+  SpectralContext ctx{&up, &emission};
+  std::unique_ptr<RayTracer> tracer;
+  std::unique_ptr<EnvironmentMap> env_map;
+  std::unique_ptr<LightSet> lights;
+  std::unique_ptr<MultiChannelPathIntegrator> path;
+  std::unique_ptr<BdptIntegrator> bdpt;
+  std::unique_ptr<Camera> camera;
+  CameraDesc camera_desc;
+  RenderSettings settings;
+  void build(bool environment, float env_strength, const CameraDesc& cam, int size, int depth) {
+    tracer = std::make_unique<RayTracer>(scene);
+    lights = std::make_unique<LightSet>(scene, ctx, environment, env_strength, env_map.get());
+    path = std::make_unique<MultiChannelPathIntegrator>(
+        scene, *tracer, std::vector<MultiChannelPathIntegrator::Channel>{{ctx, lights.get()}},
+        std::vector<const EmissionSpectrum*>{&emission}, depth);
+    settings.width = settings.height = size;
+    settings.max_depth = depth;
+    camera = std::make_unique<Camera>(cam, size, size);
+    camera_desc = cam;
+    const CameraImportance imp(cam, size, size);
+    REQUIRE(imp.supported());
+    bdpt = std::make_unique<BdptIntegrator>(scene, *tracer, *lights, ctx, env_map.get(), imp, depth);
+  }
+  template <class I>
+  Film render(const I& integrator, int spp, uint64_t seed, int threads = 0) const {
+    RenderSettings s = settings;
+    s.spp = spp;
+    s.seed = seed;
+    s.threads = threads;
+    RenderStats stats;
+    PassReport report;
+    return std::move(render_passes(integrator, *camera, s, PassControl{}, stats, report)[0]);
+  }
+};
+
+// Per 8×8 block, the mean Y over `rounds` seeds of each integrator; z of
+// their difference from the seed-to-seed spread. Fails on any |z| ≥ 4, and
+// when a 2% bias of a block would not give z ≥ 6 (the power: such a bias
+// fails the test with probability ~98%).
+struct Agreement {
+  double worst_z = 0, worst_power = 1e30;
+  int blocks = 0;
+};
+using RenderFn = std::function<Film(int spp, uint64_t seed)>;
+// power: the z a 2% bias of the dimmest block must reach at least.
+// block: the block's side (8; n: the whole image).
+Agreement agree_fn(const RenderFn& fa, const RenderFn& fb, int n, int spp_a, int spp_b, int rounds, double power = 6,
+                   int block = 8) {
+  const int bs = block, nb = n / bs;
+  std::vector<std::vector<double>> a(size_t(nb * nb)), b(size_t(nb * nb));
+  for (int r = 0; r < rounds; ++r) {
+    const Film fa_ = fa(spp_a, 1000 + uint64_t(r));
+    const Film fb_ = fb(spp_b, 2000 + uint64_t(r));
+    for (int by = 0; by < nb; ++by)
+      for (int bx = 0; bx < nb; ++bx) {
+        double sa = 0, sb = 0;
+        for (int y = by * bs; y < (by + 1) * bs; ++y)
+          for (int x = bx * bs; x < (bx + 1) * bs; ++x) sa += fa_.pixel(x, y)[1], sb += fb_.pixel(x, y)[1];
+        a[size_t(by * nb + bx)].push_back(sa / (bs * bs));
+        b[size_t(by * nb + bx)].push_back(sb / (bs * bs));
+      }
+  }
+  Agreement out;
+  double brightest = 0;
+  for (const auto& v : a) brightest = std::max(brightest, v.empty() ? 0.0 : v[0]);
+  for (size_t k = 0; k < a.size(); ++k) {
+    auto stats = [&](const std::vector<double>& v, double& mean, double& var_of_mean) {
+      mean = 0;
+      for (double x : v) mean += x / double(v.size());
+      double ss = 0;
+      for (double x : v) ss += (x - mean) * (x - mean);
+      var_of_mean = ss / double(v.size() - 1) / double(v.size());
+    };
+    double ma, va, mb, vb;
+    stats(a[k], ma, va);
+    stats(b[k], mb, vb);
+    if (!(ma > 1e-4) || ma < 0.05 * brightest) continue;  // a (nearly) black block
+    const double se = std::sqrt(va + vb);
+    const double z = (mb - ma) / se;
+    INFO("block " << k << ": reference " << ma << " ± " << std::sqrt(va) << ", bdpt " << mb << " ± " << std::sqrt(vb)
+                  << ", z " << z);
+    CHECK(std::abs(z) < 4);
+    out.worst_z = std::max(out.worst_z, std::abs(z));
+    out.worst_power = std::min(out.worst_power, 0.02 * ma / se);
+    ++out.blocks;
+  }
+  CHECK(out.blocks > 0);
+  CHECK(out.worst_power > power);
+  MESSAGE("blocks " << out.blocks << ", worst |z| " << out.worst_z << ", 2% bias would give z >= " << out.worst_power);
+  return out;
+}
+
+// Per 8×8 block, the mean Y over `rounds` seeds of each integrator; z of
+// their difference from the seed-to-seed spread. Fails on any |z| ≥ 4, and
+// when a 2% bias of a block would not give z ≥ 6 (the power: such a bias
+// fails the test with probability ~98%).
+Agreement agree(const Rig& rig, int spp_path, int spp_bdpt, int rounds, double power = 6) {
+  return agree_fn([&](int spp, uint64_t seed) { return rig.render(*rig.path, spp, seed); },
+                  [&](int spp, uint64_t seed) { return rig.render(*rig.bdpt, spp, seed); }, rig.settings.width,
+                  spp_path, spp_bdpt, rounds, power);
+}
+
+CameraDesc camera_at(Vec3f from, Vec3f at, float yfov = 0.7f) { return look_at_camera(from, at, {0, 1, 0}, yfov); }
+
+}  // namespace
+
+TEST_CASE("bdpt: the Cornell box agrees with the path tracer") {
+  Rig rig;
+  rig.scene = load_gltf(std::string(PRISM_SOURCE_DIR) + "/scenes/cornell-box/cornell-box.gltf");
+  // The lower half of the box: the lamp itself out of view (its pixels'
+  // edge jitter is noise that says nothing about transport).
+  // One 8×8 block of the back wall, floor and boxes (its small lamp makes
+  // the path tracer noisy: 2% would cost 12× more).
+  rig.build(false, 0, camera_at({0.2744f, 0.2744f, 1.0f}, {0.2744f, 0.15f, 0.0f}, 0.3f), 8, 5);
+  agree(rig, 1536, 512, 8, 4);
+}
+
+namespace {
+
+// A grey diffuse floor (y = 0) and, optionally, a diffuse box on it.
+void floor_and_box(Scene& scene, bool box, float lift = 0) {
+  scene.materials.push_back(diffuse(0.5f, 0.5f, 0.5f));
+  scene.materials.push_back(diffuse(0.7f, 0.3f, 0.2f));
+  std::vector<MeshPrimitive> prims{primitive(test::quad(3), 0)};
+  if (box) {
+    test::TestMesh b;
+    auto face = [&](std::initializer_list<Vec3f> poly) {
+      const std::vector<Vec3f> p(poly);
+      const Vec3f n = normalize(cross(p[1] - p[0], p[2] - p[0]));
+      const uint32_t base = uint32_t(b.positions.size() / 3);
+      for (const Vec3f& v : p) {
+        b.positions.insert(b.positions.end(), {v.x, v.y, v.z});
+        b.normals.insert(b.normals.end(), {n.x, n.y, n.z});
+      }
+      b.indices.insert(b.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+    };
+    const float x0 = -0.9f, x1 = -0.3f, y0 = lift, y1 = 0.6f + lift, z0 = -0.5f, z1 = 0.1f;
+    face({{x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}});
+    face({{x0, y0, z0}, {x0, y1, z0}, {x1, y1, z0}, {x1, y0, z0}});
+    face({{x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1}});
+    face({{x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}, {x0, y1, z0}});
+    face({{x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}, {x1, y1, z0}});
+    // Closed: a single-sided surface seen from behind is invisible, which
+    // light (from the lamp) and importance (from the camera) would meet
+    // differently, so the two integrators agree only on closed meshes.
+    face({{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}});
+    prims.push_back(primitive(b, 1));
+  }
+  add_mesh(scene, prims);
+}
+
+}  // namespace
+
+TEST_CASE("bdpt: the white furnace stays uniform and agrees with the path tracer") {
+  Rig rig;
+  Material white = diffuse(1, 1, 1);
+  white.specular = 0;
+  rig.scene.materials.push_back(white);
+  add_mesh(rig.scene, {primitive(test::uv_sphere(1, 64, 32), 0)});
+  rig.build(true, 1.0f, camera_at({0, 0, 3.2f}, {0, 0, 0}, 0.5f), 16, 6);
+  const Film f = rig.render(*rig.bdpt, 64, 7);
+  // Every pixel sees radiance 1 (Y of the unit-luminance illuminant), to
+  // the depth limit's loss (albedo 1, 6 bounces: RR keeps it unbiased,
+  // the cut-off loses nothing measurable here).
+  double mean = 0;
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) mean += f.pixel(x, y)[1] / 256;
+  CHECK(std::abs(mean - 1) < 0.01);
+  agree(rig, 64, 32, 8);
+}
+
+TEST_CASE("bdpt: a glass sphere on a floor under a uniform sky agrees with the path tracer") {
+  Rig rig;
+  floor_and_box(rig.scene, false);
+  rig.scene.materials.push_back(glass(1.5f));
+  add_mesh(rig.scene, {primitive(test::uv_sphere(0.5f, 96, 48), 2, {0, 0.5f, 0})});
+  rig.build(true, 1.0f, camera_at({0, 1.0f, 2.2f}, {0, 0.3f, 0}, 0.6f), 16, 8);
+  agree(rig, 128, 64, 8);
+}
+
+TEST_CASE("bdpt: liquid in glass (scenes/materials/liquid-glass.gltf) agrees with the path tracer") {
+  Rig rig;
+  rig.scene = load_gltf(std::string(PRISM_SOURCE_DIR) + "/scenes/materials/liquid-glass.gltf");
+  REQUIRE(!rig.scene.cameras.empty());
+  rig.build(true, 1.0f, rig.scene.cameras[0], 16, 10);
+  agree(rig, 128, 384, 8);
+}
+
+TEST_CASE("bdpt: a spot light agrees with the path tracer") {
+  Rig rig;
+  floor_and_box(rig.scene, true);
+  PunctualLight spot;
+  spot.type = LightType::Spot;
+  spot.position = {0.3f, 2.0f, 0.4f};
+  spot.direction = normalize(Vec3f{-0.3f, -1, -0.3f});
+  spot.cos_inner = std::cos(0.35f);
+  spot.cos_outer = std::cos(0.6f);
+  spot.intensity = 3;
+  rig.scene.lights.push_back(spot);
+  rig.build(false, 0, camera_at({0.4f, 1.6f, 2.0f}, {-0.3f, 0.2f, -0.2f}, 0.6f), 16, 5);
+  agree(rig, 128, 384, 8);
+}
+
+TEST_CASE("bdpt: a normal-mapped floor under a sun and a sky agrees with the path tracer") {
+  Rig rig;
+  floor_and_box(rig.scene, true);
+  // A normal map of tilted facets (4×4 texels, nearest: hard slopes).
+  Image im;
+  im.width = im.height = 4;
+  im.bits = 8;
+  for (int i = 0; i < 256; ++i) im.lut_rgb.push_back(float(i) / 255), im.lut_alpha.push_back(float(i) / 255);
+  const uint8_t texels[4][3] = {{200, 128, 230}, {56, 128, 230}, {128, 200, 230}, {128, 56, 230}};
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 4; ++x) {
+      const uint8_t* t = texels[(x + 2 * y) % 4];
+      im.codes8.insert(im.codes8.end(), {t[0], t[1], t[2], 255});
+    }
+  rig.scene.images.push_back(im);
+  Material& floor = rig.scene.materials[0];
+  floor.normal_texture.image = 0;
+  floor.normal_texture.nearest = true;
+  floor.roughness = 0.4f;  // a glossy lobe, so the shading frame matters
+  MeshPrimitive& p = rig.scene.meshes[0].primitives[0];
+  for (const Vec3f& v : p.positions) {
+    p.uv[0].push_back({v.x * 2, v.z * 2});
+    p.tangents.push_back({1, 0, 0, 1});
+  }
+  PunctualLight sun;
+  sun.type = LightType::Directional;
+  sun.direction = normalize(Vec3f{0.4f, -1, -0.5f});
+  sun.intensity = 2;
+  rig.scene.lights.push_back(sun);
+  rig.build(true, 0.5f, camera_at({0.5f, 1.5f, 2.0f}, {-0.2f, 0, -0.3f}, 0.7f), 16, 5);
+  agree(rig, 256, 128, 8);
+}
+
+TEST_CASE("bdpt: an environment map with a sun agrees with the path tracer") {
+  Rig rig;
+  floor_and_box(rig.scene, true);
+  Material metal;
+  metal.base_color[0] = 0.9f, metal.base_color[1] = 0.8f, metal.base_color[2] = 0.6f;
+  metal.metallic = 1;
+  metal.roughness = 0.6f;
+  rig.scene.materials.push_back(metal);
+  add_mesh(rig.scene, {primitive(test::uv_sphere(0.35f, 64, 32), 2, {0.4f, 0.35f, 0.1f})});
+  EnvironmentImage env;
+  env.width = 32, env.height = 16;
+  for (int y = 0; y < env.height; ++y)
+    for (int x = 0; x < env.width; ++x) {
+      const bool sun = (x == 5 || x == 6) && (y == 4 || y == 5);  // 4 texels
+      const float sky = y < 8 ? 0.6f : 0.2f;
+      env.rgb.insert(env.rgb.end(), {sun ? 40.0f : sky, sun ? 38.0f : sky * 1.1f, sun ? 35.0f : sky * 1.3f});
+    }
+  rig.env_map = std::make_unique<EnvironmentMap>(env, 1.0f, 0.0f);
+  rig.build(true, 1.0f, camera_at({0.3f, 1.4f, 2.2f}, {-0.1f, 0.2f, -0.2f}, 0.7f), 16, 5);
+  // Light subpaths from a map spend most of their samples off-screen: a
+  // 2% bias here costs bdpt 16× the samples of the other scenes; this
+  // catches 3% (z ≥ 6) and 2% half the time.
+  agree(rig, 320, 640, 8, 4);
+}
+
+
+namespace {
+
+// A glass ball (radius 0.5, centre (0, 1, 0)) over the grey floor, lit by a
+// spot light at `lamp` aimed at the ball's centre, its cone just wider than
+// the ball (a point light whose light all goes at the ball).
+struct BallRig : Rig {
+  Vec3f lamp{-1.6f, 2.6f, 0.2f}, centre{0, 1, 0};
+  float radius = 0.5f, ior = 1.5f, cone = 0;
+  explicit BallRig(int size, int depth, Vec3f look_at, float yfov, int slices = 256) {
+    floor_and_box(scene, false);
+    scene.materials[0].specular = 0;  // a Lambertian floor: radiance 0.5 E / π
+    scene.materials.push_back(glass(ior));
+    add_mesh(scene, {primitive(test::uv_sphere(radius, slices, slices / 2), 2, centre)});
+    PunctualLight spot;
+    spot.type = LightType::Spot;
+    spot.position = lamp;
+    spot.direction = normalize(centre - lamp);
+    cone = std::asin(radius / length(centre - lamp)) + 0.02f;
+    spot.cos_outer = std::cos(cone);
+    spot.cos_inner = std::cos(cone - 1e-4f);
+    spot.intensity = 1;
+    scene.lights.push_back(spot);
+    const Vec3f from{look_at.x, 4.0f, look_at.z + 1e-3f};
+    build(false, 0, camera_at(from, look_at, yfov), size, depth);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("bdpt: light tracing's splats are bitwise the same for 1 and 2 threads and a 2-part split") {
+  BallRig rig(16, 6, {0.9f, 0, -0.1f}, 0.5f, 64);
+  RenderSettings s = rig.settings;
+  s.spp = 16;
+  s.seed = 3;
+  auto sums_of = [&](int threads, int first, int end) {
+    RenderSettings r = s;
+    r.threads = threads;
+    r.first_sample = first;
+    r.spp = end;
+    std::vector<SampleSums> sums;
+    PassControl control;
+    control.sums = &sums;
+    RenderStats stats;
+    PassReport report;
+    render_passes(*rig.bdpt, *rig.camera, r, control, stats, report);
+    REQUIRE(sums.size() == 1);
+    return sums[0];
+  };
+  const SampleSums one = sums_of(1, 0, 16), two = sums_of(2, 0, 16);
+  SampleSums split = sums_of(2, 0, 5);
+  split.add(sums_of(1, 5, 16));
+  CHECK(one.xyz == two.xyz);
+  CHECK(one.xyz == split.xyz);
+  // The splats are there: t = 1 alone gives a non-black image here.
+  rig.bdpt->only_strategy(2, 1);
+  const Film f = rig.render(*rig.bdpt, 4, 1);
+  double y = 0;
+  for (size_t i = 1; i < f.xyz.size(); i += 3) y += f.xyz[i];
+  CHECK(y > 0);
+}
+
+namespace {
+
+// Brute force: the irradiance the ball focuses onto the floor (y = 0), a
+// deterministic trace of an analytic sphere with the exact Fresnel factor
+// (every branch of reflection and refraction to 6 interactions, weighted),
+// binned on a grid of cells; plus the lamp's direct light where the ball
+// does not shadow. Returns E(x, z) in lux per cell (intensity 1 cd).
+struct Irradiance {
+  float x0, z0, cell;
+  int n;
+  std::vector<double> e;
+  double at(float x, float z) const {
+    const int i = int((x - x0) / cell), j = int((z - z0) / cell);
+    if (i < 0 || j < 0 || i >= n || j >= n) return 0;
+    return e[size_t(j) * size_t(n) + size_t(i)];
+  }
+};
+
+float fresnel(float cos_i, float eta) {  // eta = n_t / n_i
+  const float s2 = (1 - cos_i * cos_i) / (eta * eta);
+  if (s2 >= 1) return 1;
+  const float ct = std::sqrt(1 - s2);
+  const float rs = (cos_i - eta * ct) / (cos_i + eta * ct), rp = (eta * cos_i - ct) / (eta * cos_i + ct);
+  return 0.5f * (rs * rs + rp * rp);
+}
+
+void trace_ball(const BallRig& b, Vec3f o, Vec3f d, double w, bool inside, int depth, Irradiance& out) {
+  if (depth > 6) return;
+  // Sphere intersection.
+  const Vec3f oc = o - b.centre;
+  const float bq = dot(oc, d), c = dot(oc, oc) - b.radius * b.radius;
+  const float disc = bq * bq - c;
+  float t = -1;
+  if (disc > 0) {
+    const float sq = std::sqrt(disc);
+    t = inside ? -bq + sq : -bq - sq;
+    if (t < 1e-5f) t = inside ? -1 : -bq + sq;
+  }
+  if (t < 1e-5f) {
+    if (inside || d.y >= 0) return;
+    const float tf = -o.y / d.y;  // the floor
+    const Vec3f p = o + d * tf;
+    const int i = int((p.x - out.x0) / out.cell), j = int((p.z - out.z0) / out.cell);
+    if (i >= 0 && j >= 0 && i < out.n && j < out.n) out.e[size_t(j) * size_t(out.n) + size_t(i)] += w;
+    return;
+  }
+  const Vec3f p = o + d * t;
+  Vec3f n = normalize(p - b.centre);
+  if (inside) n = -n;
+  const float cos_i = -dot(d, n);
+  const float eta = inside ? 1.0f / b.ior : b.ior;
+  const float F = fresnel(cos_i, eta);
+  const Vec3f r = d + n * (2 * cos_i);
+  trace_ball(b, p, r, w * F, inside, depth + 1, out);
+  if (F < 1) {
+    const float s2 = (1 - cos_i * cos_i) / (eta * eta);
+    const Vec3f tr = normalize(d / eta + n * (cos_i / eta - std::sqrt(1 - s2)));
+    trace_ball(b, p, tr, w * (1 - F), !inside, depth + 1, out);
+  }
+}
+
+Irradiance brute_force(const BallRig& b, float x0, float z0, float size, int cells, int rays_side) {
+  Irradiance out{x0, z0, size / float(cells), cells, std::vector<double>(size_t(cells) * size_t(cells), 0.0)};
+  // Directions uniform in the spot's cone (solid angle 2π(1 − cos θ)), a
+  // stratified grid of rays_side² (each carries intensity × dω of flux).
+  const Frame f = Frame::from_normal(normalize(b.centre - b.lamp));
+  const double omega = 2 * M_PI * (1 - std::cos(double(b.cone)));
+  const double flux = omega / double(rays_side) / double(rays_side);
+  for (int i = 0; i < rays_side; ++i)
+    for (int j = 0; j < rays_side; ++j) {
+      const float u1 = (float(i) + 0.5f) / float(rays_side), u2 = (float(j) + 0.5f) / float(rays_side);
+      const float z = 1 - u1 * (1 - std::cos(b.cone)), s = std::sqrt(std::max(0.0f, 1 - z * z)), ph = 2 * float(M_PI) * u2;
+      const Vec3f d = f.to_world({s * std::cos(ph), s * std::sin(ph), z});
+      trace_ball(b, b.lamp, d, flux, false, 0, out);
+    }
+  const double area = double(out.cell) * double(out.cell);
+  for (double& v : out.e) v /= area;
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("bdpt: a point light behind a glass ball focuses the irradiance a brute-force trace predicts") {
+  // The camera looks straight down at the floor where the ball throws its
+  // caustic (about x = 1); the ball itself is outside the view.
+  const Vec3f target{1.0f, 0, -0.1f};
+  BallRig rig(24, 8, target, 0.16f);
+  const float half = 4.0f * std::tan(0.08f) * 1.05f;  // the view's half width on the floor, with margin
+  const Irradiance ref = brute_force(rig, target.x - half, target.z - half, 2 * half, 192, 1400);
+  {
+    double total = 0;
+    for (double v : ref.e) total += v;
+    MESSAGE("binned " << total * double(ref.cell) * double(ref.cell) << " lm of " << 2 * M_PI * (1 - std::cos(double(rig.cone))));
+  }
+  const Film f = rig.render(*rig.bdpt, 256, 11);
+  const Film p = rig.render(*rig.path, 16, 11);
+  const int n = rig.settings.width;
+  double sum_bdpt = 0, sum_ref = 0, sum_path = 0;
+  int checked = 0;
+  for (int by = 0; by < n / 8; ++by)
+    for (int bx = 0; bx < n / 8; ++bx) {
+      double b = 0, r = 0;
+      for (int y = by * 8; y < by * 8 + 8; ++y)
+        for (int x = bx * 8; x < bx * 8 + 8; ++x) {
+          b += f.pixel(x, y)[1] / 64;
+          sum_path += p.pixel(x, y)[1];
+          // The reference radiance of the floor (albedo 0.5): 0.5 E / π,
+          // E averaged over the pixel's footprint (4×4 rays).
+          double e = 0;
+          for (int k = 0; k < 16; ++k) {
+            const Ray ray = rig.camera->generate(float(x) + (float(k % 4) + 0.5f) / 4, float(y) + (float(k / 4) + 0.5f) / 4);
+            const float t = -ray.o.y / ray.d.y;
+            e += ref.at(ray.o.x + ray.d.x * t, ray.o.z + ray.d.z * t) / 16;
+          }
+          r += 0.5 * e / M_PI / 64;
+        }
+      sum_bdpt += b, sum_ref += r;
+      if (r < 0.02 * (sum_ref / double(by * (n / 8) + bx + 1))) continue;
+      ++checked;
+      INFO("block " << bx << "," << by << ": bdpt " << b << ", brute force " << r);
+      CHECK(std::abs(b / r - 1) < 0.05);
+    }
+  MESSAGE("caustic: bdpt " << sum_bdpt << ", brute force " << sum_ref << ", path tracer " << sum_path);
+  CHECK(checked >= 4);
+  CHECK(std::abs(sum_bdpt / sum_ref - 1) < 0.03);
+  // The path tracer cannot find the focused light (a delta light through
+  // a delta interface): it sees only light that reaches the floor first.
+  CHECK(sum_path < 0.02 * sum_ref);
+}
+
+// Over the whole image (unweighted strategies are noisy; each is also
+// checked with MIS against the path tracer per block by the tests above).
+// The power: a 2% bias of a strategy of depth 1 gives z ≥ 6, a 13% bias of
+// one of depth 2.
+TEST_CASE("bdpt: every strategy (s, t) alone, unweighted, is unbiased") {
+  // A floor, a box and a square lamp facing down: every strategy can
+  // sample every path (no delta vertices), so each one alone estimates the
+  // light of its path length, which the path tracer gives as the difference
+  // of two depth limits on the same random numbers. The box floats: an
+  // unweighted connection between two surfaces meeting at a corner has
+  // unbounded variance (G ~ 1/d²), no test could judge its mean.
+  Rig rig;
+  floor_and_box(rig.scene, true, 0.25f);
+  Material lamp = diffuse(0, 0, 0);
+  lamp.emissive[0] = lamp.emissive[1] = lamp.emissive[2] = 1;
+  rig.scene.materials.push_back(lamp);
+  test::TestMesh q = test::quad(1.5f);
+  for (size_t i = 0; i < q.normals.size(); i += 3) q.normals[i + 1] = -1;
+  for (size_t i = 0; i < q.indices.size(); i += 3) std::swap(q.indices[i + 1], q.indices[i + 2]);
+  add_mesh(rig.scene, {primitive(q, 2, {0.1f, 1.4f, 0})});
+  rig.build(false, 0, camera_at({0.4f, 1.3f, 2.2f}, {-0.2f, 0.3f, -0.2f}, 0.8f), 16, 2);
+  RenderSettings s = rig.settings;
+  auto path_depth = [&](int depth, int spp, uint64_t seed) {
+    RenderSettings r = s;
+    r.max_depth = depth;
+    r.spp = spp;
+    r.seed = seed;
+    const MultiChannelPathIntegrator pt(rig.scene, *rig.tracer,
+                                        std::vector<MultiChannelPathIntegrator::Channel>{{rig.ctx, rig.lights.get()}},
+                                        std::vector<const EmissionSpectrum*>{&rig.emission}, depth);
+    RenderStats stats;
+    PassReport report;
+    return std::move(render_passes(pt, *rig.camera, r, PassControl{}, stats, report)[0]);
+  };
+  for (int depth = 1; depth <= 2; ++depth)
+    for (int t = 1; t <= depth + 2; ++t) {
+      const int sl = depth + 2 - t;
+      if (sl == 1 && t == 1) continue;
+      INFO("strategy s=" << sl << " t=" << t);
+      MESSAGE("strategy s=" << sl << " t=" << t);
+      const CameraImportance imp(rig.camera_desc, 16, 16);
+      BdptIntegrator one(rig.scene, *rig.tracer, *rig.lights, rig.ctx, nullptr, imp, depth);
+      one.only_strategy(sl, t);
+      agree_fn(
+          [&](int spp, uint64_t seed) {
+            Film hi = path_depth(depth, spp, seed), lo = path_depth(depth - 1, spp, seed);
+            for (size_t i = 0; i < hi.xyz.size(); ++i) hi.xyz[i] -= lo.xyz[i];
+            return hi;
+          },
+          [&](int spp, uint64_t seed) { return rig.render(one, spp, seed); }, 16, depth == 1 ? 256 : 192,
+          depth == 1 ? 256 : 192, 8, depth == 1 ? 6 : 0.8, 16);
+    }
+}
+
+namespace {
+
+test::TestMesh closed_box(Vec3f lo, Vec3f hi) {
+  test::TestMesh b;
+  auto face = [&](std::initializer_list<Vec3f> poly) {
+    const std::vector<Vec3f> p(poly);
+    const Vec3f n = normalize(cross(p[1] - p[0], p[2] - p[0]));
+    const uint32_t base = uint32_t(b.positions.size() / 3);
+    for (const Vec3f& v : p) {
+      b.positions.insert(b.positions.end(), {v.x, v.y, v.z});
+      b.normals.insert(b.normals.end(), {n.x, n.y, n.z});
+    }
+    b.indices.insert(b.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+  };
+  const float x0 = lo.x, y0 = lo.y, z0 = lo.z, x1 = hi.x, y1 = hi.y, z1 = hi.z;
+  face({{x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}});
+  face({{x0, y0, z0}, {x0, y1, z0}, {x1, y1, z0}, {x1, y0, z0}});
+  face({{x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1}});
+  face({{x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}, {x0, y1, z0}});
+  face({{x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}, {x1, y1, z0}});
+  face({{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}});
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("bdpt: white furnace with white diffuse boxes inside a glass block") {
+  // Lossless everything under a uniform sky: the radiance inside the glass
+  // is n² that outside, the boxes reflect it and the camera sees the sky's
+  // radiance everywhere (depth 60: Russian roulette, not the limit, ends
+  // the paths trapped by total internal reflection).
+  Rig rig;
+  Material white = diffuse(1, 1, 1);
+  white.specular = 0;
+  rig.scene.materials = {glass(1.5f), white};
+  add_mesh(rig.scene, {primitive(closed_box({-0.6f, -0.6f, -0.6f}, {0.6f, 0.6f, 0.6f}), 0),
+                       primitive(closed_box({-0.45f, -0.5f, -0.45f}, {0.45f, -0.4f, 0.45f}), 1),
+                       primitive(closed_box({-0.2f, -0.4f, -0.2f}, {0.15f, 0.0f, 0.15f}), 1)});
+  rig.build(true, 1.0f, camera_at({0.8f, 1.2f, 2.2f}, {0, -0.2f, 0}, 0.45f), 16, 60);
+  const Film f = rig.render(*rig.bdpt, 64, 5);
+  double mean = 0;
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) mean += f.pixel(x, y)[1] / 256;
+  MESSAGE("furnace mean " << mean);
+  CHECK(std::abs(mean - 1) < 0.02);
+}
