@@ -32,6 +32,11 @@ void add_compare_command(CLI::App& app) {
   sub->add_option("--de-scale", opt->max_de, "ΔE00 at the top of the ΔE maps' colour scale")
       ->check(CLI::Range(0.01, 100.0))->capture_default_str();
   add_deprecated_alias(sub, "--max-de", "--de-scale", opt->max_de);
+  sub->add_option("--noise-threshold", base.settings.noise_threshold,
+                  "adaptive sampling: a pixel stops when it and its 3x3 neighbours have a relative standard error of "
+                  "their X, Y and Z below T in every channel and illuminant (docs/adaptive-sampling.md); --spp is the most");
+  sub->add_option("--min-spp", base.settings.min_spp, "adaptive sampling: samples every pixel gets before it may stop")
+      ->capture_default_str();
   sub->add_flag("--no-white-balance", *no_white_balance, "show the images without per-illuminant white balance");
   sub->add_flag("--html", opt->html,
                 "also write DIR/index.html: one self-contained page with the grid, pixel readout, flip/swipe, "

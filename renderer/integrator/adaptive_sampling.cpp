@@ -8,7 +8,8 @@ namespace prism::render {
 AdaptiveSampling::AdaptiveSampling(int width, int height, int films, double threshold, int min_spp, int max_spp)
     : width_(width), height_(height), films_(films), threshold_(threshold), min_spp_(uint32_t(std::max(min_spp, 0))),
       max_spp_(uint32_t(max_spp)), count_(size_t(width) * size_t(height), 0),
-      sq_(size_t(width) * size_t(height) * size_t(films) * 3, 0), error_(size_t(width) * size_t(height), INFINITY),
+      sq_(size_t(width) * size_t(height) * size_t(films) * 3, 0),
+      carry_(size_t(width) * size_t(height) * size_t(films) * 3, 0.0), error_(size_t(width) * size_t(height), INFINITY),
       active_(size_t(width) * size_t(height), 1), active_count_(size_t(width) * size_t(height)) {}
 
 void AdaptiveSampling::update(const std::vector<SampleSum>& sums) {
@@ -20,15 +21,16 @@ void AdaptiveSampling::update(const std::vector<SampleSum>& sums) {
       for (size_t i = 0; i < n * 3; ++i) mean_img[i] += from_fixed(sums[p * n * 3 + i]) / double(count_[p]);
   for (double& m : mean_img) m /= double(pixels);
   for (size_t p = 0; p < pixels; ++p) {
-    const double N = count_[p];
-    float e = N < 2 ? INFINITY : 0.0f;
-    if (N >= 2)
+    const double N = count_[p], nb = double(count_[p] / uint32_t(kBatch));
+    float e = nb < kMinBatches ? INFINITY : 0.0f;
+    if (nb >= kMinBatches)
       for (size_t i = 0; i < n * 3; ++i) {
         if (!(mean_img[i] > 0)) continue;  // a black image: nothing to resolve
-        const double s = from_fixed(sums[p * n * 3 + i]), q = from_fixed(sq_[p * n * 3 + i]);
-        const double var = std::max(0.0, (q - s * s / N) / (N - 1));
-        const double se = std::sqrt(var / N);
-        const double mean = std::max(s / N, kDarkFloor * mean_img[i]);
+        const double total = from_fixed(sums[p * n * 3 + i]);
+        const double s = (total - carry_[p * n * 3 + i]) / kBatch, q = from_fixed(sq_[p * n * 3 + i]);
+        const double var = std::max(0.0, (q - s * s / nb) / (nb - 1));
+        const double se = std::sqrt(var / nb);
+        const double mean = std::max(total / N, kDarkFloor * mean_img[i]);
         e = std::max(e, float(se / mean));
       }
     error_[p] = e;

@@ -2,13 +2,22 @@
 // Adaptive sampling (issue 30, docs/adaptive-sampling.md): which pixels the
 // next pass of the image loop renders.
 //
-// Error estimate. Per pixel and film the loop keeps, beside the exact sums
-// of X, Y, Z, the exact sums of X², Y², Z² (sample_sums.h: fixed-point
-// integers), so after N samples the standard error of the pixel's mean of
-// each component c is
-//   se_c = sqrt((Σc² − (Σc)²/N) / ((N − 1) N)),
-// a deterministic function of integers (any thread count). The pixel's
-// error is the largest relative standard error of its X, Y, Z,
+// Error estimate. The hero wavelength is stratified over a pixel's
+// samples (base/wavelength_sequence.h), so the samples are not independent
+// and their sample variance overstates the error of their mean (most of a
+// directly seen sky's variance is wavelength noise the strata cancel).
+// Batch means instead: samples kB·b … kB·b + kB − 1 of a pixel (aligned,
+// kBatch = 8) hold one point in each of 8 wavelength strata, and their mean
+// m_b is one stratified estimate; the batch means are (nearly) independent
+// — Owen scrambling makes them slightly negatively correlated, so the
+// estimate errs on the safe side. Per pixel, film and component c the loop
+// keeps Σ m_b² exactly (sample_sums.h fixed point) and the running sum of
+// the batch under way (a double, summed in k order: the same for any pass
+// split or thread count). After nb ≥ kMinBatches complete batches
+//   se_c = sqrt((Σ m_b² − (Σ m_b)²/nb) / ((nb − 1) nb)),
+// Σ m_b = (the pixel's sum − the open batch's) / kBatch; before, the
+// error is infinite (the pixel samples on). The pixel's error is the
+// largest relative standard error of its X, Y, Z,
 //   e = max_c se_c / max(c̄, kDarkFloor · c̄_img),
 // c̄ the pixel's mean and c̄_img the image's: components darker than 5% of
 // the image's mean are judged against 5% of it (their noise is invisible
@@ -35,12 +44,16 @@ namespace prism::render {
 class AdaptiveSampling {
  public:
   static constexpr double kDarkFloor = 0.05;
+  static constexpr int kBatch = 8;       // samples per batch (see above)
+  static constexpr int kMinBatches = 4;  // before: no estimate (32 samples)
   AdaptiveSampling(int width, int height, int films, double threshold, int min_spp, int max_spp);
 
-  // Sample counts so far and the exact Σ X², Σ Y², Σ Z² per pixel × film.
+  // Sample counts so far; per pixel × film × XYZ the exact Σ m_b² of the
+  // complete batches and the open batch's running sum.
   std::vector<uint32_t>& counts() { return count_; }
   const std::vector<uint32_t>& counts() const { return count_; }
   SampleSum* squares(size_t pixel) { return &sq_[pixel * size_t(films_) * 3]; }
+  double* carry(size_t pixel) { return &carry_[pixel * size_t(films_) * 3]; }
   bool active(size_t pixel) const { return active_[pixel] != 0; }
   size_t active_pixels() const { return active_count_; }
 
@@ -56,6 +69,7 @@ class AdaptiveSampling {
   uint32_t min_spp_, max_spp_;
   std::vector<uint32_t> count_;
   std::vector<SampleSum> sq_;
+  std::vector<double> carry_;
   std::vector<float> error_;
   std::vector<uint8_t> active_;
   size_t active_count_;

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "renderer/base/deferred.h"
+#include "renderer/base/wavelength_sequence.h"
 #include "renderer/integrator/adaptive_sampling.h"
 #include "renderer/integrator/pass_schedule.h"
 #include "common/progress.h"
@@ -58,13 +59,16 @@ struct PixelJob {
   int x, y;
   uint64_t pixel;
   int k0, k1;
+  uint32_t scramble = wavelength_scramble(seed, pixel);  // base/wavelength_sequence.h
 };
 
-// A sample's camera ray and wavelengths (sampler dimension block 0).
-inline Ray camera_sample(const PixelJob& j, PixelSampler& sampler, Wavelengths& wl) {
+// A sample's camera ray and wavelengths (sampler dimension block 0). The
+// hero wavelength is stratified over the pixel's samples k
+// (base/wavelength_sequence.h); the third number picks the hero lane.
+inline Ray camera_sample(const PixelJob& j, PixelSampler& sampler, Wavelengths& wl, int k) {
   sampler.start_dimension(kCameraDims);
   const float jx = sampler.next(), jy = sampler.next(), ul = sampler.next();
-  wl = j.integrator.wavelengths().sample(ul);
+  wl = j.integrator.wavelengths().sample(stratified_wavelength_u(j.scramble, uint32_t(k), ul));
   if (j.camera.has_lens()) [[unlikely]] {
     // The aperture point: two more numbers of the camera's block, drawn
     // only with a lens, so pinhole renders keep their random numbers.
@@ -74,29 +78,39 @@ inline Ray camera_sample(const PixelJob& j, PixelSampler& sampler, Wavelengths& 
   return j.camera.generate(float(j.x) + jx, float(j.y) + jy);
 }
 
+// Adaptive sampling's batch sums (adaptive_sampling.h): sample k's XYZ
+// into the pixel's running batch, and a completed batch's mean squared
+// into Σ m². In k order, per pixel: the same doubles for any pass split.
+inline void add_to_batch(const Vec3& xyz, int k, SampleSum* sq, double* carry) {
+  for (int c = 0; c < 3; ++c) carry[c] += xyz[size_t(c)];
+  if ((k + 1) % AdaptiveSampling::kBatch == 0)
+    for (int c = 0; c < 3; ++c) {
+      const double m = carry[c] / AdaptiveSampling::kBatch;
+      sq[c] += to_fixed(m * m);
+      carry[c] = 0;
+    }
+}
+
 // One film, no spectral bins (`prism render`): the per-sample loop of
 // most renders, apart from the general one below (together they made the
 // pass loop 8.4 KB of code beside the path vertex's; this one is 3.1 KB,
 // in the hot text).
-// Adaptive: also Σ X², Σ Y², Σ Z² into sq[0..2] (adaptive_sampling.h).
+// Adaptive: also the batch sums of X, Y, Z (add_to_batch).
 template <bool Adaptive>
 [[gnu::noinline]] PRISM_HOT void one_film_samples(const PixelJob& j, uint64_t& rays, SampleSum* acc,
-                                                  SampleSum* sq = nullptr) {
-  SampleSum s0[3] = {0, 0, 0}, q[3] = {0, 0, 0};
+                                                  SampleSum* sq = nullptr, double* carry = nullptr) {
+  SampleSum s0[3] = {0, 0, 0};
   for (int k = j.k0; k < j.k1; ++k) {
     PixelSampler sampler(j.seed, j.pixel, uint32_t(k));
     Wavelengths wl;
-    const Ray ray = camera_sample(j, sampler, wl);
+    const Ray ray = camera_sample(j, sampler, wl, k);
     Spectral L;
     j.integrator.radiance(ray, wl, sampler, rays, &L);
     const Vec3 xyz = xyz_of_sample(L, wl, j.cmf);
     for (int c = 0; c < 3; ++c) s0[c] += to_fixed(xyz[size_t(c)]);
-    if constexpr (Adaptive)
-      for (int c = 0; c < 3; ++c) q[c] += to_fixed(xyz[size_t(c)] * xyz[size_t(c)]);
+    if constexpr (Adaptive) add_to_batch(xyz, k, sq, carry);
   }
   for (int c = 0; c < 3; ++c) acc[c] += s0[c];
-  if constexpr (Adaptive)
-    for (int c = 0; c < 3; ++c) sq[c] += q[c];
 }
 
 // A thread's buffers for all_film_samples.
@@ -112,7 +126,7 @@ struct PixelScratch {
 // integer addition is associative).
 [[gnu::noinline]] void all_film_samples(const PixelJob& j, int n, std::vector<SpectralFilm>* spectral,
                                         PixelScratch& sc, uint64_t& rays, SampleSum* acc, SampleSum* coverage,
-                                        SampleSum* catcher, SampleSum* sq) {
+                                        SampleSum* catcher, SampleSum* sq, double* carry) {
   SampleSum covered = 0, caught[3] = {0, 0, 0};
   const size_t nb = sc.bins.size() / size_t(n);
   std::fill(sc.bins.begin(), sc.bins.end(), 0.0);
@@ -120,7 +134,7 @@ struct PixelScratch {
   for (int k = j.k0; k < j.k1; ++k) {
     PixelSampler sampler(j.seed, j.pixel, uint32_t(k));
     Wavelengths wl;
-    const Ray ray = camera_sample(j, sampler, wl);
+    const Ray ray = camera_sample(j, sampler, wl, k);
     if (coverage) {
       AlphaSample a;
       j.integrator.radiance(ray, wl, sampler, rays, sc.L.data(), &a);
@@ -136,8 +150,7 @@ struct PixelScratch {
     for (int i = 0; i < n; ++i) {
       const Vec3 xyz = xyz_of_sample(sc.L[size_t(i)], wl, j.cmf);
       for (int c = 0; c < 3; ++c) sc.pixel_sum[size_t(i * 3 + c)] += to_fixed(xyz[size_t(c)]);
-      if (sq)
-        for (int c = 0; c < 3; ++c) sq[i * 3 + c] += to_fixed(xyz[size_t(c)] * xyz[size_t(c)]);
+      if (sq) add_to_batch(xyz, k, sq + i * 3, carry + i * 3);
     }
     if (nb)
       for (int i = 0; i < n; ++i) (*spectral)[size_t(i)].add(&sc.bins[size_t(i) * nb], wl, sc.L[size_t(i)]);
@@ -239,11 +252,12 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
           const int a0 = int(count), a1 = std::min(a0 + samples, s.spp);
           const PixelJob job{integrator, camera, cmf, s.seed, x, y, pixel, a0, a1};
           if (n == 1 && !control.alpha)
-            one_film_samples<true>(job, local_rays, acc, adapt->squares(size_t(pixel)));
+            one_film_samples<true>(job, local_rays, acc, adapt->squares(size_t(pixel)), adapt->carry(size_t(pixel)));
           else
             all_film_samples(job, n, nullptr, *scratch, local_rays, acc,
                              control.alpha ? &coverage[size_t(pixel)] : nullptr,
-                             catcher.empty() ? nullptr : &catcher[3 * size_t(pixel)], adapt->squares(size_t(pixel)));
+                             catcher.empty() ? nullptr : &catcher[3 * size_t(pixel)], adapt->squares(size_t(pixel)),
+                             adapt->carry(size_t(pixel)));
           count = uint32_t(a1);
         }
         rays += local_rays;
@@ -267,7 +281,7 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
             else
               all_film_samples(job, n, control.spectral, scratch, local_rays, acc,
                                control.alpha ? &coverage[size_t(pixel)] : nullptr,
-                               catcher.empty() ? nullptr : &catcher[3 * size_t(pixel)], nullptr);
+                               catcher.empty() ? nullptr : &catcher[3 * size_t(pixel)], nullptr, nullptr);
           }
         rays += local_rays;
         const int d = ++done;

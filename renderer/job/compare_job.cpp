@@ -108,10 +108,11 @@ CompareResult run_compare_job(const CompareJob& job) {
   // weights on the emission (MultiChannelPathIntegrator).
   std::vector<std::unique_ptr<LightSet>> lights;
   std::vector<MultiChannelPathIntegrator::Channel> chans;
+  const Vec3f viewer = camera.origin();
   for (size_t c = 0; c < job.channels.size(); ++c) {
     const SpectralContext ctx{ups[c].get(), emissions[0].get(), job.channels[c].truth ? &measured : nullptr};
     lights.push_back(
-        std::make_unique<LightSet>(scene, ctx, env, b.env_strength, env_map.get(), b.env_hidden, selection));
+        std::make_unique<LightSet>(scene, ctx, env, b.env_strength, env_map.get(), b.env_hidden, selection, &viewer));
     chans.push_back({ctx, lights.back().get()});
   }
   std::vector<const EmissionSpectrum*> ems;
@@ -128,6 +129,7 @@ CompareResult run_compare_job(const CompareJob& job) {
   PassReport report;
   out.films = render_passes(integrator, camera, s, control, out.stats, report);
   out.spp = report.spp;
+  out.spp_mean = report.spp_mean, out.spp_min = report.spp_min;
   out.stopped = report.stopped;
   out.out_of_time = report.out_of_time;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -248,6 +250,25 @@ void write_channel_exrs(const CompareOptions& o, const std::vector<ChannelSpec>&
     }
 }
 
+// Adaptive sampling in compare (docs/adaptive-sampling.md): one pass of
+// every channel and illuminant, so they keep the same paths; a pixel stops
+// on the largest error of any film. A --truth scene is a second pass whose
+// pixels would stop elsewhere (other paths): refused, as spectral films are
+// (rendered at a fixed --spp, as by render).
+void check_adaptive_compare(const CompareOptions& o, const std::vector<ChannelSpec>& channels) {
+  const RenderSettings& s = o.base.settings;
+  if (s.noise_threshold == 0) return;
+  if (!(s.noise_threshold > 0) || !std::isfinite(s.noise_threshold))
+    throw Error("--noise-threshold: must be a positive relative error (e.g. 0.01)");
+  if (s.min_spp < 1) throw Error("--min-spp: must be at least 1");
+  if (!o.base.spectral.empty()) throw Error("--noise-threshold: spectral films are rendered at a fixed --spp");
+  for (const auto& c : channels)
+    if (c.truth && !o.truth_scene.empty())
+      throw Error("--noise-threshold: the --truth scene renders in a second pass, whose pixels would stop after other "
+                  "samples than the first pass's (not the same paths); put the measured materials in SCENE or drop "
+                  "--noise-threshold");
+}
+
 }  // namespace
 
 CompareRenders render_compare(const CompareOptions& options) {
@@ -268,6 +289,7 @@ CompareRenders render_compare(const CompareOptions& options) {
   parse_tone_curve(o.base.tonemap);                 // and on a bad --tonemap
   if (!(o.base.time_limit >= 0) || !std::isfinite(o.base.time_limit)) throw Error("--time-limit: must be >= 0 seconds");
   const std::vector<ChannelSpec> channels = parse_channels(names, o.base.space);
+  check_adaptive_compare(o, channels);
   std::string reference = o.reference;
   if (reference.empty()) reference = std::find(names.begin(), names.end(), "truth") != names.end() ? "truth" : channels[0].name;
   size_t ref = channels.size();
@@ -343,12 +365,14 @@ CompareRenders render_compare(const CompareOptions& options) {
     whites = r.illuminant_white;
     seconds += r.seconds;
   };
-  int spp = 0;
+  int spp = 0, spp_min = 0;
+  double spp_mean = 0;
   bool stopped = false, out_of_time = false;
   if (!main_channels.empty()) {
     job.channels = main_channels;
     const CompareResult r = run_compare_job(job);
     spp = r.spp, stopped = r.stopped, out_of_time = r.out_of_time;
+    spp_mean = r.spp_mean, spp_min = r.spp_min;
     place(r, main_channels);
   }
   if (!truth_channels.empty()) {
@@ -372,6 +396,7 @@ CompareRenders render_compare(const CompareOptions& options) {
   r.spectra = std::move(spectra);
   r.whites = whites;
   r.width = w, r.height = h, r.spp = spp;
+  r.spp_mean = spp_mean, r.spp_min = spp_min;
   r.stopped = stopped, r.out_of_time = out_of_time;
   r.seconds = seconds;
   return r;
@@ -457,8 +482,16 @@ CompareOutcome run_compare(const CompareOptions& options) {
     std::snprintf(line, sizeof line, "wrote %s/index.html (%.2f MB)\n", o.output.c_str(), double(page.size()) / 1048576.0);
     out.summary += line;
   }
-  std::snprintf(line, sizeof line, "rendered %zu channels x %zu illuminants in %.2f s -> %s/sheet.png, table.csv, table.json\n",
-                channels.size(), ils.size(), seconds, o.output.c_str());
+  std::string adaptive;
+  if (o.base.settings.noise_threshold > 0) {
+    char b[200];
+    std::snprintf(b, sizeof b, " (adaptive, noise threshold %g: mean %.1f, min %d, max %d spp)",
+                  o.base.settings.noise_threshold, rendered.spp_mean, rendered.spp_min, spp);
+    adaptive = b;
+  }
+  std::snprintf(line, sizeof line,
+                "rendered %zu channels x %zu illuminants at %d spp%s in %.2f s -> %s/sheet.png, table.csv, table.json\n",
+                channels.size(), ils.size(), spp, adaptive.c_str(), seconds, o.output.c_str());
   out.summary += line;
   out.spp = spp;
   if (stopped)

@@ -38,6 +38,8 @@ struct CompareResult {
   RenderStats stats;
   double seconds = 0;
   int spp = 0;                      // rendered (fewer than asked after a time limit or a stop)
+  double spp_mean = 0;              // adaptive sampling: the mean and least per pixel (spp: the most)
+  int spp_min = 0;
   bool stopped = false, out_of_time = false;
   bool truth_unmeasured = false;    // a truth channel, but no measured material in the scene
 };
@@ -84,6 +86,8 @@ struct CompareRenders {
   std::vector<SpectralFilm> spectra;  // parallel to films when options.base.spectral is set
   std::vector<Vec3> whites;           // XYZ of each illuminant's white (Y = 1)
   int width = 0, height = 0, spp = 0;
+  double spp_mean = 0;  // adaptive sampling (base.settings.noise_threshold): mean and least per pixel; spp the most
+  int spp_min = 0;
   bool stopped = false, out_of_time = false;
   double seconds = 0;
 };

@@ -431,8 +431,9 @@ RenderOutcome render_frame(const RenderJob& job, const LoadedJob& L, double load
                                                  : std::vector<unsigned char>{};
   out.key_mask = key_mask;
   const bool env = job.environment && (job.force_environment || L.env_map || scene.lights.empty());
+  const Vec3f viewer = camera.origin();
   const LightSet lights(scene, L.ctx, env, job.env_strength, L.env_map, job.env_hidden || job.transparent || L.catcher,
-                        parse_light_selection(job.light_sampler));
+                        parse_light_selection(job.light_sampler), &viewer);
   const PathIntegrator integrator(scene, *L.tracer, lights, L.ctx, s.max_depth);
   out.build_seconds = build_seconds + seconds_since(t0);
   if (spectral) out.spectral = SpectralFilm(s.width, s.height, L.bins);

@@ -17,8 +17,28 @@ LightSelection parse_light_selection(const std::string& name) {
   throw Error("--light-sampler: '" + name + "' is not one of bvh, power");
 }
 
+namespace {
+
+bool inside(const Bounds3f& b, const Vec3f& p) {
+  return p.x >= b.lo.x && p.y >= b.lo.y && p.z >= b.lo.z && p.x <= b.hi.x && p.y <= b.hi.y && p.z <= b.hi.z;
+}
+
+// Every primitive of a closed convex mesh opaque: nothing passes its shell
+// (no transmission, no alpha cut-outs), so from outside nothing reaches
+// its inside.
+bool opaque_shell(const Scene& scene, const Mesh& mesh) {
+  if (mesh.self_shadow != SelfShadow::NeverFacingOut && mesh.self_shadow != SelfShadow::NeverFacingIn) return false;
+  for (const MeshPrimitive& prim : mesh.primitives) {
+    const Material& m = scene.material(prim.material);
+    if (m.transmits() || m.alpha_mode != AlphaMode::Opaque) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 LightSet::LightSet(const Scene& scene, const SpectralContext& ctx, bool environment, float env_strength,
-                   const EnvironmentMap* env_map, bool env_hidden, LightSelection selection)
+                   const EnvironmentMap* env_map, bool env_hidden, LightSelection selection, const Vec3f* viewer)
     : scene_(scene), ctx_(ctx),
       env_(environment && (env_map ? env_map->emits() : env_strength > 0)), env_strength_(env_strength),
       env_map_(env_map), env_hidden_(env_hidden), selection_(selection) {
@@ -67,6 +87,15 @@ LightSet::LightSet(const Scene& scene, const SpectralContext& ctx, bool environm
       em.mirrored = inst.mirrored;
       em.self_shadow = mesh.self_shadow;
       em.shadow_bit = inst.shadow_bit;
+      if (mesh.self_shadow == SelfShadow::NeverFacingOut || mesh.self_shadow == SelfShadow::NeverFacingIn) {
+        // The world bounds of every vertex of the mesh (all its parts make the body).
+        for (const MeshPrimitive& part : mesh.primitives)
+          for (const Vec3f& v : part.positions) em.body.extend(inst.xf.point(v));
+        const Vec3f margin = em.body.diagonal() * 1e-3f + Vec3f{1e-6f, 1e-6f, 1e-6f};
+        em.body.lo = em.body.lo - margin, em.body.hi = em.body.hi + margin;
+      }
+      em.blocks_far_side = mat.double_sided && !em.body.empty() && opaque_shell(scene, mesh);
+      const bool outward_only = em.blocks_far_side && viewer && !inside(em.body, *viewer);
       emitters_.push_back(em);
       const int this_group = primitives++;
       for (uint32_t t = 0; t < prim.triangle_count(); ++t) {
@@ -101,7 +130,8 @@ LightSet::LightSet(const Scene& scene, const SpectralContext& ctx, bool environm
         b.w = normalize(b.w);
         b.cos_theta_o = 1;
         b.cos_theta_e = 0;
-        b.two_sided = mat.double_sided;
+        b.two_sided = mat.double_sided && !outward_only;
+        if (outward_only && mesh.self_shadow == SelfShadow::NeverFacingIn) b.w = -b.w;  // its back faces out
         tris_.push_back(tl);
         bounds.push_back(b);
         group.push_back(this_group);
@@ -291,6 +321,18 @@ PRISM_HOT bool LightSet::sample_triangle(size_t k, const Vec3f& p, float pmf, fl
   const Vec3f ng = normalize(em.mirrored ? -c : c);
   const float cos_l = dot(ng, -out.wi);
   if (cos_l <= 0 && !em.double_sided) return false;
+  // The inner side of a double-sided, opaque, closed convex emitter, seen
+  // from outside its bounds: the shadow ray would end on the body's near
+  // side (not culled: double-sided), so the
+  // sample contributes nothing; skip the ray (a double-sided Blender
+  // sphere draws such triangles for half its samples: the light BVH's
+  // two-sided bounds cannot tell them apart; docs/measurements/light-sampling.md).
+  // The pdf is unchanged: the sample is drawn as before and is zero.
+  if (em.blocks_far_side &&
+      ((em.self_shadow == SelfShadow::NeverFacingOut && cos_l < 0) ||
+       (em.self_shadow == SelfShadow::NeverFacingIn && cos_l > 0)) &&
+      !inside(em.body, p))
+    return false;
   // A shadow ray to a planar emitter, or to the side of a convex one that
   // faces the receiver, cannot be blocked by that emitter: skip its BVH.
   if (em.shadow_bit &&

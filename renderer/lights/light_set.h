@@ -58,9 +58,16 @@ class LightSet {
   // env_map (optional, outlives the set): the environment's radiance
   // (strength and rotation applied by the map); env_strength then only
   // gates it. env_hidden: camera rays that escape see black.
+  // viewer (optional): the camera's position. A double-sided, opaque,
+  // closed convex emitter of a large mesh (SelfShadow NeverFacingOut /
+  // NeverFacingIn) with the viewer outside its bounds shows no path its
+  // inner side: no ray from outside can pass its opaque shell. Its
+  // triangles then enter the light BVH one-sided, facing out, so that a
+  // receiver outside draws none behind the body (a Blender UV sphere's
+  // default: docs/measurements/light-sampling.md, "Blender's sphere").
   LightSet(const Scene& scene, const SpectralContext& ctx, bool environment, float env_strength,
            const EnvironmentMap* env_map = nullptr, bool env_hidden = false,
-           LightSelection selection = LightSelection::Bvh);
+           LightSelection selection = LightSelection::Bvh, const Vec3f* viewer = nullptr);
 
   // p: shading point, n: geometric normal on the side of the viewer (the
   // environment is sampled cosine-weighted around it).
@@ -160,6 +167,14 @@ class LightSet {
     bool mirrored;  // the instance mirrors: the front face is -e1 × e2
     SelfShadow self_shadow;  // of its mesh
     uint32_t shadow_bit;     // of its instance
+    // A closed convex mesh (self_shadow NeverFacingOut / NeverFacingIn):
+    // its instance's world bounds, a little enlarged. A receiver outside
+    // them is outside the body, so a triangle whose inner side faces it is
+    // hidden behind the body's near side (sample_triangle).
+    Bounds3f body;
+    // Double-sided with an opaque shell: its near side blocks every ray to
+    // its far side (sample_triangle skips those rays).
+    bool blocks_far_side = false;
   };
   std::vector<Emitter> emitters_;
   // Power selection: triangle k is BVH light punctual_.size() + k. Light

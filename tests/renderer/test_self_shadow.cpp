@@ -95,7 +95,7 @@ TEST_CASE("self-shadowing: a shadow ray that skips its convex emitter is one the
       REQUIRE(scene.instances[0].shadow_bit != 0);
       const RayTracer tracer(scene);
       const LightSet lights(scene, ctx, false, 0);
-      int skipped = 0, tested = 0, unexpected = 0;
+      int skipped = 0, tested = 0, unexpected = 0, rejected = 0;
       INFO("flip " << flip << " double-sided " << double_sided << " self-shadow " << int(scene.meshes[0].self_shadow));
       for (int k = 0; k < 4000; ++k) {
         const Vec3f p{4 * U(rng) - 2, 4 * U(rng) - 2, 4 * U(rng) - 2};
@@ -104,7 +104,10 @@ TEST_CASE("self-shadowing: a shadow ray that skips its convex emitter is one the
         Spectral E;
         for (int j = 0; j < kSpectralSamples; ++j) E[j] = emission.at(wl.lambda[j]);
         LightSample ls;
-        if (!lights.sample(p, {0, 0, 0}, wl, E, U(rng), U(rng), U(rng), ls)) continue;
+        if (!lights.sample(p, {0, 0, 0}, wl, E, U(rng), U(rng), U(rng), ls)) {
+          ++rejected;
+          continue;
+        }
         Ray shadow;
         shadow.o = p, shadow.d = ls.wi, shadow.tmax = ls.distance * (1 - 1e-3f);
         ++tested;
@@ -124,12 +127,19 @@ TEST_CASE("self-shadowing: a shadow ray that skips its convex emitter is one the
         shadow.tmax = INFINITY;  // masked, not even the far side
         CHECK_FALSE(tracer.occluded(shadow));
       }
-      CHECK(tested > 2000);
+      CHECK(tested + rejected > 2000);
       CHECK(unexpected <= tested / 200);
-      if (!double_sided)
+      if (!double_sided) {
+        CHECK(tested > 2000);
         CHECK(skipped == (flip ? 0 : tested));  // one-sided: every sample faces out, or none does
-      else
-        CHECK((skipped > tested / 5 && skipped < tested / 2));  // the near cap
+      } else {
+        // The far side from outside the body's bounds is rejected before a
+        // shadow ray (sample_triangle: the near side would block it), so the
+        // rays left are the near cap's, skipping the sphere, and the far
+        // side's from points inside the bounds.
+        CHECK(rejected > tested / 2);
+        CHECK(skipped > tested * 3 / 4);
+      }
     }
   // A dented emitter keeps every shadow ray.
   test::TestMesh dented = sphere;
@@ -142,5 +152,83 @@ TEST_CASE("self-shadowing: a shadow ray that skips its convex emitter is one the
     Spectral E(1.0f);
     LightSample ls;
     if (lights.sample({0, 2, 0}, {0, 0, 0}, wl, E, U(rng), U(rng), U(rng), ls)) CHECK(ls.shadow_mask == ~0u);
+  }
+}
+
+// A double-sided, opaque, closed convex emitter with the viewer outside
+// (LightSet's viewer, light_set.h): its triangles enter the light BVH
+// one-sided, facing out. From outside it then draws fewer triangles whose
+// inner side faces the receiver, and its NEE irradiance stays what the
+// two-sided BVH estimates (both unbiased; occlusion traced).
+TEST_CASE("self-shadowing: a double-sided convex emitter seen from outside is sampled facing out, unbiased") {
+  const test::TestMesh sphere = test::uv_sphere(0.5f, 64, 40);
+  test::SmoothUplifter up;
+  const Illuminant il = illuminant("D65");
+  const EmissionSpectrum emission(il);
+  const SpectralContext ctx{&up, &emission};
+  for (const bool flip : {false, true}) {
+    const Scene scene = emitter_scene(primitive(sphere, {0, 0, 0}, flip), true);
+    const RayTracer tracer(scene);
+    const Vec3f viewer{0, 0, 3};
+    const LightSet two_sided(scene, ctx, false, 0);
+    const LightSet outward(scene, ctx, false, 0, nullptr, false, LightSelection::Bvh, &viewer);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> U(0, 1);
+    for (const Vec3f p : {Vec3f{0, -1.5f, 0}, Vec3f{1.2f, 0.3f, -0.8f}, Vec3f{0.2f, 2.5f, 0.4f}}) {
+      const Vec3f n = normalize(-p);
+      INFO("flip " << flip << " self-shadow " << int(scene.meshes[0].self_shadow) << " receiver " << p.x << "," << p.y
+                   << "," << p.z);
+      // The pmf of triangles whose inner side faces p.
+      auto hidden_share = [&](const LightSet& l) {
+        double share = 0;
+        for (size_t i = 0; i < l.bvh_light_count(); ++i) {
+          const size_t t = i * 3;
+          const MeshPrimitive& m = scene.meshes[0].primitives[0];
+          const Vec3f a = m.positions[m.indices[t]], b = m.positions[m.indices[t + 1]], c = m.positions[m.indices[t + 2]];
+          const Vec3f ng = cross(b - a, c - a);
+          const bool inner_faces_p = (dot(ng, p - a) < 0) != flip;
+          if (inner_faces_p) share += l.bvh_light_pmf(p, n, int(i));
+        }
+        return share;
+      };
+      const double h2 = hidden_share(two_sided), h1 = hidden_share(outward);
+      INFO("pmf behind the body: two-sided " << h2 << ", outward " << h1);
+      CHECK(h2 > 0.45);
+      CHECK(h1 < h2);  // (the BVH's orientation cones are wide near its root: a far receiver gains little)
+      // NEE irradiance, mean and standard error, both ways.
+      auto irradiance = [&](const LightSet& l, double& se) {
+        const int N = 20000;
+        double s = 0, s2 = 0;
+        for (int k = 0; k < N; ++k) {
+          const Wavelengths wl = Wavelengths::sample(U(rng));
+          Spectral E;
+          for (int j = 0; j < kSpectralSamples; ++j) E[j] = emission.at(wl.lambda[j]);
+          LightSample ls;
+          double v = 0;
+          if (l.sample(p, n, wl, E, U(rng), U(rng), U(rng), ls)) {
+            Ray shadow;
+            shadow.o = p, shadow.d = ls.wi, shadow.tmax = ls.distance * (1 - 1e-4f);
+            shadow.mask = ls.shadow_mask;
+            if (!tracer.occluded(shadow))
+              v = double(ls.Li.average()) * std::max(0.0, double(dot(ls.wi, n))) / double(ls.pdf);
+          }
+          s += v, s2 += v * v;
+        }
+        const double mean = s / N;
+        se = std::sqrt(std::max(0.0, s2 / N - mean * mean) / N);
+        return mean;
+      };
+      double se2 = 0, se1 = 0;
+      const double e2 = irradiance(two_sided, se2), e1 = irradiance(outward, se1);
+      INFO("two-sided " << e2 << " +- " << se2 << ", outward " << e1 << " +- " << se1);
+      CHECK(e1 > 0);
+      CHECK(std::abs(e1 - e2) < 4 * std::sqrt(se1 * se1 + se2 * se2));
+    }
+    // The viewer inside the body: two-sided as before (its inner side is seen).
+    const Vec3f centre{0, 0, 0};
+    const LightSet inside(scene, ctx, false, 0, nullptr, false, LightSelection::Bvh, &centre);
+    double sum = 0;
+    for (size_t i = 0; i < inside.bvh_light_count(); ++i) sum += inside.bvh_light_pmf({0.1f, 0, 0}, {1, 0, 0}, int(i));
+    CHECK(sum == doctest::Approx(1.0).epsilon(1e-3));
   }
 }
