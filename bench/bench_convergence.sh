@@ -37,7 +37,7 @@
 #    measurement (64x36, 32x32), to keep the default run near 10 minutes.
 #
 # Env: SCENES (part 1; default "prism liquid sphere-lamp sphere-point
-# helmet-sky helmet-hdri cornell"), INTEGRATORS, BUDGET (s, 1), ROUNDS (2),
+# helmet-sky helmet-hdri cornell"; "none" skips part 1, and says so), INTEGRATORS, BUDGET (s, 1), ROUNDS (2),
 # T1 ("helmet cornell"; "none" skips part 2, and says so), DEPTH (scene's
 # own or 5 for the helmet), THREADS (2), CACHE (a folder keeping the
 # references between runs; default: none, a temporary folder).
@@ -107,11 +107,13 @@ render() {
 }
 spp_of() { sed -n 's/.* at \([0-9]*\) spp.*/\1/p; s/.*mean \([0-9.]*\),.*/\1/p' | tail -1; }
 
-echo "# part 1: equal time, $budget s per render, $rounds rounds (methods rotated), $threads threads"
-printf "%-12s %-14s %-7s %-8s %8s %9s %9s %9s %7s %7s %s\n" scene method T seconds spp global per-pixel caustic \
-  "pp/path" "ca/path" reference
+part1=${SCENES:-prism liquid sphere-lamp sphere-point helmet-sky helmet-hdri cornell}
+[ "$part1" = none ] && part1="" && echo "# part 1 (equal time) not run: SCENES=none"
+[ -n "$part1" ] && echo "# part 1: equal time, $budget s per render, $rounds rounds (methods rotated), $threads threads"
+[ -n "$part1" ] && printf "%-12s %-14s %-7s %-8s %8s %9s %9s %9s %7s %7s %s\n" scene method T seconds spp global \
+  per-pixel caustic "pp/path" "ca/path" reference
 methods=($integrators)
-for name in ${SCENES:-prism liquid sphere-lamp sphere-point helmet-sky helmet-hdri cornell}; do
+for name in $part1; do
   [ -n "${path[$name]:-}" ] || { echo "bench_convergence.sh: unknown scene '$name'" >&2; exit 2; }
   box=$(region "$name")
   refint=path

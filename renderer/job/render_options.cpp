@@ -43,9 +43,10 @@ std::string image_options(const RenderJob& j) {
   field(o, "max_depth", s.max_depth);
   field(o, "seed", double(s.seed));
   field(o, "illuminant", j.illuminant);
-  // Hero wavelengths from the illuminant (base/wavelength_distribution.h):
-  // parts of renders before it drew them elsewhere and are refused.
-  field(o, "wavelength_sampling", "light-xyz");
+  // Hero wavelengths from the illuminant (base/wavelength_distribution.h),
+  // stratified over a pixel's samples (base/wavelength_sequence.h): parts
+  // of renders before either drew them elsewhere and are refused.
+  field(o, "wavelength_sampling", "light-xyz-stratified");
   field(o, "environment", j.environment ? "1" : "0");
   field(o, "force_environment", j.force_environment ? "1" : "0");
   field(o, "env_strength", j.env_strength);
