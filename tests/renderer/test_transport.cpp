@@ -4,6 +4,7 @@
 // determinism across thread counts.
 #include <doctest/doctest.h>
 
+#include "renderer/base/wavelength_sequence.h"
 #include "renderer/scene/camera.h"
 #include "renderer/scene/ray_tracer.h"
 #include "renderer/gltf/loader.h"
@@ -85,10 +86,14 @@ TEST_CASE("white furnace: a white diffuse sphere vanishes in a uniform environme
     for (int x = 0; x < s.width; ++x) {
       Vec3 ref{0, 0, 0};
       for (int k = 0; k < s.spp; ++k) {
-        PixelSampler sampler(s.seed, uint64_t(y) * uint64_t(s.width) + uint64_t(x), uint32_t(k));
+        const uint64_t pixel = uint64_t(y) * uint64_t(s.width) + uint64_t(x);
+        PixelSampler sampler(s.seed, pixel, uint32_t(k));
         sampler.start_dimension(0);
         sampler.next(), sampler.next();
-        const Wavelengths wl = rig.integrator->multi().wavelengths().sample(sampler.next());
+        // camera_sample's wavelengths: stratified over the pixel's samples
+        // (base/wavelength_sequence.h), the hero lane from the third number.
+        const Wavelengths wl = rig.integrator->multi().wavelengths().sample(
+            stratified_wavelength_u(wavelength_scramble(s.seed, pixel), uint32_t(k), sampler.next()));
         Spectral E;
         for (int j = 0; j < kSpectralSamples; ++j) E[j] = rig.emission.at(wl.lambda[j]);
         const Vec3 xyz = xyz_of_sample(E, wl);
