@@ -9,6 +9,7 @@
 #include <ImfFrameBuffer.h>
 #include <ImfStringAttribute.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "common/error.h"
@@ -194,4 +195,50 @@ TEST_CASE("adaptive sampling: the EXR holds each pixel's spp (layer spp, mean/mi
   job.sample_begin = 0, job.sample_end = 32;
   job.output = (dir.path / "part.exr").string();
   CHECK_THROWS_WITH_AS(run_render_job(job), doctest::Contains("--samples: adaptive sampling"), Error);
+}
+
+// The batch-mean error estimate (adaptive_sampling.h) against the real
+// spread of pixel means over seeds. With the hero wavelength stratified
+// over a pixel's samples the whole 64-sample set is stratified more finely
+// than any batch, so batch means still overstate the error (measured: a
+// median of 5.8x here); single samples' variance (kBatch 1, the estimate
+// before the stratification) overstates it 20x. The estimate must stay on
+// the safe side and within 8x.
+TEST_CASE("adaptive sampling: the batch-mean error estimate matches the spread of pixel means over seeds") {
+  const Rig rig;
+  const int seeds = 12;
+  RenderSettings s = settings(1e-9, 0);  // never stops: every pixel takes 64 samples
+  const size_t pixels = size_t(s.width * s.height);
+  std::vector<double> sum(pixels * 3, 0), sum2(pixels * 3, 0), estimate(pixels, 0);
+  for (int k = 0; k < seeds; ++k) {
+    s.seed = 300 + uint64_t(k);
+    PassReport report;
+    const Film f = rig.render(s, report);
+    REQUIRE(report.spp_min == s.spp);
+    for (size_t p = 0; p < pixels; ++p) {
+      estimate[p] += double(report.pixel_error[p]) / seeds;
+      for (int c = 0; c < 3; ++c) {
+        const double v = f.pixel(int(p) % s.width, int(p) / s.width)[c];
+        sum[p * 3 + size_t(c)] += v, sum2[p * 3 + size_t(c)] += v * v;
+      }
+    }
+  }
+  // Per pixel the largest relative spread of X, Y, Z over seeds (the image
+  // is bright everywhere: the dark floor of the estimate does not enter).
+  std::vector<double> ratio;
+  for (size_t p = 0; p < pixels; ++p) {
+    double spread = 0;
+    for (int c = 0; c < 3; ++c) {
+      const double m = sum[p * 3 + size_t(c)] / seeds;
+      const double var = std::max(0.0, (sum2[p * 3 + size_t(c)] - seeds * m * m) / (seeds - 1));
+      if (m > 0) spread = std::max(spread, std::sqrt(var) / m);
+    }
+    if (spread > 0) ratio.push_back(estimate[p] / spread);
+  }
+  REQUIRE(ratio.size() > pixels / 2);
+  std::sort(ratio.begin(), ratio.end());
+  const double median = ratio[ratio.size() / 2];
+  MESSAGE("estimated / measured relative error, median over " << ratio.size() << " pixels: " << median);
+  CHECK(median > 0.6);
+  CHECK(median < 8.0);
 }
