@@ -59,7 +59,6 @@ struct PixelJob {
   int x, y;
   uint64_t pixel;
   int k0, k1;
-  uint32_t scramble = wavelength_scramble(seed, pixel);  // base/wavelength_sequence.h
 };
 
 // A sample's camera ray and wavelengths (sampler dimension block 0). The
@@ -68,7 +67,7 @@ struct PixelJob {
 inline Ray camera_sample(const PixelJob& j, PixelSampler& sampler, Wavelengths& wl, int k) {
   sampler.start_dimension(kCameraDims);
   const float jx = sampler.next(), jy = sampler.next(), ul = sampler.next();
-  wl = j.integrator.wavelengths().sample(stratified_wavelength_u(j.scramble, uint32_t(k), ul));
+  wl = j.integrator.wavelengths().sample(stratified_wavelength_u(wavelength_scramble(j.seed, j.pixel), uint32_t(k), ul));
   if (j.camera.has_lens()) [[unlikely]] {
     // The aperture point: two more numbers of the camera's block, drawn
     // only with a lens, so pinhole renders keep their random numbers.
