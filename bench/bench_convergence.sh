@@ -16,9 +16,12 @@
 #    T = 0.7 x the per-pixel RMSE of a path probe of BUDGET s, at most 0.02
 #    (below what fixed sampling reaches, so the pixels at or under it stop
 #    and the others get their time; the cap keeps a caustic scene's
-#    firefly-ridden per-pixel error from stopping every pixel at --min-spp). A method the build refuses (`prism render --integrator
-#    bdpt` before BDPT is merged) prints one row "not available" and the
-#    reason; nothing is skipped silently.
+#    firefly-ridden per-pixel error from stopping every pixel at --min-spp).
+#    A method the build refuses (probed once with its options on a 4x4
+#    render: `--integrator bdpt` before BDPT is merged, or bdpt with
+#    --noise-threshold) prints one row "not available" and the reason; a
+#    render that fails mid-run prints "failed" and its message; nothing is
+#    skipped silently.
 #    Reference: REF_SPP = 32 x the spp the reference integrator reached in
 #    one BUDGET render, rendered once (kept in CACHE when set). Its
 #    integrator: path, except bdpt for the caustic scenes (prism,
@@ -84,19 +87,24 @@ integrator_args() {
   esac
 }
 declare -A refused
-available() {  # METHOD: 0 when this build renders it; the reason in refused[]
+method_args() {  # METHOD -> its options for a probe (adaptive: a threshold too)
   local args
   args=$(integrator_args "$1")
-  [ -z "$args" ] && return 0
-  if [ -z "${refused[$args]+x}" ]; then
+  [[ $1 == *+adaptive ]] && args="$args --noise-threshold 0.5 --min-spp 1"
+  echo "$args"
+}
+available() {  # METHOD: 0 when this build renders it; the reason in refused[METHOD]
+  local args
+  if [ -z "${refused[$1]+x}" ]; then
+    args=$(method_args "$1")
     # shellcheck disable=SC2086
     if msg=$("$prism" render "${path[cornell]}" -o "$dir/probe.exr" --res 4x4 --spp 1 --no-png $args 2>&1); then
-      refused[$args]=""
+      refused[$1]=""
     else
-      refused[$args]=$(head -1 <<<"$msg")
+      refused[$1]=$(head -1 <<<"$msg")
     fi
   fi
-  [ -z "${refused[$args]}" ]
+  [ -z "${refused[$1]}" ]
 }
 # render SCENE OUT.exr ARGS... -> the summary line
 render() {
@@ -139,7 +147,7 @@ for name in $part1; do
   fi
   read -r _ p0 < <("$rmse" "$dir/probe-path.exr" "$refexr")
   thr=$(awk "BEGIN{t = 0.7 * $p0; printf \"%.4f\", t < 0.02 ? t : 0.02}")
-  declare -A sum_g=() sum_p=() sum_c=() sum_t=() sum_n=() done_rounds=()
+  declare -A sum_g=() sum_p=() sum_c=() sum_t=() sum_n=() done_rounds=() failed=()
   k=${#methods[@]}
   for ((round = 0; round < rounds; ++round)); do
     for ((i = 0; i < k; ++i)); do
@@ -148,7 +156,10 @@ for name in $part1; do
       args=$(integrator_args "$m")
       [[ $m == *+adaptive ]] && args="$args --noise-threshold $thr"
       # shellcheck disable=SC2086
-      line=$(render "$name" "$dir/m.exr" --spp 1000000 --time-limit "$budget" --seed $((1 + round)) $args)
+      if ! line=$(render "$name" "$dir/m.exr" --spp 1000000 --time-limit "$budget" --seed $((1 + round)) $args); then
+        failed[$m]="${failed[$m]:-}round $round: $line; "
+        continue
+      fi
       read -r g p c < <("$rmse" "$dir/m.exr" "$refexr" ${box:+--region "$box"})
       sum_g[$m]=$(awk "BEGIN{print ${sum_g[$m]:-0} + $g}")
       sum_p[$m]=$(awk "BEGIN{print ${sum_p[$m]:-0} + $p}")
@@ -160,9 +171,10 @@ for name in $part1; do
   done
   for m in "${methods[@]}"; do
     if ! available "$m"; then
-      printf "%-12s %-14s not available: %s\n" "$name" "$m" "${refused[$(integrator_args "$m")]}"
+      printf "%-12s %-14s not available: %s\n" "$name" "$m" "${refused[$m]}"
       continue
     fi
+    [ -z "${failed[$m]:-}" ] || printf "%-12s %-14s failed: %s\n" "$name" "$m" "${failed[$m]}"
     n=${done_rounds[$m]:-0}
     [ "$n" -gt 0 ] || { printf "%-12s %-14s no round ran\n" "$name" "$m"; continue; }
     awk -v s="$name" -v m="$m" -v n="$n" -v t="${sum_t[$m]}" -v spp="${sum_n[$m]}" -v g="${sum_g[$m]}" \
@@ -174,7 +186,7 @@ for name in $part1; do
         tt = m ~ /adaptive/ ? thr : "-"
         printf "%-12s %-14s %-7s %-8.2f %8.0f %9.4f %9.4f %9s %7s %7s %s\n", s, m, tt, t / n, spp / n, g / n, p / n, cs, pp, ca, ref }'
   done
-  unset sum_g sum_p sum_c sum_t sum_n done_rounds
+  unset sum_g sum_p sum_c sum_t sum_n done_rounds failed
 done
 
 # part 2: time to 1% per-pixel relative RMSE, fixed-spp path against path + adaptive
