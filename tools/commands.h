@@ -19,5 +19,6 @@ void add_info_command(CLI::App& app);
 void add_diff_command(CLI::App& app);
 void add_merge_command(CLI::App& app);
 void add_spectrum_at_command(CLI::App& app);
+void add_mismatch_command(CLI::App& app);
 
 }  // namespace prism::cli

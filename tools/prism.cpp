@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   prism::cli::add_diff_command(app);
   prism::cli::add_merge_command(app);
   prism::cli::add_spectrum_at_command(app);
+  prism::cli::add_mismatch_command(app);
   // Unknown commands and options first, with a "did you mean".
   const std::string bad = prism::cli::check_command_line(app, argc, argv);
   if (!bad.empty()) {
