@@ -137,13 +137,25 @@ class Job {
     return r;
   }
 
+  // A measured spectrum: its RGB under "from" (what a texture of it would
+  // hold), and where its own colour under "to" sits in that RGB's volume.
+  std::array<float, 3> rgb_of(const GridSpectrum& g) const {
+    const Vec3 v = from_rgb_.rgb(g);
+    return {float(v[0]), float(v[1]), float(v[2])};
+  }
+  UpliftPlace place_colour(const Vec3& xyz, const Vec3& x, const MismatchVolume& v) const {
+    return place_xyz(xyz, x, v);
+  }
+  Vec3 from_xyz(const std::array<float, 3>& rgb) const {
+    return from_rgb_.rgb_to_xyz({std::clamp(rgb[0], 0.0f, 1.0f), std::clamp(rgb[1], 0.0f, 1.0f), std::clamp(rgb[2], 0.0f, 1.0f)});
+  }
+
   const Colorimeter& to() const { return to_; }
   const Illuminant& from_illuminant() const { return from_il_; }
   const Illuminant& to_illuminant() const { return to_il_; }
 
  private:
   UpliftPlace place(const Uplifter& u, const float rgb[3], const Vec3& x, const MismatchVolume& v) const {
-    UpliftPlace p;
     std::array<float, kGridCount + 3> f{};
     std::array<float, kGridCount + 3> lam{};
     std::copy(lambdas_.begin(), lambdas_.end(), lam.begin());
@@ -151,7 +163,11 @@ class Job {
     uplift_at(u, rgb, lam.data(), kGridCount, f.data());
     GridSpectrum g;
     for (int i = 0; i < kGridCount; ++i) g[size_t(i)] = f[size_t(i)];
-    const Vec3 xyz = to_.xyz(g);
+    return place_xyz(to_.xyz(g), x, v);
+  }
+
+  UpliftPlace place_xyz(const Vec3& xyz, const Vec3& x, const MismatchVolume& v) const {
+    UpliftPlace p;
     p.lab = xyz_to_lab(xyz, to_.white());
     p.centre_de00 = ciede2000(p.lab, v.centre_lab);
     p.depth = mm_.ray_depth(x, v.centre_xyz, xyz);
@@ -291,8 +307,9 @@ void write_csv_outputs(const std::string& dir, const std::vector<std::array<floa
 }
 
 // --texture: every pixel's colour; each distinct RGB computed once.
-void run_texture(const Job& job, const std::string& path, const std::string& dir, double de_scale) {
-  const render::LinearImage img = render::read_linear_image(path);
+void run_texture(const Job& job, const render::LinearImage& img, const std::string& path, const std::string& dir,
+                 double de_scale) {
+  // de_scale 0: automatic (below).
   const size_t npx = size_t(img.width) * size_t(img.height);
   std::map<std::array<uint32_t, 3>, uint32_t> index;
   std::vector<std::array<float, 3>> colours;
@@ -317,6 +334,13 @@ void run_texture(const Job& job, const std::string& path, const std::string& dir
   for (uint32_t c : pixel_colour) weight[c] += 1;
   const std::string table = summary_table(res, weight);
   write_file_atomically(dir + "/table.csv", table);
+  if (!(de_scale > 0)) {
+    // Automatic: the 95th percentile of the extent, rounded up to 10.
+    std::vector<double> e;
+    for (const ColourResult& r : res)
+      if (r.realisable) e.push_back(r.volume.extent_de00);
+    de_scale = std::max(10.0, 10.0 * std::ceil(stats(e).p95 / 10.0));
+  }
 
   // Maps (a sheet of cells at most 512 wide).
   const int step = std::max(1, (std::max(img.width, img.height) + 511) / 512);
@@ -360,15 +384,18 @@ void run_texture(const Job& job, const std::string& path, const std::string& dir
 void add_mismatch_command(CLI::App& app) {
   using namespace mismatch_cmd;
   struct Options {
-    std::string rgb, texture, from = "D65", to = "FL11", space = "srgb", out, boundary;
+    std::string rgb, texture, spectra, from = "D65", to = "FL11", space = "srgb", out, boundary;
     std::string moment_cube = "builtin-moment-srgb", sigmoid_cube = "builtin-sigmoid-srgb";
     int directions = 0, threads = 0, knot_step = 5;
-    double de_scale = 20;
+    double de_scale = 0;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
       "mismatch", "Metamer mismatch volumes: every colour a surface matching an RGB under --from can take under --to");
   sub->add_option("--rgb", opt->rgb, "a CSV with header r,g,b (linear RGB of --space): one volume per row");
+  sub->add_option("--spectra", opt->spectra,
+                  "a spectra CSV: one volume per measured spectrum (of its RGB under --from), with where the "
+                  "spectrum's own colour and each uplift sit (DIR/measured.csv)");
   sub->add_option("--texture", opt->texture, "an image (PNG/JPEG sRGB-encoded, or EXR): maps over its pixels");
   sub->add_option("--from", opt->from, "illuminant the surface colour is seen under")->capture_default_str();
   sub->add_option("--to", opt->to, "illuminant the volume is computed under")->capture_default_str();
@@ -384,26 +411,36 @@ void add_mismatch_command(CLI::App& app) {
   sub->add_option("--moment-cube", opt->moment_cube, "the moment cube whose uplift is placed")->capture_default_str();
   sub->add_option("--sigmoid-cube", opt->sigmoid_cube, "the sigmoid cube whose uplift is placed")
       ->capture_default_str();
-  sub->add_option("--de-scale", opt->de_scale, "--texture: top of the maps' ΔE00 colour scale")->capture_default_str();
+  sub->add_option("--de-scale", opt->de_scale,
+                  "--texture: top of the maps' ΔE00 colour scale (default: the extent's 95th percentile, rounded up to 10)");
   sub->add_option("--threads", opt->threads, "worker threads (0: all cores)")->capture_default_str();
   sub->add_option("-o,--output", opt->out, "output folder")->required();
   sub->callback([opt] {
-    if (opt->rgb.empty() == opt->texture.empty()) throw Error("mismatch: give one of --rgb or --texture");
-    if (!opt->boundary.empty() && opt->rgb.empty()) throw Error("--boundary: only with --rgb");
-    if (!(opt->de_scale > 0)) throw Error("--de-scale: must be > 0");
+    if (int(!opt->rgb.empty()) + int(!opt->texture.empty()) + int(!opt->spectra.empty()) != 1)
+      throw Error("mismatch: give one of --rgb, --spectra or --texture");
+    if (!opt->boundary.empty() && !opt->texture.empty()) throw Error("--boundary: only with --rgb or --spectra");
+    if (!(opt->de_scale >= 0) || !std::isfinite(opt->de_scale)) throw Error("--de-scale: must be > 0");
     std::unique_ptr<tbb::global_control> threads;
     if (opt->threads > 0)
       threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, opt->threads);
-    const int directions = opt->directions ? opt->directions : opt->rgb.empty() ? 64 : 128;
+    const int directions = opt->directions ? opt->directions : opt->texture.empty() ? 128 : 64;
     const Job job(opt->from, opt->to, opt->space, directions, opt->knot_step, opt->moment_cube, opt->sigmoid_cube);
     // Read the input before creating the folder: a bad input leaves nothing.
     std::vector<std::array<float, 3>> rows;
     if (!opt->rgb.empty()) rows = read_rgb_csv(opt->rgb);
+    SpectraTable measured;
+    if (!opt->spectra.empty()) {
+      measured = read_spectra_csv(opt->spectra, SpectrumKind::Reflectance);
+      for (size_t c = 0; c < measured.names.size(); ++c) rows.push_back(job.rgb_of(measured.spectrum(c).on_grid()));
+    }
+    const std::string input = opt->rgb.empty() ? opt->spectra : opt->rgb;
+    render::LinearImage image;
+    if (!opt->texture.empty()) image = render::read_linear_image(opt->texture);
     std::error_code ec;
     std::filesystem::create_directories(opt->out, ec);
     if (ec) throw Error(opt->out + ": cannot create the folder (" + ec.message() + ")");
     if (!opt->texture.empty()) {
-      run_texture(job, opt->texture, opt->out, opt->de_scale);
+      run_texture(job, image, opt->texture, opt->out, opt->de_scale);
       return;
     }
     const auto t0 = std::chrono::steady_clock::now();
@@ -413,14 +450,38 @@ void add_mismatch_command(CLI::App& app) {
     for (const ColourResult& r : res) unreal += !r.realisable;
     if (unreal)
       std::fprintf(stderr, "prism: warning: %s: %zu rows are outside the object colours under %s (no reflectance in [0, 1] has them): written as nan\n",
-                   opt->rgb.c_str(), unreal, job.from_illuminant().name.c_str());
+                   input.c_str(), unreal, job.from_illuminant().name.c_str());
     write_csv_outputs(opt->out, rows, res, opt->boundary);
+    if (!opt->spectra.empty()) {
+      std::string m = "name,inside,depth,boundary_de00,moment_to_measured_de00,sigmoid_to_measured_de00,moment_inside\n";
+      size_t inside = 0, moment_inside = 0, moment_closer = 0, n = 0;
+      for (size_t c = 0; c < measured.names.size(); ++c) {
+        const ColourResult& r = res[c];
+        if (!r.realisable) continue;
+        ++n;
+        const GridSpectrum g = measured.spectrum(c).on_grid();
+        const UpliftPlace p = job.place_colour(job.to().xyz(g), job.from_xyz(rows[c]), r.volume);
+        const double dm = ciede2000(r.moment.lab, p.lab), ds = ciede2000(r.sigmoid.lab, p.lab);
+        inside += p.inside;
+        moment_inside += r.moment.inside;
+        moment_closer += dm < ds;
+        std::string name = measured.names[c];
+        if (name.find(',') != std::string::npos || name.find('"') != std::string::npos) name = "\"" + name + "\"";
+        m += name + "," + (p.inside ? "1" : "0") + "," + fmt(p.depth) + "," + fmt(p.boundary_de00) + "," + fmt(dm) +
+             "," + fmt(ds) + "," + (r.moment.inside ? "1" : "0") + "\n";
+      }
+      write_file_atomically(opt->out + "/measured.csv", m);
+      std::fprintf(stderr,
+                   "%s: %zu spectra: the measured colour inside its RGB's volume for %zu; the moment uplift inside "
+                   "for %zu, closer to the measured colour under %s than the sigmoid's for %zu\n",
+                   opt->spectra.c_str(), n, inside, moment_inside, job.to_illuminant().name.c_str(), moment_closer);
+    }
     const std::string table = summary_table(res, std::vector<double>(res.size(), 1.0));
     write_file_atomically(opt->out + "/table.csv", table);
-    std::fprintf(stderr, "%zu colours, %s -> %s, %d directions, in %.2f s\n%swrote %s/mismatch.csv, %s/uplifts.csv, %s/table.csv%s%s\n",
+    std::fprintf(stderr, "%zu colours, %s -> %s, %d directions, in %.2f s\n%swrote %s/mismatch.csv, %s/uplifts.csv, %s/table.csv%s%s%s\n",
                  rows.size(), job.from_illuminant().name.c_str(), job.to_illuminant().name.c_str(), directions, secs,
-                 table.c_str(), opt->out.c_str(), opt->out.c_str(), opt->out.c_str(), opt->boundary.empty() ? "" : ", ",
-                 opt->boundary.c_str());
+                 table.c_str(), opt->out.c_str(), opt->out.c_str(), opt->out.c_str(), opt->spectra.empty() ? "" : ", measured.csv",
+                 opt->boundary.empty() ? "" : ", ", opt->boundary.c_str());
   });
 }
 
