@@ -21,6 +21,7 @@
 #include "common/progress.h"
 #include "renderer/film/image_read.h"
 #include "renderer/job/compare_sheet.h"
+#include "renderer/job/render_job.h"
 #include "tools/commands.h"
 #include "uplift/builtin_cubes.h"
 #include "uplift/cube_file.h"
@@ -307,14 +308,21 @@ void write_csv_outputs(const std::string& dir, const std::vector<std::array<floa
 }
 
 // --texture: every pixel's colour; each distinct RGB computed once.
-void run_texture(const Job& job, const render::LinearImage& img, const std::string& path, const std::string& dir,
-                 double de_scale) {
+// Maps over an image: `img.rgb` linear RGB of the space; mask (empty: all)
+// marks the pixels that hold a surface (others are left black).
+void run_texture(const Job& job, const render::LinearImage& img, const std::vector<unsigned char>& mask,
+                 const std::string& path, const std::string& dir, double de_scale) {
   // de_scale 0: automatic (below).
   const size_t npx = size_t(img.width) * size_t(img.height);
+  auto covered = [&](size_t p) { return mask.empty() || mask[p] != 0; };
   std::map<std::array<uint32_t, 3>, uint32_t> index;
   std::vector<std::array<float, 3>> colours;
   std::vector<uint32_t> pixel_colour(npx);
   for (size_t p = 0; p < npx; ++p) {
+    if (!covered(p)) {
+      pixel_colour[p] = UINT32_MAX;
+      continue;
+    }
     std::array<uint32_t, 3> key;
     std::array<float, 3> v;
     for (int k = 0; k < 3; ++k) {
@@ -331,7 +339,8 @@ void run_texture(const Job& job, const render::LinearImage& img, const std::stri
   const std::vector<ColourResult> res = compute_all(job, colours);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<double> weight(colours.size(), 0.0);
-  for (uint32_t c : pixel_colour) weight[c] += 1;
+  for (uint32_t c : pixel_colour)
+    if (c != UINT32_MAX) weight[c] += 1;
   const std::string table = summary_table(res, weight);
   write_file_atomically(dir + "/table.csv", table);
   if (!(de_scale > 0)) {
@@ -350,6 +359,7 @@ void run_texture(const Job& job, const render::LinearImage& img, const std::stri
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const size_t p = size_t(y) * step * img.width + size_t(x) * step, o = size_t(y) * w + x;
+      if (pixel_colour[p] == UINT32_MAX) continue;  // nothing there: black
       const ColourResult& r = res[pixel_colour[p]];
       for (int k = 0; k < 3; ++k)
         surface[3 * o + size_t(k)] =
@@ -384,7 +394,7 @@ void run_texture(const Job& job, const render::LinearImage& img, const std::stri
 void add_mismatch_command(CLI::App& app) {
   using namespace mismatch_cmd;
   struct Options {
-    std::string rgb, texture, spectra, from = "D65", to = "FL11", space = "srgb", out, boundary;
+    std::string scene, res, rgb, texture, spectra, from = "D65", to = "FL11", space = "srgb", out, boundary;
     std::string moment_cube = "builtin-moment-srgb", sigmoid_cube = "builtin-sigmoid-srgb";
     int directions = 0, threads = 0, knot_step = 5;
     double de_scale = 0;
@@ -392,6 +402,10 @@ void add_mismatch_command(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
       "mismatch", "Metamer mismatch volumes: every colour a surface matching an RGB under --from can take under --to");
+  sub->add_option("scene", opt->scene,
+                  "a glTF scene: each pixel's surface colour (base colour factor x texture x vertex colour at the "
+                  "camera ray's first hit, the albedo AOV at 1 sample per pixel)");
+  sub->add_option("--res", opt->res, "scene: image size WxH (default: 640 wide, the camera's aspect)");
   sub->add_option("--rgb", opt->rgb, "a CSV with header r,g,b (linear RGB of --space): one volume per row");
   sub->add_option("--spectra", opt->spectra,
                   "a spectra CSV: one volume per measured spectrum (of its RGB under --from), with where the "
@@ -416,14 +430,17 @@ void add_mismatch_command(CLI::App& app) {
   sub->add_option("--threads", opt->threads, "worker threads (0: all cores)")->capture_default_str();
   sub->add_option("-o,--output", opt->out, "output folder")->required();
   sub->callback([opt] {
-    if (int(!opt->rgb.empty()) + int(!opt->texture.empty()) + int(!opt->spectra.empty()) != 1)
-      throw Error("mismatch: give one of --rgb, --spectra or --texture");
-    if (!opt->boundary.empty() && !opt->texture.empty()) throw Error("--boundary: only with --rgb or --spectra");
+    if (int(!opt->rgb.empty()) + int(!opt->texture.empty()) + int(!opt->spectra.empty()) + int(!opt->scene.empty()) != 1)
+      throw Error("mismatch: give one of SCENE, --rgb, --spectra or --texture");
+    if (!opt->boundary.empty() && (!opt->texture.empty() || !opt->scene.empty()))
+      throw Error("--boundary: only with --rgb or --spectra");
+    if (!opt->res.empty() && opt->scene.empty()) throw Error("--res: only with a scene");
     if (!(opt->de_scale >= 0) || !std::isfinite(opt->de_scale)) throw Error("--de-scale: must be > 0");
     std::unique_ptr<tbb::global_control> threads;
     if (opt->threads > 0)
       threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, opt->threads);
-    const int directions = opt->directions ? opt->directions : opt->texture.empty() ? 128 : 64;
+    const bool maps = !opt->texture.empty() || !opt->scene.empty();
+    const int directions = opt->directions ? opt->directions : maps ? 64 : 128;
     const Job job(opt->from, opt->to, opt->space, directions, opt->knot_step, opt->moment_cube, opt->sigmoid_cube);
     // Read the input before creating the folder: a bad input leaves nothing.
     std::vector<std::array<float, 3>> rows;
@@ -437,10 +454,56 @@ void add_mismatch_command(CLI::App& app) {
     render::LinearImage image;
     if (!opt->texture.empty()) image = render::read_linear_image(opt->texture);
     std::error_code ec;
+    const bool created = !std::filesystem::exists(opt->out, ec);
     std::filesystem::create_directories(opt->out, ec);
     if (ec) throw Error(opt->out + ": cannot create the folder (" + ec.message() + ")");
     if (!opt->texture.empty()) {
-      run_texture(job, image, opt->texture, opt->out, opt->de_scale);
+      run_texture(job, image, {}, opt->texture, opt->out, opt->de_scale);
+      return;
+    }
+    if (!opt->scene.empty()) {
+      // The surface colours: the first-hit albedo AOV (renderer/integrator/
+      // aov.h) at 1 sample per pixel, so a pixel holds one surface's colour,
+      // not an edge's blend; the material AOV masks the background. The
+      // beauty pass runs at depth 0 (emission only): it is not used.
+      render::RenderJob rj;
+      rj.scene_path = opt->scene;
+      rj.output = opt->out + "/surface.exr";
+      rj.png = false;
+      rj.space = opt->space;
+      rj.aov = "albedo,material";
+      rj.settings.spp = 1;
+      rj.settings.max_depth = 0;
+      rj.settings.threads = opt->threads;
+      rj.illuminant = opt->from;
+      if (!opt->res.empty()) {
+        int w = 0, h = 0;
+        char tail = 0;
+        if (std::sscanf(opt->res.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 1 || h < 1 || w > 16384 || h > 16384)
+          throw Error("--res: expected WxH (1..16384), got '" + opt->res + "'");
+        rj.settings.width = w;
+        rj.settings.height = h;
+        rj.given.insert("res");
+      }
+      rj.given.insert("spp");
+      rj.given.insert("max_depth");
+      render::RenderOutcome out;
+      try {
+        out = render::run_render_job(rj);
+      } catch (...) {
+        // A scene refused while loading leaves no folder behind (the
+        // folder had to exist for the surface EXR).
+        if (created) std::filesystem::remove(opt->out, ec);
+        throw;
+      }
+      render::LinearImage img;
+      img.width = out.aov.width;
+      img.height = out.aov.height;
+      img.rgb = out.aov.albedo;
+      std::vector<unsigned char> mask(size_t(img.width) * size_t(img.height));
+      for (size_t p = 0; p < mask.size(); ++p) mask[p] = out.aov.material[p] >= 0 ? 1 : 0;
+      run_texture(job, img, mask, opt->scene, opt->out, opt->de_scale);
+      std::fprintf(stderr, "wrote %s (the surface colours: albedo.R/G/B, IndexMA.X)\n", rj.output.c_str());
       return;
     }
     const auto t0 = std::chrono::steady_clock::now();
