@@ -101,10 +101,10 @@ std::vector<std::array<float, 3>> read_rgb_csv(const std::string& path) {
 class Job {
  public:
   Job(const std::string& from, const std::string& to, const std::string& space, int directions, int knot_step,
-      const std::string& moment_cube, const std::string& sigmoid_cube)
+      const std::string& moment_cube, const std::string& sigmoid_cube, const Observer& obs)
       : from_il_(illuminant(from)), to_il_(illuminant(to)), space_(rgb_space(space)),
-        from_rgb_(space_, from_il_), to_(to_il_),
-        mm_(Colorimeter(from_il_), to_, directions, knot_step), moment_(load_uplifter(moment_cube)),
+        from_rgb_(space_, from_il_, obs), to_(to_il_, obs),
+        mm_(Colorimeter(from_il_, obs), to_, directions, knot_step), moment_(load_uplifter(moment_cube)),
         sigmoid_(load_uplifter(sigmoid_cube)) {
     for (const auto* u : {moment_.get(), sigmoid_.get()})
       if (u->space() != space_.id)
@@ -396,6 +396,7 @@ void add_mismatch_command(CLI::App& app) {
   struct Options {
     std::string scene, res, rgb, texture, spectra, from = "D65", to = "FL11", space = "srgb", out, boundary;
     std::string moment_cube = "builtin-moment-srgb", sigmoid_cube = "builtin-sigmoid-srgb";
+    std::string observer = "cie1931-2";
     int directions = 0, threads = 0, knot_step = 5;
     double de_scale = 0;
   };
@@ -413,6 +414,10 @@ void add_mismatch_command(CLI::App& app) {
   sub->add_option("--texture", opt->texture, "an image (PNG/JPEG sRGB-encoded, or EXR): maps over its pixels");
   sub->add_option("--from", opt->from, "illuminant the surface colour is seen under")->capture_default_str();
   sub->add_option("--to", opt->to, "illuminant the volume is computed under")->capture_default_str();
+  sub->add_option("--observer", opt->observer,
+                  "cie1931-2, cie1964-10, cie2006-2, cie2006-10 or a CSV of three sensitivities: the colour "
+                  "signals of both illuminants, CIELAB and ΔE00")
+      ->capture_default_str();
   sub->add_option("--space", opt->space, "RGB space of the input: srgb or wrgb")->capture_default_str();
   sub->add_option("--directions", opt->directions,
                   "support directions per volume (spherical sampling; default 128 for --rgb, 64 for --texture)")
@@ -441,7 +446,11 @@ void add_mismatch_command(CLI::App& app) {
       threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, opt->threads);
     const bool maps = !opt->texture.empty() || !opt->scene.empty();
     const int directions = opt->directions ? opt->directions : maps ? 64 : 128;
-    const Job job(opt->from, opt->to, opt->space, directions, opt->knot_step, opt->moment_cube, opt->sigmoid_cube);
+    const Observer obs = observer(opt->observer);
+    if (obs.camera)
+      std::fprintf(stderr, "prism: warning: %s is a camera: the volumes are in its RGB, and CIELAB / ΔE00 treat that RGB as XYZ\n",
+                   opt->observer.c_str());
+    const Job job(opt->from, opt->to, opt->space, directions, opt->knot_step, opt->moment_cube, opt->sigmoid_cube, obs);
     // Read the input before creating the folder: a bad input leaves nothing.
     std::vector<std::array<float, 3>> rows;
     if (!opt->rgb.empty()) rows = read_rgb_csv(opt->rgb);

@@ -18,6 +18,7 @@ void add_spectrum_command(CLI::App& app) {
     std::string illuminants = "D65";
     bool csv = false;
     std::string units;
+    std::string observer = "cie1931-2";
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -30,7 +31,12 @@ void add_spectrum_command(CLI::App& app) {
   sub->add_option("--units", opt->units,
                   "the file's units when not nm and fractions: um (wavelengths), percent (reflectance), fraction "
                   "(reflectances above 2 as they are); comma-separated, e.g. um,percent");
+  sub->add_option("--observer", opt->observer,
+                  "cie1931-2, cie1964-10, cie2006-2, cie2006-10 or a CSV of three sensitivities (XYZ, Lab and "
+                  "RGB for that observer)")
+      ->capture_default_str();
   sub->callback([opt] {
+    const Observer obs = observer(opt->observer);
     const SpectraTable table = read_spectra_csv(opt->file, SpectrumKind::Reflectance, SpectraUnits::parse(opt->units));
     const std::vector<std::string> names = split_illuminant_list(opt->illuminants);
     if (names.empty()) throw Error("--illuminant: empty list");
@@ -39,10 +45,10 @@ void add_spectrum_command(CLI::App& app) {
     if (opt->csv)
       std::printf("name,illuminant,X,Y,Z,L,a,b,srgb_r,srgb_g,srgb_b,wrgb_r,wrgb_g,wrgb_b\n");
     for (const Illuminant& il : ils) {
-      const SpectrumToRgb srgb(rgb_space(RgbSpaceId::SRGB), il);
-      const SpectrumToRgb wrgb(rgb_space(RgbSpaceId::WRGB), il);
+      const SpectrumToRgb srgb(rgb_space(RgbSpaceId::SRGB), il, obs);
+      const SpectrumToRgb wrgb(rgb_space(RgbSpaceId::WRGB), il, obs);
       const Colorimeter& cm = srgb.colorimeter();
-      if (!opt->csv) std::printf("%s\n", il.name.c_str());
+      if (!opt->csv) std::printf("%s%s\n", il.name.c_str(), obs.name == "cie1931-2" ? "" : (" (" + obs.name + ")").c_str());
       for (size_t c = 0; c < table.names.size(); ++c) {
         const GridSpectrum g = table.spectrum(c).on_grid();
         const Vec3 xyz = cm.xyz(g), lab = xyz_to_lab(xyz, cm.white());

@@ -1,6 +1,9 @@
 #include "uplift/colorimetry.h"
 
+#include <cctype>
 #include <cmath>
+
+#include "common/error.h"
 
 #include "uplift/builtin_data.h"
 #include "uplift/spectra_csv.h"
@@ -21,10 +24,59 @@ const Observer& cie1931() {
   return obs;
 }
 
-Colorimeter::Colorimeter(const Illuminant& il) : Colorimeter(il.grid) {}
+namespace {
 
-Colorimeter::Colorimeter(const GridSpectrum& s) {
-  const Observer& o = cie1931();
+Observer observer_from_table(const SpectraTable& t, const std::string& source, const std::string& name) {
+  if (t.names.size() != 3)
+    throw Error(source + ": an observer or camera needs exactly 3 sensitivity columns, found " +
+                std::to_string(t.names.size()));
+  Observer o;
+  o.name = name;
+  o.x = SampledSpectrum(t.wavelengths, t.columns[0], Extrapolation::Zero).on_grid();
+  o.y = SampledSpectrum(t.wavelengths, t.columns[1], Extrapolation::Zero).on_grid();
+  o.z = SampledSpectrum(t.wavelengths, t.columns[2], Extrapolation::Zero).on_grid();
+  auto lower = [](std::string v) {
+    for (char& c : v) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return v;
+  };
+  o.camera = !(lower(t.names[0]) == "x" && lower(t.names[1]) == "y" && lower(t.names[2]) == "z");
+  const GridSpectrum* cols[3] = {&o.x, &o.y, &o.z};
+  for (int k = 0; k < 3; ++k) {
+    double sum = 0;
+    for (double v : *cols[k]) sum += v;
+    if (!(sum > 0))
+      throw Error(source + ": column '" + t.names[size_t(k)] + "' has no response between " +
+                  std::to_string(int(kLambdaMin)) + " and " + std::to_string(int(kLambdaMax)) + " nm");
+  }
+  return o;
+}
+
+}  // namespace
+
+std::vector<std::string> builtin_observer_names() { return {"cie1931-2", "cie1964-10", "cie2006-2", "cie2006-10"}; }
+
+Observer observer(const std::string& name_or_path) {
+  std::string n = name_or_path;
+  for (char& c : n) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (n == "cie1931-2") return cie1931();
+  for (const std::string& b : builtin_observer_names()) {
+    if (n != b) continue;
+    const std::string file = "observers/" + b + ".csv";
+    const std::string* text = builtin::find_file(file);
+    if (!text) throw Error("internal: built-in observer " + file + " is missing");
+    return observer_from_table(parse_spectra_csv(*text, "builtin:" + file, SpectrumKind::Emission), file, b);
+  }
+  if (name_or_path.find('/') == std::string::npos && name_or_path.find(".csv") == std::string::npos) {
+    std::string list;
+    for (const std::string& b : builtin_observer_names()) list += (list.empty() ? "" : ", ") + b;
+    throw Error("unknown observer '" + name_or_path + "' (built in: " + list + "; or a CSV path)");
+  }
+  return observer_from_table(read_spectra_csv(name_or_path, SpectrumKind::Emission), name_or_path, name_or_path);
+}
+
+Colorimeter::Colorimeter(const Illuminant& il, const Observer& o) : Colorimeter(il.grid, o) {}
+
+Colorimeter::Colorimeter(const GridSpectrum& s, const Observer& o) {
   double norm = 0;
   for (int i = 0; i < kGridCount; ++i) norm += s[i] * o.y[i];
   for (int i = 0; i < kGridCount; ++i) {

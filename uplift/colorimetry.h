@@ -9,17 +9,29 @@
 
 namespace prism {
 
-// The colour matching functions x̄, ȳ, z̄ on the 1 nm grid.
+// The colour matching functions x̄, ȳ, z̄ on the 1 nm grid, or a camera's
+// three spectral sensitivities (then "XYZ" is camera RGB).
 struct Observer {
   GridSpectrum x, y, z;
+  std::string name = "cie1931-2";
+  bool camera = false;  // columns not named x, y, z: a camera's r, g, b
 };
 const Observer& cie1931();
+
+// The built-in observers (uplift/data/observers/, tabulated from Argyll CMS
+// by tools/observers/make_observers.sh): "cie1931-2" (the default),
+// "cie1964-10", "cie2006-2", "cie2006-10" (the CIE 2006 LMS-based XYZ
+// functions, CIE 170-2, Argyll's "2012" observers); or a spectra CSV with
+// exactly three sensitivity columns (wavelength_nm,x,y,z for an observer,
+// any other three names for a camera). prism::Error with one line otherwise.
+Observer observer(const std::string& name_or_path);
+std::vector<std::string> builtin_observer_names();
 
 // Linear map from a reflectance on the grid to XYZ under one illuminant.
 class Colorimeter {
  public:
-  explicit Colorimeter(const Illuminant& illuminant);
-  Colorimeter(const GridSpectrum& illuminant_grid);
+  explicit Colorimeter(const Illuminant& illuminant, const Observer& observer = cie1931());
+  Colorimeter(const GridSpectrum& illuminant_grid, const Observer& observer = cie1931());
 
   Vec3 xyz(const GridSpectrum& reflectance) const;
   Vec3 xyz(const double* reflectance_grid) const;

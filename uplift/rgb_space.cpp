@@ -80,7 +80,8 @@ Mat3 bradford(const Vec3& from, const Vec3& to) {
   return Binv * diagonal({t[0] / f[0], t[1] / f[1], t[2] / f[2]}) * B;
 }
 
-SpectrumToRgb::SpectrumToRgb(const RgbSpace& space, const Illuminant& il) : colorimeter_(il) {
+SpectrumToRgb::SpectrumToRgb(const RgbSpace& space, const Illuminant& il, const Observer& observer)
+    : colorimeter_(il, observer) {
   to_rgb_ = space.xyz_to_rgb * bradford(colorimeter_.white(), space.white_xyz());
   to_xyz_ = inverse(to_rgb_);
   for (int i = 0; i < kGridCount; ++i) {

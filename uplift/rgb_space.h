@@ -42,7 +42,7 @@ Mat3 bradford(const Vec3& from_white, const Vec3& to_white);
 // (1, 1, 1), so a flat spectrum of value v gives (v, v, v).
 class SpectrumToRgb {
  public:
-  SpectrumToRgb(const RgbSpace& space, const Illuminant& illuminant);
+  SpectrumToRgb(const RgbSpace& space, const Illuminant& illuminant, const Observer& observer = cie1931());
   Vec3 rgb(const double* reflectance_grid) const;
   Vec3 rgb(const GridSpectrum& r) const { return rgb(r.data()); }
   const std::array<GridSpectrum, 3>& weights() const { return w_; }

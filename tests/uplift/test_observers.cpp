@@ -1,0 +1,81 @@
+// The built-in observers (uplift/data/observers/, tools/observers/
+// make_observers.sh) and observer / camera CSVs.
+#include <doctest/doctest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "common/error.h"
+#include "uplift/colorimetry.h"
+#include "uplift/rgb_space.h"
+
+using namespace prism;
+
+namespace {
+
+Vec3 white_xy(const std::string& obs, const std::string& il) {
+  GridSpectrum one;
+  one.fill(1.0);
+  const Colorimeter cm(illuminant(il), observer(obs));
+  return xyz_to_xyY(cm.xyz(one));
+}
+
+std::string temp_csv(const std::string& name, const std::string& text) {
+  const std::string path = std::string("/tmp/prism_test_observer_") + name + ".csv";
+  std::ofstream(path) << text;
+  return path;
+}
+
+}  // namespace
+
+TEST_CASE("observers: the equal-energy white is (1/3, 1/3) for every built-in observer") {
+  // The CIE normalises every set of colour matching functions to equal
+  // areas, so illuminant E has x = y = 1/3 (CIE 15:2004; CIE 170-2:2015).
+  for (const std::string& name : builtin_observer_names()) {
+    CAPTURE(name);
+    const Vec3 e = white_xy(name, "E");
+    CHECK(std::abs(e[0] - 1.0 / 3) < 2e-4);
+    CHECK(std::abs(e[1] - 1.0 / 3) < 2e-4);
+    CHECK(observer(name).name == name);
+    CHECK_FALSE(observer(name).camera);
+  }
+}
+
+TEST_CASE("observers: D65's white point for the 2° and 10° standard observers (CIE 15:2004)") {
+  const Vec3 d2 = white_xy("cie1931-2", "D65"), d10 = white_xy("cie1964-10", "D65");
+  CHECK(d2[0] == doctest::Approx(0.31272).epsilon(3e-4));
+  CHECK(d2[1] == doctest::Approx(0.32903).epsilon(3e-4));
+  CHECK(d10[0] == doctest::Approx(0.31382).epsilon(3e-4));
+  CHECK(d10[1] == doctest::Approx(0.33100).epsilon(3e-4));
+  // The 10° and CIE 2006 observers see D65 at another chromaticity.
+  CHECK(std::abs(d10[0] - d2[0]) > 5e-4);
+  CHECK(std::abs(white_xy("cie2006-2", "D65")[1] - d2[1]) > 5e-4);
+}
+
+TEST_CASE("observers: a camera CSV equal to the CIE 1931 functions gives the default colorimetry bit for bit") {
+  const Observer& o = cie1931();
+  std::string text = "wavelength_nm,r,g,b\n";
+  char buf[128];
+  for (int i = 0; i < kGridCount; ++i) {
+    std::snprintf(buf, sizeof buf, "%d,%.17g,%.17g,%.17g\n", int(grid_lambda(i)), o.x[size_t(i)], o.y[size_t(i)], o.z[size_t(i)]);
+    text += buf;
+  }
+  const Observer cam = observer(temp_csv("camera1931", text));
+  CHECK(cam.camera);
+  const Colorimeter a(illuminant("FL11")), b(illuminant("FL11"), cam);
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < kGridCount; ++i) REQUIRE(a.weights()[size_t(k)][size_t(i)] == b.weights()[size_t(k)][size_t(i)]);
+}
+
+TEST_CASE("observers: malformed observer CSVs and names give one clear line") {
+  CHECK_THROWS_WITH_AS(observer("cie1931-10"), doctest::Contains("unknown observer 'cie1931-10'"), Error);
+  const std::string two = temp_csv("two", "wavelength_nm,x,y\n400,0.1,0.2\n500,0.3,0.4\n");
+  CHECK_THROWS_WITH_AS(observer(two), doctest::Contains("needs exactly 3 sensitivity columns, found 2"), Error);
+  const std::string zero = temp_csv("zero", "wavelength_nm,x,y,z\n400,0.1,0,0.2\n500,0.3,0,0.4\n");
+  CHECK_THROWS_WITH_AS(observer(zero), doctest::Contains("column 'y' has no response"), Error);
+  const std::string outside = temp_csv("outside", "wavelength_nm,x,y,z\n900,1,1,1\n1000,1,1,1\n");
+  CHECK_THROWS_WITH_AS(observer(outside), doctest::Contains("has no response between 360 and 830 nm"), Error);
+  const std::string text = temp_csv("text", "wavelength_nm,x,y,z\n400,a,1,1\n");
+  CHECK_THROWS_AS(observer(text), Error);
+}
