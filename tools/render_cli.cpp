@@ -44,6 +44,9 @@ std::function<RenderRequest()> add_render_options(CLI::App* sub, bool output_req
       ->capture_default_str();
   sub->add_flag("--half", job->half, "16-bit half float EXR instead of 32-bit float");
   sub->add_flag("--xyz", job->xyz, "write CIE XYZ instead of RGB to the EXR");
+  sub->add_option("--observer", job->observer,
+                  "cie1931-2 (default), cie1964-10, cie2006-2, cie2006-10, or a CSV of three sensitivities (a camera: "
+                  "the EXR holds its raw RGB)");
   auto white_balance = std::make_shared<std::string>();
   CLI::Option* wb_opt =
       sub->add_option("--white-balance", *white_balance,

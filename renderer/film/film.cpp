@@ -17,9 +17,20 @@ CmfTable::CmfTable() {
   }
 }
 
-const CmfTable& CmfTable::get() {
-  static const CmfTable table;
-  return table;
+CmfTable& CmfTable::table() {
+  static CmfTable t;
+  return t;
+}
+
+const CmfTable& CmfTable::get() { return table(); }
+
+void CmfTable::use(const Observer& o) {
+  CmfTable& t = table();
+  for (int i = 0; i < kGridCount; ++i) {
+    t.xyz_[size_t(i) * 3] = float(o.x[size_t(i)]);
+    t.xyz_[size_t(i) * 3 + 1] = float(o.y[size_t(i)]);
+    t.xyz_[size_t(i) * 3 + 2] = float(o.z[size_t(i)]);
+  }
 }
 
 Mat3 output_matrix(const RgbSpace* space, bool white_balance, const Vec3& scene_white) {

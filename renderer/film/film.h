@@ -14,12 +14,20 @@ namespace prism {
 struct RgbSpace;
 }
 
+namespace prism {
+struct Observer;
+}
+
 namespace prism::render {
 
-// CIE 1931 colour matching functions as a float table for per-sample use.
+// The observer's colour matching functions (CIE 1931 unless a render chose
+// another, issue 34) as a float table for per-sample use.
 class CmfTable {
  public:
   static const CmfTable& get();
+  // Loads `o` into the table every render reads. Call before a render
+  // starts, never while one runs (run_render_sequence does, once per job).
+  static void use(const Observer& o);
   // x̄, ȳ, z̄ at λ (linear interpolation on the 1 nm grid; 0 outside).
   // Inline: 4 calls per camera sample.
   void at(float lambda, float out[3]) const {
@@ -36,6 +44,7 @@ class CmfTable {
 
  private:
   CmfTable();
+  static CmfTable& table();
   std::vector<float> xyz_;  // 3 per grid sample
 };
 

@@ -180,6 +180,13 @@ std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, 
     records.push_back({"prism:white_balance", wb_from + " -> " + (out_space ? out_space->name : job.xyz ? "xyz" : space.name) +
                                                   " white (Bradford)"});
   if (out_space) records.push_back({"prism:output_space", out_space->name});
+  if (!job.observer.empty()) {
+    const Observer obs = observer(job.observer);
+    records.push_back({"prism:observer", obs.name});
+    if (obs.camera)
+      records.push_back({"prism:camera_rgb", "R, G, B are the raw responses of the camera sensitivities " + obs.name +
+                                                 " (not XYZ; the chromaticities attribute is XYZ's convention)"});
+  }
   if (!records.empty()) records.push_back({"prism:illuminant", job.illuminant});
   if (alpha) records.push_back({"prism:alpha", "coverage; RGB premultiplied; glass transparent by its transmittance"});
   // The PNG preview (always display-referred sRGB) is tone-mapped and
@@ -559,6 +566,19 @@ RenderOutcome run_render_sequence(const RenderJob& asked, const std::vector<Fram
                                   const std::function<void(size_t, const RenderOutcome&)>& done) {
   check_job(asked);
   RenderJob job = asked;  // + the scene's own settings, once it is loaded
+  {
+    // Issue 34: the observer of the film (every job sets it: a previous
+    // job's choice must not leak into this one).
+    const Observer obs = job.observer.empty() ? cie1931() : observer(job.observer);
+    if (obs.camera) {
+      if (!job.output_space.empty()) throw Error("--observer " + job.observer + ": a camera writes its raw RGB; --output-space does not apply");
+      job.xyz = true;
+    }
+    if (obs.name != "cie1931-2")
+      std::fprintf(stderr, "prism: warning: the cubes are fitted for the CIE 1931 2° observer, the render integrates %s\n",
+                   obs.name.c_str());
+    CmfTable::use(obs);
+  }
   const RenderSettings& s = job.settings;
   LoadedJob L;
   // Spectral film and AOVs: parsed, and the film's memory checked, before

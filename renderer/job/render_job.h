@@ -44,6 +44,10 @@ struct RenderJob {
   std::string cube;               // a cube file or builtin name; overrides `uplift`
   std::string interp = "spectral";  // coeff | spectral (sigmoid cubes)
   std::string space = "srgb";     // the scene's RGB space (srgb | wrgb)
+  // Issue 34: the observer the film integrates against ("" : cie1931-2):
+  // a built-in name or a CSV; a camera's CSV writes its raw RGB (as --xyz,
+  // with the header attribute prism:camera_rgb).
+  std::string observer;
   bool half = false, xyz = false, white_balance = false, png = true;
   // Issue 32 (docs/display-transforms.md): the EXR's colour space
   // (renderer/film/output_space.h; "" : the scene space, or XYZ with `xyz`)

@@ -43,6 +43,10 @@ add_subdirectory(eval)
 # Issue 32: alpha, shadow-catcher and lens sums survive a split render.
 add_test(NAME cli.split_alpha COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/split_alpha.sh $<TARGET_FILE:prism> ${HOSTILE_DIR}/gltf/good.gltf)
 set_tests_properties(cli.split_alpha PROPERTIES LABELS "cli" TIMEOUT 60)
+# Issue 34: a camera CSV equal to the CIE 1931 functions renders the default image bit for bit.
+add_test(NAME cli.observer_camera COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/observer_camera.sh $<TARGET_FILE:prism>
+         ${HOSTILE_DIR}/gltf/good.gltf ${PROJECT_SOURCE_DIR}/uplift/data/cie1931_2deg_xyz_cmf.csv)
+set_tests_properties(cli.observer_camera PROPERTIES LABELS "cli" TIMEOUT 60)
 
 # The command line's language (issue 29): options.sh, one case per test.
 foreach(case unknown_command unknown_option parse_error_prefix version png_output yfov_degrees cube_space
