@@ -25,6 +25,7 @@
 #include "renderer/film/spectral_exr.h"
 #include "renderer/film/tonemap.h"
 #include "common/error.h"
+#include "uplift/camera_fit.h"
 #include "uplift/spectra_csv.h"
 #include "uplift/illuminant.h"
 #include "uplift/rgb_space.h"
@@ -183,9 +184,11 @@ std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, 
   if (!job.observer.empty()) {
     const Observer obs = observer(job.observer);
     records.push_back({"prism:observer", obs.name});
-    if (obs.camera)
+    if (obs.camera) {
       records.push_back({"prism:camera_rgb", "R, G, B are the raw responses of the camera sensitivities " + obs.name +
                                                  " (not XYZ; the chromaticities attribute is XYZ's convention)"});
+      records.push_back({"prism:camera_to_xyz", fit_camera_to_xyz(obs, illuminant(job.illuminant)).describe(job.illuminant)});
+    }
   }
   if (!records.empty()) records.push_back({"prism:illuminant", job.illuminant});
   if (alpha) records.push_back({"prism:alpha", "coverage; RGB premultiplied; glass transparent by its transmittance"});

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "common/error.h"
+#include "uplift/camera_fit.h"
 #include "uplift/colorimetry.h"
 #include "uplift/rgb_space.h"
 
@@ -78,4 +79,33 @@ TEST_CASE("observers: malformed observer CSVs and names give one clear line") {
   CHECK_THROWS_WITH_AS(observer(outside), doctest::Contains("has no response between 360 and 830 nm"), Error);
   const std::string text = temp_csv("text", "wavelength_nm,x,y,z\n400,a,1,1\n");
   CHECK_THROWS_AS(observer(text), Error);
+}
+
+TEST_CASE("observers: a camera's fitted camera-to-XYZ matrix") {
+  // A camera whose sensitivities are a linear mix of x̄ȳz̄ is fitted exactly:
+  // the matrix is the mix's inverse (up to the scale of the camera's own
+  // normalisation, its second channel's white = 1) and the residual 0.
+  const Observer& o = cie1931();
+  Observer cam;
+  cam.camera = true;
+  const Mat3 mix = {{{0.6, 0.3, 0.1}, {0.2, 0.7, 0.1}, {0.0, 0.1, 0.9}}};
+  for (int i = 0; i < kGridCount; ++i) {
+    const Vec3 v = mix * Vec3{o.x[size_t(i)], o.y[size_t(i)], o.z[size_t(i)]};
+    cam.x[size_t(i)] = v[0], cam.y[size_t(i)] = v[1], cam.z[size_t(i)] = v[2];
+  }
+  const CameraFit f = fit_camera_to_xyz(cam, illuminant("D65"));
+  const Mat3 p = f.camera_to_xyz * mix;
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k)
+      CHECK(p[size_t(r)][size_t(k)] == doctest::Approx(r == k ? p[0][0] : 0.0).epsilon(1e-9).scale(1.0));
+  CHECK(f.spectra == 123);
+  CHECK(f.max_de00 < 1e-6);
+  // The 10° observer as a "camera" is not a mix of the 2° functions: a
+  // residual, but a small one.
+  Observer ten = observer("cie1964-10");
+  ten.camera = true;
+  const CameraFit g = fit_camera_to_xyz(ten, illuminant("D65"));
+  MESSAGE("cie1964-10 as a camera: mean " << g.mean_de00 << ", max " << g.max_de00 << " ΔE00");
+  CHECK(g.mean_de00 > 0.01);
+  CHECK(g.mean_de00 < 3.0);
 }
