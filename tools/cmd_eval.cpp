@@ -107,7 +107,7 @@ struct Membership {
 
 void add_eval_command(CLI::App& app) {
   struct Options {
-    std::string constraints, illuminants = "table1", interp = "spectral", plot;
+    std::string constraints, illuminants = "table1", interp = "spectral", plot, observer = "cie1931-2";
     std::vector<std::string> cubes;
     bool csv = false, json = false;
     int folds = 0, threads = 0;
@@ -124,6 +124,10 @@ void add_eval_command(CLI::App& app) {
                   "fitted ones)");
   sub->add_option("-i,--illuminant,--illuminants", opt->illuminants,
                   "table1 (the 24 non-LED CIE illuminants) or a list")
+      ->capture_default_str();
+  sub->add_option("--observer", opt->observer,
+                  "the observer ΔE00 is scored for: cie1931-2, cie1964-10, cie2006-2, cie2006-10 or a CSV (the cubes "
+                  "uplift each spectrum's RGB as they were fitted, for CIE 1931 2°)")
       ->capture_default_str();
   sub->add_option("--plot", opt->plot,
                   "write an SVG sheet (paper Fig. 5): per constraint the measured spectrum, its moment "
@@ -157,6 +161,8 @@ void add_eval_command(CLI::App& app) {
   sub->add_option("--threads", opt->threads, "worker threads (0, the default: all cores); results do not depend on it")
       ->check(CLI::Range(0, 1024))->capture_default_str();
   sub->callback([opt, sub, cv] {
+    const Observer score_observer = observer(opt->observer);
+    if (cv->count() && score_observer.name != "cie1931-2") throw Error("--observer: not with --cross-validate (it scores for CIE 1931 2°)");
     std::unique_ptr<tbb::global_control> threads;
     if (opt->threads > 0)
       threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, opt->threads);
@@ -308,7 +314,7 @@ void add_eval_command(CLI::App& app) {
       }
       for (size_t c = 0; c < table.names.size(); ++c) mb.n_outside += mb.outside[c];
       const std::vector<RoundTrip> rt =
-          round_trips(*up, d.header, table, std::vector<bool>(table.names.size(), true), ils);
+          round_trips(*up, d.header, table, std::vector<bool>(table.names.size(), true), ils, score_observer);
       if (!opt->plot.empty()) {
         if (d.header.model == CubeModel::Moment && plot_max_de == 0) plot_max_de = d.header.max_delta_e;
         legend.push_back({"uplift: " + name, colours[ci % 5], false});

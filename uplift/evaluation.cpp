@@ -31,11 +31,11 @@ void uplift_at(const Uplifter& u, const float rgb[3], const float* lambdas, size
 
 std::vector<RoundTrip> round_trips(const Uplifter& cube, const CubeHeader& header,
                                    const SpectraTable& constraints, const std::vector<bool>& seeded,
-                                   const std::vector<std::string>& illuminant_names) {
+                                   const std::vector<std::string>& illuminant_names, const Observer& observer) {
   const RgbSpace& space = rgb_space(header.space);
   const SpectrumToRgb fit(space, illuminant(header.illuminant));
   std::vector<Colorimeter> cms;
-  for (const std::string& n : illuminant_names) cms.emplace_back(illuminant(n));
+  for (const std::string& n : illuminant_names) cms.emplace_back(illuminant(n), observer);
   const size_t k = constraints.names.size(), m = illuminant_names.size();
   std::vector<RoundTrip> out(k * m);
   tbb::parallel_for(size_t(0), k, [&](size_t c) {

@@ -28,8 +28,10 @@ struct RoundTrip {
 };
 
 // `seeded[c]` says whether constraint c counts (false: listed, excluded).
+// The uplift is of each spectrum's RGB under the cube's fitting illuminant
+// (CIE 1931, as the cube was fitted); ΔE00 is scored for `observer`.
 std::vector<RoundTrip> round_trips(const Uplifter& cube, const CubeHeader& header,
                                    const SpectraTable& constraints, const std::vector<bool>& seeded,
-                                   const std::vector<std::string>& illuminants);
+                                   const std::vector<std::string>& illuminants, const Observer& observer = cie1931());
 
 }  // namespace prism
