@@ -131,8 +131,12 @@ TEST_CASE("white furnace: each bin of the spectral EXR is the illuminant's unit-
     MESSAGE("bin ", im.wavelengths[b], " nm: ", mean / want - 1, " rel. error, sigma ", sigma / want, " (image scatter ", se / want,
             ")", std::string(p2 ? ", powered for 2%" : ""));
     CHECK_MESSAGE(std::abs(mean - want) <= 4 * sigma, "bin ", im.wavelengths[b], " nm: ", mean, " vs ", want, " (sigma ", sigma, ")");
-    // The image's own scatter is the predicted one (256 pixels: ±25%).
-    CHECK_MESSAGE((se > 0.75 * sigma && se < 1.33 * sigma), "bin ", im.wavelengths[b], " nm: scatter ", se, " vs sigma ", sigma);
+    // σ is that of independent wavelengths; the render stratifies the hero
+    // wavelength over a pixel's samples (base/wavelength_sequence.h), which
+    // can only lower the variance (measured: 20-40x below σ), so the image's
+    // own scatter is bounded by it (256 pixels: +33%) and the 4σ window above
+    // is conservative: its power for 2% holds.
+    CHECK_MESSAGE(se < 1.33 * sigma, "bin ", im.wavelengths[b], " nm: scatter ", se, " vs sigma ", sigma);
   }
   // Powered for 2%: the 23 bins 420-640 nm, most of the light; the others
   // (little light, few samples: σ 0.4-1.6%) to 4σ = 1.6-6.3%.
