@@ -104,7 +104,7 @@ class PrismRenderEngine(bpy.types.RenderEngine):
             cmd = [exe, "render", gltf, "-o", exr, "--no-png", "--res", f"{width}x{height}", "--spp", str(s.spp),
                    "--max-depth", str(s.max_depth), "--threads", str(s.threads),
                    "--seed", str(s.seed + (scene.frame_current if s.seed_per_frame else 0)),
-                   "--lighting-mode", s.lighting_mode]
+                   "--lighting-mode", s.lighting_mode, "--integrator", s.integrator]
             if s.noise_threshold > 0:
                 cmd += ["--noise-threshold", repr(s.noise_threshold), "--min-spp", str(s.min_spp)]
             if s.keep_original_textures:

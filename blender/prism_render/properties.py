@@ -54,6 +54,14 @@ class PrismRenderSettings(bpy.types.PropertyGroup):
                     "this; Samples is then the most. 0: off")
     min_spp: IntProperty(name="Min samples", default=16, min=1, max=1 << 20,
                          description="adaptive sampling: samples every pixel gets first (--min-spp)")
+    integrator: EnumProperty(
+        name="Integrator", default="path",
+        items=[("path", "Path tracing", "unidirectional path tracing: open scenes, daylight, HDRIs; the fastest per "
+                                        "sample"),
+               ("bdpt", "Bidirectional", "bidirectional path tracing: caustics, small lamps behind glass "
+                                         "(docs/bdpt.md); not with a noise threshold, spectral output or depth of "
+                                         "field")],
+        description="Light transport (--integrator)")
     max_depth: IntProperty(name="Max depth", default=12, min=0, max=1000, description="bounces (--max-depth)")
     seed: IntProperty(name="Seed", default=0, min=0, description="random seed (--seed); animated: seed + frame if set")
     seed_per_frame: BoolProperty(name="Seed per frame", default=False, description="add the frame number to the seed")
@@ -115,6 +123,7 @@ class PRISM_PT_render(bpy.types.Panel):
         col.prop(s, "uplift")
         if s.uplift == "cube":
             col.prop(s, "cube")
+        col.prop(s, "integrator")
         col.prop(s, "spp")
         col.prop(s, "noise_threshold")
         if s.noise_threshold > 0:

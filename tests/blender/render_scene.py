@@ -55,7 +55,7 @@ scene.world = world
 scene.render.engine = "PRISM"
 scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 96, 64, 100
 s = scene.prism
-s.spp, s.max_depth, s.seed, s.threads, s.illuminant = 16, 4, 7, 2, "FL11"
+s.spp, s.max_depth, s.seed, s.threads, s.illuminant, s.integrator = 16, 4, 7, 2, "FL11", "bdpt"
 s.aov_albedo = s.aov_depth = s.aov_normal = True
 scene.render.image_settings.file_format = "OPEN_EXR_MULTILAYER"
 scene.render.image_settings.color_depth = "32"

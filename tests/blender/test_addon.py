@@ -59,6 +59,7 @@ def test_render_equals_prism_of_the_export(rendered, tmp_path):
     # The illuminant, camera and lamp carried over.
     assert "--illuminant FL11" in " ".join(cmd) and "--look-from" in cmd and "--spp" in cmd
     assert "--lighting-mode standard" in " ".join(cmd)
+    assert "--integrator bdpt" in " ".join(cmd)  # the Integrator setting reaches prism
 
 
 def test_aov_passes_present(rendered, tmp_path):
