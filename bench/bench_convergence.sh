@@ -34,7 +34,8 @@
 #    path + adaptive (one T, 0.007, with --spp swept as fixed renders sweep
 #    it), the time each needs for 1% per-pixel relative RMSE, interpolated
 #    log-log between the two renders that bracket it, and the ratio (target
-#    <= 0.6). Its reference is 32x the spp fixed sampling needs for 1%
+#    <= 0.6), from wall seconds and from CPU seconds (the process's user +
+#    sys minus a 1-spp render's: on a shared machine the robust one). Its reference is 32x the spp fixed sampling needs for 1%
 #    (helmet 49152, Cornell 98304 spp). Resolutions RES2_HELMET (32x18) and
 #    RES2_CORNELL (16x16): a quarter of the pixels of the 2026-12-21
 #    measurement (64x36, 32x32), to keep the default run near 10 minutes.
@@ -201,7 +202,7 @@ fixed[helmet]="512 1024 2048"; ref2[helmet]=49152; adaptive[helmet]="512:0.007 1
 res[cornell]=${RES2_CORNELL:-16x16}
 fixed[cornell]="1024 2048 4096"; ref2[cornell]=98304; adaptive[cornell]="1024:0.007 2048:0.007 4096:0.007"
 echo "# part 2: time to 1% per-pixel relative RMSE, path: fixed spp against adaptive ($threads threads)"
-printf "%-8s %-9s %-16s %9s %10s %10s %9s\n" scene method setting seconds global per-pixel mean-spp
+printf "%-8s %-9s %-16s %9s %9s %10s %10s %9s\n" scene method setting seconds cpu-s global per-pixel mean-spp
 for name in $t1; do
   refexr=$cache/ref2-$name-${res[$name]}-${ref2[$name]}.exr
   [ -f "$refexr" ] || render "$name" "$refexr" --spp "${ref2[$name]}" --seed 999 >/dev/null
@@ -210,27 +211,42 @@ for name in $t1; do
   settings=()
   set -- ${fixed[$name]}
   for a in ${adaptive[$name]}; do settings+=("fixed:$1" "adaptive:$a"); shift; done
+  # CPU seconds of the render step: the process's user + sys minus that of
+  # a 1-spp render (load, BVH, textures). Wall seconds of the render step
+  # swung 10x between runs on the shared VM; CPU time far less (an
+  # adaptive render's many short passes wait at each pass's end when a
+  # thread is descheduled: wall time, not work).
+  cpu_of() { /usr/bin/time -f "CPU %U %S" "$@" 2>&1 >/dev/null | sed -n 's/^CPU \([0-9.]*\) \([0-9.]*\)$/\1 \2/p' | awk '{print $1 + $2}'; }
+  # shellcheck disable=SC2086
+  cpu1=$(cpu_of "$prism" render "${path[$name]}" -o "$dir/f.exr" --res "${res[$name]}" --threads "$threads" --no-png \
+    ${opts[$name]} --spp 1 --seed 1)
   for s in "${settings[@]}"; do
     kind=${s%%:*} v=${s#*:}
     if [ "$kind" = fixed ]; then
-      line=$(render "$name" "$dir/f.exr" --spp "$v" --seed 1)
+      args=(--spp "$v")
       mean=$v label="spp $v"
     else
       max=${v%%:*} thr=${v##*:}
-      line=$(render "$name" "$dir/f.exr" --spp "$max" --noise-threshold "$thr" --seed 1)
-      mean=$(sed -n 's/.*mean \([0-9.]*\),.*/\1/p' <<<"$line") label="max $max T $thr"
+      args=(--spp "$max" --noise-threshold "$thr")
+      label="max $max T $thr"
     fi
+    # shellcheck disable=SC2086
+    out=$( { /usr/bin/time -f "CPU %U %S" "$prism" render "${path[$name]}" -o "$dir/f.exr" --res "${res[$name]}" \
+      --threads "$threads" --no-png ${opts[$name]} "${args[@]}" --seed 1; } 2>&1)
+    line=$(grep '^prism: rendered' <<<"$out" | tail -1)
+    [ "$kind" = fixed ] || mean=$(sed -n 's/.*mean \([0-9.]*\),.*/\1/p' <<<"$line")
     t=$(seconds <<<"$line")
+    c=$(sed -n 's/^CPU \([0-9.]*\) \([0-9.]*\)$/\1 \2/p' <<<"$out" | awk -v b="$cpu1" '{printf "%.2f", $1 + $2 - b}')
     read -r g p < <("$rmse" "$dir/f.exr" "$refexr")
-    printf "%-8s %-9s %-16s %9s %10s %10s %9s\n" "$name" "$kind" "$label" "$t" "$g" "$p" "$mean"
-    rows+=("$kind $t $p")
+    printf "%-8s %-9s %-16s %9s %9s %10s %10s %9s\n" "$name" "$kind" "$label" "$t" "$c" "$g" "$p" "$mean"
+    rows+=("$kind $t $c $p")
   done
   printf '%s\n' "${rows[@]}" | python3 -c '
 import math, sys
 pts = {}
 for line in sys.stdin:
-    m, t, e = line.split()
-    pts.setdefault(m, []).append((float(t), float(e)))
+    m, t, c, e = line.split()
+    pts.setdefault(m, []).append((float(t), float(c), float(e)))
 def time_at(points, target=0.01):
     points = sorted(points, key=lambda p: -p[1])  # decreasing error
     for (t0, e0), (t1, e1) in zip(points, points[1:]):
@@ -240,7 +256,10 @@ def time_at(points, target=0.01):
     # outside the bracket: extrapolate from the closest point with error ~ t^-1/2
     t, e = min(points, key=lambda p: abs(math.log(p[1] / target)))
     return t * (e / target) ** 2
-tf, ta = time_at(pts["fixed"]), time_at(pts["adaptive"])
-print("%s: time to 1%% per-pixel relative RMSE: fixed %.2f s, adaptive %.2f s, ratio %.2f (target <= 0.6)" % (sys.argv[1], tf, ta, ta / tf))
+for k, what in ((0, "wall"), (1, "CPU")):
+    tf = time_at([(p[k], p[2]) for p in pts["fixed"]])
+    ta = time_at([(p[k], p[2]) for p in pts["adaptive"]])
+    print("%s: %s time to 1%% per-pixel relative RMSE: fixed %.2f s, adaptive %.2f s, ratio %.2f (target <= 0.6)" %
+          (sys.argv[1], what, tf, ta, ta / tf))
 ' "$name"
 done
