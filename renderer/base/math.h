@@ -92,6 +92,15 @@ struct Ray {
   uint32_t mask = ~0u;  // Embree ray mask: geometry whose mask shares no bit is skipped
 };
 
+// A ray origin leaving a surface at p: offset along the geometric normal
+// towards the side of `dir` by a scale-aware epsilon, against
+// self-intersection (both integrators).
+inline Vec3f offset_origin(const Vec3f& p, const Vec3f& ng, const Vec3f& dir) {
+  const float m = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z), 1.0f});
+  const float eps = 2e-5f * m;
+  return p + ng * (dot(ng, dir) >= 0 ? eps : -eps);
+}
+
 // Column-major 4x4 affine transform in double (glTF stores column-major).
 struct Mat4 {
   double m[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "common/error.h"
 #include "renderer/base/deferred.h"
 #include "renderer/film/film.h"
 #include "renderer/shading/material.h"
@@ -14,13 +15,6 @@ namespace prism::render {
 
 namespace {
 
-// As path_integrator.cpp: a scale-aware offset along the geometric normal.
-inline Vec3f offset_origin(const Vec3f& p, const Vec3f& ng, const Vec3f& dir) {
-  const float m = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z), 1.0f});
-  const float eps = 2e-5f * m;
-  return p + ng * (dot(ng, dir) >= 0 ? eps : -eps);
-}
-
 inline Spectral beer_lambert(const Spectral& sigma, float t) {
   Spectral T;
   for (int j = 0; j < kSpectralSamples; ++j) T[j] = sigma[j] > 0 ? std::exp(-sigma[j] * t) : 1.0f;
@@ -29,7 +23,6 @@ inline Spectral beer_lambert(const Spectral& sigma, float t) {
 
 inline Spectral hero_lane(const Spectral& f) { return Spectral(f[0], 0, 0, 0); }
 
-constexpr int kMaxNullCrossings = 32;
 constexpr uint32_t kCameraBlock = 1, kLightBlock = 1000, kConnectBlock = 2000;
 
 }  // namespace
@@ -89,7 +82,14 @@ BdptIntegrator::BdptIntegrator(const Scene& scene, const RayTracer& tracer, cons
                                const SpectralContext& ctx, const EnvironmentMap* env_map, const CameraImportance& camera,
                                int max_depth)
     : scene_(scene), tracer_(tracer), lights_(lights), ctx_(ctx), emitters_(scene, lights, ctx, env_map),
-      camera_(camera), wavelengths_(std::vector<const EmissionSpectrum*>{ctx.emission}), max_depth_(max_depth) {}
+      camera_(camera), wavelengths_(std::vector<const EmissionSpectrum*>{ctx.emission}), max_depth_(max_depth) {
+  // The subpaths apply Beer–Lambert only: a scattering medium would lose its
+  // scattered light without a word (docs/bdpt.md).
+  for (const Material& m : scene.materials)
+    if (m.volume_scatter)
+      throw Error("--integrator bdpt: KHR_materials_volume_scatter (material '" + m.name +
+                  "') is rendered by the path tracer only");
+}
 
 namespace {
 

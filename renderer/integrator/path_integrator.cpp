@@ -19,14 +19,6 @@ inline float power_heuristic(float a, float b) {
   return a2 + b2 > 0 ? a2 / (a2 + b2) : 0.0f;
 }
 
-// Origin offset along the geometric normal towards the side of `dir`: a
-// scale-aware epsilon against self-intersection.
-inline Vec3f offset_origin(const Vec3f& p, const Vec3f& ng, const Vec3f& dir) {
-  const float m = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z), 1.0f});
-  const float eps = 2e-5f * m;
-  return p + ng * (dot(ng, dir) >= 0 ? eps : -eps);
-}
-
 // Dimension blocks of the sampler: 0 camera (render_loop.cpp), 1 + depth
 // for each bounce.
 
@@ -77,8 +69,6 @@ inline Spectral transmittance(const Spectral& sigma, float t) {
   }
 }
 
-// At most this many false interfaces (medium.h) in a row, against loops.
-constexpr int kMaxNullCrossings = 32;
 
 // At most this many scattering events in media per path (a dense,
 // non-absorbing medium ends there; docs/materials.md, "Subsurface scattering").

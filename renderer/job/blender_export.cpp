@@ -1,16 +1,8 @@
 #include "renderer/job/blender_export.h"
 
-#include <cctype>
+#include "common/text.h"
 
 namespace prism::render {
-namespace {
-
-std::string lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-}  // namespace
 
 bool written_by_blender(const SceneInfo& info) {
   // io_scene_gltf2 writes "Khronos glTF Blender I/O v4.1.62" (all versions
@@ -20,13 +12,13 @@ bool written_by_blender(const SceneInfo& info) {
 }
 
 std::string resolve_lighting_mode(const std::string& asked, const SceneInfo& info) {
-  const std::string mode = lower(asked);
+  const std::string mode = ascii_lower(asked);
   if (mode != "auto" && !mode.empty()) return mode;
   return written_by_blender(info) ? "standard" : "photometric";
 }
 
 std::string lighting_mode_note(const std::string& asked, const Scene& scene) {
-  const std::string mode = lower(asked);
+  const std::string mode = ascii_lower(asked);
   if ((mode != "auto" && !mode.empty()) || !written_by_blender(scene.info) || scene.lights.empty()) return "";
   return "lamps in Blender's Standard lighting mode (written by Blender's glTF exporter; --lighting-mode "
          "photometric reads them as glTF units)";

@@ -27,6 +27,7 @@
 #include "renderer/film/spectral_exr.h"
 #include "renderer/film/tonemap.h"
 #include "common/error.h"
+#include "common/text.h"
 #include "uplift/camera_fit.h"
 #include "uplift/spectra_csv.h"
 #include "uplift/illuminant.h"
@@ -43,11 +44,6 @@ size_t peak_memory_bytes() {
 
 namespace {
 
-std::string lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 std::string png_path_for(const std::string& exr) {
   std::filesystem::path p(exr);
   p.replace_extension(".png");
@@ -55,7 +51,7 @@ std::string png_path_for(const std::string& exr) {
 }
 
 // -o OUT.png: the preview alone, no EXR.
-bool png_only(const RenderJob& job) { return lower(std::filesystem::path(job.output).extension().string()) == ".png"; }
+bool png_only(const RenderJob& job) { return ascii_lower(std::filesystem::path(job.output).extension().string()) == ".png"; }
 
 double encode_srgb(double v) { return rgb_space(RgbSpaceId::SRGB).encode(v); }
 double identity_encode(double v) { return v; }
@@ -162,7 +158,7 @@ std::string write_film_outputs(const RenderJob& job, const Film& film, int spp, 
   const std::string& wb_from = job.white_balance_from.empty() ? job.illuminant : job.white_balance_from;
   const Vec3 white = Colorimeter(illuminant(wb_from)).white();
   PreviewSettings preview;
-  preview.curve = parse_tone_curve(lower(job.tonemap));
+  preview.curve = parse_tone_curve(ascii_lower(job.tonemap));
   preview.auto_exposure = !job.exposure_fixed;
   preview.exposure = job.exposure;
   if (preview.auto_exposure && job.png) preview.key_mask = key_mask;
@@ -315,7 +311,7 @@ void check_job(const RenderJob& job) {
   if (!(job.time_limit >= 0) || !std::isfinite(job.time_limit)) throw Error("--time-limit: must be >= 0 seconds");
   if (!(job.checkpoint >= 0) || !std::isfinite(job.checkpoint)) throw Error("--checkpoint: must be >= 0 seconds");
   if (job.checkpoint > 0 && job.output.empty()) throw Error("--checkpoint needs an output file");
-  parse_tone_curve(lower(job.tonemap));  // a bad --tonemap is refused before any work
+  parse_tone_curve(ascii_lower(job.tonemap));  // a bad --tonemap is refused before any work
   if (!job.output_space.empty()) {
     output_space(job.output_space);
     if (job.xyz) throw Error("--xyz and --output-space exclude each other (--output-space xyz writes XYZ)");
@@ -355,7 +351,7 @@ void check_job(const RenderJob& job) {
     if (job.transparent) throw Error("--integrator bdpt: --transparent (film alpha) is not supported");
     if (job.f_number > 0) throw Error("--integrator bdpt: depth of field (--aperture) is not supported, only pinholes");
   }
-  const std::string mode = lower(job.lighting_mode);
+  const std::string mode = ascii_lower(job.lighting_mode);
   if (mode != "auto" && mode != "photometric" && mode != "standard" && mode != "unitless" && mode != "raw")
     throw Error("--lighting-mode: '" + job.lighting_mode + "' is not one of auto, photometric, standard, unitless, raw");
   if (job.closed_transmission != "thin" && job.closed_transmission != "solid")
@@ -364,7 +360,7 @@ void check_job(const RenderJob& job) {
   if (job.look_at_set && !job.look_from_set) throw Error("--look-at needs --look-from");
   if (!(job.yfov >= 0 && job.yfov < 3.14159f)) throw Error("--yfov: must be in (0, pi) radians");
   if (!job.output.empty()) {
-    const std::string ext = lower(std::filesystem::path(job.output).extension().string());
+    const std::string ext = ascii_lower(std::filesystem::path(job.output).extension().string());
     if (ext != ".exr" && ext != ".png")
       throw Error(job.output + ": the output must be an OpenEXR file (.exr), or a .png for the preview alone");
     if (ext == ".png") {
@@ -389,7 +385,7 @@ const Uplifter& choose_uplifter(RenderJob& job, std::unique_ptr<Uplifter>& owned
   if (!up) {
     std::string name = job.cube;
     if (name.empty()) {
-      const std::string u = lower(job.uplift);
+      const std::string u = ascii_lower(job.uplift);
       if (u == "moment") {
         if (rgb_space(job.space).id != RgbSpaceId::SRGB)
           throw Error("--uplift moment: the built-in moment cube is for srgb; pass --cube FILE for " + job.space);
@@ -400,7 +396,7 @@ const Uplifter& choose_uplifter(RenderJob& job, std::unique_ptr<Uplifter>& owned
         throw Error("--uplift: '" + job.uplift + "' is not one of moment, sigmoid");
       }
     }
-    const std::string interp = lower(job.interp);
+    const std::string interp = ascii_lower(job.interp);
     if (interp != "coeff" && interp != "spectral") throw Error("--interp: '" + job.interp + "' is not one of coeff, spectral");
     owned = load_uplifter(name, interp == "coeff" ? Interpolation::Coefficients : Interpolation::Spectra);
     up = owned.get();
@@ -668,7 +664,7 @@ RenderOutcome run_render_sequence(const RenderJob& asked, const std::vector<Fram
   // radiance units, which prism reads as nits. Undo the lamp factor so the
   // lamps keep Cycles' balance with the environment. Posing re-places the
   // lights but keeps their intensity.
-  const std::string mode = lower(job.lighting_mode);
+  const std::string mode = ascii_lower(job.lighting_mode);
   for (PunctualLight& light : scene.lights) {
     if (mode == "standard") light.intensity /= 683.0f, light.unit_scale /= 683.0f;
     else if (mode == "raw" && light.type != LightType::Directional)

@@ -32,6 +32,10 @@
 
 namespace prism::render {
 
+// At most this many false interfaces in a row on one path segment, against
+// loops (both integrators).
+constexpr int kMaxNullCrossings = 32;
+
 struct Medium {
   static constexpr int kMaxChannels = 8;
   int material = -1;
