@@ -227,7 +227,9 @@ TEST_CASE("rough dielectric: the lobe's albedo (eval by quadrature, sample by MC
         const DielectricLobe lobe(p, ggx, false);
         const Vec3f wo{std::sqrt(1 - cos_o * cos_o), 0, cos_o};
         const float lo = ggx.lambda(wo);
-        const auto [want_r, want_t] = RoughDielectric{alpha, eta}.albedo(cos_o, 512);
+        // Not a structured binding: doctest's INFO captures it in a lambda, which clang 14 refuses.
+        const std::pair<double, double> want_rt = RoughDielectric{alpha, eta}.albedo(cos_o, 512);
+        const double want_r = want_rt.first, want_t = want_rt.second;
         const double want = want_r + want_t;
         const int m = 512;
         double quad_r = 0, quad_t = 0;
