@@ -22,13 +22,18 @@ namespace {
 
 // The first option whose value differs, for the refusal message.
 std::string first_difference(const std::string& a, const std::string& b) {
+  // Fields given only when set (render_options.cpp) may be absent from one list.
+  auto next = [](const std::string& s, size_t& i) {
+    if (i >= s.size()) return std::string("(absent)");
+    const size_t e = std::min(s.find(';', i), s.size());
+    std::string f = "'" + s.substr(i, e - i) + "'";
+    i = e + 1;
+    return f;
+  };
   size_t i = 0, j = 0;
-  while (i < a.size() && j < b.size()) {
-    const size_t ea = a.find(';', i), eb = b.find(';', j);
-    const std::string fa = a.substr(i, ea - i), fb = b.substr(j, eb - j);
-    if (fa != fb) return "'" + fa + "' vs '" + fb + "'";
-    if (ea == std::string::npos || eb == std::string::npos) break;
-    i = ea + 1, j = eb + 1;
+  while (i < a.size() || j < b.size()) {
+    const std::string fa = next(a, i), fb = next(b, j);
+    if (fa != fb) return fa + " vs " + fb;
   }
   return "the option lists differ";
 }

@@ -1,5 +1,6 @@
 // The canonical option string of a render job (what a partial render
 // records and `prism merge` compares) and the scene's content hash.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -7,6 +8,7 @@
 
 #include "renderer/film/partial_exr.h"
 #include "renderer/job/render_options.h"
+#include "uplift/colorimetry.h"
 #include "uplift/spectra_csv.h"
 
 namespace prism::render {
@@ -89,6 +91,21 @@ std::string image_options(const RenderJob& j) {
   if (j.ground) field(o, "ground", j.ground_height);
   if (!j.ocio_config.empty()) field(o, "ocio", j.ocio_config + "|" + j.ocio_display + "|" + j.ocio_view);
   if (j.orbit != 0) field(o, "orbit", std::to_string(j.orbit) + "@" + vec(j.orbit_axis));
+  // Issue 34: the observer the film integrated against (the default CIE
+  // 1931 2°, named or not, records nothing: older parts still merge). A CSV
+  // also records its content hash, so the same path holding other
+  // sensitivities on another machine is refused too.
+  if (!j.observer.empty()) {
+    const Observer obs = observer(j.observer);
+    if (obs.name != "cie1931-2") {
+      field(o, "observer", obs.name);  // built-ins in lower case; a CSV by its path
+      const std::vector<std::string> b = builtin_observer_names();
+      if (std::find(b.begin(), b.end(), obs.name) == b.end()) {
+        const std::string bytes = read_text_file(j.observer, size_t(1) << 26);
+        field(o, "observer_hash", hex64(hash_bytes(bytes.data(), bytes.size())));
+      }
+    }
+  }
   return o;
 }
 
@@ -118,6 +135,7 @@ RenderJob job_from_image_options(const std::string& options) {
   j.tonemap = kv["tonemap"];
   j.output_space = kv["output_space"];
   j.white_balance_from = kv["white_balance_from"];
+  j.observer = kv["observer"];
   if (kv.count("ocio")) {
     const std::string& v = kv["ocio"];
     const size_t a = v.find('|'), b = v.find('|', a + 1);
