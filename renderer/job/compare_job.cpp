@@ -28,6 +28,16 @@
 
 namespace prism::render {
 
+// The observer of a compare ("" : CIE 1931 2°): a camera has no Lab, so
+// no ΔE00, and is refused.
+Observer compare_observer(const std::string& name) {
+  if (name.empty()) return cie1931();
+  Observer o = observer(name);
+  if (o.camera)
+    throw Error("--observer " + name + ": compare needs an observer (columns x,y,z); a camera's raw RGB has no CIELAB");
+  return o;
+}
+
 // The scene, its BVH and the camera are built once, then every channel x
 // illuminant is rendered in a single pass (see MultiChannelPathIntegrator).
 CompareResult run_compare_job(const CompareJob& job) {
@@ -75,13 +85,17 @@ CompareResult run_compare_job(const CompareJob& job) {
       throw Error(c.cube + ": the cube is for " + std::string(rgb_space(ups.back()->space()).name) +
                   " but the scene space is " + space.name + " (--space)");
   }
+  // Issue 34: films, whites (so Lab and ΔE) under the chosen observer;
+  // every job sets the film's table (a previous job's must not leak).
+  const Observer obs = compare_observer(b.observer);
+  CmfTable::use(obs);
   std::vector<Illuminant> ils;
   std::vector<std::unique_ptr<EmissionSpectrum>> emissions;
   CompareResult out;
   for (const std::string& n : job.illuminants) {
     ils.push_back(illuminant(n));
     emissions.push_back(std::make_unique<EmissionSpectrum>(ils.back()));
-    out.illuminant_white.push_back(Colorimeter(ils.back()).white());
+    out.illuminant_white.push_back(Colorimeter(ils.back(), obs).white());
   }
 
   LoadOptions lo;
@@ -167,6 +181,15 @@ std::vector<std::string> split(const std::string& s) {
 }
 
 std::string file_label(const std::string& s) { return std::filesystem::path(s).filename().string(); }
+
+std::string json_escape(const std::string& s) {
+  std::string e;
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') e += '\\';
+    if (static_cast<unsigned char>(ch) >= 0x20) e += ch;
+  }
+  return e;
+}
 
 XyzImage image_of(const Film& f) { return {f.width, f.height, f.xyz}; }
 
@@ -300,6 +323,10 @@ CompareRenders render_compare(const CompareOptions& options) {
   if (ils.empty()) throw Error("--illuminant: empty list");
   if (names.empty()) throw Error("--channels: empty list");
   for (const std::string& n : ils) illuminant(n);  // fail early on a bad name
+  const std::string observer_name = compare_observer(o.base.observer).name;  // and on a bad --observer
+  if (observer_name != "cie1931-2")
+    std::fprintf(stderr, "prism: warning: the cubes are fitted for the CIE 1931 2° observer, compare integrates %s\n",
+                 observer_name.c_str());
   parse_tone_curve(o.base.tonemap);                 // and on a bad --tonemap
   if (!(o.base.time_limit >= 0) || !std::isfinite(o.base.time_limit)) throw Error("--time-limit: must be >= 0 seconds");
   const std::vector<ChannelSpec> channels = parse_channels(names, o.base.space);
@@ -433,7 +460,11 @@ CompareOutcome run_compare(const CompareOptions& options) {
 
   // Outputs: the EXRs, the table, the sheet, the page.
   write_channel_exrs(o, channels, ils, films, rendered.spectra);
-  const std::string title = file_label(o.base.scene_path) + (o.white_balance ? " (white balanced per illuminant)" : "");
+  // The observer is named where it is not the default (old sheets and tables keep their bytes).
+  const std::string observer_name = compare_observer(o.base.observer).name;
+  const bool other_observer = observer_name != "cie1931-2";
+  const std::string title = file_label(o.base.scene_path) + (o.white_balance ? " (white balanced per illuminant)" : "") +
+                            (other_observer ? ", observer " + file_label(observer_name) : "");
   HtmlReport report;
   report.title = title;
   report.reference = reference;
@@ -445,12 +476,13 @@ CompareOutcome run_compare(const CompareOptions& options) {
   std::vector<std::vector<SheetCell>> rows;
   std::vector<std::string> row_labels;
   std::string csv = "channel,illuminant,mean_de00,p95_de00,max_de00\n";
-  std::string json = "{\"reference\": \"" + reference + "\", \"max_de\": " + std::to_string(o.max_de) + ", \"rows\": [\n";
+  std::string json = "{\"reference\": \"" + reference + "\", \"max_de\": " + std::to_string(o.max_de) +
+                     (other_observer ? ", \"observer\": \"" + json_escape(observer_name) + "\"" : "") + ", \"rows\": [\n";
   bool first = true;
   CompareOutcome out;
   char line[4200];  // a name is at most a path (PATH_MAX)
-  std::snprintf(line, sizeof line, "%-24s %-12s %10s %10s %10s   (ΔE00 against %s)\n", "channel", "illuminant", "mean",
-                "p95", "max", reference.c_str());
+  std::snprintf(line, sizeof line, "%-24s %-12s %10s %10s %10s   (ΔE00 against %s%s%s)\n", "channel", "illuminant", "mean",
+                "p95", "max", reference.c_str(), other_observer ? ", observer " : "", other_observer ? observer_name.c_str() : "");
   out.table = line;
   const double scale = std::pow(2.0, o.base.exposure);
   const ToneCurve curve = parse_tone_curve(o.base.tonemap);

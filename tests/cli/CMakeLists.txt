@@ -65,3 +65,7 @@ foreach(case variant out_of_gamut env_map)
            COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/effects.py $<TARGET_FILE:prism> ${HOSTILE_DIR} ${case})
   set_tests_properties(cli.effects.${case} PROPERTIES LABELS "cli;hostile" TIMEOUT 60)
 endforeach()
+# Issue 34: prism compare --observer (ΔE under the observer, named in the outputs; a camera refused).
+add_test(NAME cli.observer_compare COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/observer_compare.sh $<TARGET_FILE:prism>
+         ${PROJECT_SOURCE_DIR}/scenes/colorchecker-booth/materials.gltf ${PROJECT_SOURCE_DIR}/uplift/data/cie1931_2deg_xyz_cmf.csv)
+set_tests_properties(cli.observer_compare PROPERTIES LABELS "cli" TIMEOUT 60)
