@@ -31,6 +31,7 @@ void add_cube_info_command(CLI::App& app) {
     std::printf("space:       %s\n", rgb_space(h.space).name);
     std::printf("resolution:  %d^3 lattice points\n", h.res);
     std::printf("illuminant:  %s\n", h.illuminant.c_str());
+    std::printf("observer:    %s\n", cube_observer(h).c_str());  // issue 34: fitted for
     if (h.model == CubeModel::Moment) std::printf("max ΔE:      %g\n", h.max_delta_e);
     std::printf("settings:    %s\n", h.settings.c_str());
     std::printf("payload:     %zu bytes\n", d.payload.size());

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "common/error.h"
+#include "uplift/colorimetry.h"
 #include "uplift/moment_cube.h"
 #include "uplift/sigmoid_cube.h"
 #include "uplift/spectra_csv.h"
@@ -22,6 +23,9 @@ std::shared_ptr<FitCliOptions> add_fit_options(CLI::App* sub, bool output_requir
   // --res is the image size in render: kept here as a deprecated alias.
   sub->add_option("--res", opt->res_deprecated, "deprecated alias of --lattice")->check(CLI::Range(2, 256));
   sub->add_option("--illuminant", opt->illuminant, "fitting illuminant (default: the space's white)");
+  sub->add_option("--observer", opt->observer,
+                  "sigmoid: fit for this observer (cie1931-2 default, cie1964-10, cie2006-2, cie2006-10, or an x,y,z "
+                  "CSV); the cube records it");
   sub->add_option("--constraints", opt->constraints, "moment model: spectra CSV of the measured constraints");
   sub->add_option("--max-storage-de", opt->max_de,
                   "moment model: max FL11 ΔE00 of moment storage (and of the learned fill's colour)")
@@ -94,11 +98,14 @@ SigmoidFitOptions sigmoid_fit_options(const FitCliOptions& opt) {
   const int res = lattice_of(opt);
   o.res = res ? res : 64;
   o.illuminant = opt.illuminant;
+  o.observer = opt.observer;
   return o;
 }
 
 MomentFitOptions moment_fit_options(const FitCliOptions& opt, const SpectraTable* constraints) {
   if (opt.constraints.empty() && !constraints) throw Error("--constraints: the moment model needs a constraint CSV");
+  if (!opt.observer.empty() && observer(opt.observer).name != "cie1931-2")
+    throw Error("--observer " + opt.observer + ": the moment model fits for CIE 1931 2° only (not yet other observers)");
   MomentFitOptions o;
   o.space = rgb_space(opt.space).id;
   const int res = lattice_of(opt);

@@ -19,6 +19,7 @@ namespace prism::cli {
 
 struct FitCliOptions {
   std::string model = "sigmoid", space = "srgb", illuminant, output, constraints, structure = "adaptive";
+  std::string observer;  // --observer (issue 34; sigmoid only so far; "" : CIE 1931 2°)
   std::vector<std::string> keep;
   double metamer_tolerance = 1e-5;
   int res = 0;             // --lattice (0: the model's default)

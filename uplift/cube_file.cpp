@@ -1,5 +1,6 @@
 #include "uplift/cube_file.h"
 
+#include <algorithm>
 #include <cstring>
 #include <xxhash.h>
 
@@ -142,6 +143,16 @@ DecodedCube decode_cube(const std::string& bytes, const std::string& source, boo
   d.computed_checksum = XXH64(bytes.data(), checked, 0);
   if (verify && !d.checksum_ok()) r.fail("checksum mismatch: the file is corrupted");
   return d;
+}
+
+std::string cube_observer(const CubeHeader& h) {
+  const std::string& s = h.settings;
+  for (size_t i = 0; i < s.size();) {
+    const size_t end = std::min(s.find(';', i), s.size());
+    if (s.compare(i, 9, "observer=") == 0 && end > i + 9) return s.substr(i + 9, end - i - 9);
+    i = end + 1;
+  }
+  return "cie1931-2";
 }
 
 }  // namespace prism

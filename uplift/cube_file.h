@@ -39,6 +39,11 @@ struct CubeHeader {
   std::string settings;
 };
 
+// Issue 34: the observer a cube was fitted for, recorded in its settings as
+// "observer=NAME" (no format change; absent, as in every older cube and the
+// built-in ones: "cie1931-2").
+std::string cube_observer(const CubeHeader& header);
+
 struct DecodedCube {
   CubeHeader header;
   std::string payload;

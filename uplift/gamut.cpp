@@ -4,8 +4,8 @@
 
 namespace prism {
 
-ReflectanceGamut::ReflectanceGamut(const RgbSpace& space, const Illuminant& il) {
-  const SpectrumToRgb to_rgb(space, il);
+ReflectanceGamut::ReflectanceGamut(const RgbSpace& space, const Illuminant& il, const Observer& obs) {
+  const SpectrumToRgb to_rgb(space, il, obs);
   // Generators: RGB response of each 5 nm band of the 1 nm grid.
   std::vector<Vec3> gen;
   for (int start = 0; start < kGridCount; start += 5) {

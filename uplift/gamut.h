@@ -15,7 +15,7 @@ namespace prism {
 
 class ReflectanceGamut {
  public:
-  ReflectanceGamut(const RgbSpace& space, const Illuminant& illuminant);
+  ReflectanceGamut(const RgbSpace& space, const Illuminant& illuminant, const Observer& observer = cie1931());
   bool contains(const Vec3& rgb) const;
   // Algorithm 1: bisect the segment from the cube centre to rgb, `depth`
   // times (depth = ceil(log2(voxels on the diagonal)) for a cube), and return

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "common/error.h"
 #include "uplift/gamut.h"
 #include "uplift/lattice.h"
 
@@ -75,8 +76,8 @@ double cpu_seconds() {
 
 }  // namespace
 
-SigmoidPointFitter::SigmoidPointFitter(const RgbSpace& space, const Illuminant& il)
-    : to_rgb_(space, il) {
+SigmoidPointFitter::SigmoidPointFitter(const RgbSpace& space, const Illuminant& il, const Observer& obs)
+    : to_rgb_(space, il, obs) {
   for (int i = 0; i < kGridCount; ++i) t_[i] = normalised_lambda(grid_lambda(i));
 }
 
@@ -121,8 +122,10 @@ SigmoidCube fit_sigmoid_cube(const SigmoidFitOptions& opt, SigmoidFitStats* stat
   const double cpu0 = cpu_seconds();
   const RgbSpace& space = rgb_space(opt.space);
   const Illuminant il = illuminant(opt.illuminant.empty() ? space.white_name : opt.illuminant);
-  const SigmoidPointFitter fitter(space, il);
-  const ReflectanceGamut gamut(space, il);
+  const Observer obs = opt.observer.empty() ? cie1931() : observer(opt.observer);
+  if (obs.camera) throw Error("--observer " + opt.observer + ": a fit needs an observer (columns x,y,z); a camera has no CIELAB");
+  const SigmoidPointFitter fitter(space, il, obs);
+  const ReflectanceGamut gamut(space, il, obs);
   const Lattice lattice{opt.res};
   const int depth = ReflectanceGamut::depth_for_resolution(opt.res);
   const Propagation prop = propagate_from(lattice, lattice.centre_points());
@@ -159,7 +162,7 @@ SigmoidCube fit_sigmoid_cube(const SigmoidFitOptions& opt, SigmoidFitStats* stat
   h.res = opt.res;
   h.illuminant = il.name;
   h.settings = "solver=ceres::TinySolver;residual=CIELAB;jacobian=analytic;propagation=centre-out;"
-               "gamut=node-clip-depth-" + std::to_string(depth);
+               "gamut=node-clip-depth-" + std::to_string(depth) + (obs.name != "cie1931-2" ? ";observer=" + obs.name : "");
   std::vector<float> cf(coeff.begin(), coeff.end());
   if (stats) {
     stats->points = lattice.size();

@@ -19,6 +19,10 @@ struct SigmoidFitOptions {
   RgbSpaceId space = RgbSpaceId::SRGB;
   int res = 64;
   std::string illuminant;  // empty: the space's white (D65 / D50)
+  // Issue 34: the observer the fit's RGB and CIELAB are computed under
+  // (observer(): a built-in name or an x,y,z CSV; "" : CIE 1931 2°); the
+  // cube records a non-default one in its settings ("observer=NAME").
+  std::string observer;
 };
 
 struct SigmoidFitStats {
@@ -34,7 +38,7 @@ SigmoidCube fit_sigmoid_cube(const SigmoidFitOptions& options, SigmoidFitStats* 
 // starting from `c`. Returns the final ΔE00 under the fitting illuminant.
 class SigmoidPointFitter {
  public:
-  SigmoidPointFitter(const RgbSpace& space, const Illuminant& illuminant);
+  SigmoidPointFitter(const RgbSpace& space, const Illuminant& illuminant, const Observer& observer = cie1931());
   double fit(const Vec3& rgb, double c[3]) const;
   Vec3 rgb_of(const double c[3]) const;
   double delta_e(const Vec3& rgb, const double c[3]) const;

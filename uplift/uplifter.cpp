@@ -26,12 +26,16 @@ std::unique_ptr<Uplifter> load_uplifter(const std::string& name_or_path, Interpo
 std::unique_ptr<Uplifter> uplifter_from_bytes(const std::string& bytes, const std::string& source,
                                               Interpolation interpolation) {
   const DecodedCube d = decode_cube(bytes, source);
+  std::unique_ptr<Uplifter> up;
   if (d.header.model == CubeModel::Sigmoid) {
     auto cube = std::make_unique<SigmoidCube>(SigmoidCube::decode(bytes, source));
     cube->set_interpolation(interpolation);
-    return cube;
+    up = std::move(cube);
+  } else {
+    up = std::make_unique<MomentCube>(MomentCube::decode(bytes, source));
   }
-  return std::make_unique<MomentCube>(MomentCube::decode(bytes, source));
+  up->set_fitted_observer(cube_observer(d.header));
+  return up;
 }
 
 }  // namespace prism

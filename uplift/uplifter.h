@@ -21,6 +21,13 @@ class Uplifter {
   virtual RgbSpaceId space() const = 0;
   // Short description for logs: "sigmoid srgb 64^3 (coefficient interpolation)".
   virtual std::string describe() const = 0;
+  // Issue 34: the observer the cube was fitted for (its header's settings
+  // field "observer=NAME"; absent, as in every older cube: "cie1931-2").
+  const std::string& fitted_observer() const { return fitted_observer_; }
+  void set_fitted_observer(std::string name) { fitted_observer_ = std::move(name); }
+
+ private:
+  std::string fitted_observer_ = "cie1931-2";
 };
 
 // How a sigmoid cube interpolates inside a voxel. Moment cubes always

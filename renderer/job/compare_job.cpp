@@ -89,6 +89,10 @@ CompareResult run_compare_job(const CompareJob& job) {
   // every job sets the film's table (a previous job's must not leak).
   const Observer obs = compare_observer(b.observer);
   CmfTable::use(obs);
+  for (size_t c = 0; c < job.channels.size(); ++c)
+    if (ups[c]->fitted_observer() != obs.name)
+      std::fprintf(stderr, "prism: warning: channel %s: the cube is fitted for the %s observer, compare integrates %s\n",
+                   job.channels[c].name.c_str(), ups[c]->fitted_observer().c_str(), obs.name.c_str());
   std::vector<Illuminant> ils;
   std::vector<std::unique_ptr<EmissionSpectrum>> emissions;
   CompareResult out;
@@ -323,10 +327,7 @@ CompareRenders render_compare(const CompareOptions& options) {
   if (ils.empty()) throw Error("--illuminant: empty list");
   if (names.empty()) throw Error("--channels: empty list");
   for (const std::string& n : ils) illuminant(n);  // fail early on a bad name
-  const std::string observer_name = compare_observer(o.base.observer).name;  // and on a bad --observer
-  if (observer_name != "cie1931-2")
-    std::fprintf(stderr, "prism: warning: the cubes are fitted for the CIE 1931 2° observer, compare integrates %s\n",
-                 observer_name.c_str());
+  compare_observer(o.base.observer);               // and on a bad --observer
   parse_tone_curve(o.base.tonemap);                 // and on a bad --tonemap
   if (!(o.base.time_limit >= 0) || !std::isfinite(o.base.time_limit)) throw Error("--time-limit: must be >= 0 seconds");
   const std::vector<ChannelSpec> channels = parse_channels(names, o.base.space);

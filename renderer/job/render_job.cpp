@@ -593,6 +593,7 @@ RenderOutcome run_render_sequence(const RenderJob& asked, const std::vector<Fram
                                   const std::function<void(size_t, const RenderOutcome&)>& done) {
   check_job(asked);
   RenderJob job = asked;  // + the scene's own settings, once it is loaded
+  std::string film_observer;
   {
     // Issue 34: the observer of the film (every job sets it: a previous
     // job's choice must not leak into this one).
@@ -601,10 +602,8 @@ RenderOutcome run_render_sequence(const RenderJob& asked, const std::vector<Fram
       if (!job.output_space.empty()) throw Error("--observer " + job.observer + ": a camera writes its raw RGB; --output-space does not apply");
       job.xyz = true;
     }
-    if (obs.name != "cie1931-2")
-      std::fprintf(stderr, "prism: warning: the cubes are fitted for the CIE 1931 2° observer, the render integrates %s\n",
-                   obs.name.c_str());
     CmfTable::use(obs);
+    film_observer = obs.name;
   }
   const RenderSettings& s = job.settings;
   LoadedJob L;
@@ -635,6 +634,11 @@ RenderOutcome run_render_sequence(const RenderJob& asked, const std::vector<Fram
   const EmissionSpectrum emission(il);
   std::unique_ptr<Uplifter> owned;
   L.up = &choose_uplifter(job, owned);
+  // Issue 34: a cube fitted for another observer than the film's (the
+  // cube's header records it; older and built-in cubes: CIE 1931 2°).
+  if (L.up->fitted_observer() != film_observer)
+    std::fprintf(stderr, "prism: warning: the cube is fitted for the %s observer, the render integrates %s\n",
+                 L.up->fitted_observer().c_str(), film_observer.c_str());
   const RgbSpace& space = rgb_space(job.space);
   L.il = &il;
   L.ctx = SpectralContext{L.up, &emission};

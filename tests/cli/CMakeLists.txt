@@ -69,3 +69,7 @@ endforeach()
 add_test(NAME cli.observer_compare COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/observer_compare.sh $<TARGET_FILE:prism>
          ${PROJECT_SOURCE_DIR}/scenes/colorchecker-booth/materials.gltf ${PROJECT_SOURCE_DIR}/uplift/data/cie1931_2deg_xyz_cmf.csv)
 set_tests_properties(cli.observer_compare PROPERTIES LABELS "cli" TIMEOUT 60)
+# Issue 34: fit --observer records the observer in the cube; render / compare warn only when it differs.
+add_test(NAME cli.observer_fit COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/observer_fit.sh $<TARGET_FILE:prism>
+         ${HOSTILE_DIR}/gltf/good.gltf)
+set_tests_properties(cli.observer_fit PROPERTIES LABELS "cli" TIMEOUT 60)

@@ -34,7 +34,7 @@ grep -q "prism:camera_rgb" "$out/m_camera.exr" || { echo "FAIL: the merged camer
 "$prism" render "$scene" "${opts[@]}" --xyz -o "$out/default.exr" 2>/dev/null
 "$prism" render "$scene" "${opts[@]}" --observer "$out/camera.csv" -o "$out/camera.exr" 2>"$out/camera.log"
 grep -q "prism:camera_rgb" "$out/camera.exr" || { echo "FAIL: the camera EXR does not say it is camera RGB"; exit 1; }
-grep -q "cubes are fitted for the CIE 1931" "$out/camera.log" || { echo "FAIL: no warning about the cubes' observer"; exit 1; }
+grep -q "the cube is fitted for the cie1931-2 observer, the render integrates" "$out/camera.log" || { echo "FAIL: no warning about the cubes' observer"; exit 1; }
 "$prism" diff "$out/default.exr" "$out/camera.exr" --block 1 --max-mean 0 >/dev/null || { echo "FAIL: camera pixels differ"; exit 1; }
 "$prism" render "$scene" "${opts[@]}" --xyz --observer cie1964-10 -o "$out/ten.exr" 2>/dev/null
 if "$prism" diff "$out/default.exr" "$out/ten.exr" --block 1 --max-mean 0 >/dev/null; then echo "FAIL: the 10° observer gives the 2° image"; exit 1; fi

@@ -21,7 +21,7 @@ if cmp -s "$out/default/table.csv" "$out/ten/table.csv"; then echo "FAIL: the 10
 grep -q "observer cie1964-10" "$out/ten.txt" || { echo "FAIL: the table does not name the observer"; cat "$out/ten.txt"; exit 1; }
 grep -q '"observer": "cie1964-10"' "$out/ten/table.json" || { echo "FAIL: table.json does not name the observer"; exit 1; }
 if grep -q "observer" "$out/default.txt" "$out/default/table.json"; then echo "FAIL: the default names an observer"; exit 1; fi
-grep -q "cubes are fitted for the CIE 1931" "$out/ten.log" || { echo "FAIL: no warning about the cubes' observer"; exit 1; }
+grep -q "channel moment: the cube is fitted for the cie1931-2 observer, compare integrates cie1964-10" "$out/ten.log" || { echo "FAIL: no warning about the cubes' observer"; exit 1; }
 if "$prism" compare "$scene" "${opts[@]}" --observer "$out/camera.csv" -o "$out/cam" 2>"$out/cam.log"; then
   echo "FAIL: compare accepted a camera"; exit 1; fi
 grep -q "compare needs an observer" "$out/cam.log" || { echo "FAIL: camera error:"; cat "$out/cam.log"; exit 1; }

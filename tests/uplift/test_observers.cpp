@@ -2,6 +2,8 @@
 // make_observers.sh) and observer / camera CSVs.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -9,7 +11,10 @@
 #include "common/error.h"
 #include "uplift/camera_fit.h"
 #include "uplift/colorimetry.h"
+#include "uplift/cube_file.h"
 #include "uplift/rgb_space.h"
+#include "uplift/sigmoid_fit.h"
+#include "uplift/uplifter.h"
 
 using namespace prism;
 
@@ -108,4 +113,51 @@ TEST_CASE("observers: a camera's fitted camera-to-XYZ matrix") {
   MESSAGE("cie1964-10 as a camera: mean " << g.mean_de00 << ", max " << g.max_de00 << " ΔE00");
   CHECK(g.mean_de00 > 0.01);
   CHECK(g.mean_de00 < 3.0);
+}
+
+// Issue 34: prism fit --observer (sigmoid). The cube's spectra reproduce the
+// lattice RGB under the observer it was fitted for (not under CIE 1931), and
+// the cube records that observer (absent from the settings: CIE 1931 2°).
+namespace {
+Vec3 cube_rgb(const Uplifter& up, const Vec3& rgb, const SpectrumToRgb& to_rgb) {
+  GridSpectrum r;
+  const float c[3] = {float(rgb[0]), float(rgb[1]), float(rgb[2])};
+  for (int i = 0; i < kGridCount; i += 4) {
+    float lambda[4], out[4];
+    for (int j = 0; j < 4; ++j) lambda[j] = float(grid_lambda(std::min(i + j, kGridCount - 1)));
+    up.reflectance(c, lambda, out);
+    for (int j = 0; j < 4 && i + j < kGridCount; ++j) r[i + j] = out[j];
+  }
+  return to_rgb.rgb(r);
+}
+}  // namespace
+
+TEST_CASE("a sigmoid cube fitted for the 10° observer matches its lattice under 10°, and records it") {
+  SigmoidFitOptions o;
+  o.res = 4;
+  o.observer = "cie1964-10";
+  const SigmoidCube cube = fit_sigmoid_cube(o);
+  const RgbSpace& space = rgb_space(RgbSpaceId::SRGB);
+  const Illuminant d65 = illuminant("D65");
+  const SpectrumToRgb ten(space, d65, observer("cie1964-10")), two(space, d65);
+  double worst_ten = 0, worst_two = 0;
+  for (const Vec3 rgb : {Vec3{1.0 / 3, 2.0 / 3, 1.0 / 3}, Vec3{2.0 / 3, 1.0 / 3, 1.0 / 3}, Vec3{1.0 / 3, 1.0 / 3, 2.0 / 3}}) {
+    const Vec3 a = cube_rgb(cube, rgb, ten), b = cube_rgb(cube, rgb, two);
+    for (int k = 0; k < 3; ++k) {
+      worst_ten = std::max(worst_ten, std::abs(a[k] - rgb[k]));
+      worst_two = std::max(worst_two, std::abs(b[k] - rgb[k]));
+    }
+  }
+  CHECK(worst_ten < 2e-3);  // float spectra at the lattice nodes
+  CHECK(worst_two > 5e-3);  // the 2° RGB of those spectra is another colour
+  const std::unique_ptr<Uplifter> back = uplifter_from_bytes(cube.encode(), "fitted");
+  CHECK(back->fitted_observer() == "cie1964-10");
+  CHECK(load_uplifter("builtin-sigmoid-srgb")->fitted_observer() == "cie1931-2");
+  CubeHeader h;
+  h.settings = "solver=x;observer=cie2006-2;gamut=y";
+  CHECK(cube_observer(h) == "cie2006-2");
+  h.settings = "solver=x;gamut=y";
+  CHECK(cube_observer(h) == "cie1931-2");
+  o.observer = "/no/such/observer.csv";
+  CHECK_THROWS_AS(fit_sigmoid_cube(o), Error);
 }
