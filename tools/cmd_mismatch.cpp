@@ -23,6 +23,7 @@
 #include "renderer/job/compare_sheet.h"
 #include "renderer/job/render_job.h"
 #include "tools/commands.h"
+#include "tools/rgb_csv.h"
 #include "uplift/builtin_cubes.h"
 #include "uplift/cube_file.h"
 #include "uplift/evaluation.h"
@@ -53,13 +54,6 @@ struct ColourResult {
   UpliftPlace moment, sigmoid;
 };
 
-std::string trim(const std::string& s) {
-  size_t b = 0, e = s.size();
-  while (b < e && (s[b] == ' ' || s[b] == '\t')) ++b;
-  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r')) --e;
-  return s.substr(b, e - b);
-}
-
 // A CSV with header r,g,b (then any further columns are refused).
 std::vector<std::array<float, 3>> read_rgb_csv(const std::string& path) {
   std::istringstream in(read_text_file(path, 1u << 30));
@@ -69,7 +63,7 @@ std::vector<std::array<float, 3>> read_rgb_csv(const std::string& path) {
   std::vector<std::array<float, 3>> rows;
   while (std::getline(in, line)) {
     ++line_no;
-    line = trim(line);
+    line = trim_csv_blanks(line);
     if (line.empty() || line[0] == '#') continue;
     const std::string where = path + ":" + std::to_string(line_no);
     if (!header) {
@@ -77,20 +71,7 @@ std::vector<std::array<float, 3>> read_rgb_csv(const std::string& path) {
       header = true;
       continue;
     }
-    std::array<float, 3> v{};
-    std::istringstream cells(line);
-    std::string cell;
-    int n = 0;
-    while (std::getline(cells, cell, ',')) {
-      cell = trim(cell);
-      if (n >= 3) throw Error(where + ": more than 3 cells");
-      char* end = nullptr;
-      const double d = std::strtod(cell.c_str(), &end);
-      if (cell.empty() || *end != '\0') throw Error(where + ": '" + cell + "' is not a number");
-      if (!std::isfinite(d)) throw Error(where + ": '" + cell + "' is not finite");
-      v[size_t(n++)] = float(d);
-    }
-    if (n != 3) throw Error(where + ": expected 3 cells, found " + std::to_string(n));
+    const std::array<float, 3> v = parse_rgb_row(line, where);
     if (rows.size() >= (size_t(1) << 26)) throw Error(path + ": more than 2^26 rows");
     rows.push_back(v);
   }

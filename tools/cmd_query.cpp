@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "tools/commands.h"
+#include "tools/rgb_csv.h"
 #include "tools/wavelength_range.h"
 #include "common/error.h"
 #include "uplift/evaluation.h"
@@ -24,7 +25,7 @@ namespace {
 // The input rows, each as its three cells exactly as given (echoed so) and
 // their values.
 struct RgbRow {
-  std::string cells[3];
+  std::array<std::string, 3> cells;
   std::array<float, 3> v{};
   size_t line = 0;
 };
@@ -39,32 +40,11 @@ bool inline_triple(const std::string& text) {
   return commas == 2;
 }
 
-std::string trim(const std::string& s) {
-  size_t b = 0, e = s.size();
-  while (b < e && (s[b] == ' ' || s[b] == '\t')) ++b;
-  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t')) --e;
-  return s.substr(b, e - b);
-}
-
 // One data line "r,g,b" of `source`.
 RgbRow parse_row(const std::string& line, const std::string& source, size_t line_no) {
   RgbRow row;
   row.line = line_no;
-  std::istringstream cells(line);
-  std::string cell;
-  int n = 0;
-  const std::string where = source + (line_no ? ":" + std::to_string(line_no) : "");
-  while (std::getline(cells, cell, ',')) {
-    cell = trim(cell);
-    if (n >= 3) throw Error(where + ": more than 3 cells");
-    char* end = nullptr;
-    const double d = std::strtod(cell.c_str(), &end);
-    if (cell.empty() || *end != '\0') throw Error(where + ": '" + cell + "' is not a number");
-    if (!std::isfinite(d)) throw Error(where + ": '" + cell + "' is not finite");
-    row.cells[n] = cell;
-    row.v[size_t(n++)] = static_cast<float>(d);
-  }
-  if (n != 3) throw Error(where + ": expected 3 cells, found " + std::to_string(n));
+  row.v = parse_rgb_row(line, source + (line_no ? ":" + std::to_string(line_no) : ""), &row.cells);
   return row;
 }
 
