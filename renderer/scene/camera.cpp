@@ -8,29 +8,31 @@
 
 namespace prism::render {
 
-Camera::Camera(const CameraDesc& desc, int width, int height, const ThinLens& lens)
-    : desc_(desc), width_(width), height_(height), lens_(lens) {
-  origin_ = desc.to_world.point({0, 0, 0});
+CameraFrame::CameraFrame(const CameraDesc& desc, int width, int height) {
+  origin = desc.to_world.point({0, 0, 0});
   // Scale in the camera node is not a zoom: normalise the basis.
-  right_ = normalize(desc.to_world.vector({1, 0, 0}));
-  up_ = normalize(desc.to_world.vector({0, 1, 0}));
-  forward_ = normalize(desc.to_world.vector({0, 0, -1}));
-  tan_half_ = std::tan(0.5f * desc.yfov);
-  aspect_ = float(width) / float(height);
+  right = normalize(desc.to_world.vector({1, 0, 0}));
+  up = normalize(desc.to_world.vector({0, 1, 0}));
+  forward = normalize(desc.to_world.vector({0, 0, -1}));
+  tan_half = std::tan(0.5f * desc.yfov);
+  aspect = float(width) / float(height);
 }
+
+Camera::Camera(const CameraDesc& desc, int width, int height, const ThinLens& lens)
+    : desc_(desc), width_(width), height_(height), frame_(desc, width, height), lens_(lens) {}
 
 Ray Camera::generate(float px, float py) const {
   const float sx = 2.0f * px / float(width_) - 1.0f;  // -1 left .. 1 right
   const float sy = 1.0f - 2.0f * py / float(height_);  // 1 top .. -1 bottom
   Ray r;
   if (desc_.projection == Projection::Orthographic) {
-    r.o = origin_ + right_ * (sx * desc_.ymag * aspect_) + up_ * (sy * desc_.ymag);
-    r.d = forward_;
+    r.o = frame_.origin + frame_.right * (sx * desc_.ymag * frame_.aspect) + frame_.up * (sy * desc_.ymag);
+    r.d = frame_.forward;
     r.tmin = desc_.znear;
   } else {
-    const Vec3f d = forward_ + right_ * (sx * tan_half_ * aspect_) + up_ * (sy * tan_half_);
+    const Vec3f d = frame_.forward + frame_.right * (sx * frame_.tan_half * frame_.aspect) + frame_.up * (sy * frame_.tan_half);
     const float len = length(d);
-    r.o = origin_;
+    r.o = frame_.origin;
     r.d = d / len;
     r.tmin = desc_.znear / len;  // the near plane, not a sphere
   }
@@ -94,14 +96,14 @@ Ray Camera::generate(float px, float py, float u, float v) const {
   // forward component is s / |q·s − a|: one square root and one division
   // (the pinhole's count), so that the lens costs little more than the pinhole.
   const float sx = 2.0f * px / float(width_) - 1.0f, sy = 1.0f - 2.0f * py / float(height_);
-  const Vec3f q = forward_ + right_ * (sx * tan_half_ * aspect_) + up_ * (sy * tan_half_);
+  const Vec3f q = frame_.forward + frame_.right * (sx * frame_.tan_half * frame_.aspect) + frame_.up * (sy * frame_.tan_half);
   float ax, ay;
   sample_aperture(lens_.blades, lens_.rotation, u, v, ax, ay);
-  const Vec3f a = right_ * (ax * lens_.radius) + up_ * (ay * lens_.radius);
+  const Vec3f a = frame_.right * (ax * lens_.radius) + frame_.up * (ay * lens_.radius);
   const Vec3f w = q * lens_.focus_distance - a;
   const float inv = 1.0f / length(w);
   Ray r;
-  r.o = origin_ + a;
+  r.o = frame_.origin + a;
   r.d = w * inv;
   r.tmin = desc_.znear / (lens_.focus_distance * inv);  // the near plane along the view axis
   return r;

@@ -24,6 +24,19 @@ float focal_length_m(float yfov, float sensor_height_mm);
 // over the disk (concentric mapping) or over the polygon inscribed in it.
 void sample_aperture(int blades, float rotation, float u, float v, float& x, float& y);
 
+// A camera's world-space frame (unit right, up and forward = -Z of its
+// node, scale dropped: scale in the camera node is not a zoom) and the
+// half-extent of its image rectangle on the plane at distance 1:
+// tan(yfov / 2) high, times the image aspect wide. Camera (which generates
+// rays) and CameraImportance (which projects onto the film) must agree on
+// it bit for bit, so both build it here.
+struct CameraFrame {
+  CameraFrame() = default;
+  CameraFrame(const CameraDesc& desc, int width, int height);
+  Vec3f origin, right, up, forward;
+  float tan_half = 0, aspect = 1;
+};
+
 class Camera {
  public:
   Camera(const CameraDesc& desc, int width, int height, const ThinLens& lens = {});
@@ -36,14 +49,13 @@ class Camera {
   const ThinLens& lens() const { return lens_; }
   const CameraDesc& desc() const { return desc_; }
   // World-space unit view direction (depth AOVs measure along it).
-  Vec3f forward() const { return forward_; }
-  Vec3f origin() const { return origin_; }
+  Vec3f forward() const { return frame_.forward; }
+  Vec3f origin() const { return frame_.origin; }
 
  private:
   CameraDesc desc_;
   int width_, height_;
-  Vec3f origin_, right_, up_, forward_;  // world-space, unit
-  float tan_half_ = 0, aspect_ = 1;
+  CameraFrame frame_;
   ThinLens lens_;
 };
 

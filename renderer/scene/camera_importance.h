@@ -24,8 +24,8 @@ class CameraImportance {
   CameraImportance(const CameraDesc& desc, int width, int height, const ThinLens& lens = {});
   // False for a lens or an orthographic projection (the caller refuses).
   bool supported() const { return supported_; }
-  Vec3f origin() const { return origin_; }
-  Vec3f forward() const { return forward_; }
+  Vec3f origin() const { return frame_.origin; }
+  Vec3f forward() const { return frame_.forward; }
   // W_e of the ray leaving the pinhole along unit d, and its continuous
   // pixel coordinates (0 and false outside the image).
   bool raster(const Vec3f& d, float& px, float& py) const;
@@ -43,8 +43,8 @@ class CameraImportance {
   bool sample_Wi(const Vec3f& p, Connection& out) const;
 
  private:
-  Vec3f origin_, right_, up_, forward_;
-  float tan_half_ = 0, aspect_ = 1, area_ = 1;
+  CameraFrame frame_;  // the same as Camera's, so both map pixels alike
+  float area_ = 1;
   int width_ = 1, height_ = 1;
   bool supported_ = false;
 };
