@@ -199,6 +199,20 @@ struct Affine3f {
     return {m[0] * v.x + m[1] * v.y + m[2] * v.z, m[4] * v.x + m[5] * v.y + m[6] * v.z,
             m[8] * v.x + m[9] * v.y + m[10] * v.z};
   }
+  // The cofactor matrix of the 3x3 part times n: the inverse transpose up
+  // to the determinant's magnitude, with its sign kept so normals face out.
+  // For maps built per vertex (skinning blends), where a full inverse per
+  // vertex would cost a division and the length is renormalised anyway.
+  Vec3f cofactor(Vec3f n) const {
+    const float a = m[0], b = m[1], c = m[2], d = m[4], e = m[5], f = m[6], g = m[8], h = m[9], i = m[10];
+    const float c00 = e * i - f * h, c01 = f * g - d * i, c02 = d * h - e * g;
+    const float c10 = c * h - b * i, c11 = a * i - c * g, c12 = b * g - a * h;
+    const float c20 = b * f - c * e, c21 = c * d - a * f, c22 = a * e - b * d;
+    const float det = a * c00 + b * c01 + c * c02;
+    const float s = det < 0 ? -1.0f : 1.0f;
+    return Vec3f{c00 * n.x + c01 * n.y + c02 * n.z, c10 * n.x + c11 * n.y + c12 * n.z,
+                 c20 * n.x + c21 * n.y + c22 * n.z} * s;
+  }
 };
 
 }  // namespace prism::render
