@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_meshes.h"
 #include "renderer/integrator/bdpt_integrator.h"
 #include "renderer/integrator/path_integrator.h"
 #include "renderer/integrator/render_loop.h"
@@ -34,21 +35,10 @@ using namespace prism::render;
 
 namespace {
 
+// bench::uv_sphere moved to c (c + x: the same floats as building it there).
 MeshPrimitive sphere(Vec3f c, float r, int slices, int stacks, int material) {
-  MeshPrimitive p;
-  for (int j = 0; j <= stacks; ++j)
-    for (int i = 0; i <= slices; ++i) {
-      const float th = float(M_PI) * float(j) / float(stacks), ph = 2 * float(M_PI) * float(i) / float(slices);
-      const Vec3f n{std::sin(th) * std::cos(ph), std::cos(th), -std::sin(th) * std::sin(ph)};
-      p.positions.push_back(c + n * r);
-      p.normals.push_back(n);
-    }
-  for (int j = 0; j < stacks; ++j)
-    for (int i = 0; i < slices; ++i) {
-      const uint32_t a = uint32_t(j * (slices + 1) + i), b = a + uint32_t(slices + 1);
-      p.indices.insert(p.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
-    }
-  p.material = material;
+  MeshPrimitive p = bench::uv_sphere(r, slices, stacks, material);
+  for (Vec3f& q : p.positions) q = c + q;
   return p;
 }
 

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_meshes.h"
 #include "renderer/integrator/path_integrator.h"
 #include "renderer/integrator/render_loop.h"
 #include "renderer/scene/optics_catalogue.h"
@@ -42,26 +43,6 @@ double cpu_now() {
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 double wall_now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-
-MeshPrimitive sphere(float r, int slices, int stacks, int material) {
-  MeshPrimitive p;
-  for (int j = 0; j <= stacks; ++j) {
-    const float th = kPi * float(j) / float(stacks);
-    for (int i = 0; i <= slices; ++i) {
-      const float ph = 2.0f * kPi * float(i) / float(slices);
-      const Vec3f n{std::sin(th) * std::cos(ph), std::cos(th), -std::sin(th) * std::sin(ph)};
-      p.positions.push_back(n * r);
-      p.normals.push_back(n);
-    }
-  }
-  for (int j = 0; j < stacks; ++j)
-    for (int i = 0; i < slices; ++i) {
-      const uint32_t a = uint32_t(j * (slices + 1) + i), b = a + uint32_t(slices + 1);
-      p.indices.insert(p.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
-    }
-  p.material = material;
-  return p;
-}
 
 // Variant: 0 smooth, 1 rough, 2 N-BK7 (dispersive), 3 Abbe 20 (dispersive).
 Scene glass_scene(int variant) {
@@ -84,7 +65,7 @@ Scene glass_scene(int variant) {
   q.material = 0;
   fm.primitives.push_back(q);
   Mesh sm;
-  sm.primitives.push_back(sphere(0.3f, 64, 32, 1));
+  sm.primitives.push_back(bench::uv_sphere(0.3f, 64, 32, 1));
   for (Mesh* m : {&fm, &sm})
     for (const Vec3f& v : m->primitives[0].positions) m->bounds.extend(v);
   s.meshes = {fm, sm};
