@@ -20,6 +20,7 @@
 #include "renderer/scene/camera_importance.h"
 #include "renderer/scene/ray_tracer.h"
 #include "renderer/shading/material.h"
+#include "d65_rig.h"
 #include "test_support.h"
 #include "uplift/illuminant.h"
 
@@ -71,12 +72,8 @@ Material glass(float ior, float roughness = 0) {
   return m;
 }
 
-struct Rig {
+struct Rig : test::D65Spectra {
   Scene scene;
-  test::SmoothUplifter up;
-  Illuminant il = illuminant("D65");
-  EmissionSpectrum emission{il};
-  SpectralContext ctx{&up, &emission};
   std::unique_ptr<RayTracer> tracer;
   std::unique_ptr<EnvironmentMap> env_map;
   std::unique_ptr<LightSet> lights;

@@ -17,6 +17,7 @@
 #include "renderer/scene/mesh_topology.h"
 #include "renderer/scene/ray_tracer.h"
 #include "renderer/shading/random_walk.h"
+#include "d65_rig.h"
 #include "test_support.h"
 #include "uplift/illuminant.h"
 
@@ -177,12 +178,8 @@ TEST_CASE("random walk furnace: a non-absorbing slab reflects and transmits all 
 
 namespace {
 
-struct SphereRig {
+struct SphereRig : test::D65Spectra {
   Scene scene;
-  test::SmoothUplifter up;
-  Illuminant il = illuminant("D65");
-  EmissionSpectrum emission{il};
-  SpectralContext ctx{&up, &emission};
   std::unique_ptr<RayTracer> tracer;
   std::unique_ptr<LightSet> lights;
   std::unique_ptr<PathIntegrator> integrator;
@@ -220,15 +217,7 @@ double sphere_furnace(bool scatter, const float multiscatter[3], int spp, bool d
     for (int x = 0; x < s.width; ++x) {
       Hit h;
       if (!rig.tracer->intersect(cam.generate(float(x) + 0.5f, float(y) + 0.5f), h)) continue;
-      for (int k = 0; k < s.spp; ++k) {
-        PixelSampler sampler(s.seed, uint64_t(y) * uint64_t(s.width) + uint64_t(x), uint32_t(k));
-        sampler.start_dimension(0);
-        sampler.next(), sampler.next();
-        const Wavelengths wl = Wavelengths::sample(sampler.next());
-        Spectral E;
-        for (int j = 0; j < kSpectralSamples; ++j) E[j] = rig.emission.at(wl.lambda[j]);
-        ref += xyz_of_sample(E, wl)[1] / s.spp;
-      }
+      test::add_furnace_reference_y(ref, rig.emission, s, x, y);
       sum += film.pixel(x, y)[1];
     }
   return sum / ref;
