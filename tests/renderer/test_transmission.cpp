@@ -22,6 +22,7 @@
 #include "renderer/shading/material.h"
 #include "renderer/scene/mesh_topology.h"
 #include "renderer/scene/optics_catalogue.h"
+#include "d65_rig.h"
 #include "test_support.h"
 #include "uplift/illuminant.h"
 
@@ -30,15 +31,11 @@ using namespace prism::render;
 
 namespace {
 
-struct Rig {
+struct Rig : test::D65Spectra {
   Scene scene;
-  test::SmoothUplifter up;
-  Illuminant il = illuminant("D65");
-  EmissionSpectrum emission{il};
   std::unique_ptr<RayTracer> tracer;
   std::unique_ptr<LightSet> lights;
   std::unique_ptr<PathIntegrator> integrator;
-  SpectralContext ctx{&up, &emission};
   Rig(const std::string& path, const std::function<void(Material&)>& set, int depth) {
     scene = load_gltf(path);
     for (Material& m : scene.materials) set(m);
@@ -100,15 +97,7 @@ FurnaceResult furnace(Rig& rig, int spp, bool per_pixel_check, int size = 16) {
       Hit h;
       if (!rig.tracer->intersect(cam.generate(float(x) + 0.5f, float(y) + 0.5f), h)) continue;
       double ref = 0;
-      for (int k = 0; k < s.spp; ++k) {
-        PixelSampler sampler(s.seed, uint64_t(y) * uint64_t(s.width) + uint64_t(x), uint32_t(k));
-        sampler.start_dimension(0);
-        sampler.next(), sampler.next();
-        const Wavelengths wl = Wavelengths::sample(sampler.next());
-        Spectral E;
-        for (int j = 0; j < kSpectralSamples; ++j) E[j] = rig.emission.at(wl.lambda[j]);
-        ref += xyz_of_sample(E, wl)[1] / s.spp;
-      }
+      test::add_furnace_reference_y(ref, rig.emission, s, x, y);
       const double v = film.pixel(x, y)[1];
       sum += v, ref_sum += ref;
       if (per_pixel_check) worst = std::max(worst, std::abs(v / ref - 1));
