@@ -14,6 +14,7 @@
 #include "renderer/job/render_job.h"
 #include "renderer/scene/animation.h"
 #include "renderer/scene/animation_pointer.h"
+#include "test_render_job.h"
 #include "test_support.h"
 
 using namespace prism::render;
@@ -118,17 +119,9 @@ TEST_CASE("animated pointers: base colour, texture transform, light intensity an
   for (const char* mode : {"photometric", "standard"}) {
     const double unit = std::string(mode) == "standard" ? 1.0 / 683 : 1.0;
     for (double t : {0.0, 0.5, 1.5}) {
-      RenderJob job;
-      job.scene_path = path;
-      job.settings.width = 16, job.settings.height = 16;
-      job.settings.spp = 64;
-      job.settings.threads = 2;
-      job.uplifter_override = &up;
-      job.png = false;
+      RenderJob job = prism::test::animation_test_job(path, 16, 16, 64, up, t, (dir.path / "out.exr").string());
       job.lighting_mode = mode;
       job.animations = {"colour", "light"};  // yfov fixed at 0.5: the quad fills the middle
-      job.frame_time = t;
-      job.output = (dir.path / "out.exr").string();
       const double want = (1 - 0.8 * std::min(t, 1.0)) * (1 + 2 * t) * unit / M_PI;
       const double got = centre_y(run_render_job(job).film);
       INFO(mode << " t = " << t << ": Y " << got << ", closed form " << want);
@@ -149,17 +142,9 @@ TEST_CASE("an animated yfov frames the quad as its closed form says") {
   const std::string path = dir.write("yfov.gltf", gltf);
   prism::test::SmoothUplifter up;
   for (double t : {0.0, 0.4, 1.0}) {
-    RenderJob job;
-    job.scene_path = path;
-    job.settings.width = 64, job.settings.height = 64;
-    job.settings.spp = 4;
-    job.settings.threads = 2;
-    job.uplifter_override = &up;
-    job.png = false;
+    RenderJob job = prism::test::animation_test_job(path, 64, 64, 4, up, t, (dir.path / "out.exr").string());
     job.environment = false;
     job.animations = {"zoom"};
-    job.frame_time = t;
-    job.output = (dir.path / "out.exr").string();
     const Film f = run_render_job(job).film;
     int rows = 0;
     for (int y = 0; y < 64; ++y) rows += f.pixel(32, y)[1] > 0.5f;
@@ -229,15 +214,8 @@ TEST_CASE("every animation plays on one timeline; --animation picks a subset; co
 TEST_CASE("a farm frame of every animation: sample ranges merge to the whole frame; another --animation set records other options") {
   prism::test::TempDir dir("two_actions_split");
   prism::test::SmoothUplifter up;
-  RenderJob job;
-  job.scene_path = dir.write("two.gltf", two_actions_gltf());
-  job.settings.width = 24, job.settings.height = 16;
-  job.settings.spp = 6;
-  job.settings.threads = 2;
-  job.uplifter_override = &up;
-  job.png = false;
-  job.frame_time = 0.75;
-  job.output = (dir.path / "whole.exr").string();
+  RenderJob job = prism::test::animation_test_job(dir.write("two.gltf", two_actions_gltf()), 24, 16, 6, up, 0.75,
+                                                  (dir.path / "whole.exr").string());
   const Film whole = run_render_job(job).film;
   std::vector<std::string> parts;
   for (auto [a, b] : {std::pair{0, 2}, {2, 6}}) {

@@ -13,6 +13,7 @@
 #include "renderer/job/render_job.h"
 #include "renderer/scene/animation.h"
 #include "renderer/scene/ray_tracer.h"
+#include "test_render_job.h"
 #include "test_support.h"
 
 using namespace prism::render;
@@ -128,16 +129,7 @@ std::string posed_by_hand_gltf() {
 }
 
 Film render(const std::string& path, double time, const prism::Uplifter& up, const std::string& out) {
-  RenderJob job;
-  job.scene_path = path;
-  job.settings.width = 40, job.settings.height = 40;
-  job.settings.spp = 16;
-  job.settings.threads = 2;
-  job.uplifter_override = &up;
-  job.png = false;
-  job.frame_time = time;
-  job.output = out;
-  return run_render_job(job).film;
+  return run_render_job(prism::test::animation_test_job(path, 40, 40, 16, up, time, out)).film;
 }
 
 // Mean |Y_a − Y_b| over the image, relative to the mean Y of a.
