@@ -80,10 +80,10 @@ constexpr int kMaxWalk = 4096;
 // Russian roulette on the throughput after 8 events; -1 in `walk` ends the
 // path (roulette, or the cap). Out of line: only paths inside scattering media.
 [[gnu::noinline]] bool walk_step(const Medium& md, int C, float t, PixelSampler& sampler, Ray& ray, Spectral* beta,
-                                 int& walk) {
+                                 int& walk, Spectral& lanes) {
   const float u_lane = sampler.next(), u_dist = sampler.next(), u0 = sampler.next(), u1 = sampler.next();
   float ts = 0;
-  if (!sample_free_flight(md.scatter, C, t, u_lane, u_dist, beta, &ts)) return false;
+  if (!sample_free_flight(md.scatter, C, t, u_lane, u_dist, lanes, beta, &ts)) return false;
   if (++walk > kMaxWalk) return walk = -1, false;
   float largest = 0;
   for (int c = 0; c < C; ++c) largest = std::max(largest, beta[c].max());
@@ -129,6 +129,7 @@ template <int MC, int MK, bool Transmissive>
   // Scattering events inside media so far (they count apart from
   // --max-depth's surface events; the walk has its own cap).
   int walk = 0;
+  Spectral walk_lanes(0.25f);  // the lane posterior of the path's free flights (random_walk.h)
   Vec3f prev_p, prev_n;
   // Channel c's BSDF at the current vertex: channel 0's is the shading
   // point's own (no copy); the others are built into `own`.
@@ -146,7 +147,7 @@ template <int MC, int MK, bool Transmissive>
           // A step of the random walk (shading/random_walk.h): scattered
           // before the surface, the path continues from there; else it
           // reaches the surface with its weight.
-          if (walk_step(*md, C, t, sampler, ray, beta, walk)) {
+          if (walk_step(*md, C, t, sampler, ray, beta, walk, walk_lanes)) {
             prev_no_mis = true, from_camera = false, see_through = false;
             continue;
           }

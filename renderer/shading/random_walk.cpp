@@ -34,18 +34,32 @@ Vec3f sample_hg(Vec3f d, float g, float u0, float u1) {
 }
 
 bool sample_free_flight(const ScatteringMedium& m, int channels, float t_surface, float u_lane, float u_dist,
-                        Spectral* beta, float* t) {
-  const int lane = std::min(kSpectralSamples - 1, int(u_lane * float(kSpectralSamples)));
+                        Spectral& lanes, Spectral* beta, float* t) {
+  // The lane that draws the distance, from the path's lane posterior (one
+  // lane chosen per path, made sequential: see random_walk.h).
+  float total = 0;
+  for (int j = 0; j < kSpectralSamples; ++j) total += lanes[j];
+  int lane = kSpectralSamples - 1;
+  float cdf = 0;
+  for (int j = 0; j < kSpectralSamples - 1; ++j)
+    if (u_lane * total < (cdf += lanes[j])) {
+      lane = j;
+      break;
+    }
   const float st = m.sigma_t_mean[lane];
   const float ts = st > 0 ? -std::log1p(-std::min(u_dist, 0.99999994f)) / st : INFINITY;
   const bool scatter = ts < t_surface;
   const float d = scatter ? ts : t_surface;
-  // The mixture's density (scatter) or probability (pass) at d.
+  // Each lane's density (scatter) or probability (pass) at d, and their
+  // mixture under the posterior.
+  Spectral pdf;
   float p = 0;
   for (int j = 0; j < kSpectralSamples; ++j) {
     const float e = m.sigma_t_mean[j] > 0 ? std::exp(-m.sigma_t_mean[j] * d) : 1.0f;
-    p += (scatter ? m.sigma_t_mean[j] * e : e) / float(kSpectralSamples);
+    pdf[j] = scatter ? m.sigma_t_mean[j] * e : e;
+    p += lanes[j] / total * pdf[j];
   }
+  for (int j = 0; j < kSpectralSamples; ++j) lanes[j] = p > 0 ? lanes[j] / total * pdf[j] / p : 0.0f;
   for (int c = 0; c < channels; ++c)
     for (int j = 0; j < kSpectralSamples; ++j) {
       const float T = m.sigma_t[c][j] > 0 ? std::exp(-m.sigma_t[c][j] * d) : 1.0f;

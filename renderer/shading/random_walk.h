@@ -48,7 +48,16 @@ struct ScatteringMedium {
 // (INFINITY: none). Returns true and the distance *t when it scatters
 // before the surface; else the ray reaches it. beta[0..channels) is
 // multiplied by the lane weights (scatter: σ_s T / p; pass: T / P).
+//
+// Spectral MIS over the whole path, not per event: `lanes` is the path's
+// posterior over which lane draws its distances (start every path at
+// Spectral(0.25f)). Choosing the lane by it at each event and weighting by
+// the mixture p = Σ lanes_k p_k(d) is the same as choosing one lane per
+// path (proposal: the mean over lanes of each lane's whole-path density),
+// so a path's weight stays ≤ 4 f; per-event mixtures multiply event ratios
+// up to 4 each, a heavy tail that left a non-absorbing slab of optical
+// depth 6 at R + T = 0.74 ± 0.04 with another random stream.
 bool sample_free_flight(const ScatteringMedium& m, int channels, float t_surface, float u_lane, float u_dist,
-                        Spectral* beta, float* t);
+                        Spectral& lanes, Spectral* beta, float* t);
 
 }  // namespace prism::render

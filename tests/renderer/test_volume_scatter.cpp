@@ -51,12 +51,12 @@ Tally walk_slab(const ScatteringMedium& m, float d, int n, uint32_t seed) {
   Tally tally;
   tally.n = n;
   for (int i = 0; i < n; ++i) {
-    Spectral beta[1] = {Spectral(1)};
+    Spectral beta[1] = {Spectral(1)}, lanes(0.25f);
     Vec3f p{0, 0, 0}, dir{0, 0, 1};
     for (int step = 0; step < 100000; ++step) {
       const float ts = dir.z > 0 ? (d - p.z) / dir.z : dir.z < 0 ? -p.z / dir.z : INFINITY;
       float t = 0;
-      if (!sample_free_flight(m, 1, ts, U(rng), U(rng), beta, &t)) {
+      if (!sample_free_flight(m, 1, ts, U(rng), U(rng), lanes, beta, &t)) {
         tally.add(dir.z < 0, beta[0]);
         break;
       }
