@@ -3,14 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "common/error.h"
 #include "uplift/bounded_lp.h"
 
 namespace prism {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // The linear part of CIELAB relative to `white`: (116 y, 500 (x − y), 200 (y − z))
 // with x = X / Xn, ... (the cube roots left out).
@@ -28,7 +27,7 @@ std::vector<Vec3> spiral_directions(int n) {
     const double h = -1.0 + 2.0 * k / (n - 1);
     const double theta = std::acos(std::clamp(h, -1.0, 1.0));
     if (k == 0 || k == n - 1) phi = 0;
-    else phi = std::fmod(phi + 3.6 / std::sqrt(double(n) * (1.0 - h * h)), 2 * kPi);
+    else phi = std::fmod(phi + 3.6 / std::sqrt(double(n) * (1.0 - h * h)), 2 * std::numbers::pi);
     d[size_t(k)] = {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
   }
   return d;
