@@ -1,6 +1,6 @@
 // K-fold cross-validation (issue 35, uplift/cross_validation.h): with K = 2
-// on the ColorChecker the split, the fits and the scores are reproduced by
-// hand from the documented rule.
+// on half the ColorChecker the split, the fits and the scores are reproduced
+// by hand from the documented rule.
 #include <doctest/doctest.h>
 
 #include <numeric>
@@ -17,8 +17,16 @@
 using namespace prism;
 
 TEST_CASE("cross-validation, K = 2: the split, the fits and the scores reproduced by hand") {
-  const SpectraTable cc = parse_spectra_csv(*builtin::find_file("reflectances/colorchecker_n_ohta.csv"), "cc",
-                                            SpectrumKind::Reflectance);
+  // Every other patch (12 spectra, 6 per fold): each fit seeds its
+  // constraints, the cost of this case (4 fits; minutes under ASan with 24).
+  const SpectraTable all = parse_spectra_csv(*builtin::find_file("reflectances/colorchecker_n_ohta.csv"), "cc",
+                                             SpectrumKind::Reflectance);
+  SpectraTable cc;
+  cc.wavelengths = all.wavelengths;
+  for (size_t c = 0; c < all.names.size(); c += 2) {
+    cc.names.push_back(all.names[c]);
+    cc.columns.push_back(all.columns[c]);
+  }
   const size_t n = cc.names.size();
   const uint64_t seed = 35;
   // The split, by the rule in the header: SplitMix64 from the seed,
@@ -38,7 +46,7 @@ TEST_CASE("cross-validation, K = 2: the split, the fits and the scores reproduce
   for (size_t p = 0; p < n; ++p) by_hand[order[p]] = int(p % 2);
   const std::vector<int> folds = cross_validation_folds(n, 2, seed);
   CHECK(folds == by_hand);
-  CHECK(std::count(folds.begin(), folds.end(), 0) == 12);
+  CHECK(std::count(folds.begin(), folds.end(), 0) == 6);
   CHECK(cross_validation_folds(n, 2, seed + 1) != folds);  // the seed matters
 
   // The fits and the scores: a 4^3 cube per fold on the other fold's
@@ -91,7 +99,7 @@ TEST_CASE("cross-validation, K = 2: the split, the fits and the scores reproduce
   // round trip is not the (near-zero) one of a seeded constraint.
   double mean = 0;
   for (double d : got[0].delta_e) mean += d / got[0].delta_e.size();
-  MESSAGE("ColorChecker 2-fold, 4^3: held-out mean ΔE00 " << mean);
+  MESSAGE("ColorChecker (12 patches) 2-fold, 4^3: held-out mean ΔE00 " << mean);
   CHECK(mean > 0.2);
 }
 
