@@ -64,8 +64,8 @@ void read_spectral_extras(const Document& doc, Scene& scene) {
                              std::to_string(int(t.bands.nm.back())) + " nm)");
     }
     if (const std::string f = named_file(doc, *extras, "prism:emission_spectrum", what); !f.empty()) {
-      if (!m.is_emissive())
-        doc.warn(what + ": prism:emission_spectrum on a material that does not emit (emissiveFactor is black) is ignored");
+      if (!m.is_emissive() && !m.unlit)
+        doc.warn(what + ": prism:emission_spectrum on a material that does not emit (emissiveFactor is black, not unlit) is ignored");
       m.emission_spectrum = l.spectrum(f);
       m.extensions.push_back("prism:emission_spectrum " + std::filesystem::path(f).filename().string());
     }

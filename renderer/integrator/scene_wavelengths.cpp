@@ -23,8 +23,7 @@ std::vector<const EmissionSpectrum*> scene_emission_spectra(const Scene& scene,
     else illuminant = true;
   }
   for (const Material& m : scene.materials) {
-    if (m.unlit) illuminant = true;
-    if (!m.is_emissive()) continue;
+    if (!m.unlit && !m.is_emissive()) continue;
     if (m.emission_spectrum >= 0) used[size_t(m.emission_spectrum)] = true;
     else illuminant = true;
   }

@@ -43,7 +43,8 @@ struct Material {
   bool double_sided = false;
 
   // KHR_materials_unlit: the base colour is emitted radiance under the
-  // chosen illuminant (E(λ) · uplift), nothing scatters.
+  // chosen illuminant (E(λ) · uplift), or under the material's own
+  // emission_spectrum; nothing scatters.
   bool unlit = false;
   // A shadow catcher (issue 32, docs/compositing.md): seen from the camera
   // it shows only the light the rest of the scene takes from it (film

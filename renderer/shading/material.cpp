@@ -131,9 +131,10 @@ PRISM_HOT ShadingPoint shade(const Scene& scene, const SpectralContext& ctx, con
   out.material = index;
   if (m.unlit) {
     // KHR_materials_unlit: the base colour is emitted radiance (under the
-    // illuminant, like an emissive colour); nothing scatters.
+    // illuminant, or the material's own prism:emission_spectrum, like an
+    // emissive colour); nothing scatters.
     for (int c = 0; c < 3; ++c) out.emissive[c] = rgb[c];
-    out.emitted = emitted_spectrum(ctx, rgb, 1.0f, wl, E);
+    out.emitted = emitted_spectrum(ctx, rgb, 1.0f, wl, emitter_emission(scene.spectral.get(), m.emission_spectrum, wl, E));
     out.rgb[0] = out.rgb[1] = out.rgb[2] = 0;
     out.specular = 0;
     return out;
@@ -155,7 +156,7 @@ PRISM_HOT void surface_emission(const Scene& scene, const SpectralContext& ctx, 
       const Vec4f t = lookup ? lookup->sample(im, m.base_color_texture, uv) : sample_texture(im, m.base_color_texture, uv);
       emissive[0] *= t.x, emissive[1] *= t.y, emissive[2] *= t.z;
     }
-    emitted = emitted_spectrum(ctx, emissive, 1.0f, wl, E);
+    emitted = emitted_spectrum(ctx, emissive, 1.0f, wl, emitter_emission(scene.spectral.get(), m.emission_spectrum, wl, E));
     return;
   }
   if (m.is_emissive() && (front || m.double_sided)) {

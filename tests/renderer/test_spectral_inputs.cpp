@@ -435,6 +435,40 @@ TEST_CASE("spectral inputs: a lamp with its own SPD and one with the illuminant'
   closed_form_lights(true);
 }
 
+// An unlit white square (KHR_materials_unlit) with its own SPD, seen
+// from above: its radiance is the uplifted white (exactly 1 for the test
+// uplifter) times Ŝ(λ), per bin, instead of the illuminant's.
+TEST_CASE("spectral inputs: an unlit material with an emission spectrum emits it per bin") {
+  test::TempDir dir("spectral_inputs_unlit");
+  test::SmoothUplifter up;
+  auto S = [](double l) { return l < 540 ? 1.0 : l > 560 ? 4.0 : 1.0 + 3.0 * (l - 540) / 20; };
+  std::ostringstream csv;
+  csv << "wavelength_nm,screen\n";
+  for (int l = 360; l <= 830; l += 10) csv << l << "," << S(l) << "\n";
+  dir.write("screen.csv", csv.str());
+  const std::string unlit = R"({"pbrMetallicRoughness":{"baseColorFactor":[1,1,1,1]},"doubleSided":true,)"
+                            R"("extensions":{"KHR_materials_unlit":{}},"extras":{"prism:emission_spectrum":"screen.csv"}})";
+  const std::string gltf = top_view_quad(unlit, R"("extensionsUsed":["KHR_materials_unlit"])");
+  const int spp = 64;
+  RenderJob job = top_view_job(dir, gltf, up, spp);
+  run_render_job(job);
+  const SpectralImage im = read_spectral_exr(job.output);
+  double norm = 0;
+  for (int g = 0; g < kGridCount; ++g) norm += S(grid_lambda(g)) * cie1931().y[size_t(g)];
+  const EmissionSpectrum screen(illuminant((dir.path / "screen.csv").string()));
+  const WavelengthDistribution p({&screen}, WavelengthDistribution::kVisualShare, true);
+  const int N = 24;
+  for (size_t b = 0; b < im.wavelengths.size(); ++b) {
+    const BinStats s = bin_stats([&](double l) { return S(l) / norm; }, p, im.wavelengths[b]);
+    double got = 0;
+    for (int py = 0; py < N; ++py)
+      for (int px = 0; px < N; ++px) got += im.pixel(px, py)[b] / (N * N);
+    const double sigma = s.sigma(spp) / N;
+    CHECK_MESSAGE(std::abs(got - s.mean) <= 4 * sigma + 0.002 * s.mean, "bin ", im.wavelengths[b], " nm: ", got, " vs ",
+                  s.mean, " (sigma ", sigma, ")");
+  }
+}
+
 TEST_CASE("spectral inputs: bad files give one line naming the file") {
   test::TempDir dir("spectral_inputs_bad");
   std::vector<std::string> warnings;
