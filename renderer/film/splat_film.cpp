@@ -5,26 +5,26 @@
 namespace prism::render {
 
 struct SplatFilm::Threads {
-  int width, height;
+  int width, height, films;
   tbb::enumerable_thread_specific<SplatBuffer> buffers;
-  Threads(int w, int h) : width(w), height(h), buffers([w, h] { return SplatBuffer(w, h); }) {}
+  Threads(int w, int h, int n) : width(w), height(h), films(n), buffers([w, h, n] { return SplatBuffer(w, h, n); }) {}
 };
 
-SplatFilm::SplatFilm(int width, int height) : threads_(std::make_unique<Threads>(width, height)) {}
+SplatFilm::SplatFilm(int width, int height, int films)
+    : threads_(std::make_unique<Threads>(width, height, films)) {}
 SplatFilm::~SplatFilm() = default;
 
 SplatBuffer& SplatFilm::local() { return threads_->buffers.local(); }
 
-void SplatFilm::flush_into(std::vector<SampleSum>& sum, int films) {
-  const size_t pixels = size_t(threads_->width) * size_t(threads_->height);
+void SplatFilm::flush_into(std::vector<SampleSum>& sum) {
+  // The same layout as the sums: one add per integer.
   for (SplatBuffer& b : threads_->buffers) {
     if (b.empty()) continue;
     std::vector<SampleSum>& s = b.sums();
-    for (size_t p = 0; p < pixels; ++p)
-      for (int c = 0; c < 3; ++c) {
-        sum[p * size_t(films) * 3 + size_t(c)] += s[p * 3 + size_t(c)];
-        s[p * 3 + size_t(c)] = 0;
-      }
+    for (size_t i = 0; i < s.size(); ++i) {
+      sum[i] += s[i];
+      s[i] = 0;
+    }
   }
 }
 

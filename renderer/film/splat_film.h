@@ -15,32 +15,34 @@ namespace prism::render {
 
 class SplatBuffer {
  public:
-  SplatBuffer(int width, int height) : width_(width), height_(height) {}
+  // films: compare's channels × illuminants (one splat film each).
+  SplatBuffer(int width, int height, int films = 1) : width_(width), height_(height), films_(films) {}
   // Continuous pixel coordinates (0,0 the top-left corner); outside: ignored.
-  void add(float px, float py, const double xyz[3]) {
+  void add(float px, float py, const double xyz[3], int film = 0) {
     const int x = int(px), y = int(py);
     if (!(px >= 0) || !(py >= 0) || x >= width_ || y >= height_) return;
-    if (xyz_.empty()) xyz_.assign(size_t(width_) * size_t(height_) * 3, 0);
-    SampleSum* s = &xyz_[(size_t(y) * size_t(width_) + size_t(x)) * 3];
+    if (xyz_.empty()) xyz_.assign(size_t(width_) * size_t(height_) * size_t(films_) * 3, 0);
+    SampleSum* s = &xyz_[((size_t(y) * size_t(width_) + size_t(x)) * size_t(films_) + size_t(film)) * 3];
     for (int c = 0; c < 3; ++c) s[c] += to_fixed(xyz[c]);
   }
   bool empty() const { return xyz_.empty(); }
+  // Pixel-major, then film, then XYZ (the render loop's running sums' layout).
   std::vector<SampleSum>& sums() { return xyz_; }
 
  private:
-  int width_, height_;
+  int width_, height_, films_;
   std::vector<SampleSum> xyz_;  // allocated at the first splat
 };
 
 class SplatFilm {
  public:
-  SplatFilm(int width, int height);
+  SplatFilm(int width, int height, int films = 1);
   ~SplatFilm();
   // The calling thread's buffer.
   SplatBuffer& local();
-  // Adds every buffer into `sum` (pixel-major, `films` films of XYZ per
-  // pixel, the splats into film 0) and clears them.
-  void flush_into(std::vector<SampleSum>& sum, int films);
+  // Adds every buffer into `sum` (pixel-major, the films of XYZ per pixel,
+  // splat film i into film i) and clears them.
+  void flush_into(std::vector<SampleSum>& sum);
 
  private:
   struct Threads;

@@ -23,6 +23,10 @@ inline Spectral beer_lambert(const Spectral& sigma, float t) {
 }
 
 inline Spectral hero_lane(const Spectral& f) { return Spectral(f[0], 0, 0, 0); }
+template <int Max>
+inline void hero_lanes(SpectrumBundle<Max>& f) {
+  for (int i = 0; i < f.size(); ++i) f[i] = hero_lane(f[i]);
+}
 
 constexpr uint32_t kCameraBlock = 1, kLightBlock = 1000, kConnectBlock = 2000, kLensBlock = 3000;
 
@@ -32,7 +36,7 @@ struct BdptIntegrator::Vertex {
   enum Type : uint8_t { kCamera, kLight, kSurface } type = kSurface;
   Vec3f p;
   Vec3f ng;  // surface: geometric normal on the side of wo; triangle light: its front normal; else 0
-  Spectral beta{0};
+  LaneSpectra beta;  // per lane (bdpt_lanes.h)
   float pdf_fwd = 0, pdf_rev = 0;
   bool delta = false;        // its sampled scattering was a delta event
   bool disp_next = false;    // the edge to the next vertex of its subpath crosses a dispersive transmission
@@ -52,10 +56,13 @@ struct BdptIntegrator::Vertex {
   Vec3f mapped;  // the normal-mapped (or interpolated) normal of the front face
   int key = 0;
   mutable Deferred<ShadingPoint> other[4];
+  // Proxy sampling: the proxy and the other channels' BSDFs per frame key
+  // (the walk's storage; kept by clear()).
+  BdptLanes::Bsdfs* bsdfs = nullptr;
   Vec3f wo;                           // unit, towards the previous vertex of its subpath
   bool has_eta = false, volume = false;
   Spectral eta{1};
-  Spectral sigma_wo{0}, sigma_far{0};  // absorption on wo's side and beyond the surface
+  ChannelSpectra sigma_wo, sigma_far;  // absorption per channel on wo's side and beyond the surface
   bool emitter = false;                // emits towards wo (camera subpaths)
   float emitter_pmf = 0;
   float emitter_aim = 0;  // its aimed share (BdptLights::aim_share_triangle)
@@ -78,13 +85,29 @@ struct BdptIntegrator::Vertex {
 
 struct BdptIntegrator::Walk {
   std::vector<Vertex> camera, light;
+  std::vector<BdptLanes::Bsdfs> bsdfs;  // proxy sampling: 4 per vertex, camera then light
 };
+
+namespace {
+// Channel 0's context under illuminant 0 (BdptLights' and shade()'s).
+SpectralContext first_context(const BdptLanes& lanes) {
+  SpectralContext c = lanes.ctx(0);
+  c.emission = lanes.illuminant_spectra()[0];
+  return c;
+}
+}  // namespace
 
 BdptIntegrator::BdptIntegrator(const Scene& scene, const RayTracer& tracer, const LightSet& lights,
                                const SpectralContext& ctx, const EnvironmentMap* env_map, const CameraImportance& camera,
                                int max_depth)
-    : scene_(scene), tracer_(tracer), lights_(lights), ctx_(ctx), emitters_(scene, lights, ctx, env_map),
-      camera_(camera), wavelengths_(scene_wavelengths(scene, std::vector<const EmissionSpectrum*>{ctx.emission}, &lights)), max_depth_(max_depth) {
+    : BdptIntegrator(scene, tracer, {{ctx, &lights}}, {ctx.emission}, env_map, camera, max_depth, false) {}
+
+BdptIntegrator::BdptIntegrator(const Scene& scene, const RayTracer& tracer, std::vector<BdptLanes::Channel> channels,
+                               std::vector<const EmissionSpectrum*> illuminants, const EnvironmentMap* env_map,
+                               const CameraImportance& camera, int max_depth, bool proxy_sampling)
+    : scene_(scene), tracer_(tracer), lanes_(scene, std::move(channels), std::move(illuminants), proxy_sampling),
+      lights_(lanes_.lights(0)), ctx_(first_context(lanes_)), emitters_(scene, lights_, ctx_, env_map),
+      camera_(camera), wavelengths_(scene_wavelengths(scene, lanes_.illuminant_spectra(), &lights_)), max_depth_(max_depth) {
   // The subpaths apply Beer–Lambert only: a scattering medium would lose its
   // scattered light without a word (docs/bdpt.md).
   for (const Material& m : scene.materials)
@@ -97,10 +120,12 @@ namespace {
 
 using Vertex = BdptIntegrator::Vertex;
 
-void clear(Vertex& v) {
+}  // namespace
+
+void BdptIntegrator::clear(Vertex& v) const {
   v.type = Vertex::kSurface;
   v.p = v.ng = v.wo = Vec3f{0, 0, 0};
-  v.beta = Spectral(0);
+  v.beta = lanes_.lanes_of(Spectral(0));
   v.pdf_fwd = v.pdf_rev = 0;
   v.delta = v.disp_next = v.hero = false;
   v.light = BdptLights::Ref{};
@@ -111,12 +136,16 @@ void clear(Vertex& v) {
   v.key = 0;
   v.has_eta = v.volume = false;
   v.eta = Spectral(1);
-  v.sigma_wo = v.sigma_far = Spectral(0);
+  v.sigma_wo = v.sigma_far = lanes_.channels_of(Spectral(0));
   v.emitter = false;
   v.emitter_pmf = 0;
   v.emitter_aim = 0;
   v.wl = nullptr;
+  if (v.bsdfs)
+    for (int k = 0; k < 4; ++k) v.bsdfs[k].reset();
 }
+
+namespace {
 
 // Veach's shading-normal correction of adjoint transport (Veach 1997, 5.3;
 // pbrt's CorrectShadingNormal): |wo·ns| |wi·ng| / (|wo·ng| |wi·ns|).
@@ -168,27 +197,49 @@ const ShadingPoint& BdptIntegrator::side_of(const Vertex& v, const Vec3f& w) con
   return *v.other[k];
 }
 
-Spectral BdptIntegrator::light_factor(const Vertex& v, const Vec3f& w_out, float* pdf_wo) const {
+const GltfBsdf& BdptIntegrator::bsdf_of(const Vertex& v, const Vec3f& w, int c) const {
+  const ShadingPoint& s = side_of(v, w);
+  if (!lanes_.proxy() || c == 0) return s.bsdf;  // one channel samples with its own
+  BdptLanes::Bsdfs& b = v.bsdfs[frame_key(v, w)];
+  if (!b.proxy) lanes_.build(s, *v.wl, b);
+  return c < 0 ? *b.proxy : *b.own[c];
+}
+
+ChannelSpectra BdptIntegrator::light_factor(const Vertex& v, const Vec3f& w_out, float* pdf_wo) const {
   // f̂ · |w_out·ng|: the adjoint BSDF f*(wo, w_out) = f(w_out, wo) from
   // w_out's frame, its shading cosine, and Veach's correction.
   const ShadingPoint& s = side_of(v, w_out);
   const Vec3f lo = s.frame.to_local(w_out), li = s.frame.to_local(v.wo);
   const bool crosses = dot(v.wo, s.ng) < 0;
   if (pdf_wo) *pdf_wo = 0;
-  if (!(lo.z > 0) || crosses != (li.z < 0) || li.z == 0) return Spectral(0);
+  ChannelSpectra f = lanes_.channels_of(Spectral(0));
+  if (!(lo.z > 0) || crosses != (li.z < 0) || li.z == 0) return f;
   const float den = std::abs(dot(v.wo, v.ng));
-  if (!(den > 0)) return Spectral(0);
-  const Spectral f = pdf_wo ? s.bsdf.eval_pdf(lo, li, *pdf_wo) : s.bsdf.eval(lo, li);
-  return f * (std::abs(li.z) * std::abs(dot(w_out, v.ng)) / den);
+  if (!(den > 0)) return f;
+  const float scale = std::abs(li.z) * std::abs(dot(w_out, v.ng)) / den;
+  if (!lanes_.proxy()) {
+    f[0] = (pdf_wo ? s.bsdf.eval_pdf(lo, li, *pdf_wo) : s.bsdf.eval(lo, li)) * scale;
+    return f;
+  }
+  if (pdf_wo) *pdf_wo = bsdf_of(v, w_out).pdf(lo, li);
+  for (int c = 0; c < f.size(); ++c) f[c] = bsdf_of(v, w_out, c).eval(lo, li) * scale;
+  return f;
 }
 
-Spectral BdptIntegrator::eval(const Vertex& v, const Vec3f& w_out, const Vec3f& w_in, float& pdf) const {
+ChannelSpectra BdptIntegrator::eval(const Vertex& v, const Vec3f& w_out, const Vec3f& w_in, float& pdf) const {
   const ShadingPoint& s = side_of(v, w_out);
   const Vec3f lo = s.frame.to_local(w_out), li = s.frame.to_local(w_in);
   const bool crosses = dot(w_in, s.ng) < 0;
   pdf = 0;
-  if (!(lo.z > 0) || crosses != (li.z < 0) || li.z == 0) return Spectral(0);
-  return s.bsdf.eval_pdf(lo, li, pdf);
+  ChannelSpectra f = lanes_.channels_of(Spectral(0));
+  if (!(lo.z > 0) || crosses != (li.z < 0) || li.z == 0) return f;
+  if (!lanes_.proxy()) {
+    f[0] = s.bsdf.eval_pdf(lo, li, pdf);
+    return f;
+  }
+  pdf = bsdf_of(v, w_out).pdf(lo, li);
+  for (int c = 0; c < f.size(); ++c) f[c] = bsdf_of(v, w_out, c).eval(lo, li);
+  return f;
 }
 
 float BdptIntegrator::pdf(const Vertex& v, const Vec3f& w_from, const Vec3f& w_to) const {
@@ -196,7 +247,7 @@ float BdptIntegrator::pdf(const Vertex& v, const Vec3f& w_from, const Vec3f& w_t
   const Vec3f lo = s.frame.to_local(w_from), li = s.frame.to_local(w_to);
   const bool crosses = dot(w_to, s.ng) < 0;
   if (!(lo.z > 0) || crosses != (li.z < 0) || li.z == 0) return 0;
-  return s.bsdf.pdf(lo, li);
+  return (lanes_.proxy() ? bsdf_of(v, w_from) : s.bsdf).pdf(lo, li);
 }
 
 namespace {
@@ -249,12 +300,13 @@ float BdptIntegrator::pdf_area(const Vertex& v, const Vertex* prev, const Vertex
   return to_area(pdf(v, w_prev, v.towards(next)), v, next);
 }
 
-Spectral BdptIntegrator::transmittance(const Vertex& v, const Vec3f& w, float distance) const {
-  if (v.type != Vertex::kSurface) return Spectral(1);
-  const Spectral& sigma = dot(w, v.ng) >= 0 ? v.sigma_wo : v.sigma_far;
-  if (sigma.is_black()) return Spectral(1);
-  if (std::isinf(distance)) return Spectral(0);
-  return beer_lambert(sigma, distance);
+ChannelSpectra BdptIntegrator::transmittance(const Vertex& v, const Vec3f& w, float distance) const {
+  ChannelSpectra T = lanes_.channels_of(Spectral(1));
+  if (v.type != Vertex::kSurface) return T;
+  const ChannelSpectra& sigma = dot(w, v.ng) >= 0 ? v.sigma_wo : v.sigma_far;
+  for (int c = 0; c < T.size(); ++c)
+    if (!sigma[c].is_black()) T[c] = std::isinf(distance) ? Spectral(0) : beer_lambert(sigma[c], distance);
+  return T;
 }
 
 bool BdptIntegrator::visible(const Vertex& a, const Vertex& b, uint64_t& rays) const {
@@ -272,9 +324,11 @@ bool BdptIntegrator::visible(const Vertex& a, const Vertex& b, uint64_t& rays) c
   return !tracer_.occluded(r);
 }
 
-int BdptIntegrator::random_walk(Ray ray, Spectral beta, float pdf_dir, bool from_infinite, Vertex* path,
-                                int max_vertices, bool adjoint, const Wavelengths& wl, const Spectral& E,
+int BdptIntegrator::random_walk(Ray ray, const LaneSpectra& beta_start, float pdf_dir, bool from_infinite, Vertex* path,
+                                int max_vertices, bool adjoint, const Wavelengths& wl, const Spectral* E,
                                 PixelSampler& sampler, uint32_t block, uint64_t& rays) const {
+  LaneSpectra beta = beta_start;
+  const int C = lanes_.channels();
   int n = 1;
   bool hero = false;
   int nulls = 0, bounce = 0;
@@ -285,7 +339,11 @@ int BdptIntegrator::random_walk(Ray ray, Spectral beta, float pdf_dir, bool from
     Hit hit;
     ++rays;
     const bool found = tracer_.intersect(ray, hit);
-    if (const Medium* md = top(); md && md->absorbing) beta *= beer_lambert(md->sigma_a[0], found ? hit.t : INFINITY);
+    if (const Medium* md = top(); md && md->absorbing) {
+      ChannelSpectra T = lanes_.channels_of(Spectral(1));
+      for (int c = 0; c < C; ++c) T[c] = beer_lambert(md->sigma_a[c], found ? hit.t : INFINITY);
+      beta *= T;
+    }
     Vertex& prev = path[n - 1];
     if (!found) {
       // A camera subpath that escapes ends on the environment (unless the
@@ -297,7 +355,7 @@ int BdptIntegrator::random_walk(Ray ray, Spectral beta, float pdf_dir, bool from
         v.light = {BdptLights::kEnvironment, 0};
         v.lp.infinite = true;
         v.lp.d = -ray.d;
-        v.lp.Le = emitters_.environment(ray.d, wl, E);
+        v.lp.Le = emitters_.environment(ray.d, wl, E[0]);  // lane 0's (connect() makes the others)
         v.light_pmf = emitters_.pmf_environment();
         v.beta = beta;
         v.hero = hero;
@@ -342,16 +400,17 @@ int BdptIntegrator::random_walk(Ray ray, Spectral beta, float pdf_dir, bool from
     v.volume = volume;
     v.has_eta = has_eta;
     v.eta = eta_rel;
-    if (const Medium* md = top(); md && md->absorbing) v.sigma_wo = md->sigma_a[0];
+    if (const Medium* md = top(); md && md->absorbing)
+      for (int c = 0; c < C; ++c) v.sigma_wo[c] = md->sigma_a[c];
     if (!volume) {
       v.sigma_far = v.sigma_wo;
     } else if (front) {
-      Spectral s;
-      if (medium_absorption(mat, ctx_, wl, s)) v.sigma_far = s;
+      lanes_.absorption(mat, wl, v.sigma_far);
     } else if (media) {
-      if (const Medium* out = media->outside(mid); out && out->absorbing) v.sigma_far = out->sigma_a[0];
+      if (const Medium* out = media->outside(mid); out && out->absorbing)
+        for (int c = 0; c < C; ++c) v.sigma_far[c] = out->sigma_a[c];
     }
-    v.sh.emplace(shade(scene_, ctx_, sp, v.wo, wl, E, has_eta ? &eta_rel : nullptr));
+    v.sh.emplace(shade(scene_, ctx_, sp, v.wo, wl, E[0], has_eta ? &eta_rel : nullptr));
     v.ng = v.sh->ng;
     // shade()'s normal is the mapped one on wo's side unless it fell back
     // to the geometric normal: only then sample the normal map again.
@@ -374,34 +433,40 @@ int BdptIntegrator::random_walk(Ray ray, Spectral beta, float pdf_dir, bool from
     ++n;
     if (n >= max_vertices) break;
 
-    // Scattering: the BSDF samples from wo's side.
+    // Scattering: the BSDF samples from wo's side (the proxy's decisions
+    // for every channel, bdpt_lanes.h).
     const float u0 = sampler.next(), u1 = sampler.next(), u2 = sampler.next();
-    const GltfBsdf& bsdf = v.sh->bsdf;
-    const auto bs = bsdf.sample(v.sh->frame.to_local(v.wo), u0, u1, u2);
+    const GltfBsdf& bsdf = bsdf_of(v, v.wo);
+    const Vec3f wo_local = v.sh->frame.to_local(v.wo);
+    const auto bs = bsdf.sample(wo_local, u0, u1, u2);
     if (!bs || !(bs->pdf > 0)) break;
     const Vec3f wi = v.sh->frame.to_world(bs->wi);
     const bool crosses = dot(wi, v.ng) < 0;
     if (crosses != (bs->wi.z < 0) || (crosses && !bsdf.has_transmission())) break;
+    // Channel c's value of the sampled event (the sample's own without a proxy).
+    auto value = [&](int c) { return lanes_.proxy() ? bsdf_of(v, v.wo, c).value_of(wo_local, *bs) : bs->f; };
     // The throughput's factor f·|cos|/pdf (importance: the adjoint BSDF).
-    Spectral factor;
+    ChannelSpectra factor = lanes_.channels_of(Spectral(0));
     if (!adjoint) {
-      factor = bs->f * (std::abs(bs->wi.z) / bs->pdf);
+      for (int c = 0; c < C; ++c) factor[c] = value(c) * (std::abs(bs->wi.z) / bs->pdf);
     } else if (bs->delta) {
       // Smooth reflection is symmetric; a smooth refraction's radiance
       // carries 1/η², importance does not (Veach 1997, 5.2).
-      Spectral f = bs->f;
-      if (crosses && v.volume)
-        for (int j = 0; j < kSpectralSamples; ++j) f[j] *= eta_rel[j] * eta_rel[j];
-      factor = f * (std::abs(bs->wi.z) * shading_correction(v.sh->frame.n, v.ng, v.wo, wi) / bs->pdf);
+      for (int c = 0; c < C; ++c) {
+        Spectral f = value(c);
+        if (crosses && v.volume)
+          for (int j = 0; j < kSpectralSamples; ++j) f[j] *= eta_rel[j] * eta_rel[j];
+        factor[c] = f * (std::abs(bs->wi.z) * shading_correction(v.sh->frame.n, v.ng, v.wo, wi) / bs->pdf);
+      }
     } else {
       factor = light_factor(v, wi) * (1.0f / bs->pdf);  // f*(wo, wi) = f(wi, wo) (Veach 1997, 3.7.6)
     }
     v.disp_next = crosses && bsdf.dispersive_transmission();
     if (bs->dispersive && !hero) {
-      factor = hero_lane(factor);
+      hero_lanes(factor);
       hero = true;
     } else if (hero) {
-      factor = hero_lane(factor);
+      hero_lanes(factor);
     }
     beta *= factor;
     v.delta = bs->delta;
@@ -412,13 +477,15 @@ int BdptIntegrator::random_walk(Ray ray, Spectral beta, float pdf_dir, bool from
       const float rev = pdf(v, wi, v.wo);
       prev.pdf_rev = prev.type == Vertex::kLight && prev.lp.infinite ? rev : to_area(rev, v, prev);
     }
-    if (beta.is_black() || !std::isfinite(beta[0])) break;
+    if (!beta.alive()) break;
     if (crosses && volume) {
       if (front) {
         Medium m;
         m.material = mid;
         m.ior = material_ior(mat, wl);
-        m.absorbing = medium_absorption(mat, ctx_, wl, m.sigma_a[0]);
+        ChannelSpectra sigma;
+        m.absorbing = lanes_.absorption(mat, wl, sigma);
+        for (int c = 0; c < C; ++c) m.sigma_a[c] = sigma[c];
         if (!media) media.emplace();
         media->push(m);
       } else if (media) {
@@ -440,121 +507,129 @@ int BdptIntegrator::random_walk(Ray ray, Spectral beta, float pdf_dir, bool from
   return n;
 }
 
-Spectral BdptIntegrator::connect(Vertex* light, int s, Vertex* camera, int t, const Wavelengths& wl, const Spectral& E,
-                                 PixelSampler& sampler, uint64_t& rays, Vertex& sampled, float& px, float& py,
-                                 Pdfs& pdfs) const {
+LaneSpectra BdptIntegrator::connect(Vertex* light, int s, Vertex* camera, int t, const Wavelengths& wl,
+                                    const Spectral* E, PixelSampler& sampler, uint64_t& rays, Vertex& sampled, float& px,
+                                    float& py, Pdfs& pdfs) const {
   Vertex& pt = camera[t - 1];
+  const LaneSpectra none = lanes_.lanes_of(Spectral(0));
   if (s == 0) {
-    if (pt.type == Vertex::kLight) return pt.beta * pt.lp.Le;
-    if (pt.type == Vertex::kSurface && pt.emitter) return pt.beta * pt.sh->emitted;
-    return Spectral(0);
+    if (pt.type == Vertex::kLight) return pt.beta * lanes_.environment(-pt.lp.d, pt.lp.Le, wl, E);
+    if (pt.type == Vertex::kSurface && pt.emitter) return pt.beta * lanes_.surface(*pt.sh, *pt.sp.material, wl, E);
+    return none;
   }
-  if (pt.type == Vertex::kLight) return Spectral(0);
+  if (pt.type == Vertex::kLight) return none;
   if (t == 1) {
     // Light tracing: the light vertex seen by the pinhole.
     const Vertex& qs = light[s - 1];
-    if (qs.type != Vertex::kSurface || !qs.connectible()) return Spectral(0);
+    if (qs.type != Vertex::kSurface || !qs.connectible()) return none;
     CameraImportance::Connection c;
     float u1 = 0, u2 = 0;
     if (camera_.has_lens()) {  // an aperture point (pinholes draw nothing)
       sampler.start_dimension(kLensBlock + uint32_t(s));
       u1 = sampler.next(), u2 = sampler.next();
     }
-    if (!camera_.sample_Wi(qs.p, u1, u2, c)) return Spectral(0);
+    if (!camera_.sample_Wi(qs.p, u1, u2, c)) return none;
     const Vec3f w = c.wi;
-    if (dot(w, qs.ng) < 0 && qs.sh->bsdf.dispersive_transmission()) return Spectral(0);
+    if (dot(w, qs.ng) < 0 && qs.sh->bsdf.dispersive_transmission()) return none;
     clear(sampled);
     sampled.type = Vertex::kCamera;
     sampled.p = c.p;
-    sampled.beta = Spectral(c.We / c.pdf);
-    Spectral L = qs.beta * light_factor(qs, w, &pdfs.light) * sampled.beta;
+    sampled.beta = lanes_.lanes_of(Spectral(c.We / c.pdf));
+    LaneSpectra L = qs.beta * light_factor(qs, w, &pdfs.light) * sampled.beta;
     if (L.is_black()) return L;
     L *= transmittance(qs, w, c.distance);
-    if (L.is_black() || !visible(qs, sampled, rays)) return Spectral(0);
+    if (L.is_black() || !visible(qs, sampled, rays)) return none;
     px = c.px, py = c.py;
     return L;
   }
   if (s == 1) {
     // A point on a light for the camera vertex (next-event estimation).
-    if (pt.type != Vertex::kSurface || !pt.connectible()) return Spectral(0);
+    if (pt.type != Vertex::kSurface || !pt.connectible()) return none;
     sampler.start_dimension(kConnectBlock + uint32_t(t));
     const float u0 = sampler.next(), u1 = sampler.next(), u2 = sampler.next();
     BdptLights::Ref r;
     float pmf = 0;
-    if (!emitters_.choose(u0, r, pmf)) return Spectral(0);
+    if (!emitters_.choose(u0, r, pmf)) return none;
     clear(sampled);
     sampled.type = Vertex::kLight;
     sampled.light = r;
     sampled.light_pmf = pmf;
     sampled.wl = &wl;
     BdptLights::Point& lp = sampled.lp;
-    if (!emitters_.sample_point(r, u1, u2, wl, E, lp)) return Spectral(0);
+    if (!emitters_.sample_point(r, u1, u2, wl, E[0], lp)) return none;
     Vec3f w;
     float dist = INFINITY;
     switch (r.kind) {
       case BdptLights::kTriangle: {
         const Vec3f d = lp.p - pt.p;
         dist = length(d);
-        if (!(dist > 0)) return Spectral(0);
+        if (!(dist > 0)) return none;
         w = d / dist;
         const float cos_l = std::abs(dot(lp.n, w));
         const float pdf_solid = pmf * lp.pdf_pos * dist * dist / cos_l;
-        if (!(pdf_solid > 0) || !std::isfinite(pdf_solid)) return Spectral(0);
-        sampled.beta = emitters_.triangle_Le(lp, -w, wl, E) / pdf_solid;
+        if (!(pdf_solid > 0) || !std::isfinite(pdf_solid)) return none;
+        sampled.beta = light_lanes(r, lp, -w, dist, emitters_.triangle_Le(lp, -w, wl, E[0]), wl, E) / pdf_solid;
         break;
       }
       case BdptLights::kPunctual: {
         const Vec3f d = lp.p - pt.p;
         dist = length(d);
-        if (!(dist > 0)) return Spectral(0);
+        if (!(dist > 0)) return none;
         w = d / dist;
-        sampled.beta = emitters_.punctual_Le(r, -w, dist, wl, E) / (pmf * dist * dist);
+        sampled.beta = light_lanes(r, lp, -w, dist, emitters_.punctual_Le(r, -w, dist, wl, E[0]), wl, E) / (pmf * dist * dist);
         break;
       }
       case BdptLights::kDirectional:
         w = -lp.d;
-        sampled.beta = lp.Le / pmf;
+        sampled.beta = light_lanes(r, lp, lp.d, 0, lp.Le, wl, E) / pmf;
         break;
       case BdptLights::kEnvironment: {
         float pdf_env = 0;
         w = emitters_.sample_environment(u1, u2, pdf_env);
-        if (!(pdf_env > 0)) return Spectral(0);
+        if (!(pdf_env > 0)) return none;
         lp.d = -w;
-        lp.Le = emitters_.environment(w, wl, E);
-        sampled.beta = lp.Le / (pmf * pdf_env);
+        lp.Le = emitters_.environment(w, wl, E[0]);
+        sampled.beta = lanes_.environment(w, lp.Le, wl, E) / (pmf * pdf_env);
         break;
       }
       default:
-        return Spectral(0);
+        return none;
     }
     sampled.p = lp.p;
     sampled.pdf_fwd = pdf_light_origin(sampled);
-    if (dot(w, pt.ng) < 0 && pt.sh->bsdf.dispersive_transmission()) return Spectral(0);
-    Spectral L = pt.beta * eval(pt, pt.wo, w, pdfs.camera) * sampled.beta * std::abs(dot(w, pt.sh->frame.n));
+    if (dot(w, pt.ng) < 0 && pt.sh->bsdf.dispersive_transmission()) return none;
+    LaneSpectra L = pt.beta * eval(pt, pt.wo, w, pdfs.camera) * sampled.beta * std::abs(dot(w, pt.sh->frame.n));
     if (L.is_black()) return L;
     L *= transmittance(pt, w, dist);
-    if (L.is_black() || !visible(pt, sampled, rays)) return Spectral(0);
+    if (L.is_black() || !visible(pt, sampled, rays)) return none;
     return L;
   }
   const Vertex& qs = light[s - 1];
   if (pt.type != Vertex::kSurface || qs.type != Vertex::kSurface || !pt.connectible() || !qs.connectible())
-    return Spectral(0);
+    return none;
   const Vec3f d = qs.p - pt.p;
   const float dist = length(d);
-  if (!(dist > 0)) return Spectral(0);
+  if (!(dist > 0)) return none;
   const Vec3f w = d / dist;
   if ((dot(w, pt.ng) < 0 && pt.sh->bsdf.dispersive_transmission()) ||
       (dot(-w, qs.ng) < 0 && qs.sh->bsdf.dispersive_transmission()))
-    return Spectral(0);
-  const Spectral fc = eval(pt, pt.wo, w, pdfs.camera);
-  if (fc.is_black()) return fc;
-  const Spectral fl = light_factor(qs, -w, &pdfs.light);  // with its cosine at qs
+    return none;
+  const ChannelSpectra fc = eval(pt, pt.wo, w, pdfs.camera);
+  if (fc.is_black()) return none;
+  const ChannelSpectra fl = light_factor(qs, -w, &pdfs.light);  // with its cosine at qs
   const float G = std::abs(dot(w, pt.sh->frame.n)) / (dist * dist);
-  Spectral L = pt.beta * fc * fl * qs.beta * G;
+  LaneSpectra L = pt.beta * fc * fl * qs.beta * G;
   if (L.is_black()) return L;
   L *= transmittance(pt, w, dist);
-  if (L.is_black() || !visible(pt, qs, rays)) return Spectral(0);
+  if (L.is_black() || !visible(pt, qs, rays)) return none;
   return L;
+}
+
+LaneSpectra BdptIntegrator::light_lanes(const BdptLights::Ref& r, const BdptLights::Point& pt, const Vec3f& w,
+                                        float dist, const Spectral& lane0, const Wavelengths& wl,
+                                        const Spectral* E) const {
+  if (lanes_.lanes() == 1) return lanes_.lanes_of(lane0);
+  return lanes_.light(pt, emitters_.emission_factor(r, pt, w, dist), lane0, wl, E);
 }
 
 float BdptIntegrator::mis_weight(Vertex* light, int s, Vertex* camera, int t, Vertex& sampled,
@@ -613,15 +688,22 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
   if (int(walk.light.size()) < max_light) walk.light.resize(size_t(max_light));
   Vertex* cam = walk.camera.data();
   Vertex* lit = walk.light.data();
-  const Spectral E = unit_emission(ctx_, wl);
-  L[0] = Spectral(0);
+  // Proxy sampling: each vertex's slots for the proxy and channel BSDFs.
+  if (lanes_.proxy() && walk.bsdfs.size() < size_t(max_camera + max_light) * 4)
+    walk.bsdfs.resize(size_t(max_camera + max_light) * 4);
+  for (int i = 0; i < max_camera; ++i) cam[i].bsdfs = lanes_.proxy() ? &walk.bsdfs[size_t(i) * 4] : nullptr;
+  for (int i = 0; i < max_light; ++i) lit[i].bsdfs = lanes_.proxy() ? &walk.bsdfs[size_t(max_camera + i) * 4] : nullptr;
+  const int lanes = lanes_.lanes();
+  Spectral E[kMaxBdptIlluminants];
+  lanes_.illuminants_at(wl, E);
+  for (int i = 0; i < lanes; ++i) L[i] = Spectral(0);
 
   // The camera subpath.
   clear(cam[0]);
   cam[0].type = Vertex::kCamera;
   cam[0].p = ray.o;
-  cam[0].beta = Spectral(1);
-  const int nc = random_walk(ray, Spectral(1), camera_.pdf_direction(ray.o, ray.d), false, cam, max_camera, false, wl, E,
+  cam[0].beta = lanes_.lanes_of(Spectral(1));
+  const int nc = random_walk(ray, cam[0].beta, camera_.pdf_direction(ray.o, ray.d), false, cam, max_camera, false, wl, E,
                              sampler, kCameraBlock, rays);
 
   // The light subpath.
@@ -636,7 +718,12 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
     clear(l0);
     Vec3f dir;
     float pdf_dir = 0;
-    if (emitters_.choose(u[0], r, pmf) && emitters_.sample_Le(r, u[1], u[2], u[3], u[4], u[5], u[6], wl, E, l0.lp, dir, pdf_dir)) {
+    LaneSpectra Le;  // every lane's emission of the start (black at the 4 wavelengths: no subpath)
+    if (emitters_.choose(u[0], r, pmf) &&
+        emitters_.sample_Le(r, u[1], u[2], u[3], u[4], u[5], u[6], wl, E[0], l0.lp, dir, pdf_dir) &&
+        !(Le = r.kind == BdptLights::kEnvironment ? lanes_.environment(-l0.lp.d, l0.lp.Le, wl, E)
+                                                  : light_lanes(r, l0.lp, dir, 0, l0.lp.Le, wl, E))
+             .is_black()) {
       l0.type = Vertex::kLight;
       l0.light = r;
       l0.light_pmf = pmf;
@@ -645,14 +732,14 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
       l0.pdf_fwd = r.kind == BdptLights::kEnvironment ? pmf * pdf_dir : pdf_light_origin(l0);
       const float cos_l = r.kind == BdptLights::kTriangle ? std::abs(dot(l0.lp.n, dir)) : 1.0f;
       const float pdf = pmf * l0.lp.pdf_pos * pdf_dir;
-      l0.beta = l0.lp.Le / (pmf * l0.lp.pdf_pos);
+      l0.beta = Le / (pmf * l0.lp.pdf_pos);
       nl = 1;
       if (pdf > 0 && std::isfinite(pdf)) {
         Ray lr;
         lr.o = r.kind == BdptLights::kTriangle ? offset_origin(l0.p, l0.lp.n, dir) : l0.p;
         lr.d = dir;
         const bool inf = l0.lp.infinite;
-        nl = random_walk(lr, l0.lp.Le * (cos_l / pdf), inf ? l0.lp.pdf_pos : pdf_dir, inf, lit, max_light, true, wl, E,
+        nl = random_walk(lr, Le * (cos_l / pdf), inf ? l0.lp.pdf_pos : pdf_dir, inf, lit, max_light, true, wl, E,
                          sampler, kLightBlock, rays);
         if (r.kind == BdptLights::kPunctual && nl > 1) {
           // KHR_lights_punctual's range window, at the first hit's distance.
@@ -678,20 +765,24 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
       if (only && (s != only_s_ || t != only_t_)) continue;
       float px = 0, py = 0;
       Pdfs pdfs;
-      Spectral c = connect(lit, s, cam, t, wl, E, sampler, rays, sampled, px, py, pdfs);
+      LaneSpectra c = connect(lit, s, cam, t, wl, E, sampler, rays, sampled, px, py, pdfs);
       if (c.is_black()) continue;
       if (!only) c *= mis_weight(lit, s, cam, t, sampled, pdfs);
       // A path with a dispersive refraction keeps lane 0, 4× (see the header).
-      if (cam[t - 1].hero || (s > 1 && lit[s - 1].hero)) c = hero_lane(c) * 4.0f;
-      bool finite = true;
-      for (int j = 0; j < kSpectralSamples; ++j) finite = finite && std::isfinite(c[j]);
-      if (!finite) continue;
-      if (t == 1) {
-        const Vec3 xyz = xyz_of_sample(c, wl, cmf);
-        const double v[3] = {xyz[0], xyz[1], xyz[2]};
-        splats.add(px, py, v);
-      } else {
-        L[0] += c;
+      const bool hero = cam[t - 1].hero || (s > 1 && lit[s - 1].hero);
+      for (int i = 0; i < lanes; ++i) {
+        Spectral ci = c[i];
+        if (hero) ci = hero_lane(ci) * 4.0f;
+        bool finite = true;
+        for (int j = 0; j < kSpectralSamples; ++j) finite = finite && std::isfinite(ci[j]);
+        if (!finite) continue;
+        if (t == 1) {
+          const Vec3 xyz = xyz_of_sample(ci, wl, cmf);
+          const double v[3] = {xyz[0], xyz[1], xyz[2]};
+          splats.add(px, py, v, i);
+        } else {
+          L[i] += ci;
+        }
       }
     }
 }

@@ -18,8 +18,13 @@
 // Light tracing (t = 1) adds to the pixel the light vertex projects to:
 // those splats go to a SplatBuffer (../film/splat_film.h) that the render
 // loop adds into the film's exact sums, so images stay bitwise
-// reproducible. One uplift channel, one illuminant; perspective cameras,
-// pinhole or thin lens (camera_importance.h).
+// reproducible. Perspective cameras, pinhole or thin lens
+// (camera_importance.h).
+//
+// Compare's channels and illuminants (bdpt_lanes.h): one set of subpaths
+// for all of them, each lane (channel c under illuminant k) with its own
+// throughput on both subpaths, its own splats; with one lane it is the
+// single-spectrum integrator of `prism render`.
 //
 // Determinism: all random numbers from the sample's PixelSampler, in
 // fixed dimension blocks (camera bounce k: 1 + k, light subpath: 1000 + k,
@@ -30,6 +35,7 @@
 #include "renderer/base/sampler.h"
 #include "renderer/base/wavelength_distribution.h"
 #include "renderer/film/splat_film.h"
+#include "renderer/integrator/bdpt_lanes.h"
 #include "renderer/integrator/bdpt_lights.h"
 #include "renderer/scene/camera_importance.h"
 #include "renderer/scene/ray_tracer.h"
@@ -43,12 +49,21 @@ class BdptIntegrator {
   // change afterwards.
   BdptIntegrator(const Scene& scene, const RayTracer& tracer, const LightSet& lights, const SpectralContext& ctx,
                  const EnvironmentMap* env_map, const CameraImportance& camera, int max_depth);
+  // Compare's form: up to 8 channels × 8 illuminants on one set of paths
+  // (bdpt_lanes.h); channel 0's lights choose and sample the light points.
+  // proxy_sampling: the proxy BSDF samples even for one channel (as
+  // MultiChannelPathIntegrator's, so that a second pass takes the same
+  // decisions); forced with several channels.
+  BdptIntegrator(const Scene& scene, const RayTracer& tracer, std::vector<BdptLanes::Channel> channels,
+                 std::vector<const EmissionSpectrum*> illuminants, const EnvironmentMap* env_map,
+                 const CameraImportance& camera, int max_depth, bool proxy_sampling);
 
-  int channels() const { return 1; }
-  int illuminants() const { return 1; }
+  int channels() const { return lanes_.channels(); }
+  int illuminants() const { return lanes_.illuminants(); }
   const WavelengthDistribution& wavelengths() const { return wavelengths_; }
   // The estimate of the strategies with t ≥ 2 along camera ray `ray` (into
-  // L[0]); the light-tracing strategies (t = 1) into `splats`.
+  // L[c * illuminants() + k] per lane); the light-tracing strategies
+  // (t = 1) into `splats` (film c * illuminants() + k).
   void radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L,
                 SplatBuffer& splats) const;
 
@@ -62,8 +77,9 @@ class BdptIntegrator {
 
  private:
   struct Walk;
-  int random_walk(Ray ray, Spectral beta, float pdf_dir, bool from_infinite, Vertex* path, int max_vertices,
-                  bool adjoint, const Wavelengths& wl, const Spectral& E, PixelSampler& sampler, uint32_t block,
+  // E: each illuminant's SPD at the wavelengths (BdptLanes::illuminants_at).
+  int random_walk(Ray ray, const LaneSpectra& beta, float pdf_dir, bool from_infinite, Vertex* path, int max_vertices,
+                  bool adjoint, const Wavelengths& wl, const Spectral* E, PixelSampler& sampler, uint32_t block,
                   uint64_t& rays) const;
   // Strategy (s, t): its unweighted contribution; t = 1 also its pixel.
   // The solid-angle pdfs a connection computes with the BSDF values, for
@@ -73,26 +89,35 @@ class BdptIntegrator {
   struct Pdfs {
     float camera = -1, light = -1;
   };
-  Spectral connect(Vertex* light, int s, Vertex* camera, int t, const Wavelengths& wl, const Spectral& E,
-                   PixelSampler& sampler, uint64_t& rays, Vertex& sampled, float& px, float& py, Pdfs& pdfs) const;
+  LaneSpectra connect(Vertex* light, int s, Vertex* camera, int t, const Wavelengths& wl, const Spectral* E,
+                      PixelSampler& sampler, uint64_t& rays, Vertex& sampled, float& px, float& py, Pdfs& pdfs) const;
   float mis_weight(Vertex* light, int s, Vertex* camera, int t, Vertex& sampled, const Pdfs& pdfs) const;
-  // The radiance BSDF, and its pdf of sampling w_in from w_out.
-  Spectral eval(const Vertex& v, const Vec3f& w_out, const Vec3f& w_in, float& pdf) const;
+  // The radiance BSDF of each channel, and the sampling pdf of w_in from w_out.
+  ChannelSpectra eval(const Vertex& v, const Vec3f& w_out, const Vec3f& w_in, float& pdf) const;
   float pdf(const Vertex& v, const Vec3f& w_from, const Vec3f& w_to) const;     // sampling pdf, solid angle
   const struct ShadingPoint& side_of(const Vertex& v, const Vec3f& w) const;  // the BSDF from w's frame
+  // The BSDF from w's frame that samples and gives pdfs (the proxy, or
+  // channel 0's own), or channel c's (c >= 0).
+  const GltfBsdf& bsdf_of(const Vertex& v, const Vec3f& w, int c = -1) const;
   // A light vertex towards w_out; pdf_wo: the BSDF's pdf of sampling v.wo from w_out.
-  Spectral light_factor(const Vertex& v, const Vec3f& w_out, float* pdf_wo = nullptr) const;
+  ChannelSpectra light_factor(const Vertex& v, const Vec3f& w_out, float* pdf_wo = nullptr) const;
   // The area pdf of `next` sampled from `v` (previous vertex `prev`, or null).
   float pdf_area(const Vertex& v, const Vertex* prev, const Vertex& next) const;
   float pdf_light(const Vertex& v, const Vertex& next) const;
   float pdf_light_origin(const Vertex& v) const;
   bool visible(const Vertex& a, const Vertex& b, uint64_t& rays) const;
-  Spectral transmittance(const Vertex& v, const Vec3f& w, float distance) const;
+  ChannelSpectra transmittance(const Vertex& v, const Vec3f& w, float distance) const;
+  // Every lane's emission of light point pt towards unit w (leaving it),
+  // lane 0 given (what emitters_ computed).
+  LaneSpectra light_lanes(const BdptLights::Ref& r, const BdptLights::Point& pt, const Vec3f& w, float dist,
+                          const Spectral& lane0, const Wavelengths& wl, const Spectral* E) const;
+  void clear(Vertex& v) const;
 
   const Scene& scene_;
   const RayTracer& tracer_;
-  const LightSet& lights_;
-  SpectralContext ctx_;
+  BdptLanes lanes_;
+  const LightSet& lights_;  // channel 0's
+  SpectralContext ctx_;     // channel 0's, under illuminant 0
   BdptLights emitters_;
   CameraImportance camera_;
   WavelengthDistribution wavelengths_;

@@ -22,6 +22,20 @@ void uniform_disk(float u1, float u2, float& x, float& y) {
   x = r * std::cos(phi), y = r * std::sin(phi);
 }
 
+// The colour record of a lamp's point (Point::rgb, bdpt_lanes.h).
+void colour_of(const PunctualLight& L, BdptLights::Point& out) {
+  for (int c = 0; c < 3; ++c) out.rgb[c] = L.color[c];
+  out.scale = L.intensity;
+  out.spectrum = L.emission_spectrum;
+}
+
+// Whether a point's colour emits at all (emitted_spectrum's zero test):
+// the same for every uplift channel and illuminant.
+bool emits(const BdptLights::Point& pt) {
+  const float m = std::max({pt.rgb[0], pt.rgb[1], pt.rgb[2]});
+  return m > 0 && pt.scale > 0;
+}
+
 float spot_falloff(const PunctualLight& L, const Vec3f& w) {
   if (L.type != LightType::Spot) return 1.0f;
   // KHR_lights_punctual's smooth falloff, as LightSet::sample_punctual.
@@ -326,27 +340,30 @@ bool BdptLights::sample_point(const Ref& r, float u1, float u2, const Wavelength
       out.pdf_pos = 1.0f / sp.area;
       out.double_sided = t.double_sided;
       out.instance = t.instance, out.primitive = t.primitive;
-      float rgb[3];
-      emissive_rgb(scene_, sp, rgb);
-      out.Le = emitted_spectrum(ctx_, rgb, 1.0f, wl,
+      emissive_rgb(scene_, sp, out.rgb);
+      out.scale = 1;
+      out.spectrum = sp.material->emission_spectrum;
+      out.Le = emitted_spectrum(ctx_, out.rgb, 1.0f, wl,
                                 emitter_emission(scene_.spectral.get(), sp.material->emission_spectrum, wl, E));  // both faces
-      return !out.Le.is_black();
+      return emits(out);
     }
     case kPunctual: {
       const PunctualLight& L = scene_.lights[size_t(r.index)];
       out.p = L.position;
       out.pdf_pos = 1;
       out.delta_position = true;
+      colour_of(L, out);
       out.Le = emitted_spectrum(ctx_, L.color, L.intensity, wl, emitter_emission(scene_.spectral.get(), L.emission_spectrum, wl, E));
-      return !out.Le.is_black();
+      return emits(out);
     }
     case kDirectional: {
       const PunctualLight& L = scene_.lights[size_t(r.index)];
       out.infinite = out.delta_direction = true;
       out.d = normalize(L.direction);
       out.pdf_pos = 1.0f / (kPi * radius_ * radius_);
+      colour_of(L, out);
       out.Le = emitted_spectrum(ctx_, L.color, L.intensity, wl, emitter_emission(scene_.spectral.get(), L.emission_spectrum, wl, E));
-      return !out.Le.is_black();
+      return emits(out);
     }
     case kEnvironment: {
       out.infinite = true;
@@ -358,15 +375,24 @@ bool BdptLights::sample_point(const Ref& r, float u1, float u2, const Wavelength
   }
 }
 
+float BdptLights::emission_factor(const Ref& r, const Point& pt, const Vec3f& w, float dist) const {
+  if (r.kind == kTriangle) return dot(pt.n, w) <= 0 && !pt.double_sided ? 0.0f : 1.0f;
+  if (r.kind == kPunctual) {
+    const PunctualLight& L = scene_.lights[size_t(r.index)];
+    return spot_falloff(L, w) * light_range_window(dist, L.range);
+  }
+  return 1;
+}
+
 Spectral BdptLights::triangle_Le(const Point& pt, const Vec3f& w, const Wavelengths&, const Spectral&) const {
-  if (dot(pt.n, w) <= 0 && !pt.double_sided) return Spectral(0);
+  if (!(emission_factor({kTriangle, 0}, pt, w, 0) > 0)) return Spectral(0);
   return pt.Le;
 }
 
 Spectral BdptLights::punctual_Le(const Ref& r, const Vec3f& w, float dist, const Wavelengths& wl,
                                  const Spectral& E) const {
   const PunctualLight& L = scene_.lights[size_t(r.index)];
-  const float f = spot_falloff(L, w) * light_range_window(dist, L.range);
+  const float f = emission_factor(r, Point{}, w, dist);
   if (!(f > 0)) return Spectral(0);
   return emitted_spectrum(ctx_, L.color, L.intensity, wl, emitter_emission(scene_.spectral.get(), L.emission_spectrum, wl, E)) * f;
 }
@@ -417,8 +443,9 @@ bool BdptLights::sample_Le(const Ref& r, float u1, float u2, float u3, float u4,
         dir = uniform_sphere(u3, u4);
       }
       pdf_dir = pdf_direction(r, pt, dir);
-      pt.Le *= spot_falloff(L, dir);
-      return pdf_dir > 0 && !pt.Le.is_black();
+      const float falloff = spot_falloff(L, dir);
+      pt.Le *= falloff;
+      return pdf_dir > 0 && falloff > 0;
     }
     case kDirectional:
     case kEnvironment: {
@@ -427,9 +454,8 @@ bool BdptLights::sample_Le(const Ref& r, float u1, float u2, float u3, float u4,
         const Vec3f to_light = sample_environment(u3, u4, pdf);
         if (!(pdf > 0)) return false;
         pt.d = -to_light;
-        pt.Le = environment(to_light, wl, E);
+        pt.Le = environment(to_light, wl, E);  // black: a sample all the same (sample_point)
         pdf_dir = pdf;
-        if (pt.Le.is_black()) return false;
       } else {
         pdf_dir = 1;
       }

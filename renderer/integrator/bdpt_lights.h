@@ -95,20 +95,36 @@ class BdptLights {
     bool infinite = false, delta_position = false, delta_direction = false;
     bool double_sided = false;
     int instance = -1, primitive = -1;  // triangle lights
+    // What Le is made of, for compare's other channels and illuminants
+    // (bdpt_lanes.h): emitted_spectrum(ctx, rgb, scale, wl,
+    // emitter_emission(spectral, spectrum, wl, E)) × emission_factor().
+    // Emissive RGB (scale 1) or the lamp's colour and intensity; not for
+    // the environment.
+    float rgb[3] = {0, 0, 0};
+    float scale = 0;
+    int spectrum = -1;
   };
   // The light's point for a receiver (s = 1): triangles by area (u1, u2).
+  // False only where the light has no point there or its colour is black:
+  // a Le black at the 4 wavelengths is a sample (other channels and
+  // illuminants of compare's lanes may see it; the caller checks).
   bool sample_point(const Ref& r, float u1, float u2, const Wavelengths& wl, const Spectral& E, Point& out) const;
   // Emitted towards unit w from a triangle point (0 behind a single-sided one).
   Spectral triangle_Le(const Point& pt, const Vec3f& w, const Wavelengths& wl, const Spectral& E) const;
   // Punctual emission towards unit w (leaving the light) at distance dist:
   // intensity × the spot falloff × the range window.
   Spectral punctual_Le(const Ref& r, const Vec3f& w, float dist, const Wavelengths& wl, const Spectral& E) const;
+  // What triangle_Le and punctual_Le multiply the point's emitted spectrum
+  // by towards unit w (leaving the light) at distance dist: 0 behind a
+  // single-sided triangle, a spot's falloff × the range window, else 1.
+  float emission_factor(const Ref& r, const Point& pt, const Vec3f& w, float dist) const;
   // Direction density of light subpaths leaving the point along unit w
   // (solid angle; 1 for a delta direction).
   float pdf_direction(const Ref& r, const Point& pt, const Vec3f& w) const;
   // A light subpath's first ray: point (u1, u2), direction (u3, u4, u5);
   // Le already as it leaves (spot falloff in it), pdf_dir its density.
   // u6 chooses between the light's own directions and the aimed cone.
+  // As sample_point, a black Le is returned (the caller checks).
   bool sample_Le(const Ref& r, float u1, float u2, float u3, float u4, float u5, float u6, const Wavelengths& wl,
                  const Spectral& E, Point& pt, Vec3f& dir, float& pdf_dir) const;
   // The direction density of an emissive triangle's light subpaths at p

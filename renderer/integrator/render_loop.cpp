@@ -166,8 +166,10 @@ struct PixelScratch {
 
 // Every film (channel × illuminant) and the optional spectral films. The
 // pixel's sums of the pass are added to `acc` once (the same integers:
-// integer addition is associative).
-[[gnu::noinline]] void all_film_samples(const PixelJob<MultiChannelPathIntegrator>& j, int n, std::vector<SpectralFilm>* spectral,
+// integer addition is associative). bdpt: its splats go to j.splats (no
+// alpha, spectral films or batches).
+template <class I>
+[[gnu::noinline]] void all_film_samples(const PixelJob<I>& j, int n, std::vector<SpectralFilm>* spectral,
                                         PixelScratch& sc, uint64_t& rays, SampleSum* acc, SampleSum* coverage,
                                         SampleSum* catcher, SampleSum* sq, double* carry, const double* m,
                                         AdaptiveSampling::Coarse* coarse) {
@@ -179,7 +181,9 @@ struct PixelScratch {
     PixelSampler sampler(j.seed, j.pixel, uint32_t(k));
     Wavelengths wl;
     const Ray ray = camera_sample(j, sampler, wl, k);
-    if (coverage) {
+    if constexpr (kBidirectional<I>) {
+      j.integrator.radiance(ray, wl, sampler, rays, sc.L.data(), *j.splats);
+    } else if (coverage) {
       AlphaSample a;
       j.integrator.radiance(ray, wl, sampler, rays, sc.L.data(), &a);
       covered += to_fixed(1.0 - double(a.transparency) - double(a.catcher));
@@ -207,8 +211,8 @@ struct PixelScratch {
     for (int i = 0; i < n; ++i) (*spectral)[size_t(i)].accumulate(j.x, j.y, &sc.bins[size_t(i) * nb]);
 }
 
-// render_passes for either integrator; splats: BdptIntegrator's (one film, no
-// alpha, spectral films or adaptive sampling).
+// render_passes for either integrator; splats: BdptIntegrator's (a splat
+// film per film; no alpha, spectral films or adaptive sampling).
 template <class Integrator>
 std::vector<Film> render_passes_of(const Integrator& integrator, const Camera& camera, const RenderSettings& s,
                                    const PassControl& control, RenderStats& stats, PassReport& report,
@@ -350,9 +354,7 @@ std::vector<Film> render_passes_of(const Integrator& integrator, const Camera& c
             // ask for their cache line now, the samples take far longer.
             __builtin_prefetch(acc, 1);
             const PixelJob<Integrator> job{integrator, camera, cmf, s.seed, x, y, pixel, k0, k1, splat_buffer};
-            if constexpr (kBidirectional<Integrator>)
-              one_film_samples<Integrator, false>(job, local_rays, acc);
-            else if (n == 1 && !nb && !control.alpha)
+            if (n == 1 && !nb && !control.alpha)
               one_film_samples<Integrator, false>(job, local_rays, acc);
             else
               all_film_samples(job, n, control.spectral, scratch, local_rays, acc,
@@ -367,7 +369,7 @@ std::vector<Film> render_passes_of(const Integrator& integrator, const Camera& c
     });
     // Light tracing's splats of the pass into the exact sums (integers: the
     // order of the threads' buffers does not matter).
-    if (splats) splats->flush_into(sum, n);
+    if (splats) splats->flush_into(sum);
     const double pass_seconds = since(pass_start);
     spp_done = k1;
     report.last_pass_seconds = pass_seconds;
@@ -443,7 +445,7 @@ std::vector<Film> render_passes(const BdptIntegrator& integrator, const Camera& 
   if (s.noise_threshold > 0) throw Error("--integrator bdpt: adaptive sampling (--noise-threshold) is not supported");
   if (control.spectral) throw Error("--integrator bdpt: spectral films (--spectral) are not supported");
   if (control.alpha) throw Error("--integrator bdpt: film alpha is not supported");
-  SplatFilm splats(s.width, s.height);
+  SplatFilm splats(s.width, s.height, integrator.channels() * integrator.illuminants());
   return render_passes_of(integrator, camera, s, control, stats, report, &splats);
 }
 

@@ -91,8 +91,9 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
                                 const RenderSettings& settings, const PassControl& control, RenderStats& stats,
                                 PassReport& report);
 
-// The same with bidirectional path tracing (bdpt_integrator.h): one film;
-// throws prism::Error (one line) for adaptive sampling, spectral films or alpha.
+// The same with bidirectional path tracing (bdpt_integrator.h): one film per
+// lane (channel × illuminant), light tracing's splats into each; throws
+// prism::Error (one line) for adaptive sampling, spectral films or alpha.
 class BdptIntegrator;
 std::vector<Film> render_passes(const BdptIntegrator& integrator, const Camera& camera,
                                 const RenderSettings& settings, const PassControl& control, RenderStats& stats,

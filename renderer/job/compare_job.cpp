@@ -75,8 +75,8 @@ CompareResult run_compare_job(const CompareJob& job) {
   if (b.integrator != "path" && b.integrator != "bdpt")
     throw Error("--integrator: '" + b.integrator + "' is not one of path, bdpt");
   const bool bidirectional = b.integrator == "bdpt";
-  if (bidirectional && (job.channels.size() > 1 || job.illuminants.size() > 1))
-    throw Error("compare --integrator bdpt: one channel and one illuminant per run (bdpt has no multi-channel form)");
+  // Light tracing's splats land in other pixels than the sample's: spectral
+  // bins for them would need a per-thread spectral splat film (docs/bdpt.md).
   if (bidirectional && !b.spectral.empty()) throw Error("compare --integrator bdpt: --spectral is not supported");
 
   // Colour set-up first: a bad cube or illuminant should not cost a load.
@@ -169,7 +169,12 @@ CompareResult run_compare_job(const CompareJob& job) {
     if (!importance.supported()) throw Error("--integrator bdpt: only perspective cameras (no orthographic camera)");
     if (integrator.fluorescent())
       throw Error(b.scene_path + ": --integrator bdpt does not render fluorescent materials (prism:fluorescence); use --integrator path");
-    const BdptIntegrator bdpt(scene, tracer, *lights[0], chans[0].ctx, env_map.get(), importance, s.max_depth);
+    // Every channel and illuminant on one set of subpaths, proxy sampling
+    // as for the path tracer (bdpt_lanes.h).
+    std::vector<BdptLanes::Channel> bdpt_channels;
+    for (const auto& c : chans) bdpt_channels.push_back({c.ctx, c.lights});
+    const BdptIntegrator bdpt(scene, tracer, bdpt_channels, ems, env_map.get(), importance, s.max_depth,
+                              /*proxy_sampling=*/true);
     out.films = render_passes(bdpt, camera, s, control, out.stats, report);
   } else {
     out.films = render_passes(integrator, camera, s, control, out.stats, report);
@@ -247,6 +252,9 @@ std::vector<ChannelSpec> parse_channels(const std::vector<std::string>& names, c
       c.cube = n;
       c.name = file_label(n);
     }
+    // Names label the films and files (DIR/<channel>-<illuminant>.exr).
+    for (const ChannelSpec& d : channels)
+      if (d.name == c.name) throw Error("--channels: '" + c.name + "' is listed twice");
     channels.push_back(c);
   }
   return channels;
@@ -368,8 +376,8 @@ CompareRenders render_compare(const CompareOptions& options) {
   for (size_t i = 0; i < channels.size(); ++i)
     if (channels[i].name == reference) ref = i;
   if (ref == channels.size()) throw Error("--reference: '" + reference + "' is not one of the channels");
-  if (o.base.integrator == "bdpt" && (channels.size() > 1 || ils.size() > 1))  // before the folder is made
-    throw Error("compare --integrator bdpt: one channel and one illuminant per run (bdpt has no multi-channel form)");
+  if (o.base.integrator == "bdpt" && !o.base.spectral.empty())  // before the folder is made
+    throw Error("compare --integrator bdpt: --spectral is not supported");
 
   // A truth channel is only truth where the scene has measured materials
   // (extras "prism:reflectance"); elsewhere it is the moment channel and
