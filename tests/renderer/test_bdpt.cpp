@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <functional>
+#include <map>
 
 #include "renderer/gltf/loader.h"
 #include "renderer/integrator/bdpt_integrator.h"
@@ -23,6 +24,7 @@
 #include "d65_rig.h"
 #include "test_support.h"
 #include "uplift/illuminant.h"
+#include "uplift/uplifter.h"
 
 using namespace prism;
 using namespace prism::render;
@@ -394,6 +396,34 @@ TEST_CASE("bdpt: light tracing's splats are bitwise the same for 1 and 2 threads
   split.add(sums_of(1, 5, 16));
   CHECK(one.xyz == two.xyz);
   CHECK(one.xyz == split.xyz);
+  // compare's form (bdpt_lanes.h): two lanes (D65 and A), proxy sampling,
+  // each lane's splats into its own film: the same integers too.
+  const Illuminant a = illuminant("A");
+  const EmissionSpectrum ea{a};
+  const CameraImportance imp(rig.camera_desc, 16, 16);
+  const BdptIntegrator lanes(rig.scene, *rig.tracer, {{rig.ctx, rig.lights.get()}}, {&rig.emission, &ea}, nullptr, imp,
+                             6, true);
+  auto lane_sums = [&](int threads, int first, int end) {
+    RenderSettings r = s;
+    r.threads = threads, r.first_sample = first, r.spp = end;
+    std::vector<SampleSums> sums;
+    PassControl control;
+    control.sums = &sums;
+    RenderStats stats;
+    PassReport report;
+    render_passes(lanes, *rig.camera, r, control, stats, report);
+    REQUIRE(sums.size() == 2);
+    return sums;
+  };
+  const std::vector<SampleSums> l1 = lane_sums(1, 0, 16), l2 = lane_sums(2, 0, 16);
+  std::vector<SampleSums> lsplit = lane_sums(2, 0, 5);
+  const std::vector<SampleSums> rest = lane_sums(1, 5, 16);
+  for (size_t i = 0; i < 2; ++i) {
+    lsplit[i].add(rest[i]);
+    CHECK(l1[i].xyz == l2[i].xyz);
+    CHECK(l1[i].xyz == lsplit[i].xyz);
+  }
+  CHECK(l1[0].xyz != l1[1].xyz);
   // The splats are there: t = 1 alone gives a non-black image here.
   rig.bdpt->only_strategy(2, 1);
   const Film f = rig.render(*rig.bdpt, 4, 1);
@@ -810,4 +840,54 @@ TEST_CASE("bdpt: a thin-lens camera (depth of field) agrees with the path tracer
   // between them.
   agree_fn([&](int spp, uint64_t seed) { return rig.render(*rig.path, spp, seed); },
            [&](int spp, uint64_t seed) { return rig.render(*rig.bdpt, spp, seed); }, 16, 256, 512, 8, 5, 4);
+}
+
+// compare's lanes (bdpt_lanes.h): two channels (the smooth test uplifter
+// and the built-in sigmoid cube) × two illuminants (D65, A) on one set of
+// subpaths, sampled by the proxy BSDF, against the path tracer's
+// multi-channel form with the same lanes, per 8×8 block of Y and of Z (the
+// illuminants differ most in the blue). A spot light and a coloured box:
+// light tracing carries the floor's lit patch.
+TEST_CASE("bdpt: compare's lanes (2 channels x 2 illuminants, proxy sampling) each agree with the path tracer") {
+  Rig rig;
+  floor_and_box(rig.scene, true);
+  rig.scene.lights.push_back(spot_over_box());
+  rig.build(false, 0, camera_at({0.4f, 1.6f, 2.0f}, {-0.3f, 0.2f, -0.2f}, 0.6f), 16, 5);
+  const auto sigmoid = load_uplifter("builtin-sigmoid-srgb", Interpolation::Spectra);
+  const SpectralContext ctx1{sigmoid.get(), &rig.emission};
+  const LightSet lights1(rig.scene, ctx1, false, 0, nullptr);
+  const Illuminant a = illuminant("A");
+  const EmissionSpectrum ea{a};
+  const std::vector<const EmissionSpectrum*> ils{&rig.emission, &ea};
+  const MultiChannelPathIntegrator path(rig.scene, *rig.tracer, {{rig.ctx, rig.lights.get()}, {ctx1, &lights1}}, ils, 5,
+                                        true);
+  const CameraImportance imp(rig.camera_desc, 16, 16);
+  const BdptIntegrator bdpt(rig.scene, *rig.tracer, {{rig.ctx, rig.lights.get()}, {ctx1, &lights1}}, ils, nullptr, imp,
+                            5, true);
+  // Every render gives all 4 lanes' films: keep them per (spp, seed).
+  std::map<std::pair<int, uint64_t>, std::vector<Film>> path_films, bdpt_films;
+  auto films = [&](auto& integrator, auto& cache, int spp, uint64_t seed) -> const std::vector<Film>& {
+    auto& f = cache[{spp, seed}];
+    if (f.empty()) {
+      RenderSettings s = rig.settings;
+      s.spp = spp, s.seed = seed;
+      RenderStats stats;
+      PassReport report;
+      f = render_passes(integrator, *rig.camera, s, PassControl{}, stats, report);
+    }
+    return f;
+  };
+  // Lane `lane`'s film with component `comp` in Y's place (agree_fn judges Y).
+  auto lane = [](const std::vector<Film>& f, int lane, int comp) {
+    Film out = f[size_t(lane)];
+    for (size_t p = 0; p < out.xyz.size(); p += 3) out.xyz[p + 1] = f[size_t(lane)].xyz[p + size_t(comp)];
+    return out;
+  };
+  for (int l = 0; l < 4; ++l)
+    for (int comp : {1, 2}) {
+      INFO("lane " << l << " (channel " << l / 2 << ", illuminant " << l % 2 << "), component " << comp);
+      agree_fn([&](int spp, uint64_t seed) { return lane(films(path, path_films, spp, seed), l, comp); },
+               [&](int spp, uint64_t seed) { return lane(films(bdpt, bdpt_films, spp, seed), l, comp); }, 16, 96, 256,
+               8, 4);
+    }
 }

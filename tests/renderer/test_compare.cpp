@@ -237,3 +237,66 @@ TEST_CASE("correlated channels: moment-minus-truth noise is far below that of in
                                                                        << independent / correlated << ")");
   CHECK(independent >= 4 * correlated);
 }
+
+// compare --integrator bdpt (bdpt_lanes.h): every lane (channel ×
+// illuminant) on one set of camera and light subpaths. Without Russian
+// roulette (max depth 3: no subpath reaches its 4th scattering) a lane's
+// values depend on its own channel and illuminant only, so each channel's
+// films equal its own single-channel pass bit for bit, and listing the
+// illuminants the other way round swaps the films bit for bit. A lane
+// reading another channel's reflectances or another illuminant's SPD on
+// either subpath, or splatting into another lane's film, fails it.
+TEST_CASE("bdpt: compare's channels and illuminants each equal their own pass, bit for bit") {
+  const std::vector<ChannelSpec> chans = {{"moment", "builtin-moment-srgb", false},
+                                          {"sigmoid", "builtin-sigmoid-srgb", false}};
+  auto job = [&](std::vector<ChannelSpec> c, std::vector<std::string> ils, int threads = 0) {
+    CompareJob j = booth_job("texture.gltf", std::move(c), 4);
+    j.base.settings.width = 48, j.base.settings.height = 32;
+    j.base.settings.threads = threads;
+    j.base.integrator = "bdpt";
+    j.illuminants = std::move(ils);
+    return j;
+  };
+  const CompareResult all = run_compare_job(job(chans, {"D65", "FL11"}));
+  REQUIRE(all.films.size() == 4);
+  for (size_t c = 0; c < chans.size(); ++c) {
+    const CompareResult one = run_compare_job(job({chans[c]}, {"D65", "FL11"}));
+    REQUIRE(one.films.size() == 2);
+    for (size_t i = 0; i < 2; ++i) CHECK_MESSAGE(all.films[c * 2 + i].xyz == one.films[i].xyz, chans[c].name, " ", i);
+  }
+  const CompareResult swapped = run_compare_job(job(chans, {"FL11", "D65"}, 1));
+  for (size_t c = 0; c < chans.size(); ++c)
+    for (size_t i = 0; i < 2; ++i)
+      CHECK_MESSAGE(all.films[c * 2 + i].xyz == swapped.films[c * 2 + 1 - i].xyz, chans[c].name, " ", i);
+  // 1 and 2 threads (the swapped pass ran on 1): the same integers.
+  const CompareResult two = run_compare_job(job(chans, {"FL11", "D65"}, 2));
+  for (size_t f = 0; f < 4; ++f) CHECK(two.films[f].xyz == swapped.films[f].xyz);
+  // The lanes do differ (else the checks above could not tell them apart).
+  auto differ = [](const Film& a, const Film& b) {
+    double diff = 0, sum = 0;
+    for (size_t k = 0; k < a.xyz.size(); ++k) diff += std::abs(double(a.xyz[k]) - b.xyz[k]), sum += std::abs(double(b.xyz[k]));
+    return diff / sum;
+  };
+  MESSAGE("moment vs sigmoid under FL11: ", differ(all.films[1], all.films[3]), "; D65 vs FL11: ",
+          differ(all.films[0], all.films[1]));
+  CHECK(differ(all.films[1], all.films[3]) > 0.002);
+  CHECK(differ(all.films[0], all.films[1]) > 0.01);
+}
+
+// With roulette (max depth 8) the lanes share its decisions through the
+// largest throughput; two channels of one cube still give the
+// single-channel pass's image bit for bit.
+TEST_CASE("bdpt: compare with a channel listed twice gives its single-channel image bit for bit") {
+  auto job = [&](std::vector<ChannelSpec> c) {
+    CompareJob j = booth_job("texture.gltf", std::move(c), 4);
+    j.base.settings.width = 48, j.base.settings.height = 32;
+    j.base.settings.max_depth = 8;
+    j.base.integrator = "bdpt";
+    return j;
+  };
+  const CompareResult twice = run_compare_job(job({{"a", "builtin-sigmoid-srgb", false}, {"b", "builtin-sigmoid-srgb", false}}));
+  const CompareResult one = run_compare_job(job({{"a", "builtin-sigmoid-srgb", false}}));
+  REQUIRE(twice.films.size() == 2);
+  CHECK(twice.films[0].xyz == one.films[0].xyz);
+  CHECK(twice.films[1].xyz == one.films[0].xyz);
+}
