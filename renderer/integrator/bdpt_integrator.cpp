@@ -86,6 +86,7 @@ struct BdptIntegrator::Vertex {
 struct BdptIntegrator::Walk {
   std::vector<Vertex> camera, light;
   std::vector<BdptLanes::Bsdfs> bsdfs;  // proxy sampling: 4 per vertex, camera then light
+  bool slots = false;                    // the vertices point into bsdfs
 };
 
 namespace {
@@ -125,7 +126,7 @@ using Vertex = BdptIntegrator::Vertex;
 void BdptIntegrator::clear(Vertex& v) const {
   v.type = Vertex::kSurface;
   v.p = v.ng = v.wo = Vec3f{0, 0, 0};
-  v.beta = lanes_.lanes_of(Spectral(0));
+  v.beta.reset(lanes_.lanes(), lanes_.illuminants(), Spectral(0));
   v.pdf_fwd = v.pdf_rev = 0;
   v.delta = v.disp_next = v.hero = false;
   v.light = BdptLights::Ref{};
@@ -136,7 +137,8 @@ void BdptIntegrator::clear(Vertex& v) const {
   v.key = 0;
   v.has_eta = v.volume = false;
   v.eta = Spectral(1);
-  v.sigma_wo = v.sigma_far = lanes_.channels_of(Spectral(0));
+  v.sigma_wo.reset(lanes_.channels(), 1, Spectral(0));
+  v.sigma_far.reset(lanes_.channels(), 1, Spectral(0));
   v.emitter = false;
   v.emitter_pmf = 0;
   v.emitter_aim = 0;
@@ -436,7 +438,7 @@ int BdptIntegrator::random_walk(Ray ray, const LaneSpectra& beta_start, float pd
     // Scattering: the BSDF samples from wo's side (the proxy's decisions
     // for every channel, bdpt_lanes.h).
     const float u0 = sampler.next(), u1 = sampler.next(), u2 = sampler.next();
-    const GltfBsdf& bsdf = bsdf_of(v, v.wo);
+    const GltfBsdf& bsdf = lanes_.proxy() ? bsdf_of(v, v.wo) : v.sh->bsdf;
     const Vec3f wo_local = v.sh->frame.to_local(v.wo);
     const auto bs = bsdf.sample(wo_local, u0, u1, u2);
     if (!bs || !(bs->pdf > 0)) break;
@@ -513,8 +515,9 @@ LaneSpectra BdptIntegrator::connect(Vertex* light, int s, Vertex* camera, int t,
   Vertex& pt = camera[t - 1];
   const LaneSpectra none = lanes_.lanes_of(Spectral(0));
   if (s == 0) {
-    if (pt.type == Vertex::kLight) return pt.beta * lanes_.environment(-pt.lp.d, pt.lp.Le, wl, E);
-    if (pt.type == Vertex::kSurface && pt.emitter) return pt.beta * lanes_.surface(*pt.sh, *pt.sp.material, wl, E);
+    LaneSpectra L = pt.beta;
+    if (pt.type == Vertex::kLight) return L *= lanes_.environment(-pt.lp.d, pt.lp.Le, wl, E), L;
+    if (pt.type == Vertex::kSurface && pt.emitter) return L *= lanes_.surface(*pt.sh, *pt.sp.material, wl, E), L;
     return none;
   }
   if (pt.type == Vertex::kLight) return none;
@@ -535,7 +538,10 @@ LaneSpectra BdptIntegrator::connect(Vertex* light, int s, Vertex* camera, int t,
     sampled.type = Vertex::kCamera;
     sampled.p = c.p;
     sampled.beta = lanes_.lanes_of(Spectral(c.We / c.pdf));
-    LaneSpectra L = qs.beta * light_factor(qs, w, &pdfs.light) * sampled.beta;
+    // (Products in place: a bundle's copies cost one lane what a Spectral did.)
+    LaneSpectra L = qs.beta;
+    L *= light_factor(qs, w, &pdfs.light);
+    L *= sampled.beta;
     if (L.is_black()) return L;
     L *= transmittance(qs, w, c.distance);
     if (L.is_black() || !visible(qs, sampled, rays)) return none;
@@ -598,7 +604,10 @@ LaneSpectra BdptIntegrator::connect(Vertex* light, int s, Vertex* camera, int t,
     sampled.p = lp.p;
     sampled.pdf_fwd = pdf_light_origin(sampled);
     if (dot(w, pt.ng) < 0 && pt.sh->bsdf.dispersive_transmission()) return none;
-    LaneSpectra L = pt.beta * eval(pt, pt.wo, w, pdfs.camera) * sampled.beta * std::abs(dot(w, pt.sh->frame.n));
+    LaneSpectra L = pt.beta;
+    L *= eval(pt, pt.wo, w, pdfs.camera);
+    L *= sampled.beta;
+    L *= std::abs(dot(w, pt.sh->frame.n));
     if (L.is_black()) return L;
     L *= transmittance(pt, w, dist);
     if (L.is_black() || !visible(pt, sampled, rays)) return none;
@@ -618,7 +627,11 @@ LaneSpectra BdptIntegrator::connect(Vertex* light, int s, Vertex* camera, int t,
   if (fc.is_black()) return none;
   const ChannelSpectra fl = light_factor(qs, -w, &pdfs.light);  // with its cosine at qs
   const float G = std::abs(dot(w, pt.sh->frame.n)) / (dist * dist);
-  LaneSpectra L = pt.beta * fc * fl * qs.beta * G;
+  LaneSpectra L = pt.beta;
+  L *= fc;
+  L *= fl;
+  L *= qs.beta;
+  L *= G;
   if (L.is_black()) return L;
   L *= transmittance(pt, w, dist);
   if (L.is_black() || !visible(pt, qs, rays)) return none;
@@ -689,10 +702,17 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
   Vertex* cam = walk.camera.data();
   Vertex* lit = walk.light.data();
   // Proxy sampling: each vertex's slots for the proxy and channel BSDFs.
-  if (lanes_.proxy() && walk.bsdfs.size() < size_t(max_camera + max_light) * 4)
-    walk.bsdfs.resize(size_t(max_camera + max_light) * 4);
-  for (int i = 0; i < max_camera; ++i) cam[i].bsdfs = lanes_.proxy() ? &walk.bsdfs[size_t(i) * 4] : nullptr;
-  for (int i = 0; i < max_light; ++i) lit[i].bsdfs = lanes_.proxy() ? &walk.bsdfs[size_t(max_camera + i) * 4] : nullptr;
+  // (The walk is the thread's: integrators of either kind may share it.)
+  if (lanes_.proxy()) {
+    if (walk.bsdfs.size() < size_t(max_camera + max_light) * 4) walk.bsdfs.resize(size_t(max_camera + max_light) * 4);
+    for (int i = 0; i < max_camera; ++i) cam[i].bsdfs = &walk.bsdfs[size_t(i) * 4];
+    for (int i = 0; i < max_light; ++i) lit[i].bsdfs = &walk.bsdfs[size_t(max_camera + i) * 4];
+    walk.slots = true;
+  } else if (walk.slots) {
+    for (Vertex& v : walk.camera) v.bsdfs = nullptr;
+    for (Vertex& v : walk.light) v.bsdfs = nullptr;
+    walk.slots = false;
+  }
   const int lanes = lanes_.lanes();
   Spectral E[kMaxBdptIlluminants];
   lanes_.illuminants_at(wl, E);

@@ -14,7 +14,7 @@ namespace prism::render {
 BdptLanes::BdptLanes(const Scene& scene, std::vector<Channel> channels, std::vector<const EmissionSpectrum*> illuminants,
                      bool proxy)
     : scene_(scene), channels_(std::move(channels)), illuminants_(std::move(illuminants)),
-      proxy_(proxy || channels_.size() > 1) {
+      proxy_(proxy || channels_.size() > 1), c_(int(channels_.size())), k_(int(illuminants_.size())) {
   if (channels_.empty() || int(channels_.size()) > kMaxBdptChannels || illuminants_.empty() ||
       int(illuminants_.size()) > kMaxBdptIlluminants)
     throw std::invalid_argument("BdptLanes: 1..8 channels and 1..8 illuminants");

@@ -24,6 +24,8 @@
 // channel c to its K lanes. One lane (prism render) runs the same float
 // operations as the former single-spectrum code, so its images are bitwise
 // unchanged.
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "renderer/base/deferred.h"
@@ -45,23 +47,27 @@ class SpectrumBundle {
  public:
   static constexpr int kMax = Max;
   SpectrumBundle() {}
-  SpectrumBundle(int n, int group, const Spectral& v) : n_(n), group_(group) {
-    for (int i = 0; i < n; ++i) s_[i] = v;
-  }
-  SpectrumBundle(const SpectrumBundle& o) : n_(o.n_), group_(o.group_) {
-    for (int i = 0; i < n_; ++i) s_[i] = o.s_[i];
-  }
+  SpectrumBundle(int n, int group, const Spectral& v) { reset(n, group, v); }
+  SpectrumBundle(const SpectrumBundle& o) : n_(o.n_), group_(o.group_) { copy(o); }
   SpectrumBundle& operator=(const SpectrumBundle& o) {
     n_ = o.n_, group_ = o.group_;
-    for (int i = 0; i < n_; ++i) s_[i] = o.s_[i];
+    copy(o);
     return *this;
+  }
+  // n entries of v (n >= 1).
+  void reset(int n, int group, const Spectral& v) {
+    n_ = n, group_ = group;
+    s_[0] = v;
+    if (n_ > 1) [[unlikely]]
+      for (int i = 1; i < n_; ++i) s_[i] = v;
   }
   int size() const { return n_; }
   int group() const { return group_; }
   Spectral& operator[](int i) { return s_[i]; }
   const Spectral& operator[](int i) const { return s_[i]; }
   bool is_black() const {
-    for (int i = 0; i < n_; ++i)
+    if (!s_[0].is_black()) return false;
+    for (int i = 1; i < n_; ++i)
       if (!s_[i].is_black()) return false;
     return true;
   }
@@ -77,22 +83,30 @@ class SpectrumBundle {
     return m;
   }
   SpectrumBundle& operator*=(float f) {
-    for (int i = 0; i < n_; ++i) s_[i] *= f;
-    return *this;
-  }
-  SpectrumBundle& operator*=(const Spectral& f) {
-    for (int i = 0; i < n_; ++i) s_[i] *= f;
+    s_[0] *= f;
+    if (n_ > 1) [[unlikely]]
+      for (int i = 1; i < n_; ++i) s_[i] *= f;
     return *this;
   }
   // Entry i times b's entry of its group (the same size: entry by entry).
   template <int M>
   SpectrumBundle& operator*=(const SpectrumBundle<M>& b) {
-    const int g = b.size() == n_ ? 1 : group_;
-    for (int i = 0; i < n_; ++i) s_[i] *= b[i / g];
+    s_[0] *= b[0];
+    if (n_ > 1) [[unlikely]] {
+      const int g = b.size() == n_ ? 1 : group_;
+      for (int i = 1; i < n_; ++i) s_[i] *= b[i / g];
+    }
     return *this;
   }
 
  private:
+  // The first entry inline; the others only with several (compare's
+  // lanes): one lane costs what one Spectral did.
+  void copy(const SpectrumBundle& o) {
+    s_[0] = o.s_[0];
+    if (n_ > 1) [[unlikely]]
+      for (int i = 1; i < n_; ++i) s_[i] = o.s_[i];
+  }
   int n_ = 0, group_ = 1;
   union {
     Spectral s_[Max];
@@ -105,18 +119,32 @@ using LaneSpectra = SpectrumBundle<kMaxBdptChannels * kMaxBdptIlluminants>;
 
 template <int Max>
 inline SpectrumBundle<Max> operator*(SpectrumBundle<Max> a, float f) {
-  return a *= f;
+  a *= f;
+  return a;
 }
 template <int Max>
 inline SpectrumBundle<Max> operator/(SpectrumBundle<Max> a, float f) {
-  return a *= 1.0f / f;
+  a *= 1.0f / f;
+  return a;
 }
 // A lane bundle times a channel bundle (either order: float products
 // commute exactly), or two bundles of one size.
-inline LaneSpectra operator*(LaneSpectra a, const ChannelSpectra& b) { return a *= b; }
-inline LaneSpectra operator*(const ChannelSpectra& b, LaneSpectra a) { return a *= b; }
-inline LaneSpectra operator*(LaneSpectra a, const LaneSpectra& b) { return a *= b; }
-inline ChannelSpectra operator*(ChannelSpectra a, const ChannelSpectra& b) { return a *= b; }
+inline LaneSpectra operator*(LaneSpectra a, const ChannelSpectra& b) {
+  a *= b;
+  return a;
+}
+inline LaneSpectra operator*(const ChannelSpectra& b, LaneSpectra a) {
+  a *= b;
+  return a;
+}
+inline LaneSpectra operator*(LaneSpectra a, const LaneSpectra& b) {
+  a *= b;
+  return a;
+}
+inline ChannelSpectra operator*(ChannelSpectra a, const ChannelSpectra& b) {
+  a *= b;
+  return a;
+}
 
 // The channels and illuminants of one bdpt pass, and everything a lane
 // computes differently: emission, BSDFs, media.
@@ -131,9 +159,9 @@ class BdptLanes {
   BdptLanes(const Scene& scene, std::vector<Channel> channels, std::vector<const EmissionSpectrum*> illuminants,
             bool proxy);
 
-  int channels() const { return int(channels_.size()); }
-  int illuminants() const { return int(illuminants_.size()); }
-  int lanes() const { return channels() * illuminants(); }
+  int channels() const { return c_; }
+  int illuminants() const { return k_; }
+  int lanes() const { return c_ * k_; }
   bool proxy() const { return proxy_; }
   const SpectralContext& ctx(int c) const { return channels_[size_t(c)].ctx; }
   const LightSet& lights(int c) const { return *channels_[size_t(c)].lights; }
@@ -176,6 +204,7 @@ class BdptLanes {
   std::vector<Channel> channels_;
   std::vector<const EmissionSpectrum*> illuminants_;
   bool proxy_;
+  int c_, k_;
 };
 
 }  // namespace prism::render
