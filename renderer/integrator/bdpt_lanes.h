@@ -46,7 +46,7 @@ template <int Max>
 class SpectrumBundle {
  public:
   static constexpr int kMax = Max;
-  SpectrumBundle() {}
+  SpectrumBundle() { s_[0] = Spectral(0); }  // empty (the first entry defined: copies read it)
   SpectrumBundle(int n, int group, const Spectral& v) { reset(n, group, v); }
   SpectrumBundle(const SpectrumBundle& o) : n_(o.n_), group_(o.group_) { copy(o); }
   SpectrumBundle& operator=(const SpectrumBundle& o) {
