@@ -2,20 +2,62 @@
 
 #include <tbb/enumerable_thread_specific.h>
 
+#include <algorithm>
+#include <cstdint>
+
 namespace prism::render {
+
+SplatBuffer::SplatBuffer(int width, int height, const double* xyz_to_rgb)
+    : width_(width), height_(height), squares_(xyz_to_rgb != nullptr) {
+  if (squares_) std::copy(xyz_to_rgb, xyz_to_rgb + 9, m_);
+}
+
+void SplatBuffer::allocate() {
+  const size_t pixels = size_t(width_) * size_t(height_);
+  xyz_.assign(pixels * 3, 0);
+  if (squares_) sq_.assign(pixels * 3, 0);
+}
+
+void SplatBuffer::close_subpath() {
+  // A subpath splats at most once per light vertex (≤ max depth + 1):
+  // group by pixel in place, in the order the splats came (the same
+  // doubles for any thread).
+  for (size_t i = 0; i < open_.size(); ++i) {
+    if (open_[i].pixel == SIZE_MAX) continue;
+    double x[3] = {open_[i].xyz[0], open_[i].xyz[1], open_[i].xyz[2]};
+    for (size_t j = i + 1; j < open_.size(); ++j)
+      if (open_[j].pixel == open_[i].pixel) {
+        for (int c = 0; c < 3; ++c) x[c] += open_[j].xyz[c];
+        open_[j].pixel = SIZE_MAX;
+      }
+    SampleSum* q = &sq_[open_[i].pixel * 3];
+    for (int r = 0; r < 3; ++r) {
+      const double v = m_[r * 3] * x[0] + m_[r * 3 + 1] * x[1] + m_[r * 3 + 2] * x[2];
+      q[r] += to_fixed(v * v);
+    }
+  }
+  open_.clear();
+}
 
 struct SplatFilm::Threads {
   int width, height;
+  bool squares;
+  double m[9] = {};
   tbb::enumerable_thread_specific<SplatBuffer> buffers;
-  Threads(int w, int h) : width(w), height(h), buffers([w, h] { return SplatBuffer(w, h); }) {}
+  Threads(int w, int h, const double* xyz_to_rgb)
+      : width(w), height(h), squares(xyz_to_rgb != nullptr),
+        buffers([this] { return SplatBuffer(width, height, squares ? m : nullptr); }) {
+    if (squares) std::copy(xyz_to_rgb, xyz_to_rgb + 9, m);
+  }
 };
 
-SplatFilm::SplatFilm(int width, int height) : threads_(std::make_unique<Threads>(width, height)) {}
+SplatFilm::SplatFilm(int width, int height, const double* xyz_to_rgb)
+    : threads_(std::make_unique<Threads>(width, height, xyz_to_rgb)) {}
 SplatFilm::~SplatFilm() = default;
 
 SplatBuffer& SplatFilm::local() { return threads_->buffers.local(); }
 
-void SplatFilm::flush_into(std::vector<SampleSum>& sum, int films) {
+void SplatFilm::flush_into(std::vector<SampleSum>& sum, int films, std::vector<SampleSum>* squares) {
   const size_t pixels = size_t(threads_->width) * size_t(threads_->height);
   for (SplatBuffer& b : threads_->buffers) {
     if (b.empty()) continue;
@@ -25,6 +67,10 @@ void SplatFilm::flush_into(std::vector<SampleSum>& sum, int films) {
         sum[p * size_t(films) * 3 + size_t(c)] += s[p * 3 + size_t(c)];
         s[p * 3 + size_t(c)] = 0;
       }
+    if (squares && threads_->squares) {
+      std::vector<SampleSum>& q = b.squares();
+      for (size_t i = 0; i < pixels * 3; ++i) (*squares)[i] += q[i], q[i] = 0;
+    }
   }
 }
 

@@ -6,6 +6,12 @@
 // film's running sums and cleared. Integer addition commutes, so the sums
 // are the same for any thread count, pass size or split of the sample
 // range, and a partial render's sums (partial_exr.h) carry its splats.
+//
+// Adaptive sampling (docs/adaptive-sampling.md, "Light tracing") also
+// needs each pixel's Σ_i X_ij² over the light subpaths i, X_ij the sum of
+// subpath i's splats into pixel j in linear sRGB: with squares on, add()
+// also keeps the subpath's splats, and end_subpath() (after each sample)
+// sums them per pixel and adds the squares, exact integers again.
 #include <memory>
 #include <vector>
 
@@ -15,32 +21,52 @@ namespace prism::render {
 
 class SplatBuffer {
  public:
-  SplatBuffer(int width, int height) : width_(width), height_(height) {}
+  // xyz_to_rgb (row-major 3×3, copied): keep the squares (adaptive sampling); null: not.
+  SplatBuffer(int width, int height, const double* xyz_to_rgb = nullptr);
   // Continuous pixel coordinates (0,0 the top-left corner); outside: ignored.
   void add(float px, float py, const double xyz[3]) {
     const int x = int(px), y = int(py);
     if (!(px >= 0) || !(py >= 0) || x >= width_ || y >= height_) return;
-    if (xyz_.empty()) xyz_.assign(size_t(width_) * size_t(height_) * 3, 0);
-    SampleSum* s = &xyz_[(size_t(y) * size_t(width_) + size_t(x)) * 3];
+    if (xyz_.empty()) allocate();
+    const size_t p = size_t(y) * size_t(width_) + size_t(x);
+    SampleSum* s = &xyz_[p * 3];
     for (int c = 0; c < 3; ++c) s[c] += to_fixed(xyz[c]);
+    if (squares_) open_.push_back({p, {xyz[0], xyz[1], xyz[2]}});
+  }
+  // Squares on: the current light subpath's splats, summed per pixel, squared into squares().
+  void end_subpath() {
+    if (!open_.empty()) close_subpath();
   }
   bool empty() const { return xyz_.empty(); }
   std::vector<SampleSum>& sums() { return xyz_; }
+  std::vector<SampleSum>& squares() { return sq_; }  // per pixel R², G², B² (squares on)
 
  private:
+  struct Open {
+    size_t pixel;
+    double xyz[3];
+  };
+  void allocate();
+  void close_subpath();
   int width_, height_;
+  bool squares_ = false;
+  double m_[9] = {};
   std::vector<SampleSum> xyz_;  // allocated at the first splat
+  std::vector<SampleSum> sq_;   // squares on: likewise
+  std::vector<Open> open_;      // the current subpath's splats
 };
 
 class SplatFilm {
  public:
-  SplatFilm(int width, int height);
+  // xyz_to_rgb: as for SplatBuffer (squares for adaptive sampling), or null.
+  SplatFilm(int width, int height, const double* xyz_to_rgb = nullptr);
   ~SplatFilm();
   // The calling thread's buffer.
   SplatBuffer& local();
   // Adds every buffer into `sum` (pixel-major, `films` films of XYZ per
-  // pixel, the splats into film 0) and clears them.
-  void flush_into(std::vector<SampleSum>& sum, int films);
+  // pixel, the splats into film 0) and, with squares, into `squares` (per
+  // pixel R², G², B²), and clears them.
+  void flush_into(std::vector<SampleSum>& sum, int films, std::vector<SampleSum>* squares = nullptr);
 
  private:
   struct Threads;

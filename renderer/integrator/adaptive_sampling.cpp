@@ -22,11 +22,29 @@ double AdaptiveSampling::cost_per_sample(size_t p) const {
   return std::max(double(rays_[p]) / double(count_[p]) - 1.0, 0.0) + kMissCost;
 }
 
+SplatStatistics AdaptiveSampling::splats() const {
+  SplatStatistics st;
+  if (!splat_xyz_) return st;
+  st.xyz = splat_xyz_, st.squares = splat_sq_, st.pixels = count_.size();
+  for (uint32_t c : count_) st.subpaths += c;
+  return st;
+}
+
 void AdaptiveSampling::estimate(const std::vector<SampleSum>& sums) {
   const size_t pixels = count_.size(), n = size_t(films_);
   auto rgb = [&](const double* xyz, double* out) {
     for (int r = 0; r < 3; ++r) out[r] = m_[r * 3] * xyz[0] + m_[r * 3 + 1] * xyz[1] + m_[r * 3 + 2] * xyz[2];
   };
+  // Light tracing's part (film 0): its mean and variance per pixel.
+  const SplatStatistics st = splats();
+  std::vector<double> splat_mean, splat_var;
+  if (st.any()) {
+    splat_mean.resize(pixels * 3), splat_var.resize(pixels * 3);
+    for (size_t p = 0; p < pixels; ++p) st.pixel(p, m_, &splat_mean[p * 3], &splat_var[p * 3]);
+    vs_.assign(pixels, 0.0);
+  } else {
+    vs_.clear();
+  }
   // The image's mean R, G, B per film, summed in pixel order (deterministic).
   std::vector<double> mean_img(n * 3, 0.0);
   for (size_t p = 0; p < pixels; ++p)
@@ -35,7 +53,8 @@ void AdaptiveSampling::estimate(const std::vector<SampleSum>& sums) {
         double xyz[3], c[3];
         for (int k = 0; k < 3; ++k) xyz[k] = from_fixed(sums[(p * n + f) * 3 + size_t(k)]) / double(count_[p]);
         rgb(xyz, c);
-        for (int k = 0; k < 3; ++k) mean_img[f * 3 + size_t(k)] += c[k] / double(pixels);
+        for (int k = 0; k < 3; ++k)
+          mean_img[f * 3 + size_t(k)] += (c[k] + (f == 0 && st.any() ? splat_mean[p * 3 + size_t(k)] : 0.0)) / double(pixels);
       }
   double total = 0;
   bool all = true;
@@ -60,6 +79,8 @@ void AdaptiveSampling::estimate(const std::vector<SampleSum>& sums) {
       }
       rgb(closed, s);
       rgb(whole, mean);
+      if (f == 0 && st.any())  // the pixel's value: camera part + light-traced part
+        for (int k = 0; k < 3; ++k) mean[k] += splat_mean[p * 3 + size_t(k)];
       // Relative variance of the pixel's mean at a level: the variance of
       // its batch means over their number (batches taken as independent).
       auto relvar = [&](int l) {
@@ -91,10 +112,22 @@ void AdaptiveSampling::estimate(const std::vector<SampleSum>& sums) {
         v *= std::pow(ratio, -std::log(nb_level) / std::log(4.0));
       }
       w = std::max(w, v * N / kBatch);  // per batch of kBatch, as the allocation takes it
+      if (f == 0 && st.any()) {
+        // Light tracing's relative variance, against the same denominators.
+        double vs = 0;
+        for (int k = 0; k < 3; ++k) {
+          const double img = mean_img[size_t(k)];
+          if (!(img > 0)) continue;
+          const double den = std::max(mean[k], kDarkFloor * img);
+          vs += splat_var[p * 3 + size_t(k)] / (den * den) / 3;
+        }
+        vs_[p] = vs;
+      }
     }
     w_[p] = w;
-    error_[p] = float(std::sqrt(w * kBatch / N));
-    total += w * kBatch / N;
+    const double e2 = w * kBatch / N + (vs_.empty() ? 0.0 : vs_[p]);
+    error_[p] = float(std::sqrt(e2));
+    total += e2;
   }
   image_error_ = all ? std::sqrt(total / double(pixels)) : INFINITY;
 }
@@ -155,6 +188,13 @@ int AdaptiveSampling::plan(const std::vector<SampleSum>& sums, double budget) {
   std::vector<double> s(pixels, 0.0), c(pixels), nb(pixels);
   const double nb_max = double(max_spp_) / kBatch;
   double cost_so_far = 0;
+  // Light tracing (bdpt): the image's mean splat variance vs̄ falls as
+  // N_now / N with the samples N of every pixel. For the allocation it is
+  // a variance every pixel shares, in per-batch form u = vs̄ · n̄ / kBatch
+  // (exact for uniform sampling), added to each pixel's own.
+  double vs_mean = 0, u = 0, n_now = 0;
+  for (size_t p = 0; p < pixels; ++p) n_now += count_[p], vs_mean += vs_.empty() ? 0.0 : vs_[p] / double(pixels);
+  u = vs_mean * n_now / double(pixels) / kBatch;
   for (int y = 0; y < height_; ++y)
     for (int x = 0; x < width_; ++x) {
       const size_t p = size_t(y) * size_t(width_) + size_t(x);
@@ -171,7 +211,7 @@ int AdaptiveSampling::plan(const std::vector<SampleSum>& sums, double budget) {
       cost_so_far += nb[p] * c[p];
       // The neighbourhood's variance per cost where it is the larger
       // (adaptive_sampling.h, "Passes").
-      s[p] = std::sqrt(std::max(w_[p] / c[p], sum / sumc));
+      s[p] = std::sqrt(std::max(w_[p] / c[p], sum / sumc) + u / c[p]);
     }
   double lo = INFINITY, hi = 0;
   for (size_t p = 0; p < pixels; ++p)
@@ -179,9 +219,9 @@ int AdaptiveSampling::plan(const std::vector<SampleSum>& sums, double budget) {
   if (!(hi > 0)) return 0;  // every noisy pixel is at max_spp
   auto n_of = [&](double l, size_t p) { return std::clamp(l * s[p], nb[p], std::max(nb[p], nb_max)); };
   auto error2 = [&](double l) {
-    double e = 0;
-    for (size_t p = 0; p < pixels; ++p) e += w_[p] / n_of(l, p);
-    return e / double(pixels);
+    double e = 0, n_then = 0;
+    for (size_t p = 0; p < pixels; ++p) e += w_[p] / n_of(l, p), n_then += n_of(l, p) * kBatch;
+    return e / double(pixels) + (vs_mean > 0 ? vs_mean * n_now / n_then : 0.0);
   };
   auto cost = [&](double l) {
     double e = 0;

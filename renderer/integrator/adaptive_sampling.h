@@ -64,6 +64,7 @@
 #include <vector>
 
 #include "renderer/film/sample_sums.h"
+#include "renderer/integrator/splat_statistics.h"
 
 namespace prism::render {
 
@@ -120,6 +121,20 @@ class AdaptiveSampling {
   // Recomputes error() and image_error() (plan() does it first).
   void estimate(const std::vector<SampleSum>& sums);
 
+  // bdpt: light tracing's part of each pixel of film 0, kept apart from
+  // `sums` (the camera samples' own): its exact Σ X (XYZ) and Σ X² (linear
+  // sRGB) per pixel over every light subpath, one per sample counted
+  // (splat_statistics.h). Its mean adds to the pixel's, its variance
+  // (falling as 1 / Σ counts, not with the pixel's own count) to the
+  // pixel's error; the allocation and the predicted error take both
+  // (docs/adaptive-sampling.md, "Light tracing").
+  void set_splats(const std::vector<SampleSum>* xyz, const std::vector<SampleSum>* squares) {
+    splat_xyz_ = xyz, splat_sq_ = squares;
+  }
+  SplatStatistics splats() const;
+  // The last estimate's light-traced part of a pixel's squared relative error.
+  double splat_error2(size_t pixel) const { return vs_.empty() ? 0.0 : vs_[pixel]; }
+
  private:
   int width_, height_, films_;
   double threshold_;
@@ -131,6 +146,9 @@ class AdaptiveSampling {
   std::vector<uint64_t> rays_;
   std::vector<Coarse> coarse_;
   std::vector<double> w_;  // per batch relative variance (NaN: no estimate)
+  const std::vector<SampleSum>* splat_xyz_ = nullptr;
+  const std::vector<SampleSum>* splat_sq_ = nullptr;
+  std::vector<double> vs_;  // light tracing's relative variance of the pixel's mean (splats only)
   std::vector<float> error_;
   double image_error_ = INFINITY, planned_cost_ = 0;
   bool converged_ = false, out_of_budget_ = false;

@@ -29,9 +29,12 @@ constexpr uint32_t kCameraDims = 0;
 
 // Means of the exact sums (renderer/film/sample_sums.h) over `spp` samples,
 // or over each pixel's own count (adaptive renders).
+// splats (adaptive bdpt): light tracing's sums kept apart, film 0's
+// light-traced part P · Σ X / N over all N samples (splat_statistics.h).
 std::vector<Film> films_of(const std::vector<SampleSum>& sum, int n, int width, int height, int spp,
                            const std::vector<SampleSum>& coverage = {}, const std::vector<SampleSum>& catcher = {},
-                           const std::vector<uint32_t>* counts = nullptr) {
+                           const std::vector<uint32_t>* counts = nullptr,
+                           const std::vector<SampleSum>* splats = nullptr) {
   std::vector<Film> films(size_t(n), Film(width, height));
   const size_t pixels = size_t(width) * size_t(height);
   auto count = [&](size_t p) { return counts ? int((*counts)[p]) : spp; };
@@ -44,12 +47,26 @@ std::vector<Film> films_of(const std::vector<SampleSum>& sum, int n, int width, 
                                                    from_fixed(catcher[3 * p + 1]), from_fixed(catcher[3 * p + 2]),
                                                    count(p));
     }
+  uint64_t total = 0;
+  if (splats)
+    for (size_t p = 0; p < pixels; ++p) total += uint64_t(count(p));
   for (size_t p = 0; p < pixels; ++p) {
     const double d = double(count(p));
     for (int i = 0; i < n; ++i)
-      for (int c = 0; c < 3; ++c)
-        films[size_t(i)].xyz[p * 3 + size_t(c)] =
-            d > 0 ? float(from_fixed(sum[(p * size_t(n) + size_t(i)) * 3 + size_t(c)]) / d) : 0.0f;
+      for (int c = 0; c < 3; ++c) {
+        const size_t k = (p * size_t(n) + size_t(i)) * 3 + size_t(c);
+        float& out = films[size_t(i)].xyz[p * 3 + size_t(c)];
+        if (!splats || i > 0) {
+          out = d > 0 ? float(from_fixed(sum[k]) / d) : 0.0f;
+        } else if (uint64_t(count(p)) * pixels == total) {
+          // The pixel has the image's mean count: the one sum a fixed
+          // render divides (bitwise that render where every pixel has it).
+          out = d > 0 ? float(from_fixed(sum[k] + (*splats)[p * 3 + size_t(c)]) / d) : 0.0f;
+        } else {
+          const double cam = d > 0 ? from_fixed(sum[k]) / d : 0.0;
+          out = float(cam + (total > 0 ? from_fixed((*splats)[p * 3 + size_t(c)]) * double(pixels) / double(total) : 0.0));
+        }
+      }
   }
   return films;
 }
@@ -145,9 +162,10 @@ template <class I, bool Adaptive>
     Wavelengths wl;
     const Ray ray = camera_sample(j, sampler, wl, k);
     Spectral L;
-    if constexpr (kBidirectional<I>)
+    if constexpr (kBidirectional<I>) {
       j.integrator.radiance(ray, wl, sampler, rays, &L, *j.splats);
-    else
+      if constexpr (Adaptive) j.splats->end_subpath();  // the subpath's Σ X² (splat_film.h)
+    } else
       j.integrator.radiance(ray, wl, sampler, rays, &L);
     const Vec3 xyz = xyz_of_sample(L, wl, j.cmf);
     for (int c = 0; c < 3; ++c) s0[c] += to_fixed(xyz[size_t(c)]);
@@ -208,7 +226,8 @@ struct PixelScratch {
 }
 
 // render_passes for either integrator; splats: BdptIntegrator's (one film, no
-// alpha, spectral films or adaptive sampling).
+// alpha or spectral films). Adaptive bdpt keeps the splats apart from the
+// camera samples' sums (splat_statistics.h).
 template <class Integrator>
 std::vector<Film> render_passes_of(const Integrator& integrator, const Camera& camera, const RenderSettings& s,
                                    const PassControl& control, RenderStats& stats, PassReport& report,
@@ -235,6 +254,17 @@ std::vector<Film> render_passes_of(const Integrator& integrator, const Camera& c
     if (nb) throw std::invalid_argument("render_passes: spectral films are not adaptive");
     adapt = std::make_unique<AdaptiveSampling>(s.width, s.height, n, s.noise_threshold, s.min_spp, s.spp);
   }
+  // Adaptive bdpt: light tracing's exact Σ X (XYZ) and Σ X² (linear sRGB) per pixel.
+  std::unique_ptr<SplatFilm> adaptive_splats;
+  std::vector<SampleSum> splat_sum, splat_sq;
+  if (adapt && splats) {
+    adaptive_splats = std::make_unique<SplatFilm>(s.width, s.height, adapt->xyz_to_rgb());
+    splats = adaptive_splats.get();
+    splat_sum.assign(size_t(s.width) * size_t(s.height) * 3, 0);
+    splat_sq.assign(splat_sum.size(), 0);
+    adapt->set_splats(&splat_sum, &splat_sq);
+  }
+  const std::vector<SampleSum>* kept_splats = adaptive_splats ? &splat_sum : nullptr;
   const CmfTable& cmf = CmfTable::get();
   std::atomic<uint64_t> rays{0};
   std::unique_ptr<tbb::global_control> limit;
@@ -265,7 +295,7 @@ std::vector<Film> render_passes_of(const Integrator& integrator, const Camera& c
       }
       if (checkpointing && since(last_checkpoint) >= control.checkpoint_interval) {
         control.checkpoint(films_of(sum, n, s.width, s.height, spp_done - first, coverage, catcher,
-                                    adapt ? &adapt->counts() : nullptr),
+                                    adapt ? &adapt->counts() : nullptr, kept_splats),
                            adapt ? most_count() : spp_done - first);
         last_checkpoint = clock::now();
       }
@@ -305,6 +335,7 @@ std::vector<Film> render_passes_of(const Integrator& integrator, const Camera& c
       tbb::parallel_for(tbb::blocked_range<size_t>(0, todo.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
         Deferred<PixelScratch> scratch;  // several films only
         if (n > 1 || control.alpha) scratch.emplace(n, 0);
+        SplatBuffer* splat_buffer = splats ? &splats->local() : nullptr;
         uint64_t local_rays = 0;
         for (size_t i = r.begin(); i != r.end(); ++i) {
           const uint64_t pixel = todo[i];
@@ -319,9 +350,10 @@ std::vector<Film> render_passes_of(const Integrator& integrator, const Camera& c
           uint32_t& count = adapt->counts()[size_t(pixel)];
           const int a0 = int(count), a1 = a0 + int(adapt->add(size_t(pixel)));
           const uint64_t rays0 = local_rays;
-          const PixelJob<Integrator> job{integrator, camera, cmf, s.seed, x, y, pixel, a0, a1};
+          const PixelJob<Integrator> job{integrator, camera, cmf, s.seed, x, y, pixel, a0, a1, splat_buffer};
           if constexpr (kBidirectional<Integrator>)
-            throw std::logic_error("render_passes: bdpt is not adaptive");
+            one_film_samples<Integrator, true>(job, local_rays, acc, adapt->squares(size_t(pixel)),
+                                               adapt->carry(size_t(pixel)), adapt->xyz_to_rgb(), adapt->coarse(size_t(pixel)));
           else if (n == 1 && !control.alpha)
             one_film_samples<Integrator, true>(job, local_rays, acc, adapt->squares(size_t(pixel)),
                                                adapt->carry(size_t(pixel)), adapt->xyz_to_rgb(), adapt->coarse(size_t(pixel)));
@@ -367,7 +399,10 @@ std::vector<Film> render_passes_of(const Integrator& integrator, const Camera& c
     });
     // Light tracing's splats of the pass into the exact sums (integers: the
     // order of the threads' buffers does not matter).
-    if (splats) splats->flush_into(sum, n);
+    if (adaptive_splats)
+      splats->flush_into(splat_sum, 1, &splat_sq);  // kept apart (films_of)
+    else if (splats)
+      splats->flush_into(sum, n);
     const double pass_seconds = since(pass_start);
     spp_done = k1;
     report.last_pass_seconds = pass_seconds;
@@ -409,8 +444,11 @@ std::vector<Film> render_passes_of(const Integrator& integrator, const Camera& c
   }
   report.spp = rendered;
   std::vector<Film> films =
-      films_of(sum, n, s.width, s.height, rendered, coverage, catcher, adapt ? &adapt->counts() : nullptr);
+      films_of(sum, n, s.width, s.height, rendered, coverage, catcher, adapt ? &adapt->counts() : nullptr, kept_splats);
   if (control.sums) {
+    // Adaptive renders are whole (no first_sample): their sums are not a part's.
+    if (adaptive_splats)
+      for (size_t i = 0; i < splat_sum.size(); ++i) sum[(i / 3) * size_t(n) * 3 + i % 3] += splat_sum[i];
     control.sums->clear();
     if (n == 1) {
       // One film: the running sums already are a SampleSums' layout (no
@@ -440,7 +478,6 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
 std::vector<Film> render_passes(const BdptIntegrator& integrator, const Camera& camera, const RenderSettings& s,
                                 const PassControl& control, RenderStats& stats, PassReport& report) {
   // One line each for what light tracing's splats do not feed (docs/bdpt.md).
-  if (s.noise_threshold > 0) throw Error("--integrator bdpt: adaptive sampling (--noise-threshold) is not supported");
   if (control.spectral) throw Error("--integrator bdpt: spectral films (--spectral) are not supported");
   if (control.alpha) throw Error("--integrator bdpt: film alpha is not supported");
   SplatFilm splats(s.width, s.height);

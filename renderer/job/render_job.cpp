@@ -352,7 +352,6 @@ void check_job(const RenderJob& job) {
     throw Error("--integrator: '" + job.integrator + "' is not one of path, bdpt");
   if (job.integrator == "bdpt") {
     // What light tracing's splats do not feed yet (docs/bdpt.md), one line each.
-    if (s.noise_threshold > 0) throw Error("--integrator bdpt: --noise-threshold (adaptive sampling) is not supported");
     if (!job.spectral.empty()) throw Error("--integrator bdpt: --spectral films are not supported");
     if (job.transparent) throw Error("--integrator bdpt: --transparent (film alpha) is not supported");
   }
