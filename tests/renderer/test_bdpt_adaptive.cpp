@@ -1,0 +1,218 @@
+// Adaptive sampling with bidirectional path tracing (docs/adaptive-sampling.md,
+// "Light tracing"; issue 30): a converged adaptive bdpt render agrees with
+// a fixed-spp one (Welch t per block over seeds); pixels that reached T
+// took fewer samples than those that did not; the per-pixel error
+// estimate, light tracing's part included, matches the spread over seeds
+// where only light tracing lights the floor (a point light's caustic);
+// bitwise the same for 1 and 2 threads, and equal to the fixed render when
+// every pixel takes the same count. ctest: test_bdpt (the bdpt:* cases).
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+
+#include "renderer/film/output_space.h"
+#include "renderer/gltf/loader.h"
+#include "renderer/integrator/bdpt_integrator.h"
+#include "renderer/integrator/render_loop.h"
+#include "renderer/lights/light_set.h"
+#include "renderer/scene/camera.h"
+#include "renderer/scene/camera_importance.h"
+#include "renderer/scene/ray_tracer.h"
+#include "d65_rig.h"
+
+using namespace prism;
+using namespace prism::render;
+
+namespace {
+
+// scenes/convergence/glass-sphere-point.gltf at 16×16: a glass ball on a
+// grey floor lit by a point light. The caustic under the ball is light
+// tracing's alone (a delta light through a delta interface: no camera
+// strategy finds it); the ball's pixels are costly and noisy, the lit
+// floor cheap and smooth, so adaptive counts differ by 5× and more.
+struct PointBall : test::D65Spectra {
+  static constexpr int kSize = 16;
+  Scene scene;
+  std::unique_ptr<RayTracer> tracer;
+  std::unique_ptr<LightSet> lights;
+  std::unique_ptr<Camera> camera;
+  std::unique_ptr<BdptIntegrator> bdpt;
+  PointBall() {
+    scene = load_gltf(std::string(PRISM_SOURCE_DIR) + "/scenes/convergence/glass-sphere-point.gltf");
+    REQUIRE(!scene.cameras.empty());
+    tracer = std::make_unique<RayTracer>(scene);
+    lights = std::make_unique<LightSet>(scene, ctx, false, 0.0f, nullptr);
+    camera = std::make_unique<Camera>(scene.cameras[0], kSize, kSize);
+    const CameraImportance imp(scene.cameras[0], kSize, kSize);
+    REQUIRE(imp.supported());
+    bdpt = std::make_unique<BdptIntegrator>(scene, *tracer, *lights, ctx, nullptr, imp, 6);
+  }
+  static RenderSettings settings(int spp, uint64_t seed, double threshold = 0) {
+    RenderSettings s;
+    s.width = s.height = kSize;
+    s.spp = spp, s.seed = seed, s.max_depth = 6;
+    s.noise_threshold = threshold;
+    s.min_spp = 8;
+    return s;
+  }
+  Film render(const RenderSettings& s, PassReport& report) const {
+    RenderStats stats;
+    return std::move(render_passes(*bdpt, *camera, s, PassControl{}, stats, report)[0]);
+  }
+};
+
+// The caustic's pixels: scenes/convergence/regions.json's "sphere-point"
+// rectangle (fractions of the image, a pixel counts by its centre).
+bool in_caustic(int x, int y) {
+  const double u = (x + 0.5) / PointBall::kSize, v = (y + 0.5) / PointBall::kSize;
+  return u >= 0.5 && u <= 0.8 && v >= 0.62 && v <= 0.94;
+}
+
+void mean_var(const std::vector<double>& x, double& mean, double& var) {
+  mean = 0, var = 0;
+  for (double a : x) mean += a / double(x.size());
+  for (double a : x) var += (a - mean) * (a - mean) / double(x.size() - 1);
+}
+
+}  // namespace
+
+// Splats normalised by the pixel's own count instead of the image's mean
+// count bias the pixels whose counts differ from the mean by the ratio:
+// here up to |t| 12 (docs/measurements/adaptive-sampling.md).
+TEST_CASE("bdpt: adaptive sampling agrees with fixed-spp bdpt (Welch t per 4x4 block over 8 seeds)") {
+  const PointBall rig;
+  const int seeds = 8, bw = 4, nb = PointBall::kSize / bw;
+  auto blocks = [&](double threshold, int spp, uint64_t seed0, double& mean_spp, int& least, int& most) {
+    std::vector<std::vector<double>> v(size_t(nb * nb));
+    mean_spp = 0, least = 1 << 30, most = 0;
+    for (int k = 0; k < seeds; ++k) {
+      PassReport report;
+      const Film f = rig.render(PointBall::settings(spp, seed0 + uint64_t(k), threshold), report);
+      mean_spp += (threshold > 0 ? report.spp_mean : report.spp) / seeds;
+      least = std::min(least, threshold > 0 ? report.spp_min : report.spp), most = std::max(most, report.spp);
+      for (int b = 0; b < nb * nb; ++b) {
+        double m = 0;
+        for (int y = 0; y < bw; ++y)
+          for (int x = 0; x < bw; ++x) m += f.pixel((b % nb) * bw + x, (b / nb) * bw + y)[1] / (bw * bw);
+        v[size_t(b)].push_back(m);
+      }
+    }
+    return v;
+  };
+  double spp_fixed, spp_adaptive;
+  int lf, mf, la, ma;
+  const auto fixed = blocks(0, 128, 100, spp_fixed, lf, mf);
+  const auto adaptive = blocks(0.06, 512, 200, spp_adaptive, la, ma);
+  MESSAGE("mean spp: fixed " << spp_fixed << ", adaptive " << spp_adaptive << " (min " << la << ", max " << ma << ")");
+  REQUIRE(ma >= 3 * la);  // counts differ: a wrong splat normalisation would show
+  double worst = 0;
+  for (size_t i = 0; i < fixed.size(); ++i) {
+    double mf_, vf, ma_, va;
+    mean_var(fixed[i], mf_, vf);
+    mean_var(adaptive[i], ma_, va);
+    const double se = std::sqrt(vf / seeds + va / seeds);
+    const double t = se > 0 ? (ma_ - mf_) / se : (ma_ == mf_ ? 0 : INFINITY);
+    worst = std::max(worst, std::abs(t));
+    INFO("block " << i << ": fixed " << mf_ << ", adaptive " << ma_ << ", t " << t);
+    CHECK(std::abs(t) < 5.0);  // Welch t, ~14 dof: p ~ 2e-4 per block
+  }
+  MESSAGE("largest |t| over " << fixed.size() << " blocks: " << worst);
+}
+
+// The estimate's light-traced part (splat_statistics.h) against the real
+// spread of pixel means over seeds, in the caustic (light tracing's alone)
+// and elsewhere. Every pixel takes 64 samples (--min-spp 64 = --spp), so
+// the spread is of one count. Without the splats' variance the caustic's
+// estimate falls to a fraction of the spread (docs/measurements/adaptive-sampling.md).
+// Also: the pixels that reached T took fewer samples than those that did not.
+TEST_CASE("bdpt: adaptive error estimate includes light tracing (caustic) and matches the spread over seeds") {
+  const PointBall rig;
+  const int seeds = 10, n = PointBall::kSize;
+  const size_t pixels = size_t(n * n);
+  const Mat3 m = output_space_matrix(output_space("srgb"), d65_white_xyz());
+  std::vector<double> sum(pixels * 3, 0), sum2(pixels * 3, 0), estimate(pixels, 0);
+  double img[3] = {0, 0, 0};
+  for (int k = 0; k < seeds; ++k) {
+    PassReport report;
+    RenderSettings rs = PointBall::settings(64, 300 + uint64_t(k), 1e-9);
+    rs.min_spp = 64;  // the first pass renders them all
+    const Film f = rig.render(rs, report);
+    REQUIRE(report.spp_min == 64);
+    for (size_t p = 0; p < pixels; ++p) {
+      estimate[p] += double(report.pixel_error[p]) / seeds;
+      const auto xyz = f.pixel(int(p) % n, int(p) / n);
+      const Vec3 rgb = m * Vec3{double(xyz[0]), double(xyz[1]), double(xyz[2])};
+      for (int c = 0; c < 3; ++c) {
+        sum[p * 3 + size_t(c)] += rgb[size_t(c)], sum2[p * 3 + size_t(c)] += rgb[size_t(c)] * rgb[size_t(c)];
+        img[c] += rgb[size_t(c)] / double(pixels * seeds);
+      }
+    }
+  }
+  std::vector<double> caustic, rest;
+  for (size_t p = 0; p < pixels; ++p) {
+    double spread = 0;
+    bool bright = true;
+    for (int c = 0; c < 3; ++c) {
+      const double mean = sum[p * 3 + size_t(c)] / seeds;
+      const double var = std::max(0.0, (sum2[p * 3 + size_t(c)] - seeds * mean * mean) / (seeds - 1));
+      bright &= mean > 0.05 * img[c];
+      if (mean > 0) spread += var / (mean * mean) / 3;
+    }
+    if (!bright || !(spread > 0)) continue;
+    (in_caustic(int(p) % n, int(p) / n) ? caustic : rest).push_back(estimate[p] / std::sqrt(spread));
+  }
+  REQUIRE(caustic.size() >= 10);
+  REQUIRE(rest.size() >= 40);
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  const double mc = median(caustic), mr = median(rest);
+  MESSAGE("estimated / measured relative error, median: caustic " << mc << " (" << caustic.size() << " pixels), elsewhere "
+                                                                   << mr << " (" << rest.size() << ")");
+  CHECK(mc > 0.6);
+  CHECK(mc < 3.0);
+  CHECK(mr > 0.6);
+  CHECK(mr < 5.0);
+
+  // The threshold stops pixels: those at T took fewer samples than those above it.
+  PassReport report;
+  const double T = 0.05;
+  rig.render(PointBall::settings(1024, 7, T), report);
+  double below = 0, above = 0;
+  int nb = 0, na = 0;
+  for (size_t p = 0; p < pixels; ++p)
+    if (report.pixel_error[p] <= T)
+      below += report.pixel_spp[p], ++nb;
+    else
+      above += report.pixel_spp[p], ++na;
+  REQUIRE(nb > 0);
+  REQUIRE(na > 0);
+  MESSAGE("pixels at T: " << nb << ", mean " << below / nb << " spp; above T: " << na << ", mean " << above / na << " spp");
+  CHECK(below / nb < 0.7 * above / na);
+  CHECK(report.image_error <= T);
+}
+
+TEST_CASE("bdpt: adaptive sampling is bitwise the same for 1 and 2 threads, and equal counts give the fixed render") {
+  const PointBall rig;
+  RenderSettings s = PointBall::settings(1024, 42, 0.05);
+  PassReport r1, r2;
+  s.threads = 1;
+  const Film a = rig.render(s, r1);
+  s.threads = 2;
+  const Film b = rig.render(s, r2);
+  CHECK(std::memcmp(a.xyz.data(), b.xyz.data(), a.xyz.size() * sizeof(float)) == 0);
+  CHECK(r1.pixel_spp == r2.pixel_spp);
+  CHECK(r1.spp_min < r1.spp);
+  // T out of reach at 32 spp: every pixel takes 32 samples, and the
+  // splats' normalisation (the image's mean count) is the pixel's own: the
+  // fixed render's bits.
+  PassReport rf, ra;
+  const Film fixed = rig.render(PointBall::settings(32, 5), rf);
+  const Film all = rig.render(PointBall::settings(32, 5, 1e-9), ra);
+  REQUIRE(ra.spp_min == 32);
+  CHECK(std::memcmp(fixed.xyz.data(), all.xyz.data(), fixed.xyz.size() * sizeof(float)) == 0);
+}
