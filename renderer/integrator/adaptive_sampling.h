@@ -59,6 +59,13 @@
 // within a time limit's budget): the image's RMSE is the target, but a
 // noisy patch in a clean frame is what a viewer sees. The render ends when
 // both hold or every pixel has max_spp.
+//
+// bdpt (set_splats): light tracing's part of a pixel has a variance
+// vs_p that falls as 1 / (every pixel's samples), not with N_p. It adds to
+// the pixel's error; the predicted error adds mean_p vs_p · N_now / N(λ);
+// s_p² gets u / c_p, u = vs̄ · n̄ / kBatch (a variance all pixels share);
+// the kPixelCap rule looks at the camera part only (w_p), the part a
+// pixel's own samples lower (docs/adaptive-sampling.md, "Light tracing").
 #include <cmath>
 #include <cstdint>
 #include <vector>

@@ -92,7 +92,9 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
                                 PassReport& report);
 
 // The same with bidirectional path tracing (bdpt_integrator.h): one film;
-// throws prism::Error (one line) for adaptive sampling, spectral films or alpha.
+// throws prism::Error (one line) for spectral films or alpha. Adaptive:
+// light tracing's splats kept apart and counted over the image's mean
+// count (splat_statistics.h).
 class BdptIntegrator;
 std::vector<Film> render_passes(const BdptIntegrator& integrator, const Camera& camera,
                                 const RenderSettings& settings, const PassControl& control, RenderStats& stats,
