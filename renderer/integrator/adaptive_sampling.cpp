@@ -30,6 +30,12 @@ SplatStatistics AdaptiveSampling::splats() const {
   return st;
 }
 
+double AdaptiveSampling::rendered_cost() const {
+  double c = 0;
+  for (size_t p = 0; p < count_.size(); ++p) c += add_[p] * cost_per_sample(p);
+  return c;
+}
+
 void AdaptiveSampling::estimate(const std::vector<SampleSum>& sums) {
   const size_t pixels = count_.size(), n = size_t(films_);
   auto rgb = [&](const double* xyz, double* out) {
@@ -132,7 +138,7 @@ void AdaptiveSampling::estimate(const std::vector<SampleSum>& sums) {
   image_error_ = all ? std::sqrt(total / double(pixels)) : INFINITY;
 }
 
-int AdaptiveSampling::plan(const std::vector<SampleSum>& sums, double budget) {
+int AdaptiveSampling::plan(const std::vector<SampleSum>& sums, double budget, bool timed) {
   const size_t pixels = count_.size();
   std::fill(add_.begin(), add_.end(), 0u);
   planned_cost_ = 0;
@@ -151,6 +157,9 @@ int AdaptiveSampling::plan(const std::vector<SampleSum>& sums, double budget) {
   for (uint32_t c : count_) fresh &= c == 0, least = std::min(least, c);
   if (least < first) {
     uint32_t step = first - least;
+    // A time limit: one batch first (a bdpt pass of 32 spp can outlast a
+    // short limit, and a pass cut between pixels leaves the rest black).
+    if (fresh && timed) step = std::min(step, uint32_t(kBatch));
     if (!fresh && std::isfinite(budget)) {  // a time limit: whole batches that fit
       double per = 0;
       for (size_t p = 0; p < pixels; ++p)

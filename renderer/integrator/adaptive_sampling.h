@@ -113,9 +113,15 @@ class AdaptiveSampling {
   // cost in cost units (a time limit: seconds left / seconds per unit; the
   // first pass ignores it). Returns the most samples any pixel adds; 0:
   // done (converged(), or every pixel at max_spp, or out of budget).
-  int plan(const std::vector<SampleSum>& sums, double budget);
+  // timed: a time limit holds, so the first pass (no speed known yet)
+  // renders one batch, and the rest of the first samples what fits.
+  int plan(const std::vector<SampleSum>& sums, double budget, bool timed = false);
   uint32_t add(size_t pixel) const { return add_[pixel]; }
   double planned_cost() const { return planned_cost_; }  // Σ add_p c_p of the pass
+  // Σ add_p c_p with the costs counted after the pass (a pixel's first
+  // samples are planned at cost 1, before its rays are known): the loop's
+  // seconds per cost unit for a time limit.
+  double rendered_cost() const;
   double cost_per_sample(size_t pixel) const;
   bool converged() const { return converged_; }
   // The last plan returned 0 only because the budget held no more.

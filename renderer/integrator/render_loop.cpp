@@ -306,7 +306,7 @@ std::vector<Film> render_passes_of(const Integrator& integrator, const Camera& c
       // integer sums and counted rays only; a time limit caps its cost.
       const double budget =
           timed && seconds_per_cost > 0 ? (control.time_limit - since(start)) / seconds_per_cost : INFINITY;
-      samples = adapt->plan(sum, budget);
+      samples = adapt->plan(sum, budget, timed);
       if (samples == 0) {
         report.out_of_time = adapt->out_of_budget();
         break;
@@ -408,7 +408,7 @@ std::vector<Film> render_passes_of(const Integrator& integrator, const Camera& c
     report.last_pass_seconds = pass_seconds;
     if (control.fraction && timed) control.fraction->store(std::min(1.0, since(start) / control.time_limit));
     if (adapt) {
-      seconds_per_cost = pass_seconds / std::max(adapt->planned_cost(), 1e-30);
+      seconds_per_cost = pass_seconds / std::max(adapt->rendered_cost(), 1e-30);
       if (cut) {
         report.out_of_time = timed && !(control.stop && control.stop->load());
         report.stopped = !report.out_of_time;
