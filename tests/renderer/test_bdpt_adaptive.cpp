@@ -8,6 +8,11 @@
 // every pixel takes the same count. ctest: test_bdpt (the bdpt:* cases).
 #include <doctest/doctest.h>
 
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfFrameBuffer.h>
+#include <ImfStringAttribute.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -17,6 +22,7 @@
 #include "renderer/gltf/loader.h"
 #include "renderer/integrator/bdpt_integrator.h"
 #include "renderer/integrator/render_loop.h"
+#include "renderer/job/render_job.h"
 #include "renderer/lights/light_set.h"
 #include "renderer/scene/camera.h"
 #include "renderer/scene/camera_importance.h"
@@ -215,4 +221,45 @@ TEST_CASE("bdpt: adaptive sampling is bitwise the same for 1 and 2 threads, and 
   const Film all = rig.render(PointBall::settings(32, 5, 1e-9), ra);
   REQUIRE(ra.spp_min == 32);
   CHECK(std::memcmp(fixed.xyz.data(), all.xyz.data(), fixed.xyz.size() * sizeof(float)) == 0);
+}
+
+// Through the render job (what `prism render --integrator bdpt
+// --noise-threshold T` runs): the summary line, the EXR's spp layer and its
+// header's mean / min / max, as for the path tracer.
+TEST_CASE("bdpt: adaptive render job writes the spp layer, its mean/min/max and the summary") {
+  test::TempDir dir("bdpt_adaptive_exr");
+  test::SmoothUplifter up;
+  RenderJob job;
+  job.scene_path = std::string(PRISM_SOURCE_DIR) + "/scenes/convergence/glass-sphere-point.gltf";
+  job.output = (dir.path / "a.exr").string();
+  job.integrator = "bdpt";
+  job.settings = PointBall::settings(512, 3, 0.08);
+  job.given = {"res", "max_depth"};  // not the camera's aspect, not the scene's depth 12
+  job.uplifter_override = &up;
+  job.png = false;
+  const RenderOutcome out = run_render_job(job);
+  CHECK(out.summary.find("adaptive, noise threshold 0.08") != std::string::npos);
+  const int n = PointBall::kSize;
+  REQUIRE(out.pixel_spp.size() == size_t(n * n));
+  Imf::InputFile file(job.output.c_str());
+  const Imf::Header& h = file.header();
+  auto text = [&](const char* key) {
+    const auto* a = h.findTypedAttribute<Imf::StringAttribute>(key);
+    REQUIRE(a != nullptr);
+    return a->value();
+  };
+  uint64_t total = 0;
+  uint32_t least = UINT32_MAX, most = 0;
+  for (uint32_t c : out.pixel_spp) total += c, least = std::min(least, c), most = std::max(most, c);
+  CHECK(text("prism:integrator") == "bdpt");
+  CHECK(std::stod(text("prism:spp_mean")) == doctest::Approx(double(total) / (n * n)).epsilon(1e-5));
+  CHECK(std::stoi(text("prism:spp_min")) == int(least));
+  CHECK(std::stoi(text("prism:spp_max")) == int(most));
+  CHECK(least < most);
+  std::vector<float> spp(size_t(n * n));
+  Imf::FrameBuffer fb;
+  fb.insert("spp", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(spp.data()), sizeof(float), sizeof(float) * size_t(n)));
+  file.setFrameBuffer(fb);
+  file.readPixels(0, n - 1);
+  for (size_t p = 0; p < spp.size(); ++p) CHECK(spp[p] == float(out.pixel_spp[p]));
 }
