@@ -160,11 +160,11 @@ int AdaptiveSampling::plan(const std::vector<SampleSum>& sums, double budget, bo
     // A time limit: one batch first (a bdpt pass of 32 spp can outlast a
     // short limit, and a pass cut between pixels leaves the rest black).
     if (fresh && timed) step = std::min(step, uint32_t(kBatch));
-    if (!fresh && std::isfinite(budget)) {  // a time limit: whole batches that fit
+    if (!fresh && std::isfinite(budget)) {  // a time limit: the samples that fit (as a fixed render fills it)
       double per = 0;
       for (size_t p = 0; p < pixels; ++p)
         if (count_[p] < first) per += cost_per_sample(p);
-      step = uint32_t(std::min(double(step), std::floor(std::max(budget, 0.0) / std::max(per, 1e-30) / kBatch) * kBatch));
+      step = uint32_t(std::min(double(step), std::floor(std::max(budget, 0.0) / std::max(per, 1e-30))));
     }
     for (size_t p = 0; p < pixels; ++p)
       if (count_[p] < first) add_[p] = std::min(first - count_[p], step);
