@@ -45,7 +45,9 @@
 #
 # Env: SCENES (part 1; default "prism liquid sphere-lamp sphere-point
 # helmet-sky helmet-hdri cornell"; "none" skips part 1, and says so), INTEGRATORS, BUDGET (s, 1), ROUNDS (2),
-# T1 ("helmet cornell"; "none" skips part 2, and says so), DEPTH (scene's
+# T1 ("helmet cornell"; "none" skips part 2, and says so), INTEGRATOR2
+# (part 2's integrator for both its fixed and adaptive renders: path, the
+# default, or bdpt; the reference stays path), DEPTH (scene's
 # own or 5 for the helmet), THREADS (2), CACHE (a folder keeping the
 # references between runs; default: none, a temporary folder).
 # Times are the render's own seconds from its summary line (no load).
@@ -205,7 +207,9 @@ fixed[helmet]="512 1024 2048"; ref2[helmet]=49152; adaptive[helmet]="16384:0.014
 res[cornell]=${RES2_CORNELL:-16x16}
 fixed[cornell]="2048 4096 8192"; ref2[cornell]=98304; adaptive[cornell]="65536:0.014 65536:0.01 65536:0.007"
 rounds2=${ROUNDS2:-2}
-echo "# part 2: time to 1% per-pixel relative RMSE, path: fixed spp against adaptive ($threads threads, $rounds2 rounds, order reversed every other round; seconds and cpu-s: means over rounds)"
+integrator2=${INTEGRATOR2:-path}
+args2=$(integrator_args "$integrator2")
+echo "# part 2: time to 1% per-pixel relative RMSE, $integrator2: fixed spp against adaptive ($threads threads, $rounds2 rounds, order reversed every other round; seconds and cpu-s: means over rounds)"
 printf "%-8s %-9s %-16s %9s %9s %10s %10s %9s\n" scene method setting seconds cpu-s global per-pixel mean-spp
 for name in $t1; do
   refexr=$cache/ref2-$name-${res[$name]}-${ref2[$name]}.exr
@@ -225,7 +229,7 @@ for name in $t1; do
   for ((round = 0; round < rounds2; ++round)); do
     # the 1-spp baseline, once per round (the load changes between rounds)
     # shellcheck disable=SC2086
-    cpu1=$(cpu_of "$prism" render "${path[$name]}" -o "$dir/f.exr" --res "${res[$name]}" --threads "$threads" --no-png \
+    cpu1=$(cpu_of "$prism" render "${path[$name]}" -o "$dir/f.exr" --res "${res[$name]}" --threads "$threads" --no-png $args2 \
       ${opts[$name]} --spp 1 --seed 1)
     order=("${settings[@]}")
     if ((round % 2 == 1)); then
@@ -243,7 +247,7 @@ for name in $t1; do
       fi
       # shellcheck disable=SC2086
       out=$( { /usr/bin/time -f "CPU %U %S" "$prism" render "${path[$name]}" -o "$dir/f.exr" --res "${res[$name]}" \
-        --threads "$threads" --no-png ${opts[$name]} "${args[@]}" --seed 1; } 2>&1)
+        --threads "$threads" --no-png ${opts[$name]} $args2 "${args[@]}" --seed 1; } 2>&1)
       line=$(grep '^prism: rendered' <<<"$out" | tail -1)
       [ "$kind" = fixed ] || mean=$(sed -n 's/.*mean \([0-9.]*\),.*/\1/p' <<<"$line")
       t=$(seconds <<<"$line")
