@@ -59,7 +59,7 @@ class PrismRenderSettings(bpy.types.PropertyGroup):
         items=[("path", "Path tracing", "unidirectional path tracing: open scenes, daylight, HDRIs; the fastest per "
                                         "sample"),
                ("bdpt", "Bidirectional", "bidirectional path tracing: caustics, small lamps behind glass "
-                                         "(docs/bdpt.md); not with a noise threshold, spectral output or depth of "
+                                         "(docs/bdpt.md); not with spectral output or depth of "
                                          "field")],
         description="Light transport (--integrator)")
     max_depth: IntProperty(name="Max depth", default=12, min=0, max=1000, description="bounces (--max-depth)")
