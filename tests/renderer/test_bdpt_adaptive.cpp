@@ -19,6 +19,7 @@
 #include <memory>
 
 #include "renderer/film/output_space.h"
+#include "renderer/integrator/adaptive_sampling.h"
 #include "renderer/gltf/loader.h"
 #include "renderer/integrator/bdpt_integrator.h"
 #include "renderer/integrator/render_loop.h"
@@ -262,4 +263,48 @@ TEST_CASE("bdpt: adaptive render job writes the spp layer, its mean/min/max and 
   file.setFrameBuffer(fb);
   file.readPixels(0, n - 1);
   for (size_t p = 0; p < spp.size(); ++p) CHECK(spp[p] == float(out.pixel_spp[p]));
+}
+
+// plan() on synthetic sums: 16 pixels of 256 samples whose camera part is
+// noise-free (0.5 white in every batch) and whose light-traced part (also
+// 0.5 white) has relative variance 1e-4 (error 0.01 against T 0.005).
+// Only more light subpaths lower it, from any pixel: every pixel gets the
+// same samples, up to the growth cap (the pass doubles the cost). Without
+// the splats' shared term in the allocation (u) every pixel's s_p is 0
+// and the plan stops, the image at twice T.
+TEST_CASE("bdpt: adaptive plan() samples every pixel when only light tracing is noisy") {
+  const int w = 16;
+  const uint32_t n = 256;
+  const double T = 0.005, vs = 1e-4;
+  AdaptiveSampling a(w, 1, 1, T, 0, 1 << 20);
+  const Mat3 to_xyz = inverse(output_space_matrix(output_space("srgb"), d65_white_xyz()));
+  const Vec3 white = to_xyz * Vec3{1, 1, 1};
+  std::vector<SampleSum> sums(size_t(w) * 3), splat(size_t(w) * 3), splat_sq(size_t(w) * 3);
+  const double N = double(n) * w;                      // light subpaths
+  const double s2 = vs * N / (double(w) * double(w));  // Var S = P² s² / N = vs (value 1)
+  for (int p = 0; p < w; ++p) {
+    a.counts()[size_t(p)] = n;
+    a.rays(size_t(p)) = uint64_t(n * 2);
+    for (int c = 0; c < 3; ++c) {
+      sums[size_t(p) * 3 + size_t(c)] = to_fixed(n * 0.5 * white[size_t(c)]);
+      a.squares(size_t(p))[c] = to_fixed(32 * 0.25);  // 32 batches of mean 0.5
+      AdaptiveSampling::Coarse& b32 = a.coarse(size_t(p))[0];
+      b32.sum[c] = 8 * 0.5f, b32.sq[c] = 8 * 0.25f;
+      // S_p = P Σ X / N = 0.5: Σ X = 0.5 N / P (XYZ), Σ X² = s² (N − 1) + (Σ X)² / N (RGB).
+      const double sx = 0.5 * N / w;
+      splat[size_t(p) * 3 + size_t(c)] = to_fixed(sx * white[size_t(c)]);
+      splat_sq[size_t(p) * 3 + size_t(c)] = to_fixed(s2 * (N - 1) + sx * sx / N);
+    }
+  }
+  a.set_splats(&splat, &splat_sq);
+  const int most = a.plan(sums, INFINITY);
+  MESSAGE("image error " << a.image_error() << ", pixel 0: error " << a.error(0) << ", light-traced part "
+                         << std::sqrt(a.splat_error2(0)) << ", adds " << a.add(0));
+  CHECK(a.error(0) == doctest::Approx(std::sqrt(vs)).epsilon(1e-3));
+  CHECK(a.image_error() == doctest::Approx(std::sqrt(vs)).epsilon(1e-3));
+  REQUIRE(most > 0);
+  for (int p = 0; p < w; ++p) CHECK(a.add(size_t(p)) == a.add(0));
+  // The growth cap: the pass about doubles the samples (λ_T would want 4×).
+  CHECK(a.add(0) >= n);
+  CHECK(a.add(0) <= n + AdaptiveSampling::kBatch);
 }
