@@ -5,7 +5,9 @@
 // estimate, light tracing's part included, matches the spread over seeds
 // where only light tracing lights the floor (a point light's caustic);
 // bitwise the same for 1 and 2 threads, and equal to the fixed render when
-// every pixel takes the same count. ctest: test_bdpt (the bdpt:* cases).
+// every pixel takes the same count; the render job's spp layer and
+// summary; plan() keeps sampling when only light tracing is noisy. ctest:
+// test_bdpt (the bdpt:* cases).
 #include <doctest/doctest.h>
 
 #include <ImfHeader.h>
@@ -88,7 +90,7 @@ void mean_var(const std::vector<double>& x, double& mean, double& var) {
 
 // Splats normalised by the pixel's own count instead of the image's mean
 // count bias the pixels whose counts differ from the mean by the ratio:
-// here up to |t| 12 (docs/measurements/adaptive-sampling.md).
+// here up to |t| 13.5 (docs/measurements/adaptive-sampling.md).
 TEST_CASE("bdpt: adaptive sampling agrees with fixed-spp bdpt (Welch t per 4x4 block over 8 seeds)") {
   const PointBall rig;
   const int seeds = 8, bw = 4, nb = PointBall::kSize / bw;
