@@ -59,11 +59,19 @@
 // within a time limit's budget): the image's RMSE is the target, but a
 // noisy patch in a clean frame is what a viewer sees. The render ends when
 // both hold or every pixel has max_spp.
+//
+// bdpt (set_splats): light tracing's part of a pixel has a variance
+// vs_p that falls as 1 / (every pixel's samples), not with N_p. It adds to
+// the pixel's error; the predicted error adds mean_p vs_p · N_now / N(λ);
+// s_p² gets u / c_p, u = vs̄ · n̄ / kBatch (a variance all pixels share);
+// the kPixelCap rule looks at the camera part only (w_p), the part a
+// pixel's own samples lower (docs/adaptive-sampling.md, "Light tracing").
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include "renderer/film/sample_sums.h"
+#include "renderer/integrator/splat_statistics.h"
 
 namespace prism::render {
 
@@ -105,9 +113,15 @@ class AdaptiveSampling {
   // cost in cost units (a time limit: seconds left / seconds per unit; the
   // first pass ignores it). Returns the most samples any pixel adds; 0:
   // done (converged(), or every pixel at max_spp, or out of budget).
-  int plan(const std::vector<SampleSum>& sums, double budget);
+  // timed: a time limit holds, so the first pass (no speed known yet)
+  // renders one batch, and the rest of the first samples what fits.
+  int plan(const std::vector<SampleSum>& sums, double budget, bool timed = false);
   uint32_t add(size_t pixel) const { return add_[pixel]; }
   double planned_cost() const { return planned_cost_; }  // Σ add_p c_p of the pass
+  // Σ add_p c_p with the costs counted after the pass (a pixel's first
+  // samples are planned at cost 1, before its rays are known): the loop's
+  // seconds per cost unit for a time limit.
+  double rendered_cost() const;
   double cost_per_sample(size_t pixel) const;
   bool converged() const { return converged_; }
   // The last plan returned 0 only because the budget held no more.
@@ -120,6 +134,20 @@ class AdaptiveSampling {
   // Recomputes error() and image_error() (plan() does it first).
   void estimate(const std::vector<SampleSum>& sums);
 
+  // bdpt: light tracing's part of each pixel of film 0, kept apart from
+  // `sums` (the camera samples' own): its exact Σ X (XYZ) and Σ X² (linear
+  // sRGB) per pixel over every light subpath, one per sample counted
+  // (splat_statistics.h). Its mean adds to the pixel's, its variance
+  // (falling as 1 / Σ counts, not with the pixel's own count) to the
+  // pixel's error; the allocation and the predicted error take both
+  // (docs/adaptive-sampling.md, "Light tracing").
+  void set_splats(const std::vector<SampleSum>* xyz, const std::vector<SampleSum>* squares) {
+    splat_xyz_ = xyz, splat_sq_ = squares;
+  }
+  SplatStatistics splats() const;
+  // The last estimate's light-traced part of a pixel's squared relative error.
+  double splat_error2(size_t pixel) const { return vs_.empty() ? 0.0 : vs_[pixel]; }
+
  private:
   int width_, height_, films_;
   double threshold_;
@@ -131,6 +159,9 @@ class AdaptiveSampling {
   std::vector<uint64_t> rays_;
   std::vector<Coarse> coarse_;
   std::vector<double> w_;  // per batch relative variance (NaN: no estimate)
+  const std::vector<SampleSum>* splat_xyz_ = nullptr;
+  const std::vector<SampleSum>* splat_sq_ = nullptr;
+  std::vector<double> vs_;  // light tracing's relative variance of the pixel's mean (splats only)
   std::vector<float> error_;
   double image_error_ = INFINITY, planned_cost_ = 0;
   bool converged_ = false, out_of_budget_ = false;
