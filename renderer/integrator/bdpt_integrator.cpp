@@ -1,5 +1,6 @@
 #include "renderer/integrator/bdpt_integrator.h"
 #include "renderer/integrator/scene_wavelengths.h"
+#include "renderer/integrator/bdpt_subpath_rate.h"
 
 #include <algorithm>
 #include <cmath>
@@ -84,7 +85,8 @@ BdptIntegrator::BdptIntegrator(const Scene& scene, const RayTracer& tracer, cons
                                const SpectralContext& ctx, const EnvironmentMap* env_map, const CameraImportance& camera,
                                int max_depth)
     : scene_(scene), tracer_(tracer), lights_(lights), ctx_(ctx), emitters_(scene, lights, ctx, env_map),
-      camera_(camera), wavelengths_(scene_wavelengths(scene, std::vector<const EmissionSpectrum*>{ctx.emission}, &lights)), max_depth_(max_depth) {
+      camera_(camera), wavelengths_(scene_wavelengths(scene, std::vector<const EmissionSpectrum*>{ctx.emission}, &lights)), max_depth_(max_depth),
+      light_rate_(light_subpath_rate(scene)) {
   // The subpaths apply Beer–Lambert only: a scattering medium would lose its
   // scattered light without a word (docs/bdpt.md).
   for (const Material& m : scene.materials)
@@ -171,10 +173,13 @@ const ShadingPoint& BdptIntegrator::side_of(const Vertex& v, const Vec3f& w) con
 Spectral BdptIntegrator::light_factor(const Vertex& v, const Vec3f& w_out, float* pdf_wo) const {
   // f̂ · |w_out·ng|: the adjoint BSDF f*(wo, w_out) = f(w_out, wo) from
   // w_out's frame, its shading cosine, and Veach's correction.
+  if (pdf_wo) *pdf_wo = 0;
+  // An opaque surface sends nothing to the side opposite wo: 0 without
+  // shading that side (the value below would be 0 too, bitwise).
+  if (dot(w_out, v.ng) < 0 && !v.sh->bsdf.has_transmission()) return Spectral(0);
   const ShadingPoint& s = side_of(v, w_out);
   const Vec3f lo = s.frame.to_local(w_out), li = s.frame.to_local(v.wo);
   const bool crosses = dot(v.wo, s.ng) < 0;
-  if (pdf_wo) *pdf_wo = 0;
   if (!(lo.z > 0) || crosses != (li.z < 0) || li.z == 0) return Spectral(0);
   const float den = std::abs(dot(v.wo, v.ng));
   if (!(den > 0)) return Spectral(0);
@@ -589,17 +594,28 @@ float BdptIntegrator::mis_weight(Vertex* light, int s, Vertex* camera, int t, Ve
   cd[t - 1] = false;
   if (qs) ld[s - 1] = false;
   const bool delta_light = lit(0).type == Vertex::kLight && emitters_.is_delta(lit(0).light);
+  // Sparse light subpaths (bdpt_subpath_rate.h): the pdf of a strategy
+  // with s' >= 2 carries the rate q. rate(s'): q(s') / q(s), exactly 1
+  // when q = 1 (so those images stay bitwise as they were).
+  const float q = light_rate_, q_own = s >= 2 ? q : 1.0f;
+  auto rate = [&](int s_other) { return (s_other >= 2 ? q : 1.0f) / q_own; };
   // Power heuristic: Σ (p_i / p_s)² over the other strategies.
   float sum = 0, ri = 1;
   for (int i = t - 1; i > 0; --i) {
     ri *= ratio(cr[i], cf[i]);
-    if (!cd[i] && !cd[i - 1] && !cx[i - 1]) sum += ri * ri;
+    if (!cd[i] && !cd[i - 1] && !cx[i - 1]) {
+      const float r = ri * rate(s + t - i);
+      sum += r * r;
+    }
   }
   ri = 1;
   for (int i = s - 1; i >= 0; --i) {
     ri *= ratio(lr[i], lf[i]);
     const bool delta_before = i > 0 ? ld[i - 1] : delta_light;
-    if (!ld[i] && !delta_before && (i == 0 || !lx[i - 1])) sum += ri * ri;
+    if (!ld[i] && !delta_before && (i == 0 || !lx[i - 1])) {
+      const float r = ri * rate(i);
+      sum += r * r;
+    }
   }
   const float w = 1.0f / (1.0f + sum);
   return std::isfinite(w) ? w : 0.0f;
@@ -628,15 +644,17 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
   int nl = 0;
   {
     sampler.start_dimension(kLightBlock - 1);
-    float u[7];
+    float u[8];
     for (float& x : u) x = sampler.next();
+    // Sparse light subpaths: traced with probability light_rate_ (u[7]).
+    const bool traced = u[7] < light_rate_;
     BdptLights::Ref r;
     float pmf = 0;
     Vertex& l0 = lit[0];
     clear(l0);
     Vec3f dir;
     float pdf_dir = 0;
-    if (emitters_.choose(u[0], r, pmf) && emitters_.sample_Le(r, u[1], u[2], u[3], u[4], u[5], u[6], wl, E, l0.lp, dir, pdf_dir)) {
+    if (traced && emitters_.choose(u[0], r, pmf) && emitters_.sample_Le(r, u[1], u[2], u[3], u[4], u[5], u[6], wl, E, l0.lp, dir, pdf_dir)) {
       l0.type = Vertex::kLight;
       l0.light = r;
       l0.light_pmf = pmf;
@@ -681,6 +699,7 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
       Spectral c = connect(lit, s, cam, t, wl, E, sampler, rays, sampled, px, py, pdfs);
       if (c.is_black()) continue;
       if (!only) c *= mis_weight(lit, s, cam, t, sampled, pdfs);
+      if (s >= 2 && light_rate_ < 1) c *= 1.0f / light_rate_;  // its light subpath's probability
       // A path with a dispersive refraction keeps lane 0, 4× (see the header).
       if (cam[t - 1].hero || (s > 1 && lit[s - 1].hero)) c = hero_lane(c) * 4.0f;
       bool finite = true;

@@ -57,6 +57,10 @@ class BdptIntegrator {
     only_s_ = s;
     only_t_ = t;
   }
+  // The probability q of tracing a light subpath per camera sample
+  // (bdpt_subpath_rate.h; the constructor sets light_subpath_rate(scene)).
+  float light_rate() const { return light_rate_; }
+  void set_light_rate(float q) { light_rate_ = q; }
 
   struct Vertex;
 
@@ -98,6 +102,7 @@ class BdptIntegrator {
   WavelengthDistribution wavelengths_;
   int max_depth_;
   int only_s_ = -1, only_t_ = -1;
+  float light_rate_ = 1;
 };
 
 }  // namespace prism::render

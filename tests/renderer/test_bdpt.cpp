@@ -12,6 +12,7 @@
 
 #include "renderer/gltf/loader.h"
 #include "renderer/integrator/bdpt_integrator.h"
+#include "renderer/integrator/bdpt_subpath_rate.h"
 #include "renderer/integrator/path_integrator.h"
 #include "renderer/integrator/render_loop.h"
 #include "renderer/lights/environment_map.h"
@@ -96,6 +97,10 @@ struct Rig : test::D65Spectra {
     const CameraImportance imp(cam, size, size, lens);
     REQUIRE(imp.supported());
     bdpt = std::make_unique<BdptIntegrator>(scene, *tracer, *lights, ctx, env_map.get(), imp, depth);
+    // Every light-subpath strategy at full rate, so that these tests judge
+    // them as strongly on diffuse scenes as on glass; the sparse rate a
+    // diffuse scene gets by default has its own test.
+    bdpt->set_light_rate(1);
   }
   template <class I>
   Film render(const I& integrator, int spp, uint64_t seed, int threads = 0) const {
@@ -389,11 +394,16 @@ TEST_CASE("bdpt: light tracing's splats are bitwise the same for 1 and 2 threads
     REQUIRE(sums.size() == 1);
     return sums[0];
   };
-  const SampleSums one = sums_of(1, 0, 16), two = sums_of(2, 0, 16);
-  SampleSums split = sums_of(2, 0, 5);
-  split.add(sums_of(1, 5, 16));
-  CHECK(one.xyz == two.xyz);
-  CHECK(one.xyz == split.xyz);
+  for (const float rate : {1.0f, 0.3f}) {  // also with sparse light subpaths
+    INFO("light subpath rate " << rate);
+    rig.bdpt->set_light_rate(rate);
+    const SampleSums one = sums_of(1, 0, 16), two = sums_of(2, 0, 16);
+    SampleSums split = sums_of(2, 0, 5);
+    split.add(sums_of(1, 5, 16));
+    CHECK(one.xyz == two.xyz);
+    CHECK(one.xyz == split.xyz);
+  }
+  rig.bdpt->set_light_rate(1);
   // The splats are there: t = 1 alone gives a non-black image here.
   rig.bdpt->only_strategy(2, 1);
   const Film f = rig.render(*rig.bdpt, 4, 1);
@@ -575,6 +585,7 @@ TEST_CASE("bdpt: every strategy (s, t) alone, unweighted, is unbiased") {
       const CameraImportance imp(rig.camera_desc, 16, 16);
       BdptIntegrator one(rig.scene, *rig.tracer, *rig.lights, rig.ctx, nullptr, imp, depth);
       one.only_strategy(sl, t);
+      one.set_light_rate(1);
       agree_fn(
           [&](int spp, uint64_t seed) {
             Film hi = path_depth(depth, spp, seed), lo = path_depth(depth - 1, spp, seed);
@@ -810,4 +821,31 @@ TEST_CASE("bdpt: a thin-lens camera (depth of field) agrees with the path tracer
   // between them.
   agree_fn([&](int spp, uint64_t seed) { return rig.render(*rig.path, spp, seed); },
            [&](int spp, uint64_t seed) { return rig.render(*rig.bdpt, spp, seed); }, 16, 256, 512, 8, 5, 4);
+}
+
+// Sparse light subpaths (bdpt_subpath_rate.h): where no material focuses
+// light, a light subpath is traced with probability q per camera sample and
+// its strategies count 1/q, their MIS weights with q in their pdfs. The
+// rule picks q from the materials; a spot light over a diffuse floor and
+// box (light tracing carries much of the floor's direct light) at q = 0.25
+// agrees with the path tracer per 8×8 block.
+TEST_CASE("bdpt: sparse light subpaths (rate q < 1) agree with the path tracer") {
+  Rig rig;
+  floor_and_box(rig.scene, true);
+  rig.scene.lights.push_back(spot_over_box());
+  CHECK(light_subpath_rate(rig.scene) == kSparseRate);
+  {
+    Scene with = rig.scene;
+    Material metal = diffuse(0.9f, 0.9f, 0.9f);
+    metal.metallic = 1, metal.roughness = 0.2f;
+    with.materials.push_back(metal);
+    CHECK(light_subpath_rate(with) == 1.0f);  // a smooth metal
+    with.materials.back() = glass(1.5f);
+    CHECK(light_subpath_rate(with) == 1.0f);  // smooth glass
+    with.materials.back().roughness = 0.5f;
+    CHECK(light_subpath_rate(with) == kSparseRate);  // frosted glass
+  }
+  rig.build(false, 0, camera_at({0.4f, 1.6f, 2.0f}, {-0.3f, 0.2f, -0.2f}, 0.6f), 16, 5);
+  rig.bdpt->set_light_rate(0.25f);
+  agree(rig, 128, 384, 8);
 }
