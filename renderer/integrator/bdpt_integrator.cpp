@@ -26,6 +26,7 @@ inline Spectral beer_lambert(const Spectral& sigma, float t) {
 inline Spectral hero_lane(const Spectral& f) { return Spectral(f[0], 0, 0, 0); }
 
 constexpr uint32_t kCameraBlock = 1, kLightBlock = 1000, kConnectBlock = 2000, kLensBlock = 3000;
+constexpr uint32_t kRateBlock = kLightBlock - 2;  // whether a sparse light subpath is traced
 
 }  // namespace
 
@@ -79,6 +80,7 @@ struct BdptIntegrator::Vertex {
 
 struct BdptIntegrator::Walk {
   std::vector<Vertex> camera, light;
+  Vertex sampled;  // the s = 1 / t = 1 strategies' own vertex (connect() clears it)
 };
 
 BdptIntegrator::BdptIntegrator(const Scene& scene, const RayTracer& tracer, const LightSet& lights,
@@ -642,19 +644,24 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
 
   // The light subpath.
   int nl = 0;
-  {
+  // Sparse light subpaths (bdpt_subpath_rate.h): traced with probability
+  // light_rate_, by a number of its own block (drawn only when it is < 1).
+  bool traced = true;
+  if (light_rate_ < 1) {
+    sampler.start_dimension(kRateBlock);
+    traced = sampler.next() < light_rate_;
+  }
+  if (traced) {
     sampler.start_dimension(kLightBlock - 1);
-    float u[8];
+    float u[7];
     for (float& x : u) x = sampler.next();
-    // Sparse light subpaths: traced with probability light_rate_ (u[7]).
-    const bool traced = u[7] < light_rate_;
     BdptLights::Ref r;
     float pmf = 0;
     Vertex& l0 = lit[0];
     clear(l0);
     Vec3f dir;
     float pdf_dir = 0;
-    if (traced && emitters_.choose(u[0], r, pmf) && emitters_.sample_Le(r, u[1], u[2], u[3], u[4], u[5], u[6], wl, E, l0.lp, dir, pdf_dir)) {
+    if (emitters_.choose(u[0], r, pmf) && emitters_.sample_Le(r, u[1], u[2], u[3], u[4], u[5], u[6], wl, E, l0.lp, dir, pdf_dir)) {
       l0.type = Vertex::kLight;
       l0.light = r;
       l0.light_pmf = pmf;
@@ -683,7 +690,7 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
 
   // Every strategy.
   const CmfTable& cmf = CmfTable::get();
-  Vertex sampled;
+  Vertex& sampled = walk.sampled;
   // s = 1 samples its own light vertex: it runs even when the light
   // subpath did not start (an aimed direction a one-sided lamp does not
   // emit into, bdpt_lights.h), or its weight would be missing there.

@@ -21,8 +21,13 @@
 // reproducible. One uplift channel, one illuminant; perspective cameras,
 // pinhole or thin lens (camera_importance.h).
 //
+// Where no material can focus light, a light subpath is traced for only a
+// share q of the camera samples, its strategies weighted with q in their
+// pdfs (bdpt_subpath_rate.h).
+//
 // Determinism: all random numbers from the sample's PixelSampler, in
-// fixed dimension blocks (camera bounce k: 1 + k, light subpath: 1000 + k,
+// fixed dimension blocks (camera bounce k: 1 + k, whether a sparse light
+// subpath is traced: 998, light subpath: 999 and 1000 + k,
 // the s = 1 connection to camera vertex t: 2000 + t, the aperture point
 // of light vertex s's connection to a lens: 3000 + s).
 #include <cstdint>
