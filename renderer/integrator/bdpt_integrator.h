@@ -64,8 +64,9 @@ class BdptIntegrator {
   }
   // The probability q of tracing a light subpath per camera sample
   // (bdpt_subpath_rate.h; the constructor sets light_subpath_rate(scene)).
+  // Outside (0, 1]: 1 (q = 0 would leave the strategies s >= 2 unsampled).
   float light_rate() const { return light_rate_; }
-  void set_light_rate(float q) { light_rate_ = q; }
+  void set_light_rate(float q) { light_rate_ = q > 0 && q < 1 ? q : 1.0f; }
 
   struct Vertex;
 
