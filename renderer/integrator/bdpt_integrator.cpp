@@ -1,5 +1,6 @@
 #include "renderer/integrator/bdpt_integrator.h"
 #include "renderer/integrator/scene_wavelengths.h"
+#include "renderer/integrator/bdpt_subpath_rate.h"
 
 #include <algorithm>
 #include <cmath>
@@ -29,6 +30,7 @@ inline void hero_lanes(SpectrumBundle<Max>& f) {
 }
 
 constexpr uint32_t kCameraBlock = 1, kLightBlock = 1000, kConnectBlock = 2000, kLensBlock = 3000;
+constexpr uint32_t kRateBlock = kLightBlock - 2;  // whether a sparse light subpath is traced
 
 }  // namespace
 
@@ -87,6 +89,7 @@ struct BdptIntegrator::Walk {
   std::vector<Vertex> camera, light;
   std::vector<BdptLanes::Bsdfs> bsdfs;  // proxy sampling: 4 per vertex, camera then light
   bool slots = false;                    // the vertices point into bsdfs
+  Vertex sampled;  // the s = 1 / t = 1 strategies' own vertex (connect() clears it)
 };
 
 namespace {
@@ -108,7 +111,8 @@ BdptIntegrator::BdptIntegrator(const Scene& scene, const RayTracer& tracer, std:
                                const CameraImportance& camera, int max_depth, bool proxy_sampling)
     : scene_(scene), tracer_(tracer), lanes_(scene, std::move(channels), std::move(illuminants), proxy_sampling),
       lights_(lanes_.lights(0)), ctx_(first_context(lanes_)), emitters_(scene, lights_, ctx_, env_map),
-      camera_(camera), wavelengths_(scene_wavelengths(scene, lanes_.illuminant_spectra(), &lights_)), max_depth_(max_depth) {
+      camera_(camera), wavelengths_(scene_wavelengths(scene, lanes_.illuminant_spectra(), &lights_)), max_depth_(max_depth),
+      light_rate_(light_subpath_rate(scene)) {
   // The subpaths apply Beer–Lambert only: a scattering medium would lose its
   // scattered light without a word (docs/bdpt.md).
   for (const Material& m : scene.materials)
@@ -210,11 +214,14 @@ const GltfBsdf& BdptIntegrator::bsdf_of(const Vertex& v, const Vec3f& w, int c) 
 ChannelSpectra BdptIntegrator::light_factor(const Vertex& v, const Vec3f& w_out, float* pdf_wo) const {
   // f̂ · |w_out·ng|: the adjoint BSDF f*(wo, w_out) = f(w_out, wo) from
   // w_out's frame, its shading cosine, and Veach's correction.
+  if (pdf_wo) *pdf_wo = 0;
+  ChannelSpectra f = lanes_.channels_of(Spectral(0));
+  // An opaque surface sends nothing to the side opposite wo: 0 without
+  // shading that side (the value below would be 0 too, bitwise).
+  if (dot(w_out, v.ng) < 0 && !v.sh->bsdf.has_transmission()) return f;
   const ShadingPoint& s = side_of(v, w_out);
   const Vec3f lo = s.frame.to_local(w_out), li = s.frame.to_local(v.wo);
   const bool crosses = dot(v.wo, s.ng) < 0;
-  if (pdf_wo) *pdf_wo = 0;
-  ChannelSpectra f = lanes_.channels_of(Spectral(0));
   if (!(lo.z > 0) || crosses != (li.z < 0) || li.z == 0) return f;
   const float den = std::abs(dot(v.wo, v.ng));
   if (!(den > 0)) return f;
@@ -677,17 +684,28 @@ float BdptIntegrator::mis_weight(Vertex* light, int s, Vertex* camera, int t, Ve
   cd[t - 1] = false;
   if (qs) ld[s - 1] = false;
   const bool delta_light = lit(0).type == Vertex::kLight && emitters_.is_delta(lit(0).light);
+  // Sparse light subpaths (bdpt_subpath_rate.h): the pdf of a strategy
+  // with s' >= 2 carries the rate q. rate(s'): q(s') / q(s), exactly 1
+  // when q = 1 (so those images stay bitwise as they were).
+  const float q = light_rate_, q_own = s >= 2 ? q : 1.0f;
+  auto rate = [&](int s_other) { return (s_other >= 2 ? q : 1.0f) / q_own; };
   // Power heuristic: Σ (p_i / p_s)² over the other strategies.
   float sum = 0, ri = 1;
   for (int i = t - 1; i > 0; --i) {
     ri *= ratio(cr[i], cf[i]);
-    if (!cd[i] && !cd[i - 1] && !cx[i - 1]) sum += ri * ri;
+    if (!cd[i] && !cd[i - 1] && !cx[i - 1]) {
+      const float r = ri * rate(s + t - i);
+      sum += r * r;
+    }
   }
   ri = 1;
   for (int i = s - 1; i >= 0; --i) {
     ri *= ratio(lr[i], lf[i]);
     const bool delta_before = i > 0 ? ld[i - 1] : delta_light;
-    if (!ld[i] && !delta_before && (i == 0 || !lx[i - 1])) sum += ri * ri;
+    if (!ld[i] && !delta_before && (i == 0 || !lx[i - 1])) {
+      const float r = ri * rate(i);
+      sum += r * r;
+    }
   }
   const float w = 1.0f / (1.0f + sum);
   return std::isfinite(w) ? w : 0.0f;
@@ -728,7 +746,14 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
 
   // The light subpath.
   int nl = 0;
-  {
+  // Sparse light subpaths (bdpt_subpath_rate.h): traced with probability
+  // light_rate_, by a number of its own block (drawn only when it is < 1).
+  bool traced = true;
+  if (light_rate_ < 1) {
+    sampler.start_dimension(kRateBlock);
+    traced = sampler.next() < light_rate_;
+  }
+  if (traced) {
     sampler.start_dimension(kLightBlock - 1);
     float u[7];
     for (float& x : u) x = sampler.next();
@@ -772,7 +797,7 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
 
   // Every strategy.
   const CmfTable& cmf = CmfTable::get();
-  Vertex sampled;
+  Vertex& sampled = walk.sampled;
   // s = 1 samples its own light vertex: it runs even when the light
   // subpath did not start (an aimed direction a one-sided lamp does not
   // emit into, bdpt_lights.h), or its weight would be missing there.
@@ -788,6 +813,7 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
       LaneSpectra c = connect(lit, s, cam, t, wl, E, sampler, rays, sampled, px, py, pdfs);
       if (c.is_black()) continue;
       if (!only) c *= mis_weight(lit, s, cam, t, sampled, pdfs);
+      if (s >= 2 && light_rate_ < 1) c *= 1.0f / light_rate_;  // its light subpath's probability
       // A path with a dispersive refraction keeps lane 0, 4× (see the header).
       const bool hero = cam[t - 1].hero || (s > 1 && lit[s - 1].hero);
       for (int i = 0; i < lanes; ++i) {

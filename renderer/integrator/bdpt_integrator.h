@@ -26,8 +26,13 @@
 // throughput on both subpaths, its own splats; with one lane it is the
 // single-spectrum integrator of `prism render`.
 //
+// Where no material can focus light, a light subpath is traced for only a
+// share q of the camera samples, its strategies weighted with q in their
+// pdfs (bdpt_subpath_rate.h).
+//
 // Determinism: all random numbers from the sample's PixelSampler, in
-// fixed dimension blocks (camera bounce k: 1 + k, light subpath: 1000 + k,
+// fixed dimension blocks (camera bounce k: 1 + k, whether a sparse light
+// subpath is traced: 998, light subpath: 999 and 1000 + k,
 // the s = 1 connection to camera vertex t: 2000 + t, the aperture point
 // of light vertex s's connection to a lens: 3000 + s).
 #include <cstdint>
@@ -72,6 +77,11 @@ class BdptIntegrator {
     only_s_ = s;
     only_t_ = t;
   }
+  // The probability q of tracing a light subpath per camera sample
+  // (bdpt_subpath_rate.h; the constructor sets light_subpath_rate(scene)).
+  // Outside (0, 1]: 1 (q = 0 would leave the strategies s >= 2 unsampled).
+  float light_rate() const { return light_rate_; }
+  void set_light_rate(float q) { light_rate_ = q > 0 && q < 1 ? q : 1.0f; }
 
   struct Vertex;
 
@@ -123,6 +133,7 @@ class BdptIntegrator {
   WavelengthDistribution wavelengths_;
   int max_depth_;
   int only_s_ = -1, only_t_ = -1;
+  float light_rate_ = 1;
 };
 
 }  // namespace prism::render
