@@ -8,29 +8,29 @@
 namespace prism::render {
 
 SplatBuffer::SplatBuffer(int width, int height, int films, const double* xyz_to_rgb)
-    : width_(width), height_(height), films_(films), squares_(xyz_to_rgb != nullptr && films == 1) {
+    : width_(width), height_(height), films_(films), squares_(xyz_to_rgb != nullptr) {
   if (squares_) std::copy(xyz_to_rgb, xyz_to_rgb + 9, m_);
 }
 
 void SplatBuffer::allocate() {
   const size_t pixels = size_t(width_) * size_t(height_);
   xyz_.assign(pixels * size_t(films_) * 3, 0);
-  if (squares_) sq_.assign(pixels * 3, 0);
+  if (squares_) sq_.assign(pixels * size_t(films_) * 3, 0);
 }
 
 void SplatBuffer::close_subpath() {
   // A subpath splats at most once per light vertex (≤ max depth + 1):
-  // group by pixel in place, in the order the splats came (the same
-  // doubles for any thread).
+  // group by pixel and film in place, in the order the splats came (the
+  // same doubles for any thread).
   for (size_t i = 0; i < open_.size(); ++i) {
-    if (open_[i].pixel == SIZE_MAX) continue;
+    if (open_[i].slot == SIZE_MAX) continue;
     double x[3] = {open_[i].xyz[0], open_[i].xyz[1], open_[i].xyz[2]};
     for (size_t j = i + 1; j < open_.size(); ++j)
-      if (open_[j].pixel == open_[i].pixel) {
+      if (open_[j].slot == open_[i].slot) {
         for (int c = 0; c < 3; ++c) x[c] += open_[j].xyz[c];
-        open_[j].pixel = SIZE_MAX;
+        open_[j].slot = SIZE_MAX;
       }
-    SampleSum* q = &sq_[open_[i].pixel * 3];
+    SampleSum* q = &sq_[open_[i].slot * 3];
     for (int r = 0; r < 3; ++r) {
       const double v = m_[r * 3] * x[0] + m_[r * 3 + 1] * x[1] + m_[r * 3 + 2] * x[2];
       q[r] += to_fixed(v * v);
@@ -45,7 +45,7 @@ struct SplatFilm::Threads {
   double m[9] = {};
   tbb::enumerable_thread_specific<SplatBuffer> buffers;
   Threads(int w, int h, int n, const double* xyz_to_rgb)
-      : width(w), height(h), films(n), squares(xyz_to_rgb != nullptr && n == 1),
+      : width(w), height(h), films(n), squares(xyz_to_rgb != nullptr),
         buffers([this] { return SplatBuffer(width, height, films, squares ? m : nullptr); }) {
     if (squares) std::copy(xyz_to_rgb, xyz_to_rgb + 9, m);
   }
@@ -69,7 +69,7 @@ void SplatFilm::flush_into(std::vector<SampleSum>& sum, std::vector<SampleSum>* 
     }
     if (squares && threads_->squares) {
       std::vector<SampleSum>& q = b.squares();
-      for (size_t i = 0; i < pixels * 3; ++i) (*squares)[i] += q[i], q[i] = 0;
+      for (size_t i = 0; i < pixels * size_t(threads_->films) * 3; ++i) (*squares)[i] += q[i], q[i] = 0;
     }
   }
 }

@@ -15,8 +15,7 @@
 //
 // Compare's channels × illuminants (bdpt_lanes.h) splat into one film
 // each: the buffer is pixel-major, then film, then XYZ, the running sums'
-// layout. Squares are kept for one film only (adaptive bdpt renders one
-// lane).
+// layout, and the squares likewise (pixel, film, R², G², B²).
 #include <memory>
 #include <vector>
 
@@ -27,31 +26,32 @@ namespace prism::render {
 class SplatBuffer {
  public:
   // films: compare's channels × illuminants (one splat film each).
-  // xyz_to_rgb (row-major 3×3, copied; films = 1 only): keep the squares
-  // (adaptive sampling); null: not.
+  // xyz_to_rgb (row-major 3×3, copied): keep the squares (adaptive
+  // sampling); null: not.
   SplatBuffer(int width, int height, int films = 1, const double* xyz_to_rgb = nullptr);
   // Continuous pixel coordinates (0,0 the top-left corner); outside: ignored.
   void add(float px, float py, const double xyz[3], int film = 0) {
     const int x = int(px), y = int(py);
     if (!(px >= 0) || !(py >= 0) || x >= width_ || y >= height_) return;
     if (xyz_.empty()) allocate();
-    const size_t p = size_t(y) * size_t(width_) + size_t(x);
-    SampleSum* s = &xyz_[(p * size_t(films_) + size_t(film)) * 3];
+    const size_t slot = (size_t(y) * size_t(width_) + size_t(x)) * size_t(films_) + size_t(film);
+    SampleSum* s = &xyz_[slot * 3];
     for (int c = 0; c < 3; ++c) s[c] += to_fixed(xyz[c]);
-    if (squares_) open_.push_back({p, {xyz[0], xyz[1], xyz[2]}});
+    if (squares_) open_.push_back({slot, {xyz[0], xyz[1], xyz[2]}});
   }
-  // Squares on: the current light subpath's splats, summed per pixel, squared into squares().
+  // Squares on: the current light subpath's splats, summed per pixel and
+  // film, squared into squares().
   void end_subpath() {
     if (!open_.empty()) close_subpath();
   }
   bool empty() const { return xyz_.empty(); }
   // Pixel-major, then film, then XYZ (the render loop's running sums' layout).
   std::vector<SampleSum>& sums() { return xyz_; }
-  std::vector<SampleSum>& squares() { return sq_; }  // per pixel R², G², B² (squares on)
+  std::vector<SampleSum>& squares() { return sq_; }  // per pixel and film R², G², B² (squares on)
 
  private:
   struct Open {
-    size_t pixel;
+    size_t slot;  // pixel · films + film
     double xyz[3];
   };
   void allocate();
@@ -66,14 +66,14 @@ class SplatBuffer {
 
 class SplatFilm {
  public:
-  // films, xyz_to_rgb: as for SplatBuffer (squares for adaptive sampling, one film), or null.
+  // films, xyz_to_rgb: as for SplatBuffer (squares for adaptive sampling), or null.
   SplatFilm(int width, int height, int films = 1, const double* xyz_to_rgb = nullptr);
   ~SplatFilm();
   // The calling thread's buffer.
   SplatBuffer& local();
   // Adds every buffer into `sum` (pixel-major, the films of XYZ per pixel,
-  // splat film i into film i) and, with squares, into `squares` (per pixel
-  // R², G², B²), and clears them.
+  // splat film i into film i) and, with squares, into `squares` (the same
+  // layout: R², G², B² per pixel and film), and clears them.
   void flush_into(std::vector<SampleSum>& sum, std::vector<SampleSum>* squares = nullptr);
 
  private:

@@ -25,7 +25,7 @@ double AdaptiveSampling::cost_per_sample(size_t p) const {
 SplatStatistics AdaptiveSampling::splats() const {
   SplatStatistics st;
   if (!splat_xyz_) return st;
-  st.xyz = splat_xyz_, st.squares = splat_sq_, st.pixels = count_.size();
+  st.xyz = splat_xyz_, st.squares = splat_sq_, st.pixels = count_.size(), st.films = size_t(films_);
   for (uint32_t c : count_) st.subpaths += c;
   return st;
 }
@@ -41,12 +41,14 @@ void AdaptiveSampling::estimate(const std::vector<SampleSum>& sums) {
   auto rgb = [&](const double* xyz, double* out) {
     for (int r = 0; r < 3; ++r) out[r] = m_[r * 3] * xyz[0] + m_[r * 3 + 1] * xyz[1] + m_[r * 3 + 2] * xyz[2];
   };
-  // Light tracing's part (film 0): its mean and variance per pixel.
+  // Light tracing's part: its mean and variance per pixel and film.
   const SplatStatistics st = splats();
   std::vector<double> splat_mean, splat_var;
   if (st.any()) {
-    splat_mean.resize(pixels * 3), splat_var.resize(pixels * 3);
-    for (size_t p = 0; p < pixels; ++p) st.pixel(p, m_, &splat_mean[p * 3], &splat_var[p * 3]);
+    splat_mean.resize(pixels * n * 3), splat_var.resize(pixels * n * 3);
+    for (size_t p = 0; p < pixels; ++p)
+      for (size_t f = 0; f < n; ++f)
+        st.pixel(p, f, m_, &splat_mean[(p * n + f) * 3], &splat_var[(p * n + f) * 3]);
     vs_.assign(pixels, 0.0);
   } else {
     vs_.clear();
@@ -60,7 +62,7 @@ void AdaptiveSampling::estimate(const std::vector<SampleSum>& sums) {
         for (int k = 0; k < 3; ++k) xyz[k] = from_fixed(sums[(p * n + f) * 3 + size_t(k)]) / double(count_[p]);
         rgb(xyz, c);
         for (int k = 0; k < 3; ++k)
-          mean_img[f * 3 + size_t(k)] += (c[k] + (f == 0 && st.any() ? splat_mean[p * 3 + size_t(k)] : 0.0)) / double(pixels);
+          mean_img[f * 3 + size_t(k)] += (c[k] + (st.any() ? splat_mean[(p * n + f) * 3 + size_t(k)] : 0.0)) / double(pixels);
       }
   double total = 0;
   bool all = true;
@@ -85,8 +87,8 @@ void AdaptiveSampling::estimate(const std::vector<SampleSum>& sums) {
       }
       rgb(closed, s);
       rgb(whole, mean);
-      if (f == 0 && st.any())  // the pixel's value: camera part + light-traced part
-        for (int k = 0; k < 3; ++k) mean[k] += splat_mean[p * 3 + size_t(k)];
+      if (st.any())  // the pixel's value: camera part + light-traced part
+        for (int k = 0; k < 3; ++k) mean[k] += splat_mean[i + size_t(k)];
       // Relative variance of the pixel's mean at a level: the variance of
       // its batch means over their number (batches taken as independent).
       auto relvar = [&](int l) {
@@ -118,16 +120,17 @@ void AdaptiveSampling::estimate(const std::vector<SampleSum>& sums) {
         v *= std::pow(ratio, -std::log(nb_level) / std::log(4.0));
       }
       w = std::max(w, v * N / kBatch);  // per batch of kBatch, as the allocation takes it
-      if (f == 0 && st.any()) {
-        // Light tracing's relative variance, against the same denominators.
+      if (st.any()) {
+        // Light tracing's relative variance, against the same denominators
+        // (the largest of any film, as w).
         double vs = 0;
         for (int k = 0; k < 3; ++k) {
-          const double img = mean_img[size_t(k)];
+          const double img = mean_img[f * 3 + size_t(k)];
           if (!(img > 0)) continue;
           const double den = std::max(mean[k], kDarkFloor * img);
-          vs += splat_var[p * 3 + size_t(k)] / (den * den) / 3;
+          vs += splat_var[i + size_t(k)] / (den * den) / 3;
         }
-        vs_[p] = vs;
+        vs_[p] = std::max(vs_[p], vs);
       }
     }
     w_[p] = w;

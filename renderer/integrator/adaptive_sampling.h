@@ -134,9 +134,10 @@ class AdaptiveSampling {
   // Recomputes error() and image_error() (plan() does it first).
   void estimate(const std::vector<SampleSum>& sums);
 
-  // bdpt: light tracing's part of each pixel of film 0, kept apart from
-  // `sums` (the camera samples' own): its exact Σ X (XYZ) and Σ X² (linear
-  // sRGB) per pixel over every light subpath, one per sample counted
+  // bdpt: light tracing's part of each pixel of every film, kept apart from
+  // `sums` (the camera samples' own; the same layout): its exact Σ X (XYZ)
+  // and Σ X² (linear sRGB) per pixel and film over every light subpath, one
+  // per sample counted; with several films the largest relative variance counts
   // (splat_statistics.h). Its mean adds to the pixel's, its variance
   // (falling as 1 / Σ counts, not with the pixel's own count) to the
   // pixel's error; the allocation and the predicted error take both

@@ -29,8 +29,9 @@ constexpr uint32_t kCameraDims = 0;
 
 // Means of the exact sums (renderer/film/sample_sums.h) over `spp` samples,
 // or over each pixel's own count (adaptive renders).
-// splats (adaptive bdpt): light tracing's sums kept apart, film 0's
-// light-traced part P · Σ X / N over all N samples (splat_statistics.h).
+// splats (adaptive bdpt): light tracing's sums kept apart (the layout of
+// `sum`), each film's light-traced part P · Σ X / N over all N samples
+// (splat_statistics.h).
 std::vector<Film> films_of(const std::vector<SampleSum>& sum, int n, int width, int height, int spp,
                            const std::vector<SampleSum>& coverage = {}, const std::vector<SampleSum>& catcher = {},
                            const std::vector<uint32_t>* counts = nullptr,
@@ -56,15 +57,15 @@ std::vector<Film> films_of(const std::vector<SampleSum>& sum, int n, int width, 
       for (int c = 0; c < 3; ++c) {
         const size_t k = (p * size_t(n) + size_t(i)) * 3 + size_t(c);
         float& out = films[size_t(i)].xyz[p * 3 + size_t(c)];
-        if (!splats || i > 0) {
+        if (!splats) {
           out = d > 0 ? float(from_fixed(sum[k]) / d) : 0.0f;
         } else if (uint64_t(count(p)) * pixels == total) {
           // The pixel has the image's mean count: the one sum a fixed
           // render divides (bitwise that render where every pixel has it).
-          out = d > 0 ? float(from_fixed(sum[k] + (*splats)[p * 3 + size_t(c)]) / d) : 0.0f;
+          out = d > 0 ? float(from_fixed(sum[k] + (*splats)[k]) / d) : 0.0f;
         } else {
           const double cam = d > 0 ? from_fixed(sum[k]) / d : 0.0;
-          out = float(cam + (total > 0 ? from_fixed((*splats)[p * 3 + size_t(c)]) * double(pixels) / double(total) : 0.0));
+          out = float(cam + (total > 0 ? from_fixed((*splats)[k]) * double(pixels) / double(total) : 0.0));
         }
       }
   }
@@ -185,7 +186,7 @@ struct PixelScratch {
 // Every film (channel × illuminant) and the optional spectral films. The
 // pixel's sums of the pass are added to `acc` once (the same integers:
 // integer addition is associative). bdpt: its splats go to j.splats (no
-// alpha, spectral films or batches).
+// alpha or spectral films; adaptive: each subpath's squares closed).
 template <class I>
 [[gnu::noinline]] void all_film_samples(const PixelJob<I>& j, int n, std::vector<SpectralFilm>* spectral,
                                         PixelScratch& sc, uint64_t& rays, SampleSum* acc, SampleSum* coverage,
@@ -201,6 +202,7 @@ template <class I>
     const Ray ray = camera_sample(j, sampler, wl, k);
     if constexpr (kBidirectional<I>) {
       j.integrator.radiance(ray, wl, sampler, rays, sc.L.data(), *j.splats);
+      if (sq) j.splats->end_subpath();  // adaptive: the subpath's Σ X² (splat_film.h)
     } else if (coverage) {
       AlphaSample a;
       j.integrator.radiance(ray, wl, sampler, rays, sc.L.data(), &a);
@@ -230,8 +232,8 @@ template <class I>
 }
 
 // render_passes for either integrator; splats: BdptIntegrator's (a splat
-// film per film; no alpha or spectral films). Adaptive bdpt (one film)
-// keeps the splats apart from the camera samples' sums (splat_statistics.h).
+// film per film; no alpha or spectral films). Adaptive bdpt keeps the
+// splats apart from the camera samples' sums (splat_statistics.h).
 template <class Integrator>
 std::vector<Film> render_passes_of(const Integrator& integrator, const Camera& camera, const RenderSettings& s,
                                    const PassControl& control, RenderStats& stats, PassReport& report,
@@ -262,10 +264,9 @@ std::vector<Film> render_passes_of(const Integrator& integrator, const Camera& c
   std::unique_ptr<SplatFilm> adaptive_splats;
   std::vector<SampleSum> splat_sum, splat_sq;
   if (adapt && splats) {
-    if (n != 1) throw std::invalid_argument("render_passes: adaptive bdpt renders one film");
-    adaptive_splats = std::make_unique<SplatFilm>(s.width, s.height, 1, adapt->xyz_to_rgb());
+    adaptive_splats = std::make_unique<SplatFilm>(s.width, s.height, n, adapt->xyz_to_rgb());
     splats = adaptive_splats.get();
-    splat_sum.assign(size_t(s.width) * size_t(s.height) * 3, 0);
+    splat_sum.assign(size_t(s.width) * size_t(s.height) * size_t(n) * 3, 0);
     splat_sq.assign(splat_sum.size(), 0);
     adapt->set_splats(&splat_sum, &splat_sq);
   }
@@ -356,10 +357,7 @@ std::vector<Film> render_passes_of(const Integrator& integrator, const Camera& c
           const int a0 = int(count), a1 = a0 + int(adapt->add(size_t(pixel)));
           const uint64_t rays0 = local_rays;
           const PixelJob<Integrator> job{integrator, camera, cmf, s.seed, x, y, pixel, a0, a1, splat_buffer};
-          if constexpr (kBidirectional<Integrator>)
-            one_film_samples<Integrator, true>(job, local_rays, acc, adapt->squares(size_t(pixel)),
-                                               adapt->carry(size_t(pixel)), adapt->xyz_to_rgb(), adapt->coarse(size_t(pixel)));
-          else if (n == 1 && !control.alpha)
+          if (n == 1 && !control.alpha)
             one_film_samples<Integrator, true>(job, local_rays, acc, adapt->squares(size_t(pixel)),
                                                adapt->carry(size_t(pixel)), adapt->xyz_to_rgb(), adapt->coarse(size_t(pixel)));
           else
@@ -451,7 +449,7 @@ std::vector<Film> render_passes_of(const Integrator& integrator, const Camera& c
   if (control.sums) {
     // Adaptive renders are whole (no first_sample): their sums are not a part's.
     if (adaptive_splats)
-      for (size_t i = 0; i < splat_sum.size(); ++i) sum[(i / 3) * size_t(n) * 3 + i % 3] += splat_sum[i];
+      for (size_t i = 0; i < splat_sum.size(); ++i) sum[i] += splat_sum[i];
     control.sums->clear();
     if (n == 1) {
       // One film: the running sums already are a SampleSums' layout (no
@@ -483,11 +481,7 @@ std::vector<Film> render_passes(const BdptIntegrator& integrator, const Camera& 
   // One line each for what light tracing's splats do not feed (docs/bdpt.md).
   if (control.spectral) throw Error("--integrator bdpt: spectral films (--spectral) are not supported");
   if (control.alpha) throw Error("--integrator bdpt: film alpha is not supported");
-  const int lanes = integrator.channels() * integrator.illuminants();
-  if (s.noise_threshold > 0 && lanes > 1)
-    throw Error("--integrator bdpt: adaptive sampling (--noise-threshold) renders one channel under one illuminant; "
-                "compare several with --integrator path, or without --noise-threshold");
-  SplatFilm splats(s.width, s.height, lanes);
+  SplatFilm splats(s.width, s.height, integrator.channels() * integrator.illuminants());
   return render_passes_of(integrator, camera, s, control, stats, report, &splats);
 }
 

@@ -93,9 +93,9 @@ std::vector<Film> render_passes(const MultiChannelPathIntegrator& integrator, co
 
 // The same with bidirectional path tracing (bdpt_integrator.h): one film per
 // lane (channel × illuminant), light tracing's splats into each; throws
-// prism::Error (one line) for spectral films, alpha, and adaptive sampling
-// of several lanes. Adaptive (one lane): light tracing's splats kept apart
-// and counted over the image's mean count (splat_statistics.h).
+// prism::Error (one line) for spectral films or alpha. Adaptive: light
+// tracing's splats kept apart per lane and counted over the image's mean
+// count (splat_statistics.h).
 class BdptIntegrator;
 std::vector<Film> render_passes(const BdptIntegrator& integrator, const Camera& camera,
                                 const RenderSettings& settings, const PassControl& control, RenderStats& stats,

@@ -24,14 +24,16 @@
 namespace prism::render {
 
 struct SplatStatistics {
-  const std::vector<SampleSum>* xyz = nullptr;      // Σ_i X_ij, XYZ, pixel-major
-  const std::vector<SampleSum>* squares = nullptr;  // Σ_i X_ij², linear sRGB, pixel-major
+  const std::vector<SampleSum>* xyz = nullptr;      // Σ_i X_ij, XYZ, pixel-major, then film
+  const std::vector<SampleSum>* squares = nullptr;  // Σ_i X_ij², linear sRGB, likewise
   uint64_t subpaths = 0;                            // N
   size_t pixels = 0;                                // P
+  size_t films = 1;                                 // compare's lanes
 
   bool any() const { return xyz != nullptr && subpaths > 0; }
-  // Pixel p's S_p in linear sRGB (m: XYZ → RGB, row-major) and Var S_p per channel.
-  void pixel(size_t p, const double* m, double mean[3], double var[3]) const;
+  // Pixel p's S_p of film f in linear sRGB (m: XYZ → RGB, row-major) and
+  // Var S_p per channel.
+  void pixel(size_t p, size_t f, const double* m, double mean[3], double var[3]) const;
 };
 
 }  // namespace prism::render

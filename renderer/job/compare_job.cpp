@@ -378,9 +378,6 @@ CompareRenders render_compare(const CompareOptions& options) {
   if (ref == channels.size()) throw Error("--reference: '" + reference + "' is not one of the channels");
   if (o.base.integrator == "bdpt" && !o.base.spectral.empty())  // before the folder is made
     throw Error("compare --integrator bdpt: --spectral is not supported");
-  // Adaptive bdpt keeps light tracing's squares for one film (docs/bdpt.md).
-  if (o.base.integrator == "bdpt" && o.base.settings.noise_threshold > 0 && names.size() * ils.size() > 1)
-    throw Error("compare --integrator bdpt --noise-threshold: one channel under one illuminant (--channels, --illuminant)");
 
   // A truth channel is only truth where the scene has measured materials
   // (extras "prism:reflectance"); elsewhere it is the moment channel and

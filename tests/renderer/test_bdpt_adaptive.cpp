@@ -224,6 +224,33 @@ TEST_CASE("bdpt: adaptive sampling is bitwise the same for 1 and 2 threads, and 
   const Film all = rig.render(PointBall::settings(32, 5, 1e-9), ra);
   REQUIRE(ra.spp_min == 32);
   CHECK(std::memcmp(fixed.xyz.data(), all.xyz.data(), fixed.xyz.size() * sizeof(float)) == 0);
+  // compare's lanes (D65 and A on one set of subpaths, bdpt_lanes.h): each
+  // lane's splats kept apart in its own film, the same bits as the fixed
+  // two-lane render at equal counts, and the same for 1 and 2 threads.
+  const Illuminant il_a = illuminant("A");
+  const EmissionSpectrum e_a{il_a};
+  const CameraImportance imp(rig.scene.cameras[0], PointBall::kSize, PointBall::kSize);
+  const BdptIntegrator lanes(rig.scene, *rig.tracer, {{rig.ctx, rig.lights.get()}}, {&rig.emission, &e_a}, nullptr, imp,
+                             6, true);
+  auto lane_films = [&](const RenderSettings& rs, PassReport& report) {
+    RenderStats stats;
+    return render_passes(lanes, *rig.camera, rs, PassControl{}, stats, report);
+  };
+  PassReport lf, la, l1, l2;
+  const std::vector<Film> lanes_fixed = lane_films(PointBall::settings(32, 5), lf);
+  const std::vector<Film> lanes_all = lane_films(PointBall::settings(32, 5, 1e-9), la);
+  REQUIRE(lanes_fixed.size() == 2);
+  REQUIRE(lanes_all.size() == 2);
+  for (size_t i = 0; i < 2; ++i)
+    CHECK(std::memcmp(lanes_fixed[i].xyz.data(), lanes_all[i].xyz.data(), lanes_fixed[i].xyz.size() * sizeof(float)) == 0);
+  RenderSettings ls = PointBall::settings(512, 42, 0.08);
+  ls.threads = 1;
+  const std::vector<Film> one = lane_films(ls, l1);
+  ls.threads = 2;
+  const std::vector<Film> two = lane_films(ls, l2);
+  CHECK(l1.pixel_spp == l2.pixel_spp);
+  CHECK(l1.spp_min < l1.spp);
+  for (size_t i = 0; i < 2; ++i) CHECK(std::memcmp(one[i].xyz.data(), two[i].xyz.data(), one[i].xyz.size() * sizeof(float)) == 0);
 }
 
 // Through the render job (what `prism render --integrator bdpt
