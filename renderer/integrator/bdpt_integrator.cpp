@@ -25,6 +25,7 @@ inline Spectral beer_lambert(const Spectral& sigma, float t) {
 inline Spectral hero_lane(const Spectral& f) { return Spectral(f[0], 0, 0, 0); }
 
 constexpr uint32_t kCameraBlock = 1, kLightBlock = 1000, kConnectBlock = 2000, kLensBlock = 3000;
+constexpr uint32_t kSplitBlock = 4000;  // + 1000 j: the split subpath of lane j (its bounces)
 
 }  // namespace
 
@@ -58,7 +59,7 @@ struct BdptIntegrator::Vertex {
   Spectral sigma_wo{0}, sigma_far{0};  // absorption on wo's side and beyond the surface
   bool emitter = false;                // emits towards wo (camera subpaths)
   float emitter_pmf = 0;
-  float emitter_aim = 0;  // its aimed share (BdptLights::aim_share_triangle)
+  BdptLights::Aim emitter_aim;  // its aiming (BdptLights::aim_triangle)
   const Wavelengths* wl = nullptr;  // the sample's (for shading the other side)
 
   bool infinite() const { return type == kLight && lp.infinite; }
@@ -83,7 +84,7 @@ struct BdptIntegrator::Walk {
 BdptIntegrator::BdptIntegrator(const Scene& scene, const RayTracer& tracer, const LightSet& lights,
                                const SpectralContext& ctx, const EnvironmentMap* env_map, const CameraImportance& camera,
                                int max_depth)
-    : scene_(scene), tracer_(tracer), lights_(lights), ctx_(ctx), emitters_(scene, lights, ctx, env_map),
+    : scene_(scene), tracer_(tracer), lights_(lights), ctx_(ctx), emitters_(scene, lights, ctx, env_map, &tracer),
       camera_(camera), wavelengths_(scene_wavelengths(scene, std::vector<const EmissionSpectrum*>{ctx.emission}, &lights)), max_depth_(max_depth) {
   // The subpaths apply Beer–Lambert only: a scattering medium would lose its
   // scattered light without a word (docs/bdpt.md).
@@ -114,7 +115,7 @@ void clear(Vertex& v) {
   v.sigma_wo = v.sigma_far = Spectral(0);
   v.emitter = false;
   v.emitter_pmf = 0;
-  v.emitter_aim = 0;
+  v.emitter_aim = {};
   v.wl = nullptr;
 }
 
@@ -369,7 +370,7 @@ int BdptIntegrator::random_walk(Ray ray, Spectral beta, float pdf_dir, bool from
     if (!adjoint && !v.sh->emitted.is_black()) {
       v.emitter = true;
       v.emitter_pmf = emitters_.pmf_triangle(hit.instance, hit.primitive, hit.triangle);
-      v.emitter_aim = emitters_.aim_share_triangle(hit.instance, hit.primitive, hit.triangle);
+      v.emitter_aim = emitters_.aim_triangle(hit.instance, hit.primitive, hit.triangle);
     }
     ++n;
     if (n >= max_vertices) break;
@@ -605,6 +606,85 @@ float BdptIntegrator::mis_weight(Vertex* light, int s, Vertex* camera, int t, Ve
   return std::isfinite(w) ? w : 0.0f;
 }
 
+int BdptIntegrator::dispersion_split(const Vertex* light, int nl) const {
+  // m: the vertex whose sampled refraction was the subpath's first
+  // dispersive one (the next vertex is the first with lane 0 only). The
+  // split subpaths restart there with an empty medium stack: only when no
+  // vertex before m entered or left a volume.
+  for (int m = 1; m + 1 < nl; ++m) {
+    if (!light[m + 1].hero) {
+      const Vertex& v = light[m];
+      if (v.volume && dot(light[m + 1].p - v.p, v.ng) < 0) return -1;
+      continue;
+    }
+    return light[m].type == Vertex::kSurface && !light[m].hero ? m : -1;
+  }
+  return -1;
+}
+
+void BdptIntegrator::trace_split_lanes(Vertex* lit, Vertex* cam, int m, const Wavelengths& wl, PixelSampler& sampler,
+                                       uint64_t& rays, SplatBuffer& splats) const {
+  // Lane j's wavelength as the hero of its own continuation from vertex m:
+  // the same vertices 0 .. m - 1 (their scalars: the MIS weights'; their
+  // throughput is λ-independent up to m but for its lanes), vertex m
+  // traced again from the same ray and shaded with the wavelengths turned
+  // so that λ_j is lane 0, its dispersive refraction sampled for λ_j, and
+  // the walk continued (random numbers block kSplitBlock + 1000 j). Each
+  // light vertex after m then connects to the camera (t = 1) with its own
+  // MIS weight and counts once, in lane 0 of the turned wavelengths (λ_j);
+  // the subpath of λ_0 counts once instead of 4× (radiance()). Light
+  // tracing is one strategy: its estimate over the 4 lanes by 4 subpaths
+  // has the expectation of the 4× hero lane's, strategy by strategy, so
+  // the other strategies keep their 4× hero lane.
+  const int max_light = max_depth_ + 1;
+  const Vertex& prev = lit[m - 1];
+  Ray ray;
+  ray.d = -lit[m].wo;
+  if (prev.type == Vertex::kSurface)
+    ray.o = offset_origin(prev.p, prev.ng, ray.d);
+  else
+    ray.o = prev.light.kind == BdptLights::kTriangle ? offset_origin(prev.p, prev.lp.n, ray.d) : prev.p;
+  ray.tmin = 0;
+  ray.tmax = INFINITY;
+  const Spectral beta0 = lit[m].beta;
+  const float pdf_m = lit[m].pdf_fwd;
+  const bool from_infinite = m == 1 && prev.type == Vertex::kLight && prev.lp.infinite;
+  const CmfTable& cmf = CmfTable::get();
+  Vertex sampled;
+  for (int j = 1; j < kSpectralSamples; ++j) {
+    Wavelengths wj;
+    Spectral beta;
+    for (int k = 0; k < kSpectralSamples; ++k) {
+      const int from = (k + j) % kSpectralSamples;
+      wj.lambda[k] = wl.lambda[from], wj.pdf[k] = wl.pdf[from];
+      beta[k] = beta0[from];
+    }
+    if (beta.is_black()) continue;
+    const Spectral Ej = unit_emission(ctx_, wj);
+    // pdf_dir only sets vertex m's pdf_fwd, restored below (the same
+    // points: the same area density).
+    const int n = random_walk(ray, beta, 1.0f, from_infinite, lit + (m - 1), max_light - (m - 1), true, wj, Ej,
+                              sampler, kSplitBlock + 1000 * uint32_t(j), rays);
+    const int nl = (m - 1) + n;
+    if (nl <= m) continue;
+    lit[m].pdf_fwd = pdf_m;
+    for (int s = m + 2; s <= nl; ++s) {
+      if (s - 1 > max_depth_) break;  // depth s + 1 - 2
+      if (only_s_ >= 0 && (s != only_s_ || only_t_ != 1)) continue;
+      float px = 0, py = 0;
+      Pdfs pdfs;
+      Spectral c = connect(lit, s, cam, 1, wj, Ej, sampler, rays, sampled, px, py, pdfs);
+      if (c.is_black()) continue;
+      if (only_s_ < 0) c *= mis_weight(lit, s, cam, 1, sampled, pdfs);
+      c = hero_lane(c);
+      if (!std::isfinite(c[0])) continue;
+      const Vec3 xyz = xyz_of_sample(c, wj, cmf);
+      const double v[3] = {xyz[0], xyz[1], xyz[2]};
+      splats.add(px, py, v);
+    }
+  }
+}
+
 void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L,
                               SplatBuffer& splats) const {
   thread_local Walk walk;
@@ -670,6 +750,9 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
   // subpath did not start (an aimed direction a one-sided lamp does not
   // emit into, bdpt_lights.h), or its weight would be missing there.
   const int s_max = std::max(nl, 1);
+  // A light subpath with a dispersive refraction at vertex m splits there
+  // for light tracing (trace_split_lanes): its own t = 1 hero lane then counts once.
+  const int split = dispersion_split(lit, nl);
   for (int t = 1; t <= nc; ++t)
     for (int s = 0; s <= s_max; ++s) {
       const int depth = s + t - 2;
@@ -682,7 +765,7 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
       if (c.is_black()) continue;
       if (!only) c *= mis_weight(lit, s, cam, t, sampled, pdfs);
       // A path with a dispersive refraction keeps lane 0, 4× (see the header).
-      if (cam[t - 1].hero || (s > 1 && lit[s - 1].hero)) c = hero_lane(c) * 4.0f;
+      if (cam[t - 1].hero || (s > 1 && lit[s - 1].hero)) c = hero_lane(c) * (t == 1 && split > 0 ? 1.0f : 4.0f);
       bool finite = true;
       for (int j = 0; j < kSpectralSamples; ++j) finite = finite && std::isfinite(c[j]);
       if (!finite) continue;
@@ -694,6 +777,7 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
         L[0] += c;
       }
     }
+  if (split > 0) trace_split_lanes(lit, cam, split, wl, sampler, rays, splats);
 }
 
 }  // namespace prism::render

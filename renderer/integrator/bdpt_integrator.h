@@ -85,6 +85,13 @@ class BdptIntegrator {
   // The area pdf of `next` sampled from `v` (previous vertex `prev`, or null).
   float pdf_area(const Vertex& v, const Vertex* prev, const Vertex& next) const;
   float pdf_light(const Vertex& v, const Vertex& next) const;
+  // The light vertex of a light subpath whose scattering was its first
+  // dispersive refraction, when the subpath can be split there (-1: not);
+  // and light tracing (t = 1) of the split subpaths of the secondary
+  // wavelengths (docs/bdpt.md, "Spectral").
+  int dispersion_split(const Vertex* light, int nl) const;
+  void trace_split_lanes(Vertex* light, Vertex* camera, int m, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays,
+                         SplatBuffer& splats) const;
   float pdf_light_origin(const Vertex& v) const;
   bool visible(const Vertex& a, const Vertex& b, uint64_t& rays) const;
   Spectral transmittance(const Vertex& v, const Vec3f& w, float distance) const;

@@ -34,7 +34,7 @@ float spot_falloff(const PunctualLight& L, const Vec3f& w) {
 }  // namespace
 
 BdptLights::BdptLights(const Scene& scene, const LightSet& lights, const SpectralContext& ctx,
-                       const EnvironmentMap* env_map)
+                       const EnvironmentMap* env_map, const RayTracer* tracer)
     : scene_(scene), lights_(lights), ctx_(ctx), env_map_(env_map) {
   std::vector<double> power;
   punctual_slot_.assign(scene.lights.size(), -1);
@@ -81,78 +81,91 @@ BdptLights::BdptLights(const Scene& scene, const LightSet& lights, const Spectra
   pmf_.resize(power.size());
   for (size_t i = 0; i < power.size(); ++i) pmf_[i] = total > 0 ? float((cdf_[i] - (i ? cdf_[i - 1] : 0.0)) / total) : 0;
   infinite_ = int(lights.has_environment()) + int(directional_.size());
-  const int shares = infinite_ + int(total > 0);
-  if (shares) {
-    const float share = 1.0f / float(shares);
-    p_env_ = lights.has_environment() ? share : 0;
-    p_directional_ = directional_.empty() ? 0 : share;
-    p_bvh_ = total > 0 ? share : 0;
-  }
   const Bounds3f& b = scene.bounds;
   if (!b.empty()) {
     center_ = b.center();
     radius_ = std::max(1e-3f, 0.5f * length(b.diagonal()));
   }
-  build_aim(scene);
+  // The classes' shares (header): power with a robust part.
+  const int classes = int(lights.has_environment()) + int(!directional_.empty()) + int(total > 0);
+  if (classes) {
+    const double r2 = double(radius_) * double(radius_);
+    double p_env = lights.has_environment() ? 4.0 * kPi * kPi * r2 * std::max(0.0f, lights.environment_mean_luminance()) : 0;
+    double p_dir = 0;
+    for (int i : directional_) {
+      const PunctualLight& L = scene.lights[size_t(i)];
+      p_dir += kPi * r2 * std::max(0.0f, L.intensity) * std::max({0.0f, L.color[0], L.color[1], L.color[2]});
+    }
+    if (!std::isfinite(p_env)) p_env = 0;
+    if (!std::isfinite(p_dir)) p_dir = 0;
+    const double all = p_env + p_dir + total;
+    const float robust = 1.0f / float(classes);
+    // An infinite class: the mixture, never above its robust share (a
+    // bright sky keeps the local lights' share); the local lights the rest.
+    auto share = [&](bool present, double power) {
+      if (!present) return 0.0f;
+      if (!(total > 0)) return robust;  // no local lights: the robust shares
+      return std::min(robust, float((1.0 - kRobust) * (power / all) + kRobust * double(robust)));
+    };
+    p_env_ = share(lights.has_environment(), p_env);
+    const float dir_all = directional_.empty() ? 0 : share(true, p_dir);
+    p_directional_ = directional_.empty() ? 0 : dir_all / float(directional_.size());
+    p_bvh_ = total > 0 ? std::max(0.0f, 1.0f - p_env_ - dir_all) : 0;
+  }
+  build_aim(scene, tracer);
 }
 
-void BdptLights::build_aim(const Scene& scene) {
-  // The targets: smooth transmissive surfaces (header), as points on a
-  // barycentric lattice of each triangle (spacing at most a cell) binned
-  // into a grid of at most kAimCells cells along the longest side of their
-  // bounds; each occupied cell is a sphere of the mixture. Only worth it
-  // when some light subpaths can start elsewhere than at them.
-  if (!(p_bvh_ > 0)) return;
-  struct Tri3 {
-    Vec3f a, b, c;
-  };
-  std::vector<Tri3> tris;
-  Bounds3f bounds;
-  for (size_t ii = 0; ii < scene.instances.size(); ++ii) {
-    const Mesh& mesh = scene.meshes[size_t(scene.instances[ii].mesh)];
-    for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
-      const MeshPrimitive& prim = mesh.primitives[pi];
-      const Material& mat = scene.material(prim.material);
-      if (!(mat.transmission > 0) || mat.roughness > 0.3f || mat.is_emissive()) continue;
-      for (uint32_t t = 0; t < prim.triangle_count(); ++t) {
-        Tri3 tr{surface_point(scene, int(ii), int(pi), t, 0, 0, false).p,
-                surface_point(scene, int(ii), int(pi), t, 1, 0, false).p,
-                surface_point(scene, int(ii), int(pi), t, 0, 1, false).p};
-        if (!finite(tr.a) || !finite(tr.b) || !finite(tr.c)) continue;
-        bounds.extend(tr.a), bounds.extend(tr.b), bounds.extend(tr.c);
-        tris.push_back(tr);
-      }
+void BdptLights::build_aim(const Scene& scene, const RayTracer* tracer) {
+  // Only worth it when some light subpaths can start elsewhere than at
+  // the targets (AimTargets, bdpt_aim.h).
+  if (!(p_bvh_ > 0) || !targets_.build(scene)) return;
+  aim_.assign(pmf_.size(), Aim{});
+  if (!tracer) {
+    const int g = targets_.shared_group();
+    for (Aim& a : aim_) a.group = g;
+  } else {
+    for (size_t j = 0; j < punctual_.size(); ++j) {
+      if (!(pmf_[j] > 0)) continue;
+      const PunctualLight& L = scene.lights[size_t(punctual_[j])];
+      AimTargets::Origin o;
+      o.p = L.position;
+      if (L.type == LightType::Spot) o.axis = normalize(L.direction), o.cos_outer = std::clamp(L.cos_outer, -1.0f, 1.0f);
+      aim_[j].group = targets_.add_group(scene, *tracer, {o});
+      trace_other(scene, *tracer, aim_[j].group, {o}, &L);
     }
-  }
-  if (bounds.empty()) return;
-  const Vec3f ext = bounds.diagonal();
-  const float longest = std::max({ext.x, ext.y, ext.z});
-  if (!(longest > 0) || !std::isfinite(longest)) return;
-  const float cell = longest / float(kAimCells);
-  const int nx = std::clamp(int(std::ceil(ext.x / cell)), 1, kAimCells), ny = std::clamp(int(std::ceil(ext.y / cell)), 1, kAimCells),
-            nz = std::clamp(int(std::ceil(ext.z / cell)), 1, kAimCells);
-  std::vector<char> occupied(size_t(nx * ny * nz), 0);
-  auto mark = [&](const Vec3f& q) {
-    const Vec3f r = (q - bounds.lo) * (1.0f / cell);
-    const int x = std::clamp(int(r.x), 0, nx - 1), y = std::clamp(int(r.y), 0, ny - 1), z = std::clamp(int(r.z), 0, nz - 1);
-    occupied[size_t((z * ny + y) * nx + x)] = 1;
-  };
-  for (const Tri3& tr : tris) {
-    const float edge = std::max({length(tr.b - tr.a), length(tr.c - tr.a), length(tr.c - tr.b)});
-    const int n = std::clamp(int(std::ceil(edge / (0.5f * cell))), 1, 64);
-    for (int i = 0; i <= n; ++i)
-      for (int j = 0; i + j <= n; ++j) {
-        const float u = float(i) / float(n), v = float(j) / float(n);
-        mark(tr.a * (1 - u - v) + tr.b * u + tr.c * v);
+    // Triangle groups: the emissive triangles of one primitive, kAimPoints
+    // stratified points over them by area.
+    for (size_t ii = 0; ii < tri_base_.size(); ++ii)
+      for (size_t pi = 0; pi < tri_base_[ii].size(); ++pi) {
+        const int base = tri_base_[ii][pi];
+        if (base < 0) continue;
+        const Mesh& mesh = scene.meshes[size_t(scene.instances[ii].mesh)];
+        const uint32_t n = mesh.primitives[pi].triangle_count();
+        std::vector<double> area_cdf;
+        double acc = 0;
+        for (uint32_t t = 0; t < n; ++t) {
+          const float a = surface_point(scene, int(ii), int(pi), t, 1.0f / 3, 1.0f / 3, false).area;
+          area_cdf.push_back(acc += std::isfinite(a) && a > 0 ? double(a) : 0.0);
+        }
+        if (!(acc > 0)) continue;
+        std::vector<AimTargets::Origin> points;
+        for (int k = 0; k < kAimPoints; ++k) {
+          const double target = (double(k) + 0.5) / kAimPoints * acc;
+          const uint32_t t = std::min(n - 1, uint32_t(std::upper_bound(area_cdf.begin(), area_cdf.end(), target) - area_cdf.begin()));
+          // a fixed point of the triangle (R2 sequence), uniform by area
+          const float u1 = std::fmod(0.5f + 0.7548777f * float(k), 1.0f), u2 = std::fmod(0.5f + 0.5698403f * float(k), 1.0f);
+          const float su = std::sqrt(u1);
+          const SurfacePoint sp = surface_point(scene, int(ii), int(pi), t, 1.0f - su, u2 * su, false);
+          AimTargets::Origin o;
+          o.p = sp.p, o.ng = sp.ng, o.one_sided = !tris_[size_t(base) + t].double_sided;
+          if (finite(o.p) && finite(o.ng)) points.push_back(o);
+        }
+        const int g = targets_.add_group(scene, *tracer, points);
+        trace_other(scene, *tracer, g, points, nullptr);
+        for (uint32_t t = 0; t < n; ++t) aim_[punctual_.size() + size_t(base) + t].group = g;
       }
   }
-  const float radius = 0.5f * std::sqrt(3.0f) * cell;
-  for (int z = 0; z < nz; ++z)
-    for (int y = 0; y < ny; ++y)
-      for (int x = 0; x < nx; ++x)
-        if (occupied[size_t((z * ny + y) * nx + x)])
-          aim_cells_.push_back({bounds.lo + Vec3f{float(x) + 0.5f, float(y) + 0.5f, float(z) + 0.5f} * cell, radius});
-  if (!aim_cells_.empty()) choose_aim_shares();
+  choose_aim_shares();
 }
 
 // The own direction density of a light at p (normal n for a triangle) along
@@ -169,16 +182,68 @@ float own_punctual(const PunctualLight& L, const Vec3f& w) {
 }
 }  // namespace
 
+void BdptLights::trace_other(const Scene& scene, const RayTracer& tracer, int group,
+                             const std::vector<AimTargets::Origin>& points, const PunctualLight* light) {
+  // o by a fixed stratified set of the light's own directions (about 256
+  // per group): cosine-weighted about a triangle point's normal (a
+  // double-sided one alternates its sides), uniform over a point light's
+  // sphere or a spot's outer cone.
+  if (group < 0 || points.empty()) return;
+  if (group_other_.size() < targets_.group_count()) group_other_.resize(targets_.group_count(), -1.0f);
+  if (group == targets_.shared_group()) return;  // several lights share it: unknown
+  const int K = std::max(1, int(std::lround(std::sqrt(256.0 / double(points.size())))));
+  int total = 0, scatter = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const AimTargets::Origin& o = points[i];
+    for (int a = 0; a < K; ++a)
+      for (int b = 0; b < K; ++b) {
+        const float u1 = (float(a) + 0.5f) / float(K), u2 = (float(b) + 0.5f) / float(K);
+        Vec3f w;
+        if (light) {
+          if (light->type == LightType::Spot) {
+            const float co = std::clamp(light->cos_outer, -1.0f, 1.0f);
+            const float z = 1.0f - u1 * (1.0f - co), s = std::sqrt(std::max(0.0f, 1.0f - z * z)), phi = 2.0f * kPi * u2;
+            w = Frame::from_normal(normalize(light->direction)).to_world({s * std::cos(phi), s * std::sin(phi), z});
+          } else {
+            w = uniform_sphere(u1, u2);
+          }
+        } else {
+          const Vec3f n = !o.one_sided && ((a + b) & 1) ? -o.ng : o.ng;
+          w = Frame::from_normal(n).to_world(sample_cosine_hemisphere(u1, u2));
+        }
+        if (!finite(w)) continue;
+        ++total;
+        Ray ray;
+        ray.o = dot(o.ng, o.ng) > 0 ? offset_origin(o.p, o.ng, w) : o.p;
+        ray.d = w;
+        Hit hit;
+        if (!tracer.intersect(ray, hit)) continue;
+        const Mesh& mesh = scene.meshes[size_t(scene.instances[size_t(hit.instance)].mesh)];
+        const Material& m = scene.material(mesh.primitives[size_t(hit.primitive)].material);
+        if (!AimTargets::is_target(m) && !AimTargets::absorbs(m)) ++scatter;
+      }
+  }
+  group_other_[size_t(group)] = total ? float(scatter) / float(total) : -1.0f;
+}
+
 void BdptLights::choose_aim_shares() {
-  // f = E_aim[own / aim] (the own emission's share inside the cones) and
-  // g = P_aim(own > 0), over a fixed stratified set of aimed directions:
-  // each cell K × K, so the shares depend on the scene alone (K = 1 when
-  // 3 × 3 would cost more than ~2e8 cone tests: many emissive triangles).
-  const double cells = double(aim_cells_.size());
-  const int K = double(pmf_.size()) * cells * cells * 9.0 > 2e8 ? 1 : 3;
-  aim_share_.assign(pmf_.size(), 0.0f);
+  // f = E_aim[own / aim] (the own emission's share inside the aimed
+  // density) and g = P_aim(own > 0), by a fixed quadrature of the aimed
+  // density: each leaf of the light's group K × K stratified directions,
+  // weighted by the leaf's weight, so the shares depend on the scene alone
+  // (K = 1 when 3 × 3 would cost more than ~2e8 cone tests: many emissive
+  // triangles).
+  double work = 0;
+  for (size_t j = 0; j < pmf_.size(); ++j)
+    if (aim_[j].group >= 0) {
+      const double leaves = double(targets_.leaves(aim_[j].group).size());
+      work += leaves * leaves * 9.0;
+    }
+  const int K = work > 2e8 ? 1 : 3;
   for (size_t j = 0; j < pmf_.size(); ++j) {
-    if (!(pmf_[j] > 0)) continue;
+    Aim& aim = aim_[j];
+    aim.share = 0;
+    if (!(pmf_[j] > 0) || aim.group < 0) continue;
     Vec3f p, n;
     bool ds = false;
     const PunctualLight* L = nullptr;
@@ -191,83 +256,56 @@ void BdptLights::choose_aim_shares() {
       p = sp.p, n = sp.ng, ds = t.double_sided;
     }
     double f = 0, g = 0;
-    int count = 0;
-    for (size_t ci = 0; ci < aim_cells_.size(); ++ci)
+    const auto& leaves = targets_.leaves(aim.group);
+    for (size_t li = 0; li < leaves.size(); ++li) {
+      // The leaf's part of [0, 1): u0 in its middle picks it in sample().
+      const AimTargets::Leaf& leaf = leaves[li];
+      double lf = 0, lg = 0;
       for (int a = 0; a < K; ++a)
         for (int b = 0; b < K; ++b) {
-          ++count;
-          const float u0 = (float(ci) + 0.5f) / float(aim_cells_.size());
           Vec3f w;
-          if (!aim_sample(p, u0, (float(a) + 0.5f) / K, (float(b) + 0.5f) / K, w)) continue;
-          const float own = L ? own_punctual(*L, w) : own_triangle(n, ds, w), aim = aim_pdf(p, w);
-          if (!(aim > 0) || !(own > 0)) continue;
-          f += double(own) / double(aim);
-          g += 1;
+          const float u1 = (float(a) + 0.5f) / K, u2 = (float(b) + 0.5f) / K;
+          if (!AimTargets::cone_direction(leaf.c, leaf.r, p, u1, u2, w)) continue;
+          const float own = L ? own_punctual(*L, w) : own_triangle(n, ds, w), aimed = targets_.pdf(aim.group, p, w);
+          if (!(aimed > 0) || !(own > 0)) continue;
+          lf += double(own) / double(aimed);
+          lg += 1;
         }
-    if (count == 0) continue;
-    f /= count, g /= count;
+      f += double(leaf.weight) * lf / double(K * K);
+      g += double(leaf.weight) * lg / double(K * K);
+    }
+    // The cost of aiming is the rest of the light's own emission, which
+    // gets fewer subpaths: where that rest scatters nothing (o small: a
+    // lamp in a black channel), f counts only as much as o does.
+    const float o = size_t(aim.group) < group_other_.size() ? group_other_[size_t(aim.group)] : -1.0f;
+    if (o >= 0) f = f + o > 0 ? f * o / (f + o) : 0.0;
     float share = kAimMax * float(g) * std::max(0.0f, 1.0f - float(f) / kAimFull);
     if (!(share >= kAimMin)) share = 0;
-    aim_share_[j] = share;
+    aim.share = share;
     aims_ = aims_ || share > 0;
   }
 }
 
-float BdptLights::aim_share(const Ref& r) const {
-  if (aim_share_.empty()) return 0;
+BdptLights::Aim BdptLights::aim_of(const Ref& r) const {
+  if (aim_.empty()) return {};
   if (r.kind == kPunctual) {
     const int s = r.index >= 0 && size_t(r.index) < punctual_slot_.size() ? punctual_slot_[size_t(r.index)] : -1;
-    return s < 0 ? 0.0f : aim_share_[size_t(s)];
+    return s < 0 ? Aim{} : aim_[size_t(s)];
   }
-  if (r.kind == kTriangle) return aim_share_[punctual_.size() + size_t(r.index)];
-  return 0;
+  if (r.kind == kTriangle) return aim_[punctual_.size() + size_t(r.index)];
+  return {};
 }
 
-float BdptLights::aim_share_triangle(int instance, int primitive, uint32_t tri) const {
-  if (aim_share_.empty() || instance < 0 || size_t(instance) >= tri_base_.size()) return 0;
+BdptLights::Aim BdptLights::aim_triangle(int instance, int primitive, uint32_t tri) const {
+  if (aim_.empty() || instance < 0 || size_t(instance) >= tri_base_.size()) return {};
   const int base = tri_base_[size_t(instance)][size_t(primitive)];
-  if (base < 0) return 0;
-  return aim_share_[punctual_.size() + size_t(base) + tri];
-}
-
-namespace {
-
-// The uniform density over the cone a sphere (c, r) subtends from p, at
-// unit w (the whole sphere of directions from inside).
-float cone_pdf(const Vec3f& c, float r, const Vec3f& p, const Vec3f& w) {
-  const Vec3f d = c - p;
-  const float d2 = dot(d, d), r2 = r * r;
-  if (d2 <= r2) return 1.0f / (4.0f * kPi);
-  const float cos_max = std::sqrt(std::max(0.0f, 1.0f - r2 / d2));
-  if (dot(w, d) < cos_max * std::sqrt(d2)) return 0;
-  return 1.0f / (2.0f * kPi * std::max(1e-7f, 1.0f - cos_max));
-}
-
-}  // namespace
-
-float BdptLights::aim_pdf(const Vec3f& p, const Vec3f& w) const {
-  float sum = 0;
-  for (const AimCell& c : aim_cells_) sum += cone_pdf(c.c, c.r, p, w);
-  return sum / float(aim_cells_.size());
-}
-
-bool BdptLights::aim_sample(const Vec3f& p, float u0, float u1, float u2, Vec3f& w) const {
-  const AimCell& cell = aim_cells_[std::min(aim_cells_.size() - 1, size_t(u0 * float(aim_cells_.size())))];
-  const Vec3f d = cell.c - p;
-  const float d2 = dot(d, d), r2 = cell.r * cell.r;
-  if (d2 <= r2) {
-    w = uniform_sphere(u1, u2);
-    return true;
-  }
-  const float cos_max = std::sqrt(std::max(0.0f, 1.0f - r2 / d2));
-  const float z = 1.0f - u1 * (1.0f - cos_max), s = std::sqrt(std::max(0.0f, 1.0f - z * z)), phi = 2.0f * kPi * u2;
-  w = normalize(Frame::from_normal(d / std::sqrt(d2)).to_world({s * std::cos(phi), s * std::sin(phi), z}));
-  return finite(w);
+  if (base < 0) return {};
+  return aim_[punctual_.size() + size_t(base) + tri];
 }
 
 float BdptLights::pdf_triangle_direction(const Vec3f& p, const Vec3f& n, bool double_sided, const Vec3f& w,
-                                          float share) const {
-  return mix(own_triangle(n, double_sided, w), p, w, share);
+                                          const Aim& aim) const {
+  return mix(own_triangle(n, double_sided, w), p, w, aim);
 }
 
 bool BdptLights::choose(float u, Ref& ref, float& pmf) const {
@@ -374,9 +412,9 @@ Spectral BdptLights::punctual_Le(const Ref& r, const Vec3f& w, float dist, const
 float BdptLights::pdf_direction(const Ref& r, const Point& pt, const Vec3f& w) const {
   switch (r.kind) {
     case kTriangle:
-      return pdf_triangle_direction(pt.p, pt.n, pt.double_sided, w, aim_share(r));
+      return pdf_triangle_direction(pt.p, pt.n, pt.double_sided, w, aim_of(r));
     case kPunctual:
-      return mix(own_punctual(scene_.lights[size_t(r.index)], w), pt.p, w, aim_share(r));
+      return mix(own_punctual(scene_.lights[size_t(r.index)], w), pt.p, w, aim_of(r));
     case kDirectional:
       return 1;
     case kEnvironment:
@@ -389,12 +427,13 @@ float BdptLights::pdf_direction(const Ref& r, const Point& pt, const Vec3f& w) c
 bool BdptLights::sample_Le(const Ref& r, float u1, float u2, float u3, float u4, float u5, float u6,
                            const Wavelengths& wl, const Spectral& E, Point& pt, Vec3f& dir, float& pdf_dir) const {
   if (!sample_point(r, u1, u2, wl, E, pt)) return false;
-  const float share = aim_share(r);
+  const Aim aim = aim_of(r);
+  const float share = aim.share;
   const bool aimed = share > 0 && u6 < share;
   switch (r.kind) {
     case kTriangle: {
       if (aimed) {
-        if (!aim_sample(pt.p, u6 / share, u3, u4, dir)) return false;
+        if (!targets_.sample(aim.group, pt.p, u6 / share, u3, u4, dir)) return false;
         if (dot(pt.n, dir) <= 0 && !pt.double_sided) return false;  // not emitted that way
       } else {
         Vec3f local = sample_cosine_hemisphere(u3, u4);
@@ -408,7 +447,7 @@ bool BdptLights::sample_Le(const Ref& r, float u1, float u2, float u3, float u4,
     case kPunctual: {
       const PunctualLight& L = scene_.lights[size_t(r.index)];
       if (aimed) {
-        if (!aim_sample(pt.p, u6 / share, u3, u4, dir)) return false;
+        if (!targets_.sample(aim.group, pt.p, u6 / share, u3, u4, dir)) return false;
       } else if (L.type == LightType::Spot) {
         const float co = std::clamp(L.cos_outer, -1.0f, 1.0f);
         const float z = 1.0f - u3 * (1.0f - co), s = std::sqrt(std::max(0.0f, 1.0f - z * z)), phi = 2.0f * kPi * u4;

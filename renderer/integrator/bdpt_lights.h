@@ -6,12 +6,21 @@
 // the light subpath's first vertex, the s = 1 connection (next-event
 // estimation inside BDPT) and the reverse pdf of an emitter a camera
 // subpath hits, so the MIS weights of all strategies are computed from the
-// same numbers (any consistent choice keeps the estimator unbiased; this
-// one is LightSet's shares without its spatial BVH, which needs a
-// receiver): the infinite lights (environment, each directional light)
-// 1 / (infinite + 1) each, the rest (point and spot lights, emissive
-// triangles) share the remaining part by power, with LightSet's power
-// estimates (4π I max(colour); area × luminance × π, × 2 double-sided).
+// same numbers (any consistent choice keeps the estimator unbiased). The
+// classes of lights: the environment, the directional lights together,
+// the rest (local lights). Without local lights each class gets LightSet's
+// robust share, 1 / (classes). With them an infinite class gets the
+// smaller of that and a defensive mixture, 1 - kRobust by power (pbrt-v4's
+// PowerLightSampler and its estimates for infinite lights: 4π² R² × the
+// environment's mean luminance, π R² × a directional light's illuminance,
+// R the scene's bounding radius) and kRobust by the robust share; the
+// local lights get the rest. So a dim environment around a lamp (the
+// prism spectrum's room, 0.03) no longer takes half the light subpaths
+// (which never reach the caustic: docs/measurements/bdpt.md), and a
+// bright sky never takes more than its robust share from the lamps (a spot
+// light under a sky would get a tenth of the samples by power). Within the
+// local lights by power with LightSet's estimates (4π I max(colour); area
+// × luminance × π, × 2 double-sided); directional lights equally.
 //
 // Emission sampling: a triangle uniformly by area, then cosine-weighted
 // about its normal (a double-sided one picks its side with probability
@@ -25,11 +34,12 @@
 // Aimed emission (caustics): when the scene has smooth transmissive
 // surfaces (glass, liquids: transmission > 0, roughness <= 0.3), triangle
 // and punctual lights draw their light subpaths' directions from a
-// mixture: with probability 1 - a their own distribution above, else
-// uniformly in the cone that one of the target cells subtends from the
-// light point (the cells: a grid of at most 4 along the longest side of
-// the surfaces' bounds, each occupied cell a bounding sphere, chosen
-// uniformly; the whole sphere of directions from inside one). pdf_direction() is the mixture's density, so every
+// mixture: with probability 1 - a their own distribution above, else the
+// aimed density of AimTargets (bdpt_aim.h): cones towards cells of those
+// surfaces, weighted per light group (a punctual light, the triangles of
+// one emissive mesh primitive) by the visibility the light has of them,
+// traced once at construction (with a RayTracer; without one, the coarse
+// cells uniformly). pdf_direction() is the mixture's density, so every
 // strategy's weight sees the density the light subpaths were drawn from.
 // A direction the light does not emit into (behind a single-sided
 // triangle, outside a spot's cone) ends the subpath (Le = 0 there). The
@@ -41,17 +51,24 @@
 // deterministic and the same for sampling and every pdf: f, the share of
 // the light's own emission that already heads into the cells' cones (from
 // the triangle's centroid or the light's position, by a fixed stratified
-// set of aimed directions: E_aim[own / aim]), and g, the share of aimed
-// directions the light emits into at all (0 behind a single-sided lamp,
-// outside a spot's cone). a = kAimMax × g × max(0, 1 - f / kAimFull): a
+// quadrature of the aimed density: E_aim[own / aim]), and g, the share of
+// aimed directions the light emits into at all (0 behind a single-sided
+// lamp, outside a spot's cone). a = kAimMax × g × max(0, 1 - f' / kAimFull)
+// with f' = f o / (f + o) when the light's group traced its visibility
+// (else f' = f), o the share of the group's own emission whose first hit
+// scatters (a surface neither a target nor absorbing; not the sky): a
 // light whose own emission already sends a large share at the glass gains
-// little from aiming and pays for it in work per sample (the liquid in
-// glass: docs/measurements/bdpt.md), a small distant target gains the
-// most. Below kAimMin the share is 0.
+// little from aiming and pays for it in work per sample and in fewer
+// subpaths for the rest of its light (the liquid in glass:
+// docs/measurements/bdpt.md), a small distant target gains the most, and
+// where the rest of its light scatters nothing (o ≈ 0: a lamp in a black
+// channel, the prism spectrum) aiming costs that rest nothing. Below
+// kAimMin the share is 0.
 //
 // Lights are assumed outside every medium, like the camera.
 #include <vector>
 
+#include "renderer/integrator/bdpt_aim.h"
 #include "renderer/lights/light_set.h"
 
 namespace prism::render {
@@ -65,7 +82,9 @@ class BdptLights {
     Kind kind = kNone;
     int index = 0;  // kDirectional / kPunctual: scene light; kTriangle: into tris_
   };
-  BdptLights(const Scene& scene, const LightSet& lights, const SpectralContext& ctx, const EnvironmentMap* env_map);
+  // tracer (optional): the aimed cells are weighted by visibility through it.
+  BdptLights(const Scene& scene, const LightSet& lights, const SpectralContext& ctx, const EnvironmentMap* env_map,
+             const RayTracer* tracer = nullptr);
 
   bool empty() const { return p_bvh_ == 0 && infinite_ == 0; }
   // A light by u: its reference and pmf (false: none).
@@ -111,15 +130,21 @@ class BdptLights {
   // u6 chooses between the light's own directions and the aimed cone.
   bool sample_Le(const Ref& r, float u1, float u2, float u3, float u4, float u5, float u6, const Wavelengths& wl,
                  const Spectral& E, Point& pt, Vec3f& dir, float& pdf_dir) const;
+  // A light's aiming: its share a (header) and its group of AimTargets.
+  struct Aim {
+    float share = 0;
+    int group = -1;
+  };
   // The direction density of an emissive triangle's light subpaths at p
   // (normal n, the front face's) along unit w: what pdf_direction gives for
-  // a triangle point.
-  // share: the triangle's aimed share (aim_share_triangle).
-  float pdf_triangle_direction(const Vec3f& p, const Vec3f& n, bool double_sided, const Vec3f& w, float share) const;
+  // a triangle point. aim: the triangle's (aim_triangle).
+  float pdf_triangle_direction(const Vec3f& p, const Vec3f& n, bool double_sided, const Vec3f& w, const Aim& aim) const;
   bool aims() const { return aims_; }
-  // The aimed share a of a light (header) / of the emissive triangle a ray hit.
-  float aim_share(const Ref& r) const;
-  float aim_share_triangle(int instance, int primitive, uint32_t tri) const;
+  // The aimed share a of a light (header); the aiming of the emissive triangle a ray hit.
+  float aim_share(const Ref& r) const { return aim_of(r).share; }
+  Aim aim_of(const Ref& r) const;
+  Aim aim_triangle(int instance, int primitive, uint32_t tri) const;
+  const AimTargets& aim_targets() const { return targets_; }
 
  private:
   struct Tri {
@@ -140,25 +165,24 @@ class BdptLights {
   std::vector<std::vector<int>> tri_base_;  // (instance, primitive) -> first index into tris_, or -1
   Vec3f center_;
   float radius_ = 1;
-  // Aimed emission: each light's share (over punctual_ then tris_, as
-  // pmf_; 0: not aimed) and the cells' spheres, each of weight 1 / their
-  // number.
-  static constexpr int kAimCells = 4;  // cells along the targets' longest side
+  static constexpr float kRobust = 0.1f;  // the robust shares' part of the selection pmf
+  // Aimed emission: each light's share and group (over punctual_ then
+  // tris_, as pmf_; share 0: not aimed).
   static constexpr float kAimMax = 0.5f, kAimFull = 0.1f, kAimMin = 0.02f;
-  struct AimCell {
-    Vec3f c;
-    float r;
-  };
+  static constexpr int kAimPoints = 16;  // points of a triangle group tracing its visibility
   bool aims_ = false;
-  std::vector<float> aim_share_;
+  std::vector<Aim> aim_;
+  // Per group of targets_: o, the share of its own emission whose first
+  // hit scatters (not a target, not absorbing, not the sky); -1 unknown.
+  std::vector<float> group_other_;
+  void trace_other(const Scene& scene, const RayTracer& tracer, int group, const std::vector<AimTargets::Origin>& points,
+                   const PunctualLight* light);
   std::vector<int> punctual_slot_;  // scene light -> index into punctual_, or -1
-  std::vector<AimCell> aim_cells_;
-  void build_aim(const Scene& scene);
+  AimTargets targets_;
+  void build_aim(const Scene& scene, const RayTracer* tracer);
   void choose_aim_shares();
-  float aim_pdf(const Vec3f& p, const Vec3f& w) const;  // the cones' mixture density at p along w
-  bool aim_sample(const Vec3f& p, float u0, float u1, float u2, Vec3f& w) const;
-  float mix(float own, const Vec3f& p, const Vec3f& w, float a) const {
-    return a > 0 ? (1 - a) * own + a * aim_pdf(p, w) : own;
+  float mix(float own, const Vec3f& p, const Vec3f& w, const Aim& a) const {
+    return a.share > 0 ? (1 - a.share) * own + a.share * targets_.pdf(a.group, p, w) : own;
   }
 };
 

@@ -193,6 +193,11 @@ LightSet::LightSet(const Scene& scene, const SpectralContext& ctx, bool environm
   }
 }
 
+float LightSet::environment_mean_luminance() const {
+  if (!env_) return 0;
+  return env_map_ ? env_map_->mean_luminance() : env_strength_;
+}
+
 Spectral LightSet::environment(const Vec3f& d, const Wavelengths& wl, const Spectral& E) const {
   if (!env_) return Spectral(0);
   if (!env_map_) return E * env_strength_;

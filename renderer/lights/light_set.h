@@ -127,6 +127,9 @@ class LightSet {
   bool environment_visible() const { return env_ && !env_hidden_; }
   // Radiance of the environment arriving along -d (d: the ray direction).
   Spectral environment(const Vec3f& d, const Wavelengths& wl, const Spectral& E) const;
+  // The environment's mean luminance over the sphere (0: none), for
+  // selection by power (bidirectional path tracing's light subpaths).
+  float environment_mean_luminance() const;
   size_t triangle_count() const { return triangles_; }
   // Selection pmf of BVH light i (punctual point/spot lights first, then
   // triangles) for a receiver (p, n), and the count (for tests).

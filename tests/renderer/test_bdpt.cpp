@@ -792,6 +792,125 @@ TEST_CASE("bdpt: a small lamp over a glass ball (aimed light subpaths) agrees wi
            [&](int spp, uint64_t seed) { return rig.render(*rig.bdpt, spp, seed); }, 16, 1024, 256, 8, 2.5, 16);
 }
 
+namespace {
+// A closed axis-aligned box (outward normals).
+test::TestMesh box_mesh(Vec3f lo, Vec3f hi) {
+  test::TestMesh b;
+  auto face = [&](std::initializer_list<Vec3f> poly) {
+    const std::vector<Vec3f> p(poly);
+    const Vec3f n = normalize(cross(p[1] - p[0], p[2] - p[0]));
+    const uint32_t base = uint32_t(b.positions.size() / 3);
+    for (const Vec3f& v : p) {
+      b.positions.insert(b.positions.end(), {v.x, v.y, v.z});
+      b.normals.insert(b.normals.end(), {n.x, n.y, n.z});
+    }
+    b.indices.insert(b.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+  };
+  const float x0 = lo.x, y0 = lo.y, z0 = lo.z, x1 = hi.x, y1 = hi.y, z1 = hi.z;
+  face({{x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}});
+  face({{x0, y0, z0}, {x0, y1, z0}, {x1, y1, z0}, {x1, y0, z0}});
+  face({{x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1}});
+  face({{x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}, {x0, y1, z0}});
+  face({{x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}, {x1, y1, z0}});
+  face({{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}});
+  return b;
+}
+}  // namespace
+
+// Aimed light subpaths through the visibility the light has (bdpt_aim.h):
+// a point light behind a black wall with a narrow slit, a glass block
+// behind the slit. The light's cells are split where the wall hides part
+// of them, the mixture's pdf integrates to 1, and E[1 / pdf] over
+// sample_Le's directions is the 4π the light emits into (any density
+// other than the one sampled gives another value). The share is kAimMax:
+// the rest of the light's emission reaches only black walls.
+TEST_CASE("bdpt: aimed light subpaths through a slit: the visibility-weighted pdf is the density sampled") {
+  Rig rig;
+  Material black = diffuse(0, 0, 0);
+  black.specular = 0;
+  rig.scene.materials = {black, glass(1.5f)};
+  // The wall x = 0 (thickness 0.02) with a slit |y| < 0.02; the block behind it.
+  add_mesh(rig.scene, {primitive(box_mesh({-0.01f, 0.02f, -1}, {0.01f, 1, 1}), 0),
+                       primitive(box_mesh({-0.01f, -1, -1}, {0.01f, -0.02f, 1}), 0),
+                       primitive(box_mesh({0.2f, -0.3f, -0.5f}, {0.5f, 0.3f, 0.5f}), 1)});
+  PunctualLight point;
+  point.type = LightType::Point;
+  point.position = {-0.4f, 0, 0};
+  point.intensity = 1;
+  rig.scene.lights.push_back(point);
+  rig.tracer = std::make_unique<RayTracer>(rig.scene);
+  rig.lights = std::make_unique<LightSet>(rig.scene, rig.ctx, false, 0.0f, nullptr);
+  const BdptLights lights(rig.scene, *rig.lights, rig.ctx, nullptr, rig.tracer.get());
+  REQUIRE(lights.aims());
+  BdptLights::Ref r;
+  float pmf = 0;
+  REQUIRE(lights.choose(0.5f, r, pmf));
+  const BdptLights::Aim aim = lights.aim_of(r);
+  REQUIRE(aim.group >= 0);
+  const auto& leaves = lights.aim_targets().leaves(aim.group);
+  float smallest = 1e9f, largest = 0;
+  for (const auto& l : leaves) smallest = std::min(smallest, l.r), largest = std::max(largest, l.r);
+  INFO("share " << aim.share << ", leaves " << leaves.size() << ", radii " << smallest << " .. " << largest);
+  CHECK(aim.share == doctest::Approx(0.5f).epsilon(0.02));
+  CHECK(smallest < 0.5f * largest);  // split where the wall hides part of a cell
+  Wavelengths wl;
+  for (int j = 0; j < kSpectralSamples; ++j) wl.lambda[j] = 450 + 50 * float(j), wl.pdf[j] = 1;
+  const Spectral E(1);
+  BdptLights::Point pt;
+  REQUIRE(lights.sample_point(r, 0.3f, 0.4f, wl, E, pt));
+  // ∫ pdf dω, midpoint rule in (z, φ) fine enough for the smallest cones.
+  double integral = 0;
+  const int n = 1200;
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < n; ++k) {
+      const float z = 1 - 2 * (float(i) + 0.5f) / n, s = std::sqrt(1 - z * z), phi = 2 * float(M_PI) * (float(k) + 0.5f) / n;
+      integral += double(lights.pdf_direction(r, pt, {s * std::cos(phi), s * std::sin(phi), z})) * 4 * M_PI / (double(n) * n);
+    }
+  INFO("integral of the direction pdf " << integral);
+  CHECK(std::abs(integral - 1) < 0.01);
+  // E[1 / pdf] = 4π, and the share of sampled directions reaching the glass.
+  double est = 0, est2 = 0;
+  int through = 0;
+  const int m = 100000;
+  for (int i = 0; i < m; ++i) {
+    PixelSampler sampler(11, uint32_t(i), 0);
+    BdptLights::Point p2;
+    Vec3f dir;
+    float pdf = 0;
+    double v = 0;
+    const float u3 = sampler.next(), u4 = sampler.next(), u5 = sampler.next(), u6 = sampler.next();
+    if (lights.sample_Le(r, 0.3f, 0.4f, u3, u4, u5, u6, wl, E, p2, dir, pdf)) {
+      v = 1.0 / double(pdf);
+      Ray ray;
+      ray.o = p2.p, ray.d = dir;
+      Hit hit;
+      if (rig.tracer->intersect(ray, hit) && hit.primitive == 2) ++through;
+    }
+    est += v / m, est2 += v * v / m;
+  }
+  const double se = std::sqrt((est2 - est * est) / m);
+  INFO("E[1/pdf] " << est << " ± " << se << " against 4π; through the slit " << double(through) / m);
+  CHECK(std::abs(est - 4 * M_PI) < 4 * se + 1e-3);
+  CHECK(double(through) / m > 0.2);  // own emission alone: ~1%
+}
+
+// A dispersive glass ball under a sky (KHR_materials_dispersion): light
+// subpaths that refract into it split into one continuation per
+// wavelength for light tracing (bdpt_integrator.h); the image agrees with
+// the path tracer's (the whole image and per 8×8 block).
+TEST_CASE("bdpt: split light subpaths after a dispersive refraction agree with the path tracer") {
+  Rig rig;
+  floor_and_box(rig.scene, false);
+  Material flint = glass(1.7f);
+  flint.dispersion = 20.0f / 12.0f;
+  rig.scene.materials.push_back(flint);
+  add_mesh(rig.scene, {primitive(test::uv_sphere(0.5f, 64, 32), 2, {0, 0.5f, 0})});
+  rig.build(true, 1.0f, camera_at({0, 1.0f, 2.2f}, {0, 0.3f, 0}, 0.6f), 16, 8);
+  // The whole image as one block (the dispersive caustic is noisy for both).
+  agree_fn([&](int spp, uint64_t seed) { return rig.render(*rig.path, spp, seed); },
+           [&](int spp, uint64_t seed) { return rig.render(*rig.bdpt, spp, seed); }, 16, 128, 64, 8, 6, 16);
+}
+
 // Depth of field (camera_importance.h): light tracing connects to points of
 // the aperture (a hexagon here), the camera subpaths start on it; both must
 // carry the thin lens's importance. A spot light and a sky over a floor
