@@ -607,35 +607,35 @@ float BdptIntegrator::mis_weight(Vertex* light, int s, Vertex* camera, int t, Ve
 }
 
 int BdptIntegrator::dispersion_split(const Vertex* light, int nl) const {
-  // m: the vertex whose sampled refraction was the subpath's first
-  // dispersive one (the next vertex is the first with lane 0 only). The
+  // m: the first vertex with a dispersive BSDF, whatever it sampled. The
   // split subpaths restart there with an empty medium stack: only when no
   // vertex before m entered or left a volume.
-  for (int m = 1; m + 1 < nl; ++m) {
-    if (!light[m + 1].hero) {
-      const Vertex& v = light[m];
-      if (v.volume && dot(light[m + 1].p - v.p, v.ng) < 0) return -1;
-      continue;
-    }
-    return light[m].type == Vertex::kSurface && !light[m].hero ? m : -1;
+  for (int m = 1; m < nl; ++m) {
+    const Vertex& v = light[m];
+    if (v.type != Vertex::kSurface) return -1;
+    if (v.sh->bsdf.dispersive_transmission()) return m;
+    if (m + 1 < nl && v.volume && dot(light[m + 1].p - v.p, v.ng) < 0) return -1;
   }
   return -1;
 }
 
 void BdptIntegrator::trace_split_lanes(Vertex* lit, Vertex* cam, int m, const Wavelengths& wl, PixelSampler& sampler,
                                        uint64_t& rays, SplatBuffer& splats) const {
-  // Lane j's wavelength as the hero of its own continuation from vertex m:
-  // the same vertices 0 .. m - 1 (their scalars: the MIS weights'; their
-  // throughput is λ-independent up to m but for its lanes), vertex m
-  // traced again from the same ray and shaded with the wavelengths turned
-  // so that λ_j is lane 0, its dispersive refraction sampled for λ_j, and
-  // the walk continued (random numbers block kSplitBlock + 1000 j). Each
-  // light vertex after m then connects to the camera (t = 1) with its own
-  // MIS weight and counts once, in lane 0 of the turned wavelengths (λ_j);
-  // the subpath of λ_0 counts once instead of 4× (radiance()). Light
-  // tracing is one strategy: its estimate over the 4 lanes by 4 subpaths
-  // has the expectation of the 4× hero lane's, strategy by strategy, so
-  // the other strategies keep their 4× hero lane.
+  // Lane j's wavelength as the hero of its own continuation from vertex m
+  // (the first with a dispersive BSDF): the same vertices 0 .. m - 1
+  // (their scalars: the MIS weights'), vertex m traced again from the same
+  // ray and shaded with the wavelengths turned so that λ_j is lane 0, its
+  // scattering sampled afresh for λ_j (reflection or dispersive
+  // refraction), and the walk continued (random numbers block kSplitBlock
+  // + 1000 j). Each light vertex after m connects to the camera (t = 1)
+  // with its own MIS weight and counts once, in lane 0 of the turned
+  // wavelengths (λ_j); the subpath of λ_0, itself a free sample at m,
+  // counts there in lane 0 only, once (radiance()). So every lane has one
+  // continuation from m that does not depend on another lane's choice
+  // there (a split conditioned on λ_0 having refracted would count each
+  // lane's refraction with λ_0's probability). Light tracing is one
+  // strategy: the 4 lanes by 4 subpaths have the expectation of the
+  // 4× hero lane, strategy by strategy, so the others keep the 4× hero lane.
   const int max_light = max_depth_ + 1;
   const Vertex& prev = lit[m - 1];
   Ray ray;
@@ -750,9 +750,10 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
   // subpath did not start (an aimed direction a one-sided lamp does not
   // emit into, bdpt_lights.h), or its weight would be missing there.
   const int s_max = std::max(nl, 1);
-  // A light subpath with a dispersive refraction at vertex m splits there
-  // for light tracing (trace_split_lanes): its own t = 1 hero lane then counts once.
-  const int split = dispersion_split(lit, nl);
+  // A light subpath that reaches a dispersive surface at vertex m splits
+  // there for light tracing (trace_split_lanes): after m its own t = 1
+  // contributions count in lane 0 only, once.
+  const int split = split_lanes_ ? dispersion_split(lit, nl) : -1;
   for (int t = 1; t <= nc; ++t)
     for (int s = 0; s <= s_max; ++s) {
       const int depth = s + t - 2;
@@ -765,7 +766,10 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
       if (c.is_black()) continue;
       if (!only) c *= mis_weight(lit, s, cam, t, sampled, pdfs);
       // A path with a dispersive refraction keeps lane 0, 4× (see the header).
-      if (cam[t - 1].hero || (s > 1 && lit[s - 1].hero)) c = hero_lane(c) * (t == 1 && split > 0 ? 1.0f : 4.0f);
+      if (t == 1 && split > 0 && s - 1 > split)
+        c = hero_lane(c);  // lane 0's continuation from the split vertex (trace_split_lanes)
+      else if (cam[t - 1].hero || (s > 1 && lit[s - 1].hero))
+        c = hero_lane(c) * 4.0f;
       bool finite = true;
       for (int j = 0; j < kSpectralSamples; ++j) finite = finite && std::isfinite(c[j]);
       if (!finite) continue;

@@ -58,6 +58,10 @@ class BdptIntegrator {
     only_t_ = t;
   }
 
+  // Tests: light tracing without the split subpaths after a dispersive
+  // refraction (lane 0 counted 4×, as the other strategies).
+  void split_dispersion(bool on) { split_lanes_ = on; }
+
   struct Vertex;
 
  private:
@@ -85,10 +89,9 @@ class BdptIntegrator {
   // The area pdf of `next` sampled from `v` (previous vertex `prev`, or null).
   float pdf_area(const Vertex& v, const Vertex* prev, const Vertex& next) const;
   float pdf_light(const Vertex& v, const Vertex& next) const;
-  // The light vertex of a light subpath whose scattering was its first
-  // dispersive refraction, when the subpath can be split there (-1: not);
-  // and light tracing (t = 1) of the split subpaths of the secondary
-  // wavelengths (docs/bdpt.md, "Spectral").
+  // The first light vertex with a dispersive BSDF, when the subpath can
+  // be split there (-1: not); and light tracing (t = 1) of the split
+  // subpaths of the secondary wavelengths (docs/bdpt.md, "Spectral").
   int dispersion_split(const Vertex* light, int nl) const;
   void trace_split_lanes(Vertex* light, Vertex* camera, int m, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays,
                          SplatBuffer& splats) const;
@@ -105,6 +108,7 @@ class BdptIntegrator {
   WavelengthDistribution wavelengths_;
   int max_depth_;
   int only_s_ = -1, only_t_ = -1;
+  bool split_lanes_ = true;
 };
 
 }  // namespace prism::render

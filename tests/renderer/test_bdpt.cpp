@@ -894,21 +894,40 @@ TEST_CASE("bdpt: aimed light subpaths through a slit: the visibility-weighted pd
   CHECK(double(through) / m > 0.2);  // own emission alone: ~1%
 }
 
-// A dispersive glass ball under a sky (KHR_materials_dispersion): light
-// subpaths that refract into it split into one continuation per
-// wavelength for light tracing (bdpt_integrator.h); the image agrees with
-// the path tracer's (the whole image and per 8×8 block).
-TEST_CASE("bdpt: split light subpaths after a dispersive refraction agree with the path tracer") {
+// A dispersive glass ball (KHR_materials_dispersion) beside a point light:
+// light subpaths that refract into it split into one continuation per
+// wavelength for light tracing (bdpt_integrator.h), which carries the
+// caustic on the floor. Its light-tracing image agrees per 8×8 block with
+// bdpt's without the split (lane 0 counted 4×, as tested against the path
+// tracer above).
+TEST_CASE("bdpt: split light subpaths after a dispersive refraction agree with bdpt without them") {
   Rig rig;
   floor_and_box(rig.scene, false);
   Material flint = glass(1.7f);
   flint.dispersion = 20.0f / 12.0f;
   rig.scene.materials.push_back(flint);
-  add_mesh(rig.scene, {primitive(test::uv_sphere(0.5f, 64, 32), 2, {0, 0.5f, 0})});
-  rig.build(true, 1.0f, camera_at({0, 1.0f, 2.2f}, {0, 0.3f, 0}, 0.6f), 16, 8);
-  // The whole image as one block (the dispersive caustic is noisy for both).
-  agree_fn([&](int spp, uint64_t seed) { return rig.render(*rig.path, spp, seed); },
-           [&](int spp, uint64_t seed) { return rig.render(*rig.bdpt, spp, seed); }, 16, 128, 64, 8, 6, 16);
+  add_mesh(rig.scene, {primitive(test::uv_sphere(0.35f, 48, 24), 2, {0, 0.35f, 0})});
+  // A point light low beside the ball: the caustic falls on the floor
+  // beyond it, in view, and only light tracing renders it.
+  PunctualLight point;
+  point.type = LightType::Point;
+  point.position = {-1.0f, 0.8f, 0};
+  point.intensity = 2;
+  rig.scene.lights.push_back(point);
+  rig.build(false, 0, camera_at({1.5f, 1.2f, 1.2f}, {0.6f, 0, 0}, 0.6f), 16, 8);
+  auto bdpt = [&](bool split) {
+    return [&rig, split](int spp, uint64_t seed) {
+      rig.bdpt->split_dispersion(split);
+      Film f = rig.render(*rig.bdpt, spp, seed);
+      rig.bdpt->split_dispersion(true);
+      return f;
+    };
+  };
+  // The split's own variance is ~1/7 of the 4× lane's here, so the power
+  // is the reference's: a 2% bias gives z >= 1, an 8% one z >= 4 (a split
+  // that follows λ_0's choice at the ball counts each lane's refraction
+  // with λ_0's probability: 7% dark, z = -6 at half these samples).
+  agree_fn(bdpt(false), bdpt(true), 16, 128, 128, 8, 1.0);
 }
 
 // Depth of field (camera_importance.h): light tracing connects to points of
