@@ -66,6 +66,7 @@ class AimTargets {
   };
   // The group every light uses without visibility (the coarse cells, weight 1 each).
   int shared_group();
+  bool is_shared(int group) const { return group >= 0 && group == shared_; }
   // A group for these points, weighted by their visibility through tracer
   // (the shared group when the group budget is spent). Returns its index.
   int add_group(const Scene& scene, const RayTracer& tracer, const std::vector<Origin>& points);

@@ -190,7 +190,7 @@ void BdptLights::trace_other(const Scene& scene, const RayTracer& tracer, int gr
   // sphere or a spot's outer cone.
   if (group < 0 || points.empty()) return;
   if (group_other_.size() < targets_.group_count()) group_other_.resize(targets_.group_count(), -1.0f);
-  if (group == targets_.shared_group()) return;  // several lights share it: unknown
+  if (targets_.is_shared(group)) return;  // several lights share it: unknown
   const int K = std::max(1, int(std::lround(std::sqrt(256.0 / double(points.size())))));
   int total = 0, scatter = 0;
   for (size_t i = 0; i < points.size(); ++i) {
