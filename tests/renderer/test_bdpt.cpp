@@ -394,6 +394,32 @@ TEST_CASE("bdpt: light tracing's splats are bitwise the same for 1 and 2 threads
   split.add(sums_of(1, 5, 16));
   CHECK(one.xyz == two.xyz);
   CHECK(one.xyz == split.xyz);
+  {
+    // The same with a dispersive ball: the light subpaths split per wavelength.
+    BallRig disp(16, 6, {0.9f, 0, -0.1f}, 0.5f, 64);
+    disp.scene.materials[2].dispersion = 20.0f / 12.0f;
+    disp.build(false, 0, disp.camera_desc, 16, 6);
+    auto sums_disp = [&](int threads, int first, int end) {
+      RenderSettings r = s;
+      r.threads = threads;
+      r.first_sample = first;
+      r.spp = end;
+      std::vector<SampleSums> sums;
+      PassControl control;
+      control.sums = &sums;
+      RenderStats stats;
+      PassReport report;
+      render_passes(*disp.bdpt, *disp.camera, r, control, stats, report);
+      REQUIRE(sums.size() == 1);
+      return sums[0];
+    };
+    const SampleSums d1 = sums_disp(1, 0, 16), d2 = sums_disp(2, 0, 16);
+    SampleSums dsplit = sums_disp(2, 0, 5);
+    dsplit.add(sums_disp(1, 5, 16));
+    CHECK(d1.xyz == d2.xyz);
+    CHECK(d1.xyz == dsplit.xyz);
+    CHECK(d1.xyz != one.xyz);  // the dispersion changed the image
+  }
   // The splats are there: t = 1 alone gives a non-black image here.
   rig.bdpt->only_strategy(2, 1);
   const Film f = rig.render(*rig.bdpt, 4, 1);
