@@ -170,7 +170,7 @@ int AimTargets::shared_group() {
 }
 
 int AimTargets::add_group(const Scene& scene, const RayTracer& tracer, const std::vector<Origin>& points) {
-  if (points.empty() || int(groups_.size()) >= kMaxGroups) return shared_group();
+  if (points.empty() || int(groups_.size()) >= kMaxGroups || rays_ >= kRayBudget) return shared_group();
   const int per_point = std::max(1, kRaysPerCell / int(points.size()));
   const int K = std::max(1, int(std::lround(std::sqrt(double(per_point)))));
   // v of the cell (level, x, y, z): the share of emitted test rays whose
@@ -190,6 +190,7 @@ int AimTargets::add_group(const Scene& scene, const RayTracer& tracer, const std
           if (!cone_sample(c, r, o.p, (float(a) + 0.5f) / float(K), (float(b) + 0.5f) / float(K), w)) continue;
           if (!o.emits(w)) continue;
           ++emitted;
+          ++rays_;
           Ray ray;
           ray.o = dot(o.ng, o.ng) > 0 ? offset_origin(o.p, o.ng, w) : o.p;
           ray.d = w;
@@ -211,7 +212,9 @@ int AimTargets::add_group(const Scene& scene, const RayTracer& tracer, const std
   auto expand = [&](auto&& self, int node, int level, int x, int y, int z, Seen seen) -> void {
     const float volume = 1.0f / float(1 << (3 * level));
     g.nodes[size_t(node)].weight = seen.v * volume;
-    if (!(seen.v < kSplitBelow) || !seen.occluded || level >= kLevels || int(g.nodes.size()) + 8 > kMaxNodes) return;
+    if (!(seen.v < kSplitBelow) || !seen.occluded || level >= kLevels || int(g.nodes.size()) + 8 > kMaxNodes ||
+        rays_ >= kRayBudget)
+      return;
     struct Child {
       int x, y, z;
       Seen v;

@@ -22,7 +22,9 @@
 // scene without occluders keeps (about) the coarse cells' equal weights.
 // The test rays are a fixed stratified set: the weights depend on the
 // scene alone (deterministic for any thread count), and the density the
-// mixture is sampled from is the one pdf() evaluates.
+// mixture is sampled from is the one pdf() evaluates. At most kRayBudget
+// test rays in all (a few seconds at worst on one core): past it cells
+// are no longer split, and further groups get the shared one.
 //
 // The cells of a group form a tree (a child's sphere lies inside its
 // parent's); pdf() skips a subtree whose sphere's cone does not contain
@@ -43,6 +45,7 @@ class AimTargets {
   static constexpr float kOccluded = 0.25f;   // ... and at least this share of its rays is blocked before it
   static constexpr int kRaysPerCell = 64;     // visibility test rays per cell and group (about)
   static constexpr int kMaxGroups = 64;       // beyond: one shared group without visibility
+  static constexpr long kRayBudget = 4000000; // test rays in all: then no more splits, then the shared group
 
   static bool is_target(const Material& m) {
     return m.transmission > 0 && !(m.roughness > 0.3f) && !m.is_emissive();
@@ -114,6 +117,7 @@ class AimTargets {
   std::vector<Coarse> coarse_;
   std::vector<Group> groups_;
   int shared_ = -1;
+  long rays_ = 0;  // test rays traced so far
   void finish(Group& g) const;
   Vec3f centre(int level, int x, int y, int z) const;
   float radius(int level) const { return 0.5f * 1.7320508f * levels_[size_t(level)].cell; }
