@@ -31,6 +31,7 @@ inline void hero_lanes(SpectrumBundle<Max>& f) {
 
 constexpr uint32_t kCameraBlock = 1, kLightBlock = 1000, kConnectBlock = 2000, kLensBlock = 3000;
 constexpr uint32_t kRateBlock = kLightBlock - 2;  // whether a sparse light subpath is traced
+constexpr uint32_t kSplitBlock = 4000;  // + 1000 j: the split subpath of lane j (its bounces)
 
 }  // namespace
 
@@ -67,7 +68,7 @@ struct BdptIntegrator::Vertex {
   ChannelSpectra sigma_wo, sigma_far;  // absorption per channel on wo's side and beyond the surface
   bool emitter = false;                // emits towards wo (camera subpaths)
   float emitter_pmf = 0;
-  float emitter_aim = 0;  // its aimed share (BdptLights::aim_share_triangle)
+  BdptLights::Aim emitter_aim;  // its aiming (BdptLights::aim_triangle)
   const Wavelengths* wl = nullptr;  // the sample's (for shading the other side)
 
   bool infinite() const { return type == kLight && lp.infinite; }
@@ -110,7 +111,7 @@ BdptIntegrator::BdptIntegrator(const Scene& scene, const RayTracer& tracer, std:
                                std::vector<const EmissionSpectrum*> illuminants, const EnvironmentMap* env_map,
                                const CameraImportance& camera, int max_depth, bool proxy_sampling)
     : scene_(scene), tracer_(tracer), lanes_(scene, std::move(channels), std::move(illuminants), proxy_sampling),
-      lights_(lanes_.lights(0)), ctx_(first_context(lanes_)), emitters_(scene, lights_, ctx_, env_map),
+      lights_(lanes_.lights(0)), ctx_(first_context(lanes_)), emitters_(scene, lights_, ctx_, env_map, &tracer),
       camera_(camera), wavelengths_(scene_wavelengths(scene, lanes_.illuminant_spectra(), &lights_)), max_depth_(max_depth),
       light_rate_(light_subpath_rate(scene)) {
   // The subpaths apply Beer–Lambert only: a scattering medium would lose its
@@ -145,7 +146,7 @@ void BdptIntegrator::clear(Vertex& v) const {
   v.sigma_far.reset(lanes_.channels(), 1, Spectral(0));
   v.emitter = false;
   v.emitter_pmf = 0;
-  v.emitter_aim = 0;
+  v.emitter_aim = {};
   v.wl = nullptr;
   if (v.bsdfs)
     for (int k = 0; k < 4; ++k) v.bsdfs[k].reset();
@@ -437,7 +438,7 @@ int BdptIntegrator::random_walk(Ray ray, const LaneSpectra& beta_start, float pd
     if (!adjoint && !v.sh->emitted.is_black()) {
       v.emitter = true;
       v.emitter_pmf = emitters_.pmf_triangle(hit.instance, hit.primitive, hit.triangle);
-      v.emitter_aim = emitters_.aim_share_triangle(hit.instance, hit.primitive, hit.triangle);
+      v.emitter_aim = emitters_.aim_triangle(hit.instance, hit.primitive, hit.triangle);
     }
     ++n;
     if (n >= max_vertices) break;
@@ -711,6 +712,90 @@ float BdptIntegrator::mis_weight(Vertex* light, int s, Vertex* camera, int t, Ve
   return std::isfinite(w) ? w : 0.0f;
 }
 
+int BdptIntegrator::dispersion_split(const Vertex* light, int nl) const {
+  // m: the first vertex with a dispersive BSDF, whatever it sampled. The
+  // split subpaths restart there with an empty medium stack: only when no
+  // vertex before m entered or left a volume.
+  for (int m = 1; m < nl; ++m) {
+    const Vertex& v = light[m];
+    if (v.type != Vertex::kSurface) return -1;
+    if (v.sh->bsdf.dispersive_transmission()) return m;
+    if (m + 1 < nl && v.volume && dot(light[m + 1].p - v.p, v.ng) < 0) return -1;
+  }
+  return -1;
+}
+
+void BdptIntegrator::trace_split_lanes(Vertex* lit, Vertex* cam, int m, const Wavelengths& wl, PixelSampler& sampler,
+                                       uint64_t& rays, SplatBuffer& splats) const {
+  // Lane j's wavelength as the hero of its own continuation from vertex m
+  // (the first with a dispersive BSDF): the same vertices 0 .. m - 1
+  // (their scalars: the MIS weights'), vertex m traced again from the same
+  // ray and shaded with the wavelengths turned so that λ_j is lane 0, its
+  // scattering sampled afresh for λ_j (reflection or dispersive
+  // refraction), and the walk continued (random numbers block kSplitBlock
+  // + 1000 j). Each light vertex after m connects to the camera (t = 1)
+  // with its own MIS weight and counts once, in lane 0 of the turned
+  // wavelengths (λ_j); the subpath of λ_0, itself a free sample at m,
+  // counts there in lane 0 only, once (radiance()). So every lane has one
+  // continuation from m that does not depend on another lane's choice
+  // there (a split conditioned on λ_0 having refracted would count each
+  // lane's refraction with λ_0's probability). Light tracing is one
+  // strategy: the 4 lanes by 4 subpaths have the expectation of the
+  // 4× hero lane, strategy by strategy, so the others keep the 4× hero lane.
+  const int max_light = max_depth_ + 1;
+  const Vertex& prev = lit[m - 1];
+  Ray ray;
+  ray.d = -lit[m].wo;
+  if (prev.type == Vertex::kSurface)
+    ray.o = offset_origin(prev.p, prev.ng, ray.d);
+  else
+    ray.o = prev.light.kind == BdptLights::kTriangle ? offset_origin(prev.p, prev.lp.n, ray.d) : prev.p;
+  ray.tmin = 0;
+  ray.tmax = INFINITY;
+  const LaneSpectra beta0 = lit[m].beta;
+  const float pdf_m = lit[m].pdf_fwd;
+  const bool from_infinite = m == 1 && prev.type == Vertex::kLight && prev.lp.infinite;
+  const CmfTable& cmf = CmfTable::get();
+  Vertex sampled;
+  const int lanes = lanes_.lanes();
+  for (int j = 1; j < kSpectralSamples; ++j) {
+    Wavelengths wj;
+    LaneSpectra beta = beta0;
+    for (int k = 0; k < kSpectralSamples; ++k) {
+      const int from = (k + j) % kSpectralSamples;
+      wj.lambda[k] = wl.lambda[from], wj.pdf[k] = wl.pdf[from];
+      for (int i = 0; i < lanes; ++i) beta[i][k] = beta0[i][from];
+    }
+    if (beta.is_black()) continue;
+    Spectral Ej[kMaxBdptIlluminants];
+    lanes_.illuminants_at(wj, Ej);
+    // pdf_dir only sets vertex m's pdf_fwd, restored below (the same
+    // points: the same area density).
+    const int n = random_walk(ray, beta, 1.0f, from_infinite, lit + (m - 1), max_light - (m - 1), true, wj, Ej,
+                              sampler, kSplitBlock + 1000 * uint32_t(j), rays);
+    const int nl = (m - 1) + n;
+    if (nl <= m) continue;
+    lit[m].pdf_fwd = pdf_m;
+    for (int s = m + 2; s <= nl; ++s) {
+      if (s - 1 > max_depth_) break;  // depth s + 1 - 2
+      if (only_s_ >= 0 && (s != only_s_ || only_t_ != 1)) continue;
+      float px = 0, py = 0;
+      Pdfs pdfs;
+      LaneSpectra c = connect(lit, s, cam, 1, wj, Ej, sampler, rays, sampled, px, py, pdfs);
+      if (c.is_black()) continue;
+      if (only_s_ < 0) c *= mis_weight(lit, s, cam, 1, sampled, pdfs);
+      if (light_rate_ < 1) c *= 1.0f / light_rate_;  // its light subpath's probability (s >= 3 here)
+      for (int i = 0; i < lanes; ++i) {
+        const Spectral ci = hero_lane(c[i]);
+        if (!std::isfinite(ci[0])) continue;
+        const Vec3 xyz = xyz_of_sample(ci, wj, cmf);
+        const double v[3] = {xyz[0], xyz[1], xyz[2]};
+        splats.add(px, py, v, i);
+      }
+    }
+  }
+}
+
 void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays, Spectral* L,
                               SplatBuffer& splats) const {
   thread_local Walk walk;
@@ -802,6 +887,10 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
   // subpath did not start (an aimed direction a one-sided lamp does not
   // emit into, bdpt_lights.h), or its weight would be missing there.
   const int s_max = std::max(nl, 1);
+  // A light subpath that reaches a dispersive surface at vertex m splits
+  // there for light tracing (trace_split_lanes): after m its own t = 1
+  // contributions count in lane 0 only, once.
+  const int split = split_lanes_ ? dispersion_split(lit, nl) : -1;
   for (int t = 1; t <= nc; ++t)
     for (int s = 0; s <= s_max; ++s) {
       const int depth = s + t - 2;
@@ -815,10 +904,16 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
       if (!only) c *= mis_weight(lit, s, cam, t, sampled, pdfs);
       if (s >= 2 && light_rate_ < 1) c *= 1.0f / light_rate_;  // its light subpath's probability
       // A path with a dispersive refraction keeps lane 0, 4× (see the header).
+      // After a split (trace_split_lanes) light tracing from vertex split on
+      // counts lane 0 once: every other wavelength has its own continuation.
+      const bool split_lane0 = t == 1 && split > 0 && s - 1 > split;
       const bool hero = cam[t - 1].hero || (s > 1 && lit[s - 1].hero);
       for (int i = 0; i < lanes; ++i) {
         Spectral ci = c[i];
-        if (hero) ci = hero_lane(ci) * 4.0f;
+        if (split_lane0)
+          ci = hero_lane(ci);
+        else if (hero)
+          ci = hero_lane(ci) * 4.0f;
         bool finite = true;
         for (int j = 0; j < kSpectralSamples; ++j) finite = finite && std::isfinite(ci[j]);
         if (!finite) continue;
@@ -831,6 +926,7 @@ void BdptIntegrator::radiance(Ray ray, const Wavelengths& wl, PixelSampler& samp
         }
       }
     }
+  if (split > 0) trace_split_lanes(lit, cam, split, wl, sampler, rays, splats);
 }
 
 }  // namespace prism::render

@@ -83,6 +83,10 @@ class BdptIntegrator {
   float light_rate() const { return light_rate_; }
   void set_light_rate(float q) { light_rate_ = q > 0 && q < 1 ? q : 1.0f; }
 
+  // Tests: light tracing without the split subpaths after a dispersive
+  // refraction (lane 0 counted 4×, as the other strategies).
+  void split_dispersion(bool on) { split_lanes_ = on; }
+
   struct Vertex;
 
  private:
@@ -114,6 +118,12 @@ class BdptIntegrator {
   // The area pdf of `next` sampled from `v` (previous vertex `prev`, or null).
   float pdf_area(const Vertex& v, const Vertex* prev, const Vertex& next) const;
   float pdf_light(const Vertex& v, const Vertex& next) const;
+  // The first light vertex with a dispersive BSDF, when the subpath can
+  // be split there (-1: not); and light tracing (t = 1) of the split
+  // subpaths of the secondary wavelengths (docs/bdpt.md, "Spectral").
+  int dispersion_split(const Vertex* light, int nl) const;
+  void trace_split_lanes(Vertex* light, Vertex* camera, int m, const Wavelengths& wl, PixelSampler& sampler, uint64_t& rays,
+                         SplatBuffer& splats) const;
   float pdf_light_origin(const Vertex& v) const;
   bool visible(const Vertex& a, const Vertex& b, uint64_t& rays) const;
   ChannelSpectra transmittance(const Vertex& v, const Vec3f& w, float distance) const;
@@ -134,6 +144,7 @@ class BdptIntegrator {
   int max_depth_;
   int only_s_ = -1, only_t_ = -1;
   float light_rate_ = 1;
+  bool split_lanes_ = true;
 };
 
 }  // namespace prism::render
