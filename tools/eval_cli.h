@@ -22,7 +22,7 @@ struct EvalCvCliOptions {
   int folds = 0;  // --cross-validate K (0: not given)
   uint64_t seed = 1;
   std::string fills = "recalc,learned", space = "srgb", structure = "adaptive";
-  int lattice = 32, learned_neighbours = 0, learned_moments = 4;
+  int lattice = 32, learned_neighbours = 0, learned_moments = 0;
   double learned_bandwidth = 0;
   double max_storage_de = 0.1, learned_reach = 10;
 };

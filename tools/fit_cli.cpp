@@ -48,8 +48,10 @@ std::shared_ptr<FitCliOptions> add_fit_options(CLI::App* sub, bool output_requir
   sub->add_option("--learned-reach", opt->learned_reach,
                   "learned fill: ΔE*ab from the nearest constraint at which its confidence is exp(-1/2)")
       ->check(CLI::Range(0.1, 1000.0))->capture_default_str();
-  sub->add_option("--learned-moments", opt->learned_moments, "learned fill: moments per learned point")
-      ->check(CLI::Range(3, 64))->capture_default_str();
+  sub->add_option("--learned-moments", opt->learned_moments,
+                  "learned fill: 0 stores every point in the cube's learned basis (8 binary16 coefficients); "
+                  "3..64: moments per learned point")
+      ->check(CLI::Range(0, 64) & !CLI::Range(1, 2))->capture_default_str();
   sub->add_option("--max-coefficients", opt->max_coefficients,
                   "moment model: largest |c| the coefficient-count rule may use (the paper: 21)")
       ->check(CLI::Range(4, 64))->capture_default_str();

@@ -27,7 +27,7 @@ struct FitCliOptions {
   double max_de = 0.1;     // --max-storage-de
   double max_de_deprecated = -1;  // --max-de, the old spelling (< 0: not given)
   std::string fill;  // --fill recalc|learned ("": not given, recalc)
-  int learned_neighbours = 0, learned_moments = 4;
+  int learned_neighbours = 0, learned_moments = 0;
   double learned_bandwidth = 0;
   double learned_reach = 10;
   int threads = 0;  // 0: all cores

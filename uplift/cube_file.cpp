@@ -48,6 +48,10 @@ uint8_t ByteReader::u8() {
   require(1, "a byte");
   return static_cast<uint8_t>(b_[pos_++]);
 }
+uint8_t ByteReader::peek_u8() const {
+  require(1, "a byte");
+  return static_cast<uint8_t>(b_[pos_]);
+}
 uint32_t ByteReader::u32() {
   require(4, "a 32-bit field");
   uint32_t v = 0;

@@ -24,8 +24,9 @@
 namespace prism {
 
 // 2: moment cubes store their seeds; 3: moment cubes may refine crowded
-// voxels (uplift/MOMENT_CUBE.md). Version 2 files still load.
-constexpr uint32_t kCubeFormatVersion = 3;
+// voxels (uplift/MOMENT_CUBE.md); 4: moment cubes may hold a learned basis
+// and basis representations (the learned fill). Versions 2 and 3 still load.
+constexpr uint32_t kCubeFormatVersion = 4;
 constexpr uint32_t kOldestCubeFormatVersion = 2;
 enum class CubeModel : uint8_t { Sigmoid = 1, Moment = 2 };
 const char* model_name(CubeModel m);
@@ -66,6 +67,8 @@ class ByteReader {
  public:
   ByteReader(const std::string& bytes, std::string source) : b_(bytes), source_(std::move(source)) {}
   uint8_t u8();
+  // The next byte without consuming it (require(1) first).
+  uint8_t peek_u8() const;
   uint32_t u32();
   int32_t i32() { return static_cast<int32_t>(u32()); }
   uint64_t u64();

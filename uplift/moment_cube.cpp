@@ -4,6 +4,10 @@
 #include <cmath>
 #include <cstring>
 
+#ifdef __F16C__
+#include <immintrin.h>
+#endif
+
 #include "common/error.h"
 #include "common/hot_text.h"
 #include "uplift/illuminant.h"
@@ -38,6 +42,15 @@ void MomentCube::Builder::add(int32_t id, const std::vector<double>& m, const st
   cube.reps_.push_back(r);
 }
 
+void MomentCube::Builder::add_basis(int32_t id, const BasisCode& code) {
+  MomentRep r;
+  r.id = id;
+  r.count = 0;
+  r.offset = static_cast<uint32_t>(cube.codes_.size() / kBasisSize);
+  cube.codes_.insert(cube.codes_.end(), code.begin(), code.end());
+  cube.reps_.push_back(r);
+}
+
 void MomentCube::Builder::end_point() { cube.first_.push_back(static_cast<uint32_t>(cube.reps_.size())); }
 
 void MomentCube::Builder::add_seed(size_t c, const float rgb[3], const std::vector<double>& m,
@@ -67,7 +80,8 @@ size_t MomentCube::memory_bytes() const {
   size_t tree = 0;
   for (const RefinedVoxel& v : refined_) tree += sizeof(v) + v.nodes.size() * sizeof(OctreeNode);
   return first_.size() * sizeof(uint32_t) + reps_.size() * sizeof(MomentRep) +
-         (moments_.size() + lagrange_.size() + tables_.size() + seed_rows_.size()) * sizeof(float) + names +
+         (moments_.size() + lagrange_.size() + tables_.size() + seed_rows_.size() + basis_.table().size()) * sizeof(float) +
+         codes_.size() * sizeof(uint16_t) + names +
          status_.size() + metamer_of_.size() * sizeof(int32_t) + seeds_.size() * sizeof(SeedRep) +
          seed_of_.size() * sizeof(int32_t) + records_.size() * sizeof(DensePoint) +
          voxel_ref_.size() * sizeof(int32_t) + nodes_.size() * sizeof(Node) + cells_.size() * sizeof(Cell) + tree;
@@ -79,13 +93,19 @@ std::string MomentCube::describe() const {
          header_.illuminant + ", " + std::to_string(names_.size()) + " constraints";
 }
 
-void MomentCube::average_reflectance(size_t point, const float cos_phase[4], float out[4]) const {
+void MomentCube::average_reflectance(size_t point, const float lambda[4], const float cos_phase[4], float out[4]) const {
   const MomentRep* b = reps_begin(point);
   const MomentRep* e = reps_end(point);
   float acc[4] = {0, 0, 0, 0};
   for (const MomentRep* r = b; r != e; ++r) {
     float s[4];
-    evaluate_lagrange4_cos(lagrange(*r), r->count, cos_phase, s);
+    if (r->basis()) {
+      BasisCode c = code(*r);
+      evaluate_basis4(c.data(), lambda, s);
+      for (float& v : s) v = v < 0.0f ? 0.0f : (v > 1.0f ? 1.0f : v);  // the point's spectrum is the clamped one
+    } else {
+      evaluate_lagrange4_cos(lagrange(*r), r->count, cos_phase, s);
+    }
     for (int i = 0; i < 4; ++i) acc[i] += s[i];
   }
   const float inv = b == e ? 0.0f : 1.0f / static_cast<float>(e - b);
@@ -126,7 +146,62 @@ struct RowLerp {
 };
 using GridLerp = RowLerp<1, kGridCount>;
 using TableLerp = RowLerp<kRowStep, kRowCount>;
+
+// The 8 binary16 coefficients of a record as two float quads (exact).
+inline void decode_halves(const void* record, fast::f4& lo, fast::f4& hi) {
+#ifdef __F16C__
+  __m128i v;
+  std::memcpy(&v, record, sizeof v);
+  const __m128 l = _mm_cvtph_ps(v), h = _mm_cvtph_ps(_mm_unpackhi_epi64(v, v));
+  std::memcpy(&lo, &l, sizeof lo);
+  std::memcpy(&hi, &h, sizeof hi);
+#else
+  typedef uint32_t u4 __attribute__((vector_size(16)));
+  uint16_t h[8];
+  std::memcpy(h, record, sizeof h);
+  auto quad = [](const uint16_t* p) {
+    const u4 x = {p[0], p[1], p[2], p[3]};
+    // The magnitude bits in a float's place are off by 2^112 in the exponent.
+    const fast::f4 m = (fast::f4)((x & 0x7FFFu) << 13) * 0x1p112f;
+    return (fast::f4)((u4)m | ((x & 0x8000u) << 16));
+  };
+  lo = quad(h);
+  hi = quad(h + 4);
+#endif
+}
+
+// The learned basis T(λ) at 4 wavelengths, linearly interpolated on the
+// 1 nm grid: 8 values per wavelength as two quads.
+struct BasisAt {
+  fast::f4 lo[4], hi[4];
+  BasisAt(const float* table, const float lambda[4]) {
+    const GridLerp g(lambda);
+    for (int i = 0; i < 4; ++i) {
+      const float* r0 = table + size_t(g.j[i]) * kBasisSize;
+      fast::f4 a0, a1, b0, b1;
+      std::memcpy(&a0, r0, sizeof a0);
+      std::memcpy(&a1, r0 + 4, sizeof a1);
+      std::memcpy(&b0, r0 + kBasisSize, sizeof b0);
+      std::memcpy(&b1, r0 + kBasisSize + 4, sizeof b1);
+      lo[i] = a0 + g.f[i] * (b0 - a0);
+      hi[i] = a1 + g.f[i] * (b1 - a1);
+    }
+  }
+  // Σ_k h_k T_k(λ_i), unclamped.
+  void dot(const fast::f4& clo, const fast::f4& chi, float out[4]) const {
+    for (int i = 0; i < 4; ++i) {
+      const fast::f4 p = clo * lo[i] + chi * hi[i];
+      out[i] = (p[0] + p[1]) + (p[2] + p[3]);
+    }
+  }
+};
 }  // namespace
+
+void MomentCube::evaluate_basis4(const uint16_t* code, const float lambda[4], float out[4]) const {
+  fast::f4 lo, hi;
+  decode_halves(code, lo, hi);
+  BasisAt(basis_.table().data(), lambda).dot(lo, hi, out);
+}
 
 // Trilinear blend of 8 corner values: 3-moment records evaluated directly,
 // tabulated ones from their rows.
@@ -136,14 +211,30 @@ PRISM_HOT void MomentCube::corner_blend(const DensePoint* const d[8], const floa
   float cosp[4];
   cos_phase4(lambda, cosp);
   for (int i = 0; i < 4; ++i) v[i] = 0;
+  // Basis records are blended unclamped, as on the fast path (which clamps
+  // the blend once): both sides of a face then agree.
+  fast::f4 clo = fast::splat(0.0f), chi = clo;
+  bool any_basis = false;
   for (int k = 0; k < 8; ++k) {
     float s[4];
     if (d[k]->tabulated()) {
       for (int i = 0; i < 4; ++i) s[i] = g.at(row(d[k]->row()), i);
+    } else if (!basis_.empty()) {
+      fast::f4 lo, hi;
+      decode_halves(d[k]->a, lo, hi);
+      clo += w[k] * lo;
+      chi += w[k] * hi;
+      any_basis = true;
+      continue;
     } else {
       evaluate_lagrange4_cos(d[k]->a, 4, cosp, s);
     }
     for (int i = 0; i < 4; ++i) v[i] += w[k] * s[i];
+  }
+  if (any_basis) {
+    float s[4];
+    BasisAt(basis_.table().data(), lambda).dot(clo, chi, s);
+    for (int i = 0; i < 4; ++i) v[i] += s[i];
   }
 }
 
@@ -183,6 +274,22 @@ PRISM_HOT void MomentCube::reflectance(const float rgb[3], const float lambda[4]
   for (int k = 0; k < 8; ++k) {
     d[k] = &records_[corner[k]];
     all_dense = all_dense && !d[k]->tabulated();
+  }
+  if (all_dense && !d[0]->flagged() && !basis_.empty()) {
+    // The common case of a learned-basis cube: the spectrum is linear in
+    // the coefficients, so the 8 corners' coefficients are blended first
+    // and one 8-term dot product per wavelength gives the value.
+    fast::f4 clo = fast::splat(0.0f), chi = clo;
+    for (int k = 0; k < 8; ++k) {
+      fast::f4 lo, hi;
+      decode_halves(d[k]->a, lo, hi);
+      clo += w[k] * lo;
+      chi += w[k] * hi;
+    }
+    float v[4];
+    BasisAt(basis_.table().data(), lambda).dot(clo, chi, v);
+    for (int i = 0; i < 4; ++i) out[i] = v[i] < 0.0f ? 0.0f : (v[i] > 1.0f ? 1.0f : v[i]);
+    return;
   }
   if (all_dense && !d[0]->flagged()) {
     // The common case, straight-line: 8 corners with one 3- or 4-moment
@@ -256,7 +363,7 @@ void MomentCube::finish(const std::string& source) {
       float lambda[4], cosp[4], v[4];
       for (int j = 0; j < 4; ++j) lambda[j] = float(kLambdaMin + step * std::min(i + j, count - 1));
       cos_phase4(lambda, cosp);
-      f(cosp, v);
+      f(lambda, cosp, v);
       for (int j = 0; j < 4 && i + j < count; ++j) dst[i + j] = v[j];
     }
   };
@@ -311,7 +418,14 @@ void MomentCube::finish(const std::string& source) {
       continue;
     }
     if (b == e) throw Error(source + ": lattice point " + std::to_string(p) + " has no representation");
-    if (e - b == 1 && b->id == kNoConstraint && (b->count == 3 || b->count == 4) && !interpolated[p] &&
+    if (!basis_.empty()) {
+      // A learned-basis cube: its dense records are codes; everything else
+      // (seeded points, moment fallbacks of the fill) is a row.
+      if (e - b == 1 && b->id == kNoConstraint && b->basis() && !interpolated[p]) {
+        records_[p].set_code(code(*b));
+        continue;
+      }
+    } else if (e - b == 1 && b->id == kNoConstraint && (b->count == 3 || b->count == 4) && !interpolated[p] &&
         (b->count == 3 || std::isfinite(lagrange(*b)[3]))) {
       std::copy(lagrange(*b), lagrange(*b) + 3, records_[p].a);
       records_[p].set_a3(b->count == 4 ? lagrange(*b)[3] : 0.0f);
@@ -319,7 +433,7 @@ void MomentCube::finish(const std::string& source) {
     }
     const uint32_t r = new_row();
     records_[p].set_row(r);
-    fill_row(r, [&](const float* cosp, float* v) { average_reflectance(p, cosp, v); });
+    fill_row(r, [&](const float* lambda, const float* cosp, float* v) { average_reflectance(p, lambda, cosp, v); });
   }
   // Hanging points: the same combination of their stencil points' rows.
   for (size_t p = tree_.top_points(); p < points; ++p) {
@@ -420,14 +534,14 @@ void MomentCube::finish(const std::string& source) {
       }
       sd.shared = true;
       sd.family[k] = new_row();
-      fill_row(sd.family[k], [&](const float* cosp, float* v) { evaluate_lagrange4_cos(lagrange(*own[k]), own[k]->count, cosp, v); });
+      fill_row(sd.family[k], [&](const float*, const float* cosp, float* v) { evaluate_lagrange4_cos(lagrange(*own[k]), own[k]->count, cosp, v); });
     }
     // R_c = own_c - Σ_k w_k(q) family_k, on the 1 nm grid (the families
     // interpolated from their rows exactly as the lookup does).
     sd.residual = static_cast<uint32_t>(seed_rows_.size() / kGridCount);
     seed_rows_.resize(seed_rows_.size() + kGridCount);
     float* rc = seed_rows_.data() + size_t(sd.residual) * kGridCount;
-    fill(rc, kGridCount, 1, [&](const float* cosp, float* v) { evaluate_lagrange4_cos(seed_lagrange(sd), sd.count, cosp, v); });
+    fill(rc, kGridCount, 1, [&](const float*, const float* cosp, float* v) { evaluate_lagrange4_cos(seed_lagrange(sd), sd.count, cosp, v); });
     float w[8];
     trilinear_weights(sd.q, w);
     for (int i = 0; i < kGridCount; i += 4) {

@@ -24,6 +24,7 @@
 
 #include "uplift/cell_tree.h"
 #include "uplift/cube_file.h"
+#include "uplift/learned_basis.h"
 #include "uplift/uplifter.h"
 
 namespace prism {
@@ -56,10 +57,13 @@ struct SeedRep {
   uint32_t cell = 0;
 };
 
+// count 0: a learned-basis representation (uplift/learned_basis.h): 8
+// binary16 coefficients at codes_[offset * 8], no moments.
 struct MomentRep {
   int32_t id = kNoConstraint;
   uint8_t count = 0;
-  uint32_t offset = 0;  // into moments_ / lagrange_
+  uint32_t offset = 0;  // into moments_ / lagrange_, or (basis) the code's index
+  bool basis() const { return count == 0; }
 };
 
 class MomentCube final : public Uplifter {
@@ -92,6 +96,14 @@ class MomentCube final : public Uplifter {
   const MomentRep* reps_end(size_t point) const { return reps_.data() + first_[point + 1]; }
   const float* moments(const MomentRep& r) const { return moments_.data() + r.offset; }
   const float* lagrange(const MomentRep& r) const { return lagrange_.data() + r.offset; }
+  // A basis representation's code; the cube's learned basis (empty unless
+  // the cube was fitted with the learned fill's basis storage).
+  BasisCode code(const MomentRep& r) const {
+    BasisCode c;
+    std::memcpy(c.data(), codes_.data() + size_t(r.offset) * kBasisSize, sizeof c);
+    return c;
+  }
+  const LearnedBasis& basis() const { return basis_; }
   // The stored representation of seeded constraint c (nullptr otherwise).
   const SeedRep* seed(size_t c) const { return c < seed_of_.size() && seed_of_[c] >= 0 ? &seeds_[seed_of_[c]] : nullptr; }
   const float* seed_lagrange(const SeedRep& s) const { return lagrange_.data() + s.offset; }
@@ -106,32 +118,39 @@ class MomentCube final : public Uplifter {
     uint32_t corner[8];  // point indices
     int32_t seed;        // index into seeds_ or -1
   };
-  // Per lattice point what the lookup reads, 16 bytes: either the Lagrange
-  // multipliers of its one unconstrained 3- or 4-moment representation
-  // (a[3] = 0 for 3 moments; one 16-byte load per corner), or the row
-  // holding its tabulated value: points with seeded or larger
-  // representations, points that hanging points interpolate, and hanging
-  // points, whose row is the same combination of those rows (so both sides
-  // of a coarse/fine face read rows and agree to rounding). A row is coded
-  // in a[3] as a NaN whose payload is the row + 1 (a fitted multiplier is
-  // always finite); the lowest mantissa bit of a finite a[3] marks the
-  // lower corner of a voxel that is seeded or refined (1 ulp of the cos 3φ
-  // multiplier, below float rounding of the series). uplift/MOMENT_CUBE.md,
-  // "Storage".
+  // Per lattice point what the lookup reads, 16 bytes, one of:
+  // * the Lagrange multipliers a0..a3 of its one unconstrained 3- or
+  //   4-moment representation (a3 = 0 for 3 moments; cubes without a
+  //   learned basis);
+  // * the 8 binary16 coefficients h0..h7 of its one basis representation
+  //   (cubes with a learned basis: every dense record is one);
+  // * a row: the index of its tabulated value in a[0]'s bits, and the bit
+  //   pattern 0x7FC0 in bytes 14-15 (a quiet NaN as a[3], a NaN as h7:
+  //   neither is ever a fitted value). Rows are the points with seeded or
+  //   larger representations, the points that hanging points interpolate,
+  //   and hanging points, whose row is the same combination of those rows
+  //   (so both sides of a coarse/fine face read rows and agree to rounding).
+  // The lowest bit of byte 12 (1 ulp of a3, or of h6, which the basis fit
+  // rounds to an even pattern) marks the lower corner of a voxel that is
+  // seeded or refined. uplift/MOMENT_CUBE.md, "Storage".
   struct DensePoint {
     float a[4];
-    static constexpr uint32_t kExponent = 0x7F800000u;
+    static constexpr uint32_t kRowMark = 0x7FC00000u;
     uint32_t bits() const {
       uint32_t b;
       std::memcpy(&b, &a[3], sizeof b);
       return b;
     }
-    bool tabulated() const { return (bits() & kExponent) == kExponent; }
-    uint32_t row() const { return (bits() & 0x007FFFFFu) - 1; }
+    bool tabulated() const { return (bits() >> 16) == (kRowMark >> 16); }
+    uint32_t row() const {
+      uint32_t r;
+      std::memcpy(&r, &a[0], sizeof r);
+      return r;
+    }
     bool flagged() const { return (bits() & 1u) != 0; }
     void set_row(uint32_t r) {
-      const uint32_t b = kExponent | (r + 1);
-      std::memcpy(&a[3], &b, sizeof b);
+      std::memcpy(&a[0], &r, sizeof r);
+      std::memcpy(&a[3], &kRowMark, sizeof kRowMark);
     }
     // A finite cos 3φ multiplier with its lowest mantissa bit cleared (the
     // flag's bit; 1 ulp).
@@ -141,20 +160,23 @@ class MomentCube final : public Uplifter {
       b &= ~1u;
       std::memcpy(&a[3], &b, sizeof b);
     }
+    void set_code(const BasisCode& c) { std::memcpy(a, c.data(), sizeof a); }
     void set_flag() {
       const uint32_t b = bits() | 1u;
       std::memcpy(&a[3], &b, sizeof b);
     }
   };
-  // Rows a DensePoint can name (23-bit NaN payload, row + 1 != 0).
-  static constexpr uint32_t kMaxRows = 0x007FFFFEu;
+  static_assert(sizeof(DensePoint) == 16 && sizeof(BasisCode) == 16, "the 16-byte record");
+  // Rows a DensePoint can name (a u32 index; the limit keeps the float
+  // offsets of the table well inside size_t on any platform).
+  static constexpr uint32_t kMaxRows = 0x00FFFFFFu;
   struct Node {
     int32_t child[8];  // >= 0: node; < 0: cell -1 - child
   };
   static constexpr int32_t kPlainVoxel = -1;
 
   // Equal-part average of a lattice point's representations at 4 wavelengths.
-  void average_reflectance(size_t point, const float cos_phase[4], float out[4]) const;
+  void average_reflectance(size_t point, const float lambda[4], const float cos_phase[4], float out[4]) const;
   // Derives the tree, the records, the cells, q and the tables; throws Error
   // naming `source` for an inconsistent cube.
   void finish(const std::string& source);
@@ -163,6 +185,8 @@ class MomentCube final : public Uplifter {
   const float* row(uint32_t r) const { return tables_.data() + size_t(r) * kRowCount; }
   const float* seed_row(uint32_t r) const { return seed_rows_.data() + size_t(r) * kGridCount; }
   uint32_t new_row();
+  // Σ_k h_k T_k(λ) of a code at 4 wavelengths, unclamped (learned basis).
+  void evaluate_basis4(const uint16_t* code, const float lambda[4], float out[4]) const;
   void corner_blend(const DensePoint* const d[8], const float w[8], const float lambda[4], float v[4]) const;
   void cell_reflectance(const Cell& cell, const float w[8], const float t[3], const float lambda[4], float v[4]) const;
   CubeHeader header_;
@@ -177,6 +201,8 @@ class MomentCube final : public Uplifter {
   std::vector<uint32_t> first_;  // size = points + 1
   std::vector<MomentRep> reps_;
   std::vector<float> moments_, lagrange_;
+  std::vector<uint16_t> codes_;  // kBasisSize per basis representation
+  LearnedBasis basis_;
   std::vector<SeedRep> seeds_;
   std::vector<int32_t> seed_of_;  // per constraint: index into seeds_ or -1
   std::vector<float> tables_;     // rows of kRowCount floats
@@ -197,6 +223,9 @@ struct MomentCube::Builder {
   // Adds a representation to the current point; `lagrange` must be the
   // prepared form of `moments`.
   void add(int32_t id, const std::vector<double>& moments, const std::vector<double>& lagrange);
+  // A basis representation (the cube's basis set with set_basis first).
+  void add_basis(int32_t id, const BasisCode& code);
+  void set_basis(LearnedBasis basis) { cube.basis_ = std::move(basis); }
   void end_point();
   // The stored representation of seeded constraint c and its RGB.
   void add_seed(size_t c, const float rgb[3], const std::vector<double>& moments, const std::vector<double>& lagrange);

@@ -1,5 +1,6 @@
-// Moment cube payloads, format v2 (uniform lattice) and v3 (adds metamers
-// and the octrees of refined voxels); README "Cube files".
+// Moment cube payloads, format v2 (uniform lattice), v3 (adds metamers
+// and the octrees of refined voxels) and v4 (adds the learned basis and
+// basis representations); README "Cube files".
 #include <cmath>
 
 #include "common/error.h"
@@ -36,10 +37,24 @@ std::string MomentCube::encode() const {
     for (const OctreeNode& n : v.nodes)
       for (int32_t c : n.child) w.i32(c);
   }
+  // v4: u8 1 and the learned basis (kGridCount × kBasisSize f32, row-major),
+  // or u8 0.
+  w.u8(basis_.empty() ? 0 : 1);
+  for (float v : basis_.table()) w.f32(v);
   w.u64(reps_.size());
   for (size_t p = 0; p + 1 < first_.size(); ++p) w.u32(first_[p + 1] - first_[p]);
   for (const MomentRep& r : reps_) {
     w.i32(r.id);
+    if (r.basis()) {
+      // u8 0, then the code's kBasisSize binary16 patterns (u16).
+      w.u8(0);
+      for (int k = 0; k < kBasisSize; ++k) {
+        const uint16_t h = codes_[size_t(r.offset) * kBasisSize + k];
+        w.u8(uint8_t(h & 0xFF));
+        w.u8(uint8_t(h >> 8));
+      }
+      continue;
+    }
     write_coefficients(w, r.count, r.offset);
   }
   return encode_cube(header_, w.str());
@@ -135,6 +150,17 @@ MomentCube MomentCube::decode(const std::string& bytes, const std::string& sourc
       if (!why.empty()) r.fail(why);
     }
   }
+  if (d.version >= 4) {
+    const uint8_t has_basis = r.u8();
+    if (has_basis > 1) r.fail("bad learned-basis flag " + std::to_string(has_basis));
+    if (has_basis) {
+      const size_t values = size_t(kGridCount) * kBasisSize;
+      r.require(values * 4, "the learned basis");
+      std::vector<float> table(values);
+      for (float& v : table) v = r.f32();
+      c.basis_ = LearnedBasis::from_table(std::move(table), source);
+    }
+  }
   // The structure's lattice points: the top lattice plus the leaf corners.
   size_t points = Lattice{res}.size();
   if (!c.refined_.empty()) {
@@ -161,6 +187,20 @@ MomentCube MomentCube::decode(const std::string& bytes, const std::string& sourc
     rep.id = r.i32();
     if (rep.id != kNoConstraint && (rep.id < 0 || uint32_t(rep.id) >= k))
       r.fail("representation id " + std::to_string(rep.id) + " names no constraint");
+    if (d.version >= 4 && r.remaining() > 0 && r.peek_u8() == 0) {
+      r.u8();
+      if (c.basis_.empty()) r.fail("a basis representation in a cube without a learned basis");
+      r.require(2 * kBasisSize, "a basis representation");
+      rep.count = 0;
+      rep.offset = static_cast<uint32_t>(c.codes_.size() / kBasisSize);
+      for (int k = 0; k < kBasisSize; ++k) {
+        const uint16_t lo = r.u8(), hi = r.u8();
+        const uint16_t h = uint16_t(lo | (hi << 8));
+        if ((h & 0x7C00u) == 0x7C00u) r.fail("non-finite basis coefficient");
+        c.codes_.push_back(h);
+      }
+      continue;
+    }
     rep.offset = c.read_coefficients(r, "representation", "a representation's coefficients", rep.count);
   }
   if (r.remaining() != 0) r.fail(std::to_string(r.remaining()) + " unexpected bytes after the payload");

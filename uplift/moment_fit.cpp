@@ -51,9 +51,13 @@ std::string MomentFitReport::summary() const {
   }
   o << "filled " << filled_points << " points (" << fill_more_moments << " needed 4-8 moments), gamut-mapped "
     << gamut_mapped << ", worst fill ΔE00 " << worst_fill_delta_e << " (" << fill_above_0_1 << " above 0.1)\n";
-  if (learned_points + learned_fallbacks > 0)
-    o << "learned fill: " << learned_points << " points took the learned spectrum, " << learned_fallbacks
-      << " fell back to the recalculation; k = " << learned_neighbours << ", bandwidth " << learned_bandwidth
+  if (learned_points + learned_fallbacks + learned_far_points > 0)
+    o << "learned fill: " << learned_points << " points took the learned spectrum, "
+      << (learned_directions > 0 ? std::to_string(learned_far_points) +
+                                       " far ones the recalculation's in the learned basis (" +
+                                       std::to_string(learned_directions) + " learned directions), "
+                                 : std::string())
+      << learned_fallbacks << " fell back to the recalculation; k = " << learned_neighbours << ", bandwidth " << learned_bandwidth
       << (std::isnan(learned_loo_de) ? std::string(" (fixed)")
                                       : " (leave-one-out: mean ΔE00 " + std::to_string(learned_loo_de) +
                                             ", k = 8 / 0.5: " + std::to_string(learned_loo_de_fixed) + ")")
@@ -68,9 +72,9 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
   if (opt.max_coefficients < 4 || opt.max_coefficients > kMaxCoefficients)
     throw Error("--max-coefficients: " + std::to_string(opt.max_coefficients) + " outside 4.." +
                 std::to_string(kMaxCoefficients));
-  if (opt.learned_moments < 3 || opt.learned_moments > kMaxCoefficients)
-    throw Error("--learned-moments: " + std::to_string(opt.learned_moments) + " outside 3.." +
-                std::to_string(kMaxCoefficients));
+  if (opt.learned_moments != 0 && (opt.learned_moments < 3 || opt.learned_moments > kMaxCoefficients))
+    throw Error("--learned-moments: " + std::to_string(opt.learned_moments) + " (0: the learned basis, or 3.." +
+                std::to_string(kMaxCoefficients) + ")");
   const auto t_start = Clock::now();
   MomentFitReport rep;
   const RgbSpace& space = rgb_space(opt.space);
@@ -278,6 +282,10 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
   const LearnedPrior learned_prior(to_rgb, learned ? spectra : std::vector<GridSpectrum>{},
                                    learned ? rgb : std::vector<Vec3>{}, opt.learned, obs);
   const std::array<GridSpectrum, 3> offset_basis = learned ? learned_prior.correction() : least_norm_basis(to_rgb);
+  // Storage of the learned fill: the learned basis (8 binary16 coefficients
+  // in the 16-byte record, learned_moments 0, the default) or moments.
+  const bool use_basis = learned && opt.learned_moments == 0 && !learned_prior.empty();
+  const LearnedBasis basis = use_basis ? LearnedBasis::learn(spectra, res) : LearnedBasis();
   tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
     const CornerJob& job = jobs[j];
     const size_t c = job.constraint;
@@ -327,7 +335,7 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
     ids[p].push_back(static_cast<int32_t>(jobs[j].constraint));
   }
   const bool unconstrained = jobs.empty();
-  std::atomic<size_t> learned_points{0}, learned_fallbacks{0};
+  std::atomic<size_t> learned_points{0}, learned_fallbacks{0}, learned_far{0};
   // Below this confidence the learned spectrum is left out altogether: the
   // point is filled exactly as by the recalculation.
   constexpr double kMinConfidence = 0.05;
@@ -335,6 +343,43 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
   auto fill_point = [&](const Vec3& tgt, const GridSpectrum& generic) -> Fitted {
     // Greys stay exactly flat (the renderer's white lights rely on it).
     const bool grey = tgt[0] == tgt[1] && tgt[1] == tgt[2];
+    if (use_basis) {
+      // Every dense record of a learned-basis cube is a code (the lookup's
+      // fast path reads one kind): far from the constraints, and for
+      // greys (flat exactly: h_0 only), the recalculation's spectrum in the
+      // basis. A point the basis cannot give its colour within the
+      // tolerance keeps the recalculation's moments (a tabulated row).
+      auto as_fitted = [&](const LearnedBasis::Result& r) {
+        Fitted f;
+        f.basis = &basis;
+        f.code = r.code;
+        f.delta_e = r.delta_e;
+        f.ok = r.ok;
+        return f;
+      };
+      const Vec3& white = to_rgb.colorimeter().white();
+      if (grey) {
+        LearnedBasis::Result r;
+        r.code = basis.flat(tgt[0]);
+        r.delta_e = ciede2000(xyz_to_lab(to_rgb.rgb_to_xyz(tgt), white),
+                              xyz_to_lab(to_rgb.colorimeter().xyz(basis.spectrum(r.code)), white));
+        r.ok = true;
+        if (r.delta_e <= learned_tolerance) return as_fitted(r);
+      }
+      const LearnedPrior::Prediction pr = learned_prior.predict(tgt);
+      const bool near = pr.confidence >= kMinConfidence && !grey;
+      GridSpectrum aim = generic;
+      if (near)
+        for (int i = 0; i < kGridCount; ++i) aim[i] = pr.confidence * pr.spectrum[i] + (1 - pr.confidence) * generic[i];
+      learned_prior.correct_to(aim, tgt);
+      const LearnedBasis::Result r = basis.fit(to_rgb, tgt, aim);
+      if (r.ok && r.delta_e <= learned_tolerance) {
+        ++(near ? learned_points : learned_far);
+        return as_fitted(r);
+      }
+      ++learned_fallbacks;
+      return fill_fit(ctx, sigmoid_fitter, tgt, generic);
+    }
     if (!learned || learned_prior.empty() || grey) return fill_fit(ctx, sigmoid_fitter, tgt, generic);
     const LearnedPrior::Prediction pr = learned_prior.predict(tgt);
     if (pr.confidence < kMinConfidence) return fill_fit(ctx, sigmoid_fitter, tgt, generic);
@@ -437,6 +482,8 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
     }
   }
   rep.learned_points = learned_points;
+  rep.learned_far_points = learned_far;
+  rep.learned_directions = use_basis ? basis.learned_directions() : 0;
   rep.learned_neighbours = learned_prior.neighbours();
   rep.learned_bandwidth = learned_prior.bandwidth();
   rep.learned_loo_de = learned_prior.loo_delta_e();
@@ -454,9 +501,12 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
   std::string fill_setting = "3-moments";
   if (learned) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "learned(k=%d,bandwidth=%g%s,reach=%g,moments=%d,%s)", learned_prior.neighbours(),
+    char storage[48];
+    if (use_basis) std::snprintf(storage, sizeof storage, "basis8-fp16(%d learned)", basis.learned_directions());
+    else std::snprintf(storage, sizeof storage, "moments=%d", opt.learned_moments);
+    std::snprintf(buf, sizeof buf, "learned(k=%d,bandwidth=%g%s,reach=%g,%s,%s)", learned_prior.neighbours(),
                   learned_prior.bandwidth(), std::isnan(learned_prior.loo_delta_e()) ? "" : ",loo",
-                  opt.learned.reach, opt.learned_moments, learned_prior.uses_linear_model() ? "pca3" : "least-norm");
+                  opt.learned.reach, storage, learned_prior.uses_linear_model() ? "pca3" : "least-norm");
     fill_setting = buf;
   }
   char tol_text[32];
@@ -469,8 +519,12 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
                (unconstrained ? ";unconstrained" : "") + (obs.name != "cie1931-2" ? ";observer=" + obs.name : "");
   MomentCube::Builder b(h, opt.constraints.names, status, metamer_of,
                         adaptive ? CubeStructure::Adaptive : CubeStructure::Uniform, adaptive ? max_depth : 0, refined);
+  if (use_basis) b.set_basis(basis);
   for (size_t i = 0; i < points; ++i) {
-    for (size_t r = 0; r < reps[i].size(); ++r) b.add(ids[i][r], reps[i][r].moments, reps[i][r].lagrange);
+    for (size_t r = 0; r < reps[i].size(); ++r) {
+      if (reps[i][r].basis) b.add_basis(ids[i][r], reps[i][r].code);
+      else b.add(ids[i][r], reps[i][r].moments, reps[i][r].lagrange);
+    }
     b.end_point();
   }
   for (size_t c = 0; c < k; ++c) {

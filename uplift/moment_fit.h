@@ -18,7 +18,8 @@ namespace prism {
 // of the neighbours' spectra, 3 moments, i.e. the spectrum is fixed by the
 // colour (generic and smooth). Learned: near the constraints, the spectrum
 // their linear model and kernel regression predict (uplift/learned_prior.h),
-// stored with learned_moments moments; far from them, as Recalculation.
+// stored in the cube's learned basis (or with learned_moments moments); far
+// from them, as Recalculation.
 enum class FillMethod { Recalculation, Learned };
 const char* fill_name(FillMethod f);
 
@@ -51,7 +52,10 @@ struct MomentFitOptions {
   std::vector<std::string> keep;
   FillMethod fill = FillMethod::Recalculation;
   LearnedPriorOptions learned;
-  int learned_moments = 4;
+  // 0: learned points (and every other dense point) store 8 binary16
+  // coefficients of the cube's learned basis (uplift/learned_basis.h);
+  // 3..64: that many moments (4 fit the record, more are tabulated rows).
+  int learned_moments = 0;
   SpectraTable constraints;  // may have no columns: an unconstrained cube
   std::string constraints_source = "constraints";
 };
@@ -71,6 +75,10 @@ struct MomentFitReport {
   // Learned fill: points that took the learned spectrum, and how many of
   // them fell back to the recalculation (colour not reached).
   size_t learned_points = 0, learned_fallbacks = 0;
+  // Learned-basis storage: points far from the constraints stored in the
+  // basis, and how many of T_1..T_7 the constraints gave (the rest cosines).
+  size_t learned_far_points = 0;
+  int learned_directions = 0;
   // The prior's k and bandwidth, and (chosen by leave-one-out) the winning
   // and the fixed (k = 8, 0.5) pair's leave-one-out mean ΔE00; NaN if fixed.
   int learned_neighbours = 0;

@@ -187,7 +187,7 @@ std::array<GridSpectrum, 3> least_norm_basis(const SpectrumToRgb& to_rgb) {
 GridSpectrum averaged_spectrum(const std::vector<Fitted>& reps) {
   GridSpectrum acc{};
   for (const Fitted& f : reps) {
-    const GridSpectrum s = reconstruct_on_grid(f.lagrange);
+    const GridSpectrum s = f.basis ? f.basis->spectrum(f.code) : reconstruct_on_grid(f.lagrange);
     for (int i = 0; i < kGridCount; ++i) acc[i] += s[i] / reps.size();
   }
   return acc;

@@ -5,6 +5,7 @@
 #include <array>
 #include <vector>
 
+#include "uplift/learned_basis.h"
 #include "uplift/rgb_space.h"
 #include "uplift/sigmoid_fit.h"
 #include "uplift/spectrum.h"
@@ -24,10 +25,14 @@ struct SampleSet {
   static SampleSet coarse(const Colorimeter& cm, int step);
 };
 
+// A fitted representation: moments and Lagrange multipliers, or (basis
+// set) a code of the cube's learned basis (uplift/learned_basis.h).
 struct Fitted {
   std::vector<double> moments, lagrange;
   double delta_e = 1e9;
   bool ok = false;
+  const LearnedBasis* basis = nullptr;
+  BasisCode code{};
 };
 
 struct FitContext {

@@ -105,9 +105,10 @@ TEST_CASE("learned fill: held-out spectra of a 3-dimensional basis atlas are rec
                             << "^3: learned fill RMS " << l.rms << ", worst sample " << l.worst_sample
                             << ", Table 1 mean ΔE00 " << l.mean_de << "; recalculation RMS " << c.rms
                             << ", worst sample " << c.worst_sample << ", mean ΔE00 " << c.mean_de);
-  // 4 moments per learned point (the 16-byte record): measured RMS 0.0103,
-  // ΔE00 0.037 against the recalculation's 0.032 / 0.160 (with 8 moments,
-  // tabulated rows, RMS < 0.006 and ΔE00 0.033).
+  // The learned basis (8 binary16 coefficients in the 16-byte record):
+  // measured RMS 0.0023, ΔE00 0.028 against the recalculation's 0.032 /
+  // 0.160 (4 moments in the record: RMS 0.0103, ΔE00 0.037; 8 moments in
+  // tabulated rows: RMS < 0.006, ΔE00 0.033).
   CHECK(l.rms < 0.015);
   CHECK(l.mean_de < 0.08);
   CHECK(c.rms > 2.5 * l.rms);
@@ -115,19 +116,25 @@ TEST_CASE("learned fill: held-out spectra of a 3-dimensional basis atlas are rec
 }
 
 TEST_CASE("learned fill: learned points are 16-byte records, so the cube is no larger than the recalculation's") {
-  // Issue 35: size and lookup cost must not grow. A learned point's 4
-  // moments live in the dense record (MOMENT_CUBE.md, "Storage"), not in a
-  // tabulated row; the learned cube then loads as many bytes as the
-  // recalculation's, give or take the seeds' family rows.
+  // Issue 35: size and lookup cost must not grow. A learned point's 8
+  // basis coefficients live in the dense record (MOMENT_CUBE.md, "The
+  // learned basis"), not in a tabulated row; the learned cube then loads
+  // as many bytes as the recalculation's, give or take the basis table and
+  // the rows of the few points that fell back to moments.
   const MomentCube& l = learned_cube();
   const MomentCube& c = recalc_cube();
-  size_t learned_points = 0;
+  size_t basis_points = 0, moment_fill = 0;
   for (size_t p = 0; p < l.point_count(); ++p)
-    for (const MomentRep* r = l.reps_begin(p); r != l.reps_end(p); ++r)
-      learned_points += r->id == kNoConstraint && r->count == 4;
-  MESSAGE("3-basis 11^3: learned cube " << l.memory_bytes() << " bytes (" << learned_points
-                                        << " 4-moment points), recalculation " << c.memory_bytes() << " bytes");
-  CHECK(learned_points > 100);
+    for (const MomentRep* r = l.reps_begin(p); r != l.reps_end(p); ++r) {
+      basis_points += r->id == kNoConstraint && r->basis();
+      moment_fill += r->id == kNoConstraint && !r->basis();
+    }
+  MESSAGE("3-basis 11^3: learned cube " << l.memory_bytes() << " bytes (" << basis_points << " basis points, "
+                                        << moment_fill << " moment fallbacks), recalculation " << c.memory_bytes()
+                                        << " bytes");
+  CHECK(!l.basis().empty());
+  CHECK(basis_points > 1000);
+  CHECK(moment_fill < basis_points / 20);
   CHECK(double(l.memory_bytes()) <= 1.05 * double(c.memory_bytes()));
 }
 
@@ -165,7 +172,7 @@ TEST_CASE("learned fill: constraints exact, [0, 1], every filled point's colour 
     bool fill_only = true;
     for (const MomentRep* r = cube.reps_begin(p); r != cube.reps_end(p); ++r) {
       fill_only &= r->id == kNoConstraint;
-      learned_points += r->id == kNoConstraint && r->count > 3;
+      learned_points += r->id == kNoConstraint && r->basis();
     }
     const Vec3 rgb = lattice.rgb(p);
     const GridSpectrum s = uplift_on_grid(cube, rgb);
@@ -191,7 +198,7 @@ TEST_CASE("learned fill: constraints exact, [0, 1], every filled point's colour 
     }
   }
   MESSAGE("learned 3-basis cube: " << seeded << " seeds, worst seed difference " << worst_seed << "; " << filled
-                                   << " filled top points (" << learned_points << " with learned spectra), worst ΔE00 "
+                                   << " filled top points (" << learned_points << " in the learned basis), worst ΔE00 "
                                    << worst_de << " (max ΔE " << cube.header().max_delta_e << ")");
   CHECK(learned_points > 0);
   CHECK(worst_de <= cube.header().max_delta_e);
@@ -301,4 +308,26 @@ TEST_CASE("learned fill: k and the bandwidth chosen by leave-one-out, reproduced
   const Vec3 probe = {0.3, 0.25, 0.2};
   const GridSpectrum a = chosen.predict(probe).spectrum, b = given.predict(probe).spectrum;
   for (int i = 0; i < kGridCount; ++i) REQUIRE(a[i] == b[i]);
+}
+
+TEST_CASE("learned fill: a learned-basis cube survives its file (format 4) bit for bit") {
+  const MomentCube& cube = learned_cube();
+  const MomentCube back = MomentCube::decode(cube.encode(), "learned.cube");
+  CHECK(back.file_version() == kCubeFormatVersion);
+  REQUIRE(!back.basis().empty());
+  CHECK(back.basis().table() == cube.basis().table());
+  CHECK(back.memory_bytes() == cube.memory_bytes());
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  size_t differ = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const float rgb[3] = {u(rng), u(rng), u(rng)};
+    const float lambda[4] = {360.0f + 470.0f * u(rng), 360.0f + 470.0f * u(rng), 360.0f + 470.0f * u(rng),
+                             360.0f + 470.0f * u(rng)};
+    float a[4], b[4];
+    cube.reflectance(rgb, lambda, a);
+    back.reflectance(rgb, lambda, b);
+    differ += std::memcmp(a, b, sizeof a) != 0;
+  }
+  CHECK(differ == 0);
 }

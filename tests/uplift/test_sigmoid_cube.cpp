@@ -154,7 +154,7 @@ TEST_CASE("malformed cube files are rejected, each with its own message") {
   CHECK(error_of(corrupt) == "c.cube: checksum mismatch: the file is corrupted");
   std::string version = good;
   version[8] = 9;
-  CHECK(error_of(version) == "c.cube: cube format version 9, this build reads versions 2..3");
+  CHECK(error_of(version) == "c.cube: cube format version 9, this build reads versions 2..4");
   std::string res = good;
   const uint32_t huge = 100000;
   std::memcpy(&res[16], &huge, 4);
