@@ -102,7 +102,6 @@ void MomentCube::average_reflectance(size_t point, const float lambda[4], const 
     if (r->basis()) {
       BasisCode c = code(*r);
       evaluate_basis4(c.data(), lambda, s);
-      for (float& v : s) v = v < 0.0f ? 0.0f : (v > 1.0f ? 1.0f : v);  // the point's spectrum is the clamped one
     } else {
       evaluate_lagrange4_cos(lagrange(*r), r->count, cos_phase, s);
     }
@@ -171,36 +170,34 @@ inline void decode_halves(const void* record, fast::f4& lo, fast::f4& hi) {
 }
 
 // The learned basis T(λ) at 4 wavelengths, linearly interpolated on the
-// 1 nm grid: 8 values per wavelength as two quads.
+// 1 nm grid: per basis function one quad (its values at the 4 wavelengths).
 struct BasisAt {
-  fast::f4 lo[4], hi[4];
+  fast::f4 t[kBasisSize];
   BasisAt(const float* table, const float lambda[4]) {
     const GridLerp g(lambda);
     for (int i = 0; i < 4; ++i) {
       const float* r0 = table + size_t(g.j[i]) * kBasisSize;
-      fast::f4 a0, a1, b0, b1;
-      std::memcpy(&a0, r0, sizeof a0);
-      std::memcpy(&a1, r0 + 4, sizeof a1);
-      std::memcpy(&b0, r0 + kBasisSize, sizeof b0);
-      std::memcpy(&b1, r0 + kBasisSize + 4, sizeof b1);
-      lo[i] = a0 + g.f[i] * (b0 - a0);
-      hi[i] = a1 + g.f[i] * (b1 - a1);
+      for (int k = 0; k < kBasisSize; ++k) t[k][i] = r0[k] + g.f[i] * (r0[k + kBasisSize] - r0[k]);
     }
   }
-  // Σ_k h_k T_k(λ_i), unclamped.
-  void dot(const fast::f4& clo, const fast::f4& chi, float out[4]) const {
-    for (int i = 0; i < 4; ++i) {
-      const fast::f4 p = clo * lo[i] + chi * hi[i];
-      out[i] = (p[0] + p[1]) + (p[2] + p[3]);
-    }
+  // A record's spectrum at the 4 wavelengths, clamped to [0, 1] (each
+  // corner is its own spectrum; a blend of clamped corners has the blended
+  // colour, as for moment records).
+  fast::f4 eval(const void* record) const {
+    fast::f4 lo, hi;
+    decode_halves(record, lo, hi);
+    fast::f4 v = lo[0] * t[0] + lo[1] * t[1] + lo[2] * t[2] + lo[3] * t[3] + hi[0] * t[4] + hi[1] * t[5] +
+                 hi[2] * t[6] + hi[3] * t[7];
+    v = v < 0.0f ? fast::splat(0.0f) : v;
+    v = v > 1.0f ? fast::splat(1.0f) : v;
+    return v;
   }
 };
 }  // namespace
 
-void MomentCube::evaluate_basis4(const uint16_t* code, const float lambda[4], float out[4]) const {
-  fast::f4 lo, hi;
-  decode_halves(code, lo, hi);
-  BasisAt(basis_.table().data(), lambda).dot(lo, hi, out);
+void MomentCube::evaluate_basis4(const void* code, const float lambda[4], float out[4]) const {
+  const fast::f4 v = BasisAt(basis_.table().data(), lambda).eval(code);
+  std::memcpy(out, &v, sizeof v);
 }
 
 // Trilinear blend of 8 corner values: 3-moment records evaluated directly,
@@ -211,30 +208,16 @@ PRISM_HOT void MomentCube::corner_blend(const DensePoint* const d[8], const floa
   float cosp[4];
   cos_phase4(lambda, cosp);
   for (int i = 0; i < 4; ++i) v[i] = 0;
-  // Basis records are blended unclamped, as on the fast path (which clamps
-  // the blend once): both sides of a face then agree.
-  fast::f4 clo = fast::splat(0.0f), chi = clo;
-  bool any_basis = false;
   for (int k = 0; k < 8; ++k) {
     float s[4];
     if (d[k]->tabulated()) {
       for (int i = 0; i < 4; ++i) s[i] = g.at(row(d[k]->row()), i);
     } else if (!basis_.empty()) {
-      fast::f4 lo, hi;
-      decode_halves(d[k]->a, lo, hi);
-      clo += w[k] * lo;
-      chi += w[k] * hi;
-      any_basis = true;
-      continue;
+      evaluate_basis4(d[k]->a, lambda, s);
     } else {
       evaluate_lagrange4_cos(d[k]->a, 4, cosp, s);
     }
     for (int i = 0; i < 4; ++i) v[i] += w[k] * s[i];
-  }
-  if (any_basis) {
-    float s[4];
-    BasisAt(basis_.table().data(), lambda).dot(clo, chi, s);
-    for (int i = 0; i < 4; ++i) v[i] += s[i];
   }
 }
 
@@ -276,19 +259,14 @@ PRISM_HOT void MomentCube::reflectance(const float rgb[3], const float lambda[4]
     all_dense = all_dense && !d[k]->tabulated();
   }
   if (all_dense && !d[0]->flagged() && !basis_.empty()) {
-    // The common case of a learned-basis cube: the spectrum is linear in
-    // the coefficients, so the 8 corners' coefficients are blended first
-    // and one 8-term dot product per wavelength gives the value.
-    fast::f4 clo = fast::splat(0.0f), chi = clo;
-    for (int k = 0; k < 8; ++k) {
-      fast::f4 lo, hi;
-      decode_halves(d[k]->a, lo, hi);
-      clo += w[k] * lo;
-      chi += w[k] * hi;
-    }
-    float v[4];
-    BasisAt(basis_.table().data(), lambda).dot(clo, chi, v);
-    for (int i = 0; i < 4; ++i) out[i] = v[i] < 0.0f ? 0.0f : (v[i] > 1.0f ? 1.0f : v[i]);
+    // The common case of a learned-basis cube: 8 corners, each an 8-term
+    // sum over the basis at the 4 wavelengths, clamped, no atan.
+    const BasisAt at(basis_.table().data(), lambda);
+    fast::f4 acc = fast::splat(0.0f);
+    for (int k = 0; k < 8; ++k) acc += w[k] * at.eval(d[k]->a);
+    // The weights sum to 1 only to float rounding.
+    acc = acc > 1.0f ? fast::splat(1.0f) : acc;
+    std::memcpy(out, &acc, sizeof acc);
     return;
   }
   if (all_dense && !d[0]->flagged()) {

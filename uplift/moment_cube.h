@@ -185,8 +185,8 @@ class MomentCube final : public Uplifter {
   const float* row(uint32_t r) const { return tables_.data() + size_t(r) * kRowCount; }
   const float* seed_row(uint32_t r) const { return seed_rows_.data() + size_t(r) * kGridCount; }
   uint32_t new_row();
-  // Σ_k h_k T_k(λ) of a code at 4 wavelengths, unclamped (learned basis).
-  void evaluate_basis4(const uint16_t* code, const float lambda[4], float out[4]) const;
+  // A code's spectrum (learned basis) at 4 wavelengths, clamped to [0, 1].
+  void evaluate_basis4(const void* code, const float lambda[4], float out[4]) const;
   void corner_blend(const DensePoint* const d[8], const float w[8], const float lambda[4], float v[4]) const;
   void cell_reflectance(const Cell& cell, const float w[8], const float t[3], const float lambda[4], float v[4]) const;
   CubeHeader header_;

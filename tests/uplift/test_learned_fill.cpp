@@ -331,3 +331,33 @@ TEST_CASE("learned fill: a learned-basis cube survives its file (format 4) bit f
   }
   CHECK(differ == 0);
 }
+
+TEST_CASE("learned fill: colours between the lattice points round-trip under D65") {
+  // A lookup between lattice points blends its corners' spectra, each
+  // clamped to [0, 1] on its own; the blend then has the blended colour
+  // (the RGB of a lattice-linear interpolation). Blending the basis
+  // coefficients first and clamping the blend (cheaper) moved colours
+  // where a corner's unclamped spectrum leaves [0, 1]: measured on the
+  // CES-99 32³ cube, max ΔE00 4.3 over 10,000 random colours.
+  const MomentCube& cube = learned_cube();
+  const SpectrumToRgb to_rgb(rgb_space(RgbSpaceId::SRGB), illuminant("D65"));
+  const ReflectanceGamut gamut(rgb_space(RgbSpaceId::SRGB), illuminant("D65"));
+  const Vec3& white = to_rgb.colorimeter().white();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double worst = 0, sum = 0;
+  size_t n = 0;
+  while (n < 1500) {
+    const Vec3 rgb = {u(rng), u(rng), u(rng)};
+    if (!gamut.contains(rgb)) continue;
+    const GridSpectrum s = uplift_on_grid(cube, rgb);
+    const double de = ciede2000(xyz_to_lab(to_rgb.rgb_to_xyz(rgb), white), xyz_to_lab(to_rgb.colorimeter().xyz(s), white));
+    worst = std::max(worst, de);
+    sum += de;
+    ++n;
+  }
+  MESSAGE("learned 3-basis cube, " << n << " random in-gamut sRGB colours under D65: mean ΔE00 " << sum / n
+                                   << ", worst " << worst);
+  CHECK(sum / n < 0.01);
+  CHECK(worst < 0.2);
+}
