@@ -162,6 +162,28 @@ write("cube/v3_node_count.cube", v3_moment(struct.pack("<I", 1) + struct.pack("<
 write("cube/v3_voxel_outside.cube", v3_moment(tree(voxel(5, [LEAVES]))))
 write("cube/v3_refined_uniform.cube", v3_moment(tree(voxel(0, [LEAVES])), structure=0))
 
+
+# --- moment cube format v4: the learned basis -----------------------------------
+# res 2, no constraints, uniform: the basis section (u8 flag, 471 x 8 f32),
+# then 8 points of one representation each: count 0 and 8 binary16 (a code).
+def v4_moment(flag, table, halves):
+    rep = struct.pack("<iB", -1, 0) + struct.pack("<8H", *halves)
+    payload = (struct.pack("<I", 0) + struct.pack("<BB", 0, 0) + struct.pack("<I", 0) + struct.pack("<B", flag) + table +
+               struct.pack("<Q", 8) + struct.pack("<8I", *([1] * 8)) + rep * 8)
+    ill = b"D65"
+    body = (b"PRISMCUB" + struct.pack("<IBBH", 4, 2, 0, 0) + struct.pack("<I", 2) + struct.pack("<d", 0.1) +
+            struct.pack("<I", len(ill)) + ill + struct.pack("<I", 0) + struct.pack("<Q", len(payload)) + payload)
+    return resum(body)
+
+
+FLAT = [1.0 / 1024] + [0.0] * 7  # T_0 flat (res 2: 1 / 2^10), the rest 0
+GREY = [0x6000] + [0] * 7        # h_0 = 512 (binary16 0x6000): the grey 0.5
+write("cube/good_v4_basis.cube", v4_moment(1, struct.pack("<%df" % (471 * 8), *(FLAT * 471)), GREY))
+write("cube/v4_code_without_basis.cube", v4_moment(0, b"", GREY))
+write("cube/v4_basis_nan.cube", v4_moment(1, struct.pack("<%df" % (471 * 8), *([float("nan")] + FLAT[1:] + FLAT * 470)), GREY))
+write("cube/v4_code_infinite.cube", v4_moment(1, struct.pack("<%df" % (471 * 8), *(FLAT * 471)), [0x7C00] + [0] * 7))
+write("cube/v4_basis_truncated.cube", v4_moment(1, struct.pack("<100f", *([0.0] * 100)), GREY))
+
 # --- spectra CSV (prism spectrum) ----------------------------------------------
 write("csv/missing_column.csv", "wavelength_nm,a,b\n400,0.1,0.2\n410,0.1\n420,0.1,0.2\n")
 write("csv/non_increasing.csv", "wavelength_nm,a\n400,0.1\n410,0.2\n410,0.3\n420,0.4\n")
