@@ -137,6 +137,7 @@ TEST_CASE("moment cube files round-trip and reject damage") {
   w.u8(0);    // uniform
   w.u8(0);    // no octree depth
   w.u32(0);   // no refined voxels
+  w.u8(0);    // no learned basis (format 4)
   w.u64(uint64_t(1) << 40);  // an enormous representation count
   CHECK_THROWS_WITH_AS(MomentCube::decode(encode_cube(h, w.str()), "m.cube"),
                        doctest::Contains("more than the file holds"), Error);

@@ -120,7 +120,7 @@ TEST_CASE("moment cube format v3 round-trips, adaptive and uniform") {
     const std::string bytes = cube.encode();
     const MomentCube back = MomentCube::decode(bytes, "m.cube");
     CHECK(back.encode() == bytes);
-    CHECK(back.file_version() == 3);
+    CHECK(back.file_version() == kCubeFormatVersion);  // written as the current format (4: v3 + the learned basis)
     CHECK(back.structure() == s);
     CHECK(back.tree().refined().size() == cube.tree().refined().size());
     CHECK(largest_difference(cube, back) == 0.0);
