@@ -208,12 +208,30 @@ PRISM_HOT void MomentCube::corner_blend(const DensePoint* const d[8], const floa
   float cosp[4];
   cos_phase4(lambda, cosp);
   for (int i = 0; i < 4; ++i) v[i] = 0;
+  if (!basis_.empty()) {
+    // A learned-basis cube: codes, marked 3-moment records and rows.
+    const BasisAt at(basis_.table().data(), lambda);
+    fast::f4 acc = fast::splat(0.0f);
+    for (int k = 0; k < 8; ++k) {
+      fast::f4 s;
+      if (d[k]->tabulated()) {
+        for (int i = 0; i < 4; ++i) s[i] = g.at(row(d[k]->row()), i);
+      } else if (d[k]->moment3()) {
+        float m[4];
+        evaluate_lagrange4_cos(d[k]->a, 3, cosp, m);
+        std::memcpy(&s, m, sizeof s);
+      } else {
+        s = at.eval(d[k]->a);
+      }
+      acc += w[k] * s;
+    }
+    std::memcpy(v, &acc, sizeof acc);
+    return;
+  }
   for (int k = 0; k < 8; ++k) {
     float s[4];
     if (d[k]->tabulated()) {
       for (int i = 0; i < 4; ++i) s[i] = g.at(row(d[k]->row()), i);
-    } else if (!basis_.empty()) {
-      evaluate_basis4(d[k]->a, lambda, s);
     } else {
       evaluate_lagrange4_cos(d[k]->a, 4, cosp, s);
     }
@@ -256,7 +274,7 @@ PRISM_HOT void MomentCube::reflectance(const float rgb[3], const float lambda[4]
   bool all_dense = true;
   for (int k = 0; k < 8; ++k) {
     d[k] = &records_[corner[k]];
-    all_dense = all_dense && !d[k]->tabulated();
+    all_dense = all_dense && !d[k]->marked();
   }
   if (all_dense && !d[0]->flagged() && !basis_.empty()) {
     // The common case of a learned-basis cube: 8 corners, each an 8-term
@@ -397,10 +415,15 @@ void MomentCube::finish(const std::string& source) {
     }
     if (b == e) throw Error(source + ": lattice point " + std::to_string(p) + " has no representation");
     if (!basis_.empty()) {
-      // A learned-basis cube: its dense records are codes; everything else
-      // (seeded points, moment fallbacks of the fill) is a row.
+      // A learned-basis cube: its dense records are codes, or marked
+      // 3-moment records (fill points the basis could not give their
+      // colour); everything else is a row.
       if (e - b == 1 && b->id == kNoConstraint && b->basis() && !interpolated[p]) {
         records_[p].set_code(code(*b));
+        continue;
+      }
+      if (e - b == 1 && b->id == kNoConstraint && b->count == 3 && !interpolated[p]) {
+        records_[p].set_moment3(lagrange(*b));
         continue;
       }
     } else if (e - b == 1 && b->id == kNoConstraint && (b->count == 3 || b->count == 4) && !interpolated[p] &&

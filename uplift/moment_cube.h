@@ -124,6 +124,9 @@ class MomentCube final : public Uplifter {
   //   learned basis);
   // * the 8 binary16 coefficients h0..h7 of its one basis representation
   //   (cubes with a learned basis: every dense record is one);
+  // * (cubes with a learned basis) the Lagrange multipliers a0..a2 of a
+  //   3-moment fill point the basis could not give its colour, and the
+  //   pattern 0x7FC1 in bytes 14-15 (bytes 12-13 zero but for the flag);
   // * a row: the index of its tabulated value in a[0]'s bits, and the bit
   //   pattern 0x7FC0 in bytes 14-15 (a quiet NaN as a[3], a NaN as h7:
   //   neither is ever a fitted value). Rows are the points with seeded or
@@ -141,7 +144,16 @@ class MomentCube final : public Uplifter {
       std::memcpy(&b, &a[3], sizeof b);
       return b;
     }
+    static constexpr uint32_t kMoment3Mark = 0x7FC10000u;
     bool tabulated() const { return (bits() >> 16) == (kRowMark >> 16); }
+    // A row or a marked 3-moment record: not what the fast path reads
+    // (one comparison for both marks, which differ in bit 16 only).
+    bool marked() const { return (bits() >> 17) == (kRowMark >> 17); }
+    bool moment3() const { return (bits() >> 16) == (kMoment3Mark >> 16); }
+    void set_moment3(const float* lagrange) {
+      std::memcpy(a, lagrange, 3 * sizeof(float));
+      std::memcpy(&a[3], &kMoment3Mark, sizeof kMoment3Mark);
+    }
     uint32_t row() const {
       uint32_t r;
       std::memcpy(&r, &a[0], sizeof r);
