@@ -109,8 +109,8 @@ TEST_CASE("learned fill: held-out spectra of a 3-dimensional basis atlas are rec
   // measured RMS 0.0023, ΔE00 0.028 against the recalculation's 0.032 /
   // 0.160 (4 moments in the record: RMS 0.0103, ΔE00 0.037; 8 moments in
   // tabulated rows: RMS < 0.006, ΔE00 0.033).
-  CHECK(l.rms < 0.015);
-  CHECK(l.mean_de < 0.08);
+  CHECK(l.rms < 0.006);  // 4 moments (0.0103) would fail
+  CHECK(l.mean_de < 0.05);
   CHECK(c.rms > 2.5 * l.rms);
   CHECK(c.mean_de > 3 * l.mean_de);
 }
