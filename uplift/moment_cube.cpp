@@ -4,6 +4,10 @@
 #include <cmath>
 #include <cstring>
 
+#ifdef __F16C__
+#include <immintrin.h>
+#endif
+
 #include "common/error.h"
 #include "common/hot_text.h"
 #include "uplift/illuminant.h"
@@ -38,6 +42,15 @@ void MomentCube::Builder::add(int32_t id, const std::vector<double>& m, const st
   cube.reps_.push_back(r);
 }
 
+void MomentCube::Builder::add_basis(int32_t id, const BasisCode& code) {
+  MomentRep r;
+  r.id = id;
+  r.count = 0;
+  r.offset = static_cast<uint32_t>(cube.codes_.size() / kBasisSize);
+  cube.codes_.insert(cube.codes_.end(), code.begin(), code.end());
+  cube.reps_.push_back(r);
+}
+
 void MomentCube::Builder::end_point() { cube.first_.push_back(static_cast<uint32_t>(cube.reps_.size())); }
 
 void MomentCube::Builder::add_seed(size_t c, const float rgb[3], const std::vector<double>& m,
@@ -67,7 +80,8 @@ size_t MomentCube::memory_bytes() const {
   size_t tree = 0;
   for (const RefinedVoxel& v : refined_) tree += sizeof(v) + v.nodes.size() * sizeof(OctreeNode);
   return first_.size() * sizeof(uint32_t) + reps_.size() * sizeof(MomentRep) +
-         (moments_.size() + lagrange_.size() + tables_.size() + seed_rows_.size()) * sizeof(float) + names +
+         (moments_.size() + lagrange_.size() + tables_.size() + seed_rows_.size() + basis_.table().size()) * sizeof(float) +
+         codes_.size() * sizeof(uint16_t) + names +
          status_.size() + metamer_of_.size() * sizeof(int32_t) + seeds_.size() * sizeof(SeedRep) +
          seed_of_.size() * sizeof(int32_t) + records_.size() * sizeof(DensePoint) +
          voxel_ref_.size() * sizeof(int32_t) + nodes_.size() * sizeof(Node) + cells_.size() * sizeof(Cell) + tree;
@@ -79,13 +93,18 @@ std::string MomentCube::describe() const {
          header_.illuminant + ", " + std::to_string(names_.size()) + " constraints";
 }
 
-void MomentCube::average_reflectance(size_t point, const float cos_phase[4], float out[4]) const {
+void MomentCube::average_reflectance(size_t point, const float lambda[4], const float cos_phase[4], float out[4]) const {
   const MomentRep* b = reps_begin(point);
   const MomentRep* e = reps_end(point);
   float acc[4] = {0, 0, 0, 0};
   for (const MomentRep* r = b; r != e; ++r) {
     float s[4];
-    evaluate_lagrange4_cos(lagrange(*r), r->count, cos_phase, s);
+    if (r->basis()) {
+      BasisCode c = code(*r);
+      evaluate_basis4(c.data(), lambda, s);
+    } else {
+      evaluate_lagrange4_cos(lagrange(*r), r->count, cos_phase, s);
+    }
     for (int i = 0; i < 4; ++i) acc[i] += s[i];
   }
   const float inv = b == e ? 0.0f : 1.0f / static_cast<float>(e - b);
@@ -126,7 +145,60 @@ struct RowLerp {
 };
 using GridLerp = RowLerp<1, kGridCount>;
 using TableLerp = RowLerp<kRowStep, kRowCount>;
+
+// The 8 binary16 coefficients of a record as two float quads (exact).
+inline void decode_halves(const void* record, fast::f4& lo, fast::f4& hi) {
+#ifdef __F16C__
+  __m128i v;
+  std::memcpy(&v, record, sizeof v);
+  const __m128 l = _mm_cvtph_ps(v), h = _mm_cvtph_ps(_mm_unpackhi_epi64(v, v));
+  std::memcpy(&lo, &l, sizeof lo);
+  std::memcpy(&hi, &h, sizeof hi);
+#else
+  typedef uint32_t u4 __attribute__((vector_size(16)));
+  uint16_t h[8];
+  std::memcpy(h, record, sizeof h);
+  auto quad = [](const uint16_t* p) {
+    const u4 x = {p[0], p[1], p[2], p[3]};
+    // The magnitude bits in a float's place are off by 2^112 in the exponent.
+    const fast::f4 m = (fast::f4)((x & 0x7FFFu) << 13) * 0x1p112f;
+    return (fast::f4)((u4)m | ((x & 0x8000u) << 16));
+  };
+  lo = quad(h);
+  hi = quad(h + 4);
+#endif
+}
+
+// The learned basis T(λ) at 4 wavelengths, linearly interpolated on the
+// 1 nm grid: per basis function one quad (its values at the 4 wavelengths).
+struct BasisAt {
+  fast::f4 t[kBasisSize];
+  BasisAt(const float* table, const float lambda[4]) {
+    const GridLerp g(lambda);
+    for (int i = 0; i < 4; ++i) {
+      const float* r0 = table + size_t(g.j[i]) * kBasisSize;
+      for (int k = 0; k < kBasisSize; ++k) t[k][i] = r0[k] + g.f[i] * (r0[k + kBasisSize] - r0[k]);
+    }
+  }
+  // A record's spectrum at the 4 wavelengths, clamped to [0, 1] (each
+  // corner is its own spectrum; a blend of clamped corners has the blended
+  // colour, as for moment records).
+  fast::f4 eval(const void* record) const {
+    fast::f4 lo, hi;
+    decode_halves(record, lo, hi);
+    fast::f4 v = lo[0] * t[0] + lo[1] * t[1] + lo[2] * t[2] + lo[3] * t[3] + hi[0] * t[4] + hi[1] * t[5] +
+                 hi[2] * t[6] + hi[3] * t[7];
+    v = v < 0.0f ? fast::splat(0.0f) : v;
+    v = v > 1.0f ? fast::splat(1.0f) : v;
+    return v;
+  }
+};
 }  // namespace
+
+void MomentCube::evaluate_basis4(const void* code, const float lambda[4], float out[4]) const {
+  const fast::f4 v = BasisAt(basis_.table().data(), lambda).eval(code);
+  std::memcpy(out, &v, sizeof v);
+}
 
 // Trilinear blend of 8 corner values: 3-moment records evaluated directly,
 // tabulated ones from their rows.
@@ -136,6 +208,26 @@ PRISM_HOT void MomentCube::corner_blend(const DensePoint* const d[8], const floa
   float cosp[4];
   cos_phase4(lambda, cosp);
   for (int i = 0; i < 4; ++i) v[i] = 0;
+  if (!basis_.empty()) {
+    // A learned-basis cube: codes, marked 3-moment records and rows.
+    const BasisAt at(basis_.table().data(), lambda);
+    fast::f4 acc = fast::splat(0.0f);
+    for (int k = 0; k < 8; ++k) {
+      fast::f4 s;
+      if (d[k]->tabulated()) {
+        for (int i = 0; i < 4; ++i) s[i] = g.at(row(d[k]->row()), i);
+      } else if (d[k]->moment3()) {
+        float m[4];
+        evaluate_lagrange4_cos(d[k]->a, 3, cosp, m);
+        std::memcpy(&s, m, sizeof s);
+      } else {
+        s = at.eval(d[k]->a);
+      }
+      acc += w[k] * s;
+    }
+    std::memcpy(v, &acc, sizeof acc);
+    return;
+  }
   for (int k = 0; k < 8; ++k) {
     float s[4];
     if (d[k]->tabulated()) {
@@ -182,7 +274,18 @@ PRISM_HOT void MomentCube::reflectance(const float rgb[3], const float lambda[4]
   bool all_dense = true;
   for (int k = 0; k < 8; ++k) {
     d[k] = &records_[corner[k]];
-    all_dense = all_dense && !d[k]->tabulated();
+    all_dense = all_dense && !d[k]->marked();
+  }
+  if (all_dense && !d[0]->flagged() && !basis_.empty()) {
+    // The common case of a learned-basis cube: 8 corners, each an 8-term
+    // sum over the basis at the 4 wavelengths, clamped, no atan.
+    const BasisAt at(basis_.table().data(), lambda);
+    fast::f4 acc = fast::splat(0.0f);
+    for (int k = 0; k < 8; ++k) acc += w[k] * at.eval(d[k]->a);
+    // The weights sum to 1 only to float rounding.
+    acc = acc > 1.0f ? fast::splat(1.0f) : acc;
+    std::memcpy(out, &acc, sizeof acc);
+    return;
   }
   if (all_dense && !d[0]->flagged()) {
     // The common case, straight-line: 8 corners with one 3- or 4-moment
@@ -256,7 +359,7 @@ void MomentCube::finish(const std::string& source) {
       float lambda[4], cosp[4], v[4];
       for (int j = 0; j < 4; ++j) lambda[j] = float(kLambdaMin + step * std::min(i + j, count - 1));
       cos_phase4(lambda, cosp);
-      f(cosp, v);
+      f(lambda, cosp, v);
       for (int j = 0; j < 4 && i + j < count; ++j) dst[i + j] = v[j];
     }
   };
@@ -311,7 +414,19 @@ void MomentCube::finish(const std::string& source) {
       continue;
     }
     if (b == e) throw Error(source + ": lattice point " + std::to_string(p) + " has no representation");
-    if (e - b == 1 && b->id == kNoConstraint && (b->count == 3 || b->count == 4) && !interpolated[p] &&
+    if (!basis_.empty()) {
+      // A learned-basis cube: its dense records are codes, or marked
+      // 3-moment records (fill points the basis could not give their
+      // colour); everything else is a row.
+      if (e - b == 1 && b->id == kNoConstraint && b->basis() && !interpolated[p]) {
+        records_[p].set_code(code(*b));
+        continue;
+      }
+      if (e - b == 1 && b->id == kNoConstraint && b->count == 3 && !interpolated[p]) {
+        records_[p].set_moment3(lagrange(*b));
+        continue;
+      }
+    } else if (e - b == 1 && b->id == kNoConstraint && (b->count == 3 || b->count == 4) && !interpolated[p] &&
         (b->count == 3 || std::isfinite(lagrange(*b)[3]))) {
       std::copy(lagrange(*b), lagrange(*b) + 3, records_[p].a);
       records_[p].set_a3(b->count == 4 ? lagrange(*b)[3] : 0.0f);
@@ -319,7 +434,7 @@ void MomentCube::finish(const std::string& source) {
     }
     const uint32_t r = new_row();
     records_[p].set_row(r);
-    fill_row(r, [&](const float* cosp, float* v) { average_reflectance(p, cosp, v); });
+    fill_row(r, [&](const float* lambda, const float* cosp, float* v) { average_reflectance(p, lambda, cosp, v); });
   }
   // Hanging points: the same combination of their stencil points' rows.
   for (size_t p = tree_.top_points(); p < points; ++p) {
@@ -420,14 +535,14 @@ void MomentCube::finish(const std::string& source) {
       }
       sd.shared = true;
       sd.family[k] = new_row();
-      fill_row(sd.family[k], [&](const float* cosp, float* v) { evaluate_lagrange4_cos(lagrange(*own[k]), own[k]->count, cosp, v); });
+      fill_row(sd.family[k], [&](const float*, const float* cosp, float* v) { evaluate_lagrange4_cos(lagrange(*own[k]), own[k]->count, cosp, v); });
     }
     // R_c = own_c - Σ_k w_k(q) family_k, on the 1 nm grid (the families
     // interpolated from their rows exactly as the lookup does).
     sd.residual = static_cast<uint32_t>(seed_rows_.size() / kGridCount);
     seed_rows_.resize(seed_rows_.size() + kGridCount);
     float* rc = seed_rows_.data() + size_t(sd.residual) * kGridCount;
-    fill(rc, kGridCount, 1, [&](const float* cosp, float* v) { evaluate_lagrange4_cos(seed_lagrange(sd), sd.count, cosp, v); });
+    fill(rc, kGridCount, 1, [&](const float*, const float* cosp, float* v) { evaluate_lagrange4_cos(seed_lagrange(sd), sd.count, cosp, v); });
     float w[8];
     trilinear_weights(sd.q, w);
     for (int i = 0; i < kGridCount; i += 4) {
