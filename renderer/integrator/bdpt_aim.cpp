@@ -11,11 +11,6 @@ namespace {
 
 constexpr int kMaxNodes = 4096;  // per group: no splits beyond
 
-Vec3f uniform_sphere(float u1, float u2) {
-  const float z = 1.0f - 2.0f * u1, r = std::sqrt(std::max(0.0f, 1.0f - z * z)), phi = 2.0f * kPi * u2;
-  return {r * std::cos(phi), r * std::sin(phi), z};
-}
-
 // The cone a sphere (c, r) subtends from p: cos of its half-angle (-1: p
 // inside, the whole sphere of directions).
 float cone_cos(const Vec3f& c, float r, const Vec3f& p, float& d2) {

@@ -29,11 +29,20 @@
 // The cells of a group form a tree (a child's sphere lies inside its
 // parent's); pdf() skips a subtree whose sphere's cone does not contain
 // the direction, so the cost stays near that of the coarse cells.
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "renderer/scene/scene.h"
 
 namespace prism::render {
+
+// A uniform direction on the unit sphere (AimTargets' visibility rays and
+// BdptLights' point lights share it).
+inline Vec3f uniform_sphere(float u1, float u2) {
+  const float z = 1.0f - 2.0f * u1, r = std::sqrt(std::max(0.0f, 1.0f - z * z)), phi = 2.0f * kPi * u2;
+  return {r * std::cos(phi), r * std::sin(phi), z};
+}
 
 class RayTracer;
 

@@ -11,11 +11,6 @@ namespace prism::render {
 
 namespace {
 
-Vec3f uniform_sphere(float u1, float u2) {
-  const float z = 1.0f - 2.0f * u1, r = std::sqrt(std::max(0.0f, 1.0f - z * z)), phi = 2.0f * kPi * u2;
-  return {r * std::cos(phi), r * std::sin(phi), z};
-}
-
 // A uniform point of the unit disk (polar; the density is all that matters).
 void uniform_disk(float u1, float u2, float& x, float& y) {
   const float r = std::sqrt(u1), phi = 2.0f * kPi * u2;
