@@ -28,7 +28,7 @@ CLI::Option* add_eval_cv_options(CLI::App* sub, EvalCvCliOptions& opt) {
   sub->add_option("--learned-bandwidth", opt.learned_bandwidth, "cross-validation: as prism fit")
       ->check(CLI::Range(0.0, 100.0))->capture_default_str();
   sub->add_option("--learned-reach", opt.learned_reach, "cross-validation: as prism fit")
-      ->check(CLI::Range(0.1, 1000.0))->capture_default_str();
+      ->check(CLI::Range(0.0, 1000.0))->capture_default_str();
   sub->add_option("--learned-moments", opt.learned_moments, "cross-validation: as prism fit")
       ->check(CLI::Range(0, 64) & !CLI::Range(1, 2))->capture_default_str();
   return cv;

@@ -24,7 +24,7 @@ struct EvalCvCliOptions {
   std::string fills = "recalc,learned", space = "srgb", structure = "adaptive";
   int lattice = 32, learned_neighbours = 0, learned_moments = 0;
   double learned_bandwidth = 0;
-  double max_storage_de = 0.1, learned_reach = 10;
+  double max_storage_de = 0.1, learned_reach = 0;
 };
 
 // Defines --cross-validate and the options that go with it on `sub`;

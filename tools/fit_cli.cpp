@@ -46,8 +46,9 @@ std::shared_ptr<FitCliOptions> add_fit_options(CLI::App* sub, bool output_requir
                   "leave-one-out")
       ->check(CLI::Range(0.0, 100.0))->capture_default_str();
   sub->add_option("--learned-reach", opt->learned_reach,
-                  "learned fill: ΔE*ab from the nearest constraint at which its confidence is exp(-1/2)")
-      ->check(CLI::Range(0.1, 1000.0))->capture_default_str();
+                  "learned fill: ΔE*ab from the nearest constraint at which its confidence is exp(-1/2); 0: chosen "
+                  "by leave-one-out, which may decline (the recalculation fill)")
+      ->check(CLI::Range(0.0, 1000.0))->capture_default_str();
   sub->add_option("--learned-moments", opt->learned_moments,
                   "learned fill: 0 stores every point in the cube's learned basis (8 binary16 coefficients); "
                   "3..64: moments per learned point")

@@ -29,7 +29,7 @@ struct FitCliOptions {
   std::string fill;  // --fill recalc|learned ("": not given, recalc)
   int learned_neighbours = 0, learned_moments = 0;
   double learned_bandwidth = 0;
-  double learned_reach = 10;
+  double learned_reach = 0;
   int threads = 0;  // 0: all cores
   int max_coefficients = 64;
   double max_sample_error = 0.01;

@@ -17,12 +17,13 @@
 namespace prism {
 
 LearnedPrior::LearnedPrior(const SpectrumToRgb& to_rgb, std::vector<GridSpectrum> spectra, std::vector<Vec3> rgb,
-                           LearnedPriorOptions options, const Observer& observer)
+                           LearnedPriorOptions options, const Observer& observer, const RecalculationFn& recalc,
+                           const StorageFn& store)
     : to_rgb_(&to_rgb), observer_(observer), options_(options), spectra_(std::move(spectra)), rgb_(std::move(rgb)) {
   for (const Vec3& v : rgb_) lab_.push_back(lab(v));
   correction_ = moment_fit_detail::least_norm_basis(to_rgb);
   const size_t k = spectra_.size();
-  loo_de_ = loo_de_fixed_ = std::numeric_limits<double>::quiet_NaN();
+  loo_de_ = loo_de_fixed_ = loo_reach_de_ = loo_recalc_de_ = std::numeric_limits<double>::quiet_NaN();
   // What leave-one-out chooses: the options left at 0 (it scores with the
   // linear model, so after it).
   const bool choose_k = options_.neighbours <= 0, choose_bandwidth = options_.bandwidth <= 0;
@@ -30,6 +31,62 @@ LearnedPrior::LearnedPrior(const SpectrumToRgb& to_rgb, std::vector<GridSpectrum
   if (choose_bandwidth) options_.bandwidth = 0.5;
   if (k >= 4) fit_linear_model();
   if ((choose_k || choose_bandwidth) && k >= 8) select_by_leave_one_out(choose_k, choose_bandwidth);
+  // The reach after k and the bandwidth: it scores their prediction.
+  if (options_.reach <= 0) {
+    if (recalc && k >= 8) select_reach(recalc, store);
+    else options_.reach = kDefaultReach;
+  }
+}
+
+void LearnedPrior::select_reach(const RecalculationFn& recalc, const StorageFn& store) {
+  const size_t n = spectra_.size();
+  static const char* kScoreIlluminants[] = {"A", "FL2", "FL7", "FL11"};
+  std::vector<Colorimeter> cms;
+  for (const char* name : kScoreIlluminants) cms.emplace_back(illuminant(name), observer_);
+  constexpr size_t kNr = std::size(kLooReaches);
+  // The fill's cut-off (moment_fit.cpp): below it the point is the
+  // recalculation's.
+  constexpr double kMinConfidence = 0.05;
+  std::vector<double> score(n * kNr, 0.0);  // own slots: a fixed-order sum below
+  tbb::parallel_for(size_t(0), n, [&](size_t j) {
+    std::vector<double> d;
+    const std::vector<size_t> idx = nearest(lab_[j], size_t(options_.neighbours), j, d);
+    const GridSpectrum pred = blend(rgb_[j], idx, d, options_.neighbours, options_.bandwidth);
+    // The recalculation at j's colour, started from what its neighbours
+    // predict (never from j itself).
+    const GridSpectrum generic = recalc(rgb_[j], pred);
+    std::vector<Vec3> truth;
+    for (const Colorimeter& cm : cms) truth.push_back(xyz_to_lab(cm.xyz(spectra_[j]), cm.white()));
+    for (size_t r = 0; r < kNr; ++r) {
+      // What the fill would store: the confidence blend, back to the RGB.
+      // Reach 0 stores the recalculation's own spectrum; every other reach
+      // stores its aim (far: the recalculation's) through the storage.
+      GridSpectrum s = generic;
+      if (kLooReaches[r] > 0) {
+        const double q = d[idx[0]] / kLooReaches[r], conf = std::exp(-0.5 * q * q);
+        if (conf >= kMinConfidence) {
+          for (int i = 0; i < kGridCount; ++i) s[i] = conf * pred[i] + (1 - conf) * generic[i];
+          correct_to(s, rgb_[j]);
+        }
+        if (store) s = store(j, rgb_[j], s);
+      }
+      double de = 0;
+      for (size_t c = 0; c < cms.size(); ++c) de += ciede2000(xyz_to_lab(cms[c].xyz(s), cms[c].white()), truth[c]);
+      score[j * kNr + r] = de / double(cms.size());
+    }
+  });
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t r = 0; r < kNr; ++r) {
+    double mean = 0;
+    for (size_t j = 0; j < n; ++j) mean += score[j * kNr + r];
+    mean /= double(n);
+    if (kLooReaches[r] == 0) loo_recalc_de_ = mean;
+    if (mean < best) {
+      best = mean;
+      options_.reach = kLooReaches[r];
+    }
+  }
+  loo_reach_de_ = best;
 }
 
 void LearnedPrior::fit_linear_model() {
@@ -166,7 +223,7 @@ LearnedPrior::Prediction LearnedPrior::predict(const Vec3& t) const {
   const std::vector<size_t> idx = nearest(lab(t), size_t(options_.neighbours), size_t(-1), d);
   out.spectrum = blend(t, idx, d, options_.neighbours, options_.bandwidth);
   const double r = d[idx[0]] / options_.reach;
-  out.confidence = std::exp(-0.5 * r * r);
+  out.confidence = options_.reach > 0 ? std::exp(-0.5 * r * r) : 0.0;
   return out;
 }
 

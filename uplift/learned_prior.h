@@ -22,6 +22,7 @@
 // constraint; the fill blends ŝ with its generic prior by it, so far from
 // every constraint it is today's fill.
 #include <array>
+#include <functional>
 #include <vector>
 
 #include "uplift/colorimetry.h"
@@ -36,8 +37,30 @@ struct LearnedPriorOptions {
   // (below), the default.
   int neighbours = 0;
   double bandwidth = 0;
-  double reach = 10.0;  // ΔE*ab at which the confidence is exp(−½)
+  // ΔE*ab at which the confidence is exp(−½). 0: chosen by leave-one-out
+  // among kLooReaches (below), where 0 itself is a candidate: the
+  // recalculation fill, i.e. the learned fill declines.
+  double reach = 0;
 };
+
+// The reach candidates (0: decline, fill as the recalculation). Each
+// constraint's leave-one-out prediction ŝ is blended with the
+// recalculation's spectrum at its colour exactly as the fill blends them
+// (confidence from the distance to its nearest other constraint), moved
+// back to its RGB, and scored as the k / bandwidth pairs are; the lowest
+// mean wins, ties to the smaller reach (so to the recalculation).
+inline constexpr double kLooReaches[] = {0.0, 2.5, 5.0, 10.0, 20.0, 40.0};
+// Without a choice (reach 0 but no recalculation given, or fewer than 8
+// constraints) the reach is this one.
+inline constexpr double kDefaultReach = 10.0;
+
+// The recalculation's spectrum at an RGB (the colour-only 3-moment fit the
+// recalculation fill stores there), started from `prior`.
+using RecalculationFn = std::function<GridSpectrum(const Vec3& rgb, const GridSpectrum& prior)>;
+// What the fill stores for an aim at an RGB (the learned basis's code, as
+// the lookup reads it), with constraint `left_out` not seen by the storage
+// where that is affordable. Empty: the aim itself is scored.
+using StorageFn = std::function<GridSpectrum(size_t left_out, const Vec3& rgb, const GridSpectrum& aim)>;
 
 // Leave-one-out selection (bandwidth selection by cross-validation, as for
 // any kernel smoother; Heikkinen et al. 2008 choose their kernel's
@@ -58,8 +81,11 @@ class LearnedPrior {
   // components do not span three colours, use the least-norm offset instead
   // of the linear model.
   // observer: the one to_rgb was made with (the leave-one-out scores use it).
+  // recalc: needed to choose the reach (options.reach 0); without it the
+  // reach is kDefaultReach.
   LearnedPrior(const SpectrumToRgb& to_rgb, std::vector<GridSpectrum> spectra, std::vector<Vec3> rgb,
-               LearnedPriorOptions options = {}, const Observer& observer = cie1931());
+               LearnedPriorOptions options = {}, const Observer& observer = cie1931(),
+               const RecalculationFn& recalc = {}, const StorageFn& store = {});
 
   struct Prediction {
     GridSpectrum spectrum{};  // in [0, 1]; its RGB is t unless clamping prevented it
@@ -83,6 +109,13 @@ class LearnedPrior {
   double loo_delta_e() const { return loo_de_; }
   double loo_delta_e_fixed() const { return loo_de_fixed_; }
   bool uses_linear_model() const { return linear_model_; }
+  // The reach in use; 0 when leave-one-out chose the recalculation (the
+  // fill then declines: the cube is the recalculation's). Its score and
+  // the recalculation's (NaN when not chosen).
+  double reach() const { return options_.reach; }
+  bool declined() const { return options_.reach <= 0; }
+  double loo_reach_delta_e() const { return loo_reach_de_; }
+  double loo_recalc_delta_e() const { return loo_recalc_de_; }
 
  private:
   const SpectrumToRgb* to_rgb_;
@@ -92,7 +125,7 @@ class LearnedPrior {
   std::vector<Vec3> rgb_, lab_;
   std::array<GridSpectrum, 3> correction_{};
   bool linear_model_ = false;
-  double loo_de_ = 0, loo_de_fixed_ = 0;
+  double loo_de_ = 0, loo_de_fixed_ = 0, loo_reach_de_ = 0, loo_recalc_de_ = 0;
   Vec3 lab(const Vec3& rgb) const;
   // The k nearest constraints to Lab lt (skipping `exclude`), nearest first.
   std::vector<size_t> nearest(const Vec3& lt, size_t k, size_t exclude, std::vector<double>& d) const;
@@ -100,6 +133,7 @@ class LearnedPrior {
                      double bandwidth) const;
   void fit_linear_model();
   void select_by_leave_one_out(bool choose_k, bool choose_bandwidth);
+  void select_reach(const RecalculationFn& recalc, const StorageFn& store);
 };
 
 }  // namespace prism

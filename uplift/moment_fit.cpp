@@ -62,6 +62,10 @@ std::string MomentFitReport::summary() const {
                                       : " (leave-one-out: mean ΔE00 " + std::to_string(learned_loo_de) +
                                             ", k = 8 / 0.5: " + std::to_string(learned_loo_de_fixed) + ")")
       << "\n";
+  if (!std::isnan(learned_loo_recalc_de) && learned_loo_recalc_de > 0)
+    o << "learned fill: reach " << learned_reach << " chosen by leave-one-out (mean ΔE00 " << learned_loo_reach_de
+      << "; reach 0, the recalculation: " << learned_loo_recalc_de << ")"
+      << (learned_reach <= 0 ? ": declined, the cube is the recalculation's" : "") << "\n";
   o << "time: seeding " << seconds_seeding << " s, fitting " << seconds_fitting << " s, gamut mapping "
     << seconds_gamut << " s, total " << seconds_total << " s\n";
   return o.str();
@@ -278,14 +282,42 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
   // offset follows the set's linear model instead (C = P (W P)⁻¹, also
   // linear and shared by the 8 corners, so the seed is still returned): the
   // corners of seeded cells then predict their colours as the fill does.
-  const bool learned = opt.fill == FillMethod::Learned;
-  const LearnedPrior learned_prior(to_rgb, learned ? spectra : std::vector<GridSpectrum>{},
-                                   learned ? rgb : std::vector<Vec3>{}, opt.learned, obs);
-  const std::array<GridSpectrum, 3> offset_basis = learned ? learned_prior.correction() : least_norm_basis(to_rgb);
+  const bool learned_asked = opt.fill == FillMethod::Learned;
+  // The reach's leave-one-out scores the recalculation's spectrum at each
+  // constraint's colour: the colour-only 3-moment fit the fill stores.
+  const RecalculationFn recalc = [&](const Vec3& t, const GridSpectrum& prior) {
+    return averaged_spectrum({fill_fit(ctx, sigmoid_fitter, t, prior)});
+  };
   // Storage of the learned fill: the learned basis (8 binary16 coefficients
   // in the 16-byte record, learned_moments 0, the default) or moments.
-  const bool use_basis = learned && opt.learned_moments == 0 && !learned_prior.empty();
-  const LearnedBasis basis = use_basis ? LearnedBasis::learn(spectra, res) : LearnedBasis();
+  const bool basis_asked = learned_asked && opt.learned_moments == 0 && !spectra.empty();
+  const LearnedBasis basis = basis_asked ? LearnedBasis::learn(spectra, res) : LearnedBasis();
+  // The reach's leave-one-out scores what the basis stores. A basis of
+  // 7 directions from a small set holds each of its spectra almost
+  // exactly, so up to kLooBasisMax constraints the left-out one gets a
+  // basis learned without it; above, one constraint moves it little.
+  constexpr size_t kLooBasisMax = 64;
+  std::vector<LearnedBasis> loo_bases;
+  if (basis_asked && spectra.size() <= kLooBasisMax && opt.learned.reach <= 0)
+    for (size_t j = 0; j < spectra.size(); ++j) {
+      std::vector<GridSpectrum> s = spectra;
+      s.erase(s.begin() + std::ptrdiff_t(j));
+      loo_bases.push_back(LearnedBasis::learn(s, res));
+    }
+  StorageFn store;
+  if (basis_asked)
+    store = [&](size_t j, const Vec3& t, const GridSpectrum& aim) {
+      const LearnedBasis& b = loo_bases.empty() ? basis : loo_bases[j];
+      const LearnedBasis::Result r = b.fit(to_rgb, t, aim);
+      return r.ok ? b.spectrum(r.code) : aim;
+    };
+  const LearnedPrior learned_prior(to_rgb, learned_asked ? spectra : std::vector<GridSpectrum>{},
+                                   learned_asked ? rgb : std::vector<Vec3>{}, opt.learned, obs, recalc, store);
+  // Leave-one-out chose reach 0: the fill declines, and the cube is the
+  // recalculation's (seeded corners, fill and storage alike).
+  const bool learned = learned_asked && !learned_prior.empty() && !learned_prior.declined();
+  const std::array<GridSpectrum, 3> offset_basis = learned ? learned_prior.correction() : least_norm_basis(to_rgb);
+  const bool use_basis = learned && basis_asked;
   tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
     const CornerJob& job = jobs[j];
     const size_t c = job.constraint;
@@ -489,6 +521,9 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
   rep.learned_loo_de = learned_prior.loo_delta_e();
   rep.learned_loo_de_fixed = learned_prior.loo_delta_e_fixed();
   rep.learned_fallbacks = learned_fallbacks;
+  rep.learned_reach = learned_prior.reach();
+  rep.learned_loo_reach_de = learned_prior.loo_reach_delta_e();
+  rep.learned_loo_recalc_de = learned_prior.loo_recalc_delta_e();
   rep.seconds_fitting = since(t);
   if (progress) progress(total_work, total_work);
 
@@ -499,6 +534,12 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
   h.max_delta_e = opt.max_delta_e;
   h.illuminant = il.name;
   std::string fill_setting = "3-moments";
+  if (learned_asked && !learned) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "learned(declined:loo-reach=0,k=%d,bandwidth=%g)", learned_prior.neighbours(),
+                  learned_prior.bandwidth());
+    fill_setting = buf;
+  }
   if (learned) {
     char buf[160];
     char storage[48];
@@ -506,7 +547,7 @@ MomentCube fit_moment_cube(const MomentFitOptions& opt, MomentFitReport* report_
     else std::snprintf(storage, sizeof storage, "moments=%d", opt.learned_moments);
     std::snprintf(buf, sizeof buf, "learned(k=%d,bandwidth=%g%s,reach=%g,%s,%s)", learned_prior.neighbours(),
                   learned_prior.bandwidth(), std::isnan(learned_prior.loo_delta_e()) ? "" : ",loo",
-                  opt.learned.reach, storage, learned_prior.uses_linear_model() ? "pca3" : "least-norm");
+                  learned_prior.reach(), storage, learned_prior.uses_linear_model() ? "pca3" : "least-norm");
     fill_setting = buf;
   }
   char tol_text[32];

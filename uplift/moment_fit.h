@@ -83,6 +83,9 @@ struct MomentFitReport {
   // and the fixed (k = 8, 0.5) pair's leave-one-out mean ΔE00; NaN if fixed.
   int learned_neighbours = 0;
   double learned_bandwidth = 0, learned_loo_de = 0, learned_loo_de_fixed = 0;
+  // The reach in use (0: leave-one-out declined, the cube is the
+  // recalculation's) and the leave-one-out scores of it and of reach 0.
+  double learned_reach = 0, learned_loo_reach_de = 0, learned_loo_recalc_de = 0;
   std::string summary() const;
 };
 
