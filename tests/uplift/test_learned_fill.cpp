@@ -16,6 +16,7 @@
 #include "uplift/illuminant.h"
 #include "uplift/lattice.h"
 #include "uplift/moment_fit.h"
+#include "uplift/moment_point_fit.h"
 #include "uplift/moments.h"
 #include "uplift/rgb_space.h"
 #include "uplift/spectra_csv.h"
@@ -360,4 +361,59 @@ TEST_CASE("learned fill: colours between the lattice points round-trip under D65
                                    << ", worst " << worst);
   CHECK(sum / n < 0.01);
   CHECK(worst < 0.2);
+}
+
+TEST_CASE("learned fill: the reach is chosen by leave-one-out; 0 (the recalculation) where neighbours predict worse") {
+  // Two sets, each scored by the selection against the recalculation's
+  // own spectrum at each colour (the colour-only 3-moment fit):
+  // * spectra that ARE that fit at random colours: the recalculation is
+  //   exact there and any share of the neighbours' prediction costs, so
+  //   the choice must be 0 (decline);
+  // * the 3-basis atlas: the prediction is exact (linear model), so the
+  //   more of it the better: the largest candidate reach.
+  using namespace moment_fit_detail;
+  const RgbSpace& space = rgb_space(RgbSpaceId::SRGB);
+  const Illuminant d65 = illuminant("D65");
+  const SpectrumToRgb to_rgb(space, d65);
+  const SigmoidPointFitter sigmoid_fitter(space, d65, cie1931());
+  const FitContext ctx(to_rgb);
+  const RecalculationFn recalc = [&](const Vec3& t, const GridSpectrum& prior) {
+    return averaged_spectrum({fill_fit(ctx, sigmoid_fitter, t, prior)});
+  };
+  std::vector<GridSpectrum> smooth;
+  std::vector<Vec3> smooth_rgb;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.1, 0.8);
+  GridSpectrum grey;
+  grey.fill(0.4);
+  while (smooth.size() < 24) {
+    const Vec3 t = {u(rng), u(rng), u(rng)};
+    const GridSpectrum s = recalc(t, grey);
+    smooth.push_back(s);
+    smooth_rgb.push_back(to_rgb.rgb(s));
+  }
+  const LearnedPrior declines(to_rgb, smooth, smooth_rgb, {}, cie1931(), recalc);
+  const SpectraTable atlas = basis_atlas(kTrain, 35);
+  std::vector<GridSpectrum> basis;
+  std::vector<Vec3> basis_rgb;
+  for (size_t c = 0; c < atlas.names.size(); ++c) {
+    basis.push_back(atlas.spectrum(c).on_grid());
+    basis_rgb.push_back(to_rgb.rgb(basis.back()));
+  }
+  const LearnedPrior takes(to_rgb, basis, basis_rgb, {}, cie1931(), recalc);
+  MESSAGE("3-moment set: reach " << declines.reach() << " (leave-one-out " << declines.loo_reach_delta_e()
+                                 << ", recalculation " << declines.loo_recalc_delta_e() << "); 3-basis atlas: reach "
+                                 << takes.reach() << " (" << takes.loo_reach_delta_e() << " against "
+                                 << takes.loo_recalc_delta_e() << ")");
+  CHECK(declines.declined());
+  CHECK(declines.reach() == 0);
+  CHECK(declines.predict(smooth_rgb[0]).confidence == 0);
+  CHECK(declines.loo_recalc_delta_e() < 0.01);
+  CHECK(!takes.declined());
+  CHECK(takes.reach() == std::end(kLooReaches)[-1]);
+  CHECK(takes.loo_reach_delta_e() < 0.5 * takes.loo_recalc_delta_e());
+  // Without the recalculation to score against, the reach stays the fixed one.
+  const LearnedPrior fixed(to_rgb, basis, basis_rgb);
+  CHECK(fixed.reach() == kDefaultReach);
+  CHECK(std::isnan(fixed.loo_recalc_delta_e()));
 }
