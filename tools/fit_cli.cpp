@@ -34,9 +34,9 @@ std::shared_ptr<FitCliOptions> add_fit_options(CLI::App* sub, bool output_requir
   sub->add_option("--max-de", opt->max_de_deprecated, "deprecated alias of --max-storage-de")
       ->check(CLI::Range(1e-6, 100.0));
   sub->add_option("--fill", opt->fill,
-                  "moment model: how unconstrained points are filled: recalc (the paper's coefficient "
-                  "recalculation, 3 moments; the default) or learned (spectra predicted from the constraints; "
-                  "uplift/MOMENT_CUBE.md)")
+                  "moment model: how unconstrained points are filled: learned (the default: spectra predicted "
+                  "from the constraints, declined where leave-one-out says the recalculation is better; "
+                  "uplift/MOMENT_CUBE.md) or recalc (the paper's coefficient recalculation, 3 moments)")
       ->check(CLI::IsMember({"recalc", "learned"}));
   sub->add_option("--learned-neighbours", opt->learned_neighbours,
                   "learned fill: constraints per prediction (k); 0: chosen by leave-one-out on the constraints")
@@ -130,8 +130,11 @@ MomentFitOptions moment_fit_options(const FitCliOptions& opt, const SpectraTable
   o.structure = opt.structure == "uniform" ? CubeStructure::Uniform : CubeStructure::Adaptive;
   o.metamer_tolerance = opt.metamer_tolerance;
   o.keep = opt.keep;
-  if (opt.fill == "learned") o.fill = FillMethod::Learned;
-  if (opt.fill == "recalc") o.fill = FillMethod::Recalculation;
+  // The CLI's default is the learned fill (issue 35: it wins the 2-fold
+  // cross-validation on every shipped atlas, MOMENT_CUBE.md); the library's
+  // stays the recalculation, so the built-in cubes (make_builtin_cubes)
+  // and every reference render keep their bytes.
+  o.fill = opt.fill == "recalc" ? FillMethod::Recalculation : FillMethod::Learned;
   o.learned.neighbours = opt.learned_neighbours;
   o.learned.bandwidth = opt.learned_bandwidth;
   o.learned.reach = opt.learned_reach;

@@ -26,7 +26,7 @@ struct FitCliOptions {
   int res_deprecated = 0;  // --res, the old spelling (0: not given)
   double max_de = 0.1;     // --max-storage-de
   double max_de_deprecated = -1;  // --max-de, the old spelling (< 0: not given)
-  std::string fill;  // --fill recalc|learned ("": not given, recalc)
+  std::string fill;  // --fill recalc|learned ("": not given, learned)
   int learned_neighbours = 0, learned_moments = 0;
   double learned_bandwidth = 0;
   double learned_reach = 0;
