@@ -341,7 +341,7 @@ dict instead; its options (seed, fill, lattice, ...) are keywords here too.)");
         R"(cross_validate(wavelengths, values=None, names=None, *, folds, cubes=None, illuminants='table1',
     interp='spectral', threads=0, seed=1, fill='recalc,learned', lattice=32, space='srgb',
     structure='adaptive', max_storage_de=0.1, learned_neighbours=0, learned_bandwidth=0,
-    learned_reach=10, learned_moments=0) -> dict
+    learned_reach=0, learned_moments=0) -> dict
 
 `prism eval --cross-validate K`: the constraints (arrays, or a CSV path as the
 first argument) are split into `folds` seeded folds; per --fill method a moment
