@@ -229,11 +229,7 @@ int AdaptiveSampling::plan(const std::vector<SampleSum>& sums, double budget, bo
   for (size_t p = 0; p < pixels; ++p)
     if (s[p] > 0 && nb[p] < nb_max) lo = std::min(lo, nb[p] / s[p]), hi = std::max(hi, nb_max / s[p]);
   if (!(hi > 0)) return 0;  // every noisy pixel is at max_spp
-  const double allowed = std::min(kGrowth * cost_so_far, std::isfinite(budget) ? std::max(budget, 0.0) : INFINITY);
-  // Each pixel's least count after the pass (batches): its own, or with
-  // the cap inside the allocation (below), more.
-  std::vector<double> least_nb(nb);
-  auto n_of = [&](double l, size_t p) { return std::clamp(l * s[p], least_nb[p], std::max(nb[p], nb_max)); };
+  auto n_of = [&](double l, size_t p) { return std::clamp(l * s[p], nb[p], std::max(nb[p], nb_max)); };
   auto error2 = [&](double l) {
     double e = 0, n_then = 0;
     for (size_t p = 0; p < pixels; ++p) e += w_[p] / n_of(l, p), n_then += n_of(l, p) * kBatch;
@@ -257,34 +253,10 @@ int AdaptiveSampling::plan(const std::vector<SampleSum>& sums, double budget, bo
     return b;
   };
   const double target2 = threshold_ * threshold_;
-  double lambda_t = solve([&](double l) { return error2(l) <= target2; });
+  const double lambda_t = solve([&](double l) { return error2(l) <= target2; });
+  const double allowed = std::min(kGrowth * cost_so_far, std::isfinite(budget) ? std::max(budget, 0.0) : INFINITY);
   // The largest λ whose cost fits: the last one where "cost exceeds" is false.
-  auto fitting = [&] { return cost(hi) <= allowed ? hi : solve([&](double l) { return cost(l) > allowed; }); };
-  double lambda_b = fitting();
-  // The pass that reaches T takes the cap inside its allocation: a pixel
-  // whose own error is above kPixelCap · T gets at least the batches that
-  // bring it there (at most doubling its count), so λ_T counts the error
-  // they remove and the other pixels get fewer (the cheapest allocation
-  // under a bound per pixel: n_p = max(λ s_p, the bound's count);
-  // docs/adaptive-sampling.md, "Allocation"). Earlier passes rest on
-  // estimates the next pass revises, and a far T would put every pixel
-  // above the cap. Left to the pass at T when the pass's budget cannot
-  // hold these batches alone.
-  if (lambda_t <= lambda_b) {
-    const double cap2 = kPixelCap * kPixelCap * target2;
-    double floor_cost = 0;
-    for (size_t p = 0; p < pixels; ++p)
-      if (w_[p] / nb[p] > cap2) {
-        least_nb[p] = std::min({std::ceil(w_[p] / cap2), 2.0 * nb[p], std::max(nb[p], nb_max)});
-        floor_cost += (least_nb[p] - nb[p]) * c[p];
-      }
-    if (floor_cost > allowed) {
-      least_nb = nb;
-    } else {
-      lambda_t = solve([&](double l) { return error2(l) <= target2; });
-      lambda_b = fitting();
-    }
-  }
+  const double lambda_b = cost(hi) <= allowed ? hi : solve([&](double l) { return cost(l) > allowed; });
   const double lambda = std::min(lambda_t, lambda_b);
   for (size_t p = 0; p < pixels; ++p) {
     const double want = std::ceil(n_of(lambda, p) - 1e-9) * kBatch;

@@ -256,51 +256,6 @@ TEST_CASE("adaptive sampling: with the image at T, a pixel above kPixelCap x T s
   CHECK(a.plan(sums, 0.5 * expected * a.cost_per_sample(7)) == int(half));
 }
 
-// The pass that reaches T takes the cap inside its allocation: the same 16
-// pixels, the image (0.00354) just above T = 0.0034, pixel 7 (0.0124)
-// above the cap (0.0102). Pixel 7 gets the ceil(49e-4 / cap²) batches
-// that bring it to the cap in this pass (the allocation alone would give
-// it fewer: the image is nearly at T), and the others none: λ_T counts
-// the error pixel 7's batches remove.
-TEST_CASE("adaptive sampling: the pass that reaches T brings a pixel above kPixelCap x T to it") {
-  const int w = 16;
-  const uint32_t n = 256;
-  const double T = 0.0034, var7 = 49e-4;
-  const Mat3 to_xyz = inverse(output_space_matrix(output_space("srgb"), d65_white_xyz()));
-  const Vec3 white = to_xyz * Vec3{1, 1, 1};
-  auto planned = [&](double threshold, uint32_t* adds) {
-    AdaptiveSampling a(w, 1, 1, threshold, 0, 1 << 20);
-    std::vector<SampleSum> sums(size_t(w) * 3);
-    for (int p = 0; p < w; ++p) {
-      const double var = p == 7 ? var7 : 1e-4;
-      a.counts()[size_t(p)] = n;
-      a.rays(size_t(p)) = uint64_t(n * 2);
-      for (int c = 0; c < 3; ++c) {
-        sums[size_t(p) * 3 + size_t(c)] = to_fixed(n * white[size_t(c)]);
-        a.squares(size_t(p))[c] = to_fixed(32 + 31 * var);
-        AdaptiveSampling::Coarse& b32 = a.coarse(size_t(p))[0];
-        b32.sum[c] = 8, b32.sq[c] = float(8 + 7 * var / 4);
-      }
-    }
-    a.plan(sums, INFINITY);
-    for (int p = 0; p < w; ++p) adds[p] = a.add(size_t(p));
-    return a.image_error();
-  };
-  uint32_t adds[w];
-  const double error = planned(T, adds);
-  const double cap = AdaptiveSampling::kPixelCap * T;
-  const uint32_t expected = uint32_t(std::ceil(var7 / (cap * cap))) * AdaptiveSampling::kBatch - n;
-  MESSAGE("image error " << error << ", pixel 7 adds " << adds[7] << " (expected " << expected << "), pixels 0, 6 add "
-                         << adds[0] << ", " << adds[6]);
-  REQUIRE(error > T);
-  REQUIRE(std::sqrt(var7 / 32) > cap);
-  CHECK(adds[7] == expected);
-  // Those batches alone bring the image to T (0.00305): no other pixel
-  // gets any (the allocation alone would spend on pixel 7's neighbours).
-  for (int p = 0; p < w; ++p)
-    if (p != 7) CHECK(adds[p] == 0);
-}
-
 TEST_CASE("adaptive sampling: bitwise identical image and counts with 1 and 2 threads") {
   const Rig rig;
   RenderSettings s = settings(0.02, 42);
