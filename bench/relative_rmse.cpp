@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
                       std::sscanf(argv[4], "%lf,%lf,%lf,%lf", &box[0], &box[1], &box[2], &box[3]) == 4;
   const bool pixel_errors = argc == 5 && std::string(argv[3]) == "--pixel-errors";
   if (argc != 3 && !region && !pixel_errors) {
-    std::fprintf(stderr, "usage: bench_relative_rmse IMAGE.exr REFERENCE.exr [--region X0,Y0,X1,Y1]\n");
+    std::fprintf(stderr, "usage: bench_relative_rmse IMAGE.exr REFERENCE.exr [--region X0,Y0,X1,Y1 | --pixel-errors LIMIT]\n");
     return 2;
   }
   try {
