@@ -11,7 +11,8 @@
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "PRISM_FUZZ needs clang (libFuzzer): configure with CMAKE_CXX_COMPILER=clang++-14")
 endif()
-set(PRISM_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz target runs under ctest")
+# 20 s each (30 until 2026-12-22): the CI budget (docs/measurements/ci-timing.md).
+set(PRISM_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs under ctest")
 
 function(prism_fuzzer name)
   add_executable(${name} ${name}.cpp)
