@@ -57,6 +57,18 @@ bool AimTargets::absorbs(const Material& m) {
          m.sheen_color[2] <= 0 && !m.is_emissive();
 }
 
+const Material* AimTargets::first_hit(const Scene& scene, const RayTracer& tracer, const Vec3f& p, const Vec3f& ng,
+                                      const Vec3f& w, float& t) {
+  Ray ray;
+  ray.o = dot(ng, ng) > 0 ? offset_origin(p, ng, w) : p;
+  ray.d = w;
+  Hit hit;
+  if (!tracer.intersect(ray, hit)) return nullptr;
+  t = hit.t;
+  const Mesh& mesh = scene.meshes[size_t(scene.instances[size_t(hit.instance)].mesh)];
+  return &scene.material(mesh.primitives[size_t(hit.primitive)].material);
+}
+
 bool AimTargets::Origin::emits(const Vec3f& w) const {
   if (one_sided && !(dot(ng, w) > 0)) return false;
   return !(cos_outer > -1) || dot(axis, w) >= cos_outer;
@@ -186,15 +198,12 @@ int AimTargets::add_group(const Scene& scene, const RayTracer& tracer, const std
           if (!o.emits(w)) continue;
           ++emitted;
           ++rays_;
-          Ray ray;
-          ray.o = dot(o.ng, o.ng) > 0 ? offset_origin(o.p, o.ng, w) : o.p;
-          ray.d = w;
-          Hit hit;
-          if (!tracer.intersect(ray, hit)) continue;
-          const Mesh& mesh = scene.meshes[size_t(scene.instances[size_t(hit.instance)].mesh)];
-          if (is_target(scene.material(mesh.primitives[size_t(hit.primitive)].material)))
+          float t = 0;
+          const Material* m = first_hit(scene, tracer, o.p, o.ng, w, t);
+          if (!m) continue;
+          if (is_target(*m))
             ++reached;
-          else if (hit.t < length(c - o.p))
+          else if (t < length(c - o.p))
             ++blocked;
         }
       Seen seen;

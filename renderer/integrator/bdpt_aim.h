@@ -62,6 +62,11 @@ class AimTargets {
   // A surface that scatters nothing (black, no specular layer, no
   // transmission or other lobes): light subpaths end there.
   static bool absorbs(const Material& m);
+  // The material a test ray from an emitter point p (ng: its triangle's
+  // normal, 0 for a punctual light) in direction w hits first, and the
+  // distance t (null: nothing).
+  static const Material* first_hit(const Scene& scene, const RayTracer& tracer, const Vec3f& p, const Vec3f& ng,
+                                   const Vec3f& w, float& t);
   // The targets' cells (false: the scene has none).
   bool build(const Scene& scene);
   bool empty() const { return coarse_.empty(); }

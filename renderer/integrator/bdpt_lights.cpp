@@ -222,14 +222,9 @@ void BdptLights::trace_other(const Scene& scene, const RayTracer& tracer, int gr
         }
         if (!finite(w)) continue;
         ++total;
-        Ray ray;
-        ray.o = dot(o.ng, o.ng) > 0 ? offset_origin(o.p, o.ng, w) : o.p;
-        ray.d = w;
-        Hit hit;
-        if (!tracer.intersect(ray, hit)) continue;
-        const Mesh& mesh = scene.meshes[size_t(scene.instances[size_t(hit.instance)].mesh)];
-        const Material& m = scene.material(mesh.primitives[size_t(hit.primitive)].material);
-        if (!AimTargets::is_target(m) && !AimTargets::absorbs(m)) ++scatter;
+        float t = 0;
+        const Material* m = AimTargets::first_hit(scene, tracer, o.p, o.ng, w, t);
+        if (m && !AimTargets::is_target(*m) && !AimTargets::absorbs(*m)) ++scatter;
       }
   }
   group_other_[size_t(group)] = total ? float(scatter) / float(total) : -1.0f;

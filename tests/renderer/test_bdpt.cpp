@@ -655,6 +655,7 @@ TEST_CASE("bdpt: every strategy (s, t) alone, unweighted, is unbiased") {
 
 namespace {
 
+// A closed axis-aligned box (outward normals).
 test::TestMesh closed_box(Vec3f lo, Vec3f hi) {
   test::TestMesh b;
   auto face = [&](std::initializer_list<Vec3f> poly) {
@@ -859,30 +860,6 @@ TEST_CASE("bdpt: a small lamp over a glass ball (aimed light subpaths) agrees wi
            [&](int spp, uint64_t seed) { return rig.render(*rig.bdpt, spp, seed); }, 16, 1024, 256, 8, 2.5, 16);
 }
 
-namespace {
-// A closed axis-aligned box (outward normals).
-test::TestMesh box_mesh(Vec3f lo, Vec3f hi) {
-  test::TestMesh b;
-  auto face = [&](std::initializer_list<Vec3f> poly) {
-    const std::vector<Vec3f> p(poly);
-    const Vec3f n = normalize(cross(p[1] - p[0], p[2] - p[0]));
-    const uint32_t base = uint32_t(b.positions.size() / 3);
-    for (const Vec3f& v : p) {
-      b.positions.insert(b.positions.end(), {v.x, v.y, v.z});
-      b.normals.insert(b.normals.end(), {n.x, n.y, n.z});
-    }
-    b.indices.insert(b.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
-  };
-  const float x0 = lo.x, y0 = lo.y, z0 = lo.z, x1 = hi.x, y1 = hi.y, z1 = hi.z;
-  face({{x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}});
-  face({{x0, y0, z0}, {x0, y1, z0}, {x1, y1, z0}, {x1, y0, z0}});
-  face({{x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1}});
-  face({{x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}, {x0, y1, z0}});
-  face({{x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}, {x1, y1, z0}});
-  face({{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}});
-  return b;
-}
-}  // namespace
 
 // Aimed light subpaths through the visibility the light has (bdpt_aim.h):
 // a point light behind a black wall with a narrow slit, a glass block
@@ -897,9 +874,9 @@ TEST_CASE("bdpt: aimed light subpaths through a slit: the visibility-weighted pd
   black.specular = 0;
   rig.scene.materials = {black, glass(1.5f)};
   // The wall x = 0 (thickness 0.02) with a slit |y| < 0.02; the block behind it.
-  add_mesh(rig.scene, {primitive(box_mesh({-0.01f, 0.02f, -1}, {0.01f, 1, 1}), 0),
-                       primitive(box_mesh({-0.01f, -1, -1}, {0.01f, -0.02f, 1}), 0),
-                       primitive(box_mesh({0.2f, -0.3f, -0.5f}, {0.5f, 0.3f, 0.5f}), 1)});
+  add_mesh(rig.scene, {primitive(closed_box({-0.01f, 0.02f, -1}, {0.01f, 1, 1}), 0),
+                       primitive(closed_box({-0.01f, -1, -1}, {0.01f, -0.02f, 1}), 0),
+                       primitive(closed_box({0.2f, -0.3f, -0.5f}, {0.5f, 0.3f, 0.5f}), 1)});
   PunctualLight point;
   point.type = LightType::Point;
   point.position = {-0.4f, 0, 0};
