@@ -35,9 +35,12 @@ if(PRISM_SANITIZE)
 endif()
 add_test(NAME test_uplift_main COMMAND test_uplift "--test-case-exclude=${PRISM_UPLIFT_EXCLUDE}")
 add_test(NAME test_uplift_adaptive_seeding COMMAND test_uplift "--test-case=${PRISM_UPLIFT_HEAVY}")
+# Under the sanitizers the learned-fill fixture seeds 20 constraints
+# (test_learned_fill.cpp); the held-out recovery, whose bounds are for the
+# release stage's 60, runs there only.
 if(PRISM_SANITIZE)
   add_test(NAME test_uplift_learned_fill COMMAND test_uplift "--test-case=${PRISM_UPLIFT_LEARNED}"
-           "--test-case-exclude=*lookups are continuous across*")
+           "--test-case-exclude=*lookups are continuous across*,*held-out spectra of a 3-dimensional basis atlas*")
 else()
   add_test(NAME test_uplift_learned_fill COMMAND test_uplift "--test-case=${PRISM_UPLIFT_LEARNED}")
 endif()

@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "sanitized.h"
 #include "uplift/builtin_data.h"
 #include "uplift/colorimetry.h"
 #include "common/error.h"
@@ -80,11 +81,7 @@ const MomentCube& cc_cube() {
 // of this entry's time); the atlas and ColorChecker cubes there run the
 // same code (seeds, refined voxels, octree descents), and the release
 // stage checks all three.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
+constexpr bool kSanitized = test::kSanitized;  // tests/uplift/sanitized.h (clang has no __SANITIZE_ADDRESS__)
 std::vector<const MomentCube*> with_ces(std::vector<const MomentCube*> cubes) {
   if (!kSanitized) cubes.insert(cubes.begin(), &ces_cube());
   return cubes;

@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "sanitized.h"
 #include "uplift/colorimetry.h"
 #include "uplift/evaluation.h"
 #include "uplift/gamut.h"
@@ -48,7 +49,14 @@ SpectraTable basis_atlas(int n, unsigned seed) {
 // 11^3: on a 6^3 lattice the cells (~20 ΔE*ab) are too coarse for any fill
 // to matter much (learned RMS 0.020 against 0.056); at 11^3 and 16^3 the
 // learned fill is within 0.003 RMS.
-constexpr int kTrain = 60, kHeldOut = 40, kRes = 11;
+// Under AddressSanitizer (tools/setup.sh's second stage) the two fixture
+// cubes seed 20 constraints, not 60: seeding is the fixture's cost (about
+// 0.07 s a constraint in release, minutes in all under ASan), and the
+// invariants the other cases check do not depend on the count. The
+// held-out recovery case, whose bounds are for 60, runs in the release
+// stage only (tests/CMakeLists.txt).
+constexpr int kTrain = test::kSanitized ? 20 : 60;
+constexpr int kHeldOut = 40, kRes = 11;
 
 MomentCube fit_basis(FillMethod fill) {
   MomentFitOptions o;
